@@ -1,0 +1,9 @@
+# One command for the walking pattern generator, RELATIVE to the robot's pose at the end of the
+# previous command (robot frame base_footprint, REP-103 units).
+uint8 MOVE=0          # walk by (dx, dy, dtheta)
+uint8 WAIST_HEIGHT=1  # stop, change the waist height by dz, continue
+uint8 type
+float64 dx            # [m] forward
+float64 dy            # [m] left
+float64 dtheta        # [rad] counter-clockwise
+float64 dz            # [m] waist height change (WAIST_HEIGHT only)

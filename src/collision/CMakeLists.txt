@@ -1,0 +1,1 @@
+# Core module 'collision': see include/humanoid_mldof/collision/.

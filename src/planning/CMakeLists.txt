@@ -1,0 +1,1 @@
+# Core module 'planning': see include/humanoid_mldof/planning/.

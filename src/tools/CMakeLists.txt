@@ -1,0 +1,12 @@
+# Offline command-line tools: `rosrun humanoid_mldof <tool>` runs them, no ROS master needed.
+# humanoid_mldof_tool(NAME LINK libs...) builds src/tools/NAME.cpp.
+function(humanoid_mldof_tool name)
+  cmake_parse_arguments(ARG "" "" "LINK" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} ${ARG_LINK})
+  target_compile_options(${name} PRIVATE ${HUMANOID_MLDOF_WARNINGS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endfunction()
+
+humanoid_mldof_tool(model_info LINK humanoid_mldof_model)

@@ -1,0 +1,1 @@
+# Core module 'viz': see include/humanoid_mldof/viz/.

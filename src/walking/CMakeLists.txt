@@ -1,0 +1,1 @@
+# Core module 'walking': see include/humanoid_mldof/walking/.

@@ -1,0 +1,1 @@
+# Core module 'world': see include/humanoid_mldof/world/.

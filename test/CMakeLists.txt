@@ -1,0 +1,13 @@
+# Unit tests exercise the core libraries directly; rostests cover the ROS interfaces.
+# humanoid_mldof_gtest(NAME FILE LINK libs...)
+function(humanoid_mldof_gtest name file)
+  cmake_parse_arguments(ARG "" "" "LINK" ${ARGN})
+  catkin_add_gtest(${name} ${file} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)
+  target_link_libraries(${name} ${ARG_LINK})
+  target_compile_options(${name} PRIVATE ${HUMANOID_MLDOF_WARNINGS})
+endfunction()
+
+humanoid_mldof_gtest(test_robot_model model/test_robot_model.cpp LINK humanoid_mldof_model)
+
+# rostests: test nodes are built here, launched by the .test files.
+add_subdirectory(rostest)
