@@ -22,6 +22,7 @@ find_package(octomap REQUIRED)
 find_package(dynamicEDT3D REQUIRED)
 find_package(kdl_parser REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED cairo)
 

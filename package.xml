@@ -34,6 +34,7 @@
   <depend>octomap</depend>
   <depend>dynamic-edt-3d</depend>
   <depend>yaml-cpp</depend>
+  <depend>nlohmann-json-dev</depend>
   <depend>libcairo2-dev</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
