@@ -34,6 +34,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES humanoid_mldof_model humanoid_mldof_world humanoid_mldof_collision
             humanoid_mldof_planning humanoid_mldof_walking humanoid_mldof_viz
+            humanoid_mldof_benchmark
   CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs tf2_ros message_runtime
   DEPENDS EIGEN3 orocos_kdl urdfdom)
 
@@ -59,6 +60,7 @@ add_subdirectory(src/collision)
 add_subdirectory(src/planning)
 add_subdirectory(src/walking)
 add_subdirectory(src/viz)
+add_subdirectory(src/benchmark)
 
 # Command-line tools (no ROS master needed) and ROS nodes.
 add_subdirectory(src/tools)

@@ -1,0 +1,1 @@
+# Core module 'benchmark': see include/humanoid_mldof/benchmark/.
