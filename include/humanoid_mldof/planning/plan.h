@@ -1,0 +1,75 @@
+// The planning facade used by the `plan` CLI and the ROS node: scenario + request in, path and
+// walking commands out. Never throws for bad input: PlanResult::error says why.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/planning/planner_config.h"
+#include "humanoid_mldof/walking/walk_command.h"
+#include "humanoid_mldof/world/scenario.h"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace humanoid_mldof {
+namespace collision {
+class MapSnapshot;
+}
+namespace planning {
+
+class MultiLevelPlannerBase;
+
+struct PlanRequest {
+  world::Scenario scenario;  // bounds, start, goal (and the map if `map` is null)
+  /// The map; null ⇒ world::buildOctree(scenario).
+  std::shared_ptr<const collision::MapSnapshot> map;
+  model::RobotModelConstPtr robot;  // null ⇒ RobotModel::loadDefault()
+  PlannerConfig config;             // e.g. loadPlannerConfig(defaultPlannerConfigPath())
+  std::string planner = "multilevel-connect";
+  std::uint32_t seed = 1;
+  double time_limit_s = 1.0;
+  bool keep_trees = false;  // fill PlanResult::planner_object (for drawing the trees)
+};
+
+struct PathState {
+  double x = 0, y = 0, theta = 0, z = 0;
+  std::vector<double> joints;  // planned joint groups, GlobalDof order
+  int level = 0;
+  std::string level_name;
+};
+
+struct PlanResult {
+  bool solved = false;
+  std::string planner;
+  std::uint32_t seed = 0;
+  double time_s = 0.0;
+  std::uint64_t nodes = 0;  // all trees
+  std::uint64_t collision_checks = 0;
+  std::uint64_t preview_checks = 0;
+  std::uint64_t level_switches = 0;
+  double path_length_m = 0.0;  // xy length of the state path
+  std::vector<PathState> path;
+  walking::WalkCommands commands;  // equal consecutive inputs merged
+  std::string error;               // empty when solved
+  /// The planner after solve (trees, context), when keep_trees.
+  std::shared_ptr<MultiLevelPlannerBase> planner_object;
+};
+
+/// Plans. Bad input (start/goal in collision, outside bounds, NaN, time limit <= 0, unknown
+/// planner, unusable config, enclosed goal that no tree reaches in time) gives solved = false and
+/// an error naming the reason, within the time limit.
+PlanResult plan(const PlanRequest& request);
+
+/// The relative command taking the robot from state a to state b (robot frame of a): a waist
+/// command when only z differs, else a move (z must be equal).
+walking::WalkCommand relativeCommand(const PathState& a, const PathState& b);
+/// Merges equal consecutive commands (pure translations and pure turns sum exactly).
+walking::WalkCommands mergeCommands(const walking::WalkCommands& commands);
+
+}  // namespace planning
+}  // namespace humanoid_mldof

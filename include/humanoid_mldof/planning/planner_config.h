@@ -1,0 +1,77 @@
+// The planner's parameters (the paper's Table I by default), loaded from config/planner.yaml.
+// Plain C++: no ROS headers. Angles are degrees in the YAML, radians here.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace humanoid_mldof {
+namespace planning {
+
+/// Thrown for a bad planner configuration or planning request. what() names the source and key.
+class PlanningError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Fixed layout of the global state x^G as a vector: base (x, y, θ), waist height z, then the
+/// joints of every planned joint group (groups in config order, joints in group order).
+enum GlobalDof : int { kDofX = 0, kDofY = 1, kDofTheta = 2, kDofZ = 3, kNumBaseDofs = 4 };
+
+/// One DOF level: the controlled state x^c and its discrete inputs (the paper's Fig. 4).
+struct DofLevel {
+  std::string name;
+  /// Body part whose collision preview activates this level ("head", "torso", "left_hand",
+  /// "right_hand"), or empty for the base level (levels[0], always active).
+  std::string trigger;
+  /// The controlled DOFs as written in the config: "x", "y", "theta", "z" or a joint-group name.
+  std::vector<std::string> dofs;
+  /// The same DOFs as global-state indices (joint groups expanded to their joints).
+  std::vector<int> dof_indices;
+  /// Inputs: each one value per dof_indices entry (m, rad), applied over one step Δt.
+  std::vector<std::vector<double>> inputs;
+};
+
+struct PlannerConfig {
+  std::string source;  // file it came from (for messages)
+  /// Ordered levels. Rule: the active level at a state is the LAST level whose trigger's preview
+  /// fires there, else levels[0]. Later levels are therefore configuration, not code.
+  std::vector<DofLevel> levels;
+  /// Planned joint groups {name, joint names}, those referenced by some level's dofs.
+  std::vector<std::pair<std::string, std::vector<std::string>>> joint_groups;
+
+  // Metric √(Δx² + Δy² + w_z Δz² + w_q Σ Δq_i² + w_joint Σ Δjoint²), q the yaw quaternion.
+  double w_z = 400.0;
+  double w_q = 2.0;
+  double w_joint = 1.0;
+
+  double preview_distance = 0.2;  // D [m]
+  double waist_min = 0.33;        // [m] base_link above the soles
+  double waist_max = 0.67;
+  /// Start and goal waist height [m]; <= 0 means the model's half-sitting height.
+  double nominal_waist_height = 0.0;
+  /// NEAR_ENOUGH tolerance, in metric units.
+  double near_enough = 0.1;
+  double goal_bias = 0.05;  // probability of sampling the goal (single-tree RRT)
+  double step_scale = 1.0;  // Δt scale: every input is multiplied by this
+  int max_connect_steps = 1000;  // CONNECT gives up after this many Advanced steps
+  /// Gap-bridge and path re-check interpolation: max translation [m] / rotation [rad] per
+  /// sub-step.
+  double check_step_m = 0.02;
+  double check_step_rad = 0.0873;
+  bool shortcut = false;  // post-process the path (keeps the command form, re-checks)
+};
+
+/// Loads and validates the YAML. Throws PlanningError naming the file and key.
+PlannerConfig loadPlannerConfig(const std::string& yaml_path);
+PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string& source_name);
+/// config/planner.yaml of this package.
+std::string defaultPlannerConfigPath();
+
+/// Number of global DOFs (4 + joints of the joint groups).
+int numGlobalDofs(const PlannerConfig& config);
+
+}  // namespace planning
+}  // namespace humanoid_mldof

@@ -1,0 +1,110 @@
+// The OMPL state space of the global state x^G with the paper's metric, and the planning
+// context (robot + map + checker + config + OMPL SpaceInformation) every planner shares.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+
+#include "humanoid_mldof/model/body_state.h"
+#include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/planning/planner_config.h"
+
+namespace humanoid_mldof {
+namespace collision {
+class MapSnapshot;
+class WholeBodyChecker;
+}  // namespace collision
+namespace world {
+struct Bounds;
+}  // namespace world
+
+namespace planning {
+
+/// x^G as a plain vector in GlobalDof layout: [x, y, θ, z, joints...]. θ in (-π, π].
+using GlobalState = std::vector<double>;
+
+/// The paper's metric √(Δx² + Δy² + w_z Δz² + w_q Σ_i Δq_i² + w_joint Σ Δjoint²), q the unit
+/// quaternion of the yaw. q and -q are the same rotation, so the quaternion term uses the nearer
+/// of the two: Σ Δq_i² = 2 − 2|cos(Δθ/2)|, which also makes θ wrap around correctly.
+struct Metric {
+  double w_z = 400.0, w_q = 2.0, w_joint = 1.0;
+  double distance(const double* a, const double* b, int n) const;
+  double distance(const GlobalState& a, const GlobalState& b) const {
+    return distance(a.data(), b.data(), static_cast<int>(a.size()));
+  }
+};
+
+/// Wraps an angle to (-π, π].
+double wrapAngle(double a);
+
+/// RealVectorStateSpace over x^G: bounds x, y from the scenario, θ ∈ [-π, π], z in the waist
+/// range, joints in their limits. distance() is the paper's metric; interpolate() takes the
+/// short way round in θ; enforceBounds() wraps θ.
+class GlobalStateSpace : public ompl::base::RealVectorStateSpace {
+ public:
+  GlobalStateSpace(int dimension, const Metric& metric);
+  double distance(const ompl::base::State* a, const ompl::base::State* b) const override;
+  void interpolate(const ompl::base::State* from, const ompl::base::State* to, double t,
+                   ompl::base::State* state) const override;
+  void enforceBounds(ompl::base::State* state) const override;
+  bool satisfiesBounds(const ompl::base::State* state) const override;
+  double getMaximumExtent() const override;
+  const Metric& metric() const { return metric_; }
+
+  GlobalState toGlobal(const ompl::base::State* s) const;
+  void fromGlobal(const GlobalState& g, ompl::base::State* s) const;
+
+ private:
+  Metric metric_;
+};
+
+/// Everything a planner on one scene needs. One per thread (the checker's counters are not
+/// atomic). Built by makePlanningContext().
+struct PlanningContext {
+  model::RobotModelConstPtr robot;
+  std::shared_ptr<const collision::MapSnapshot> map;
+  std::shared_ptr<collision::WholeBodyChecker> checker;
+  PlannerConfig config;
+  /// Per global joint DOF (index - kNumBaseDofs): the joint's index in robot->jointNames().
+  std::vector<int> joint_model_index;
+  double nominal_waist_height = 0.0;  // resolved (config or half-sitting)
+  std::shared_ptr<GlobalStateSpace> space;
+  ompl::base::SpaceInformationPtr si;  // validity checker = checker->isFree, set up
+
+  int dimension() const { return space->getDimension(); }
+  model::BodyState toBodyState(const GlobalState& g) const;
+  /// x^G at (x, y, θ) with the nominal waist height and the joint groups at half-sitting.
+  GlobalState nominalState(double x, double y, double theta) const;
+  /// Bounds (x, y), waist range and joint limits; θ is wrapped, not bounded.
+  bool inBounds(const GlobalState& g) const;
+  /// Whole-body check (counts one collision check). Out of bounds ⇒ false (no check counted).
+  bool isFree(const GlobalState& g) const;
+};
+using PlanningContextPtr = std::shared_ptr<PlanningContext>;
+
+/// Builds the context: the state space with the config's metric and the scenario bounds, a
+/// WholeBodyChecker on the map (preview distance D from the config) and an SpaceInformation
+/// whose StateValidityChecker is that checker. Throws PlanningError (unknown joint in a joint
+/// group, bad waist range, ...).
+PlanningContextPtr makePlanningContext(model::RobotModelConstPtr robot,
+                                       std::shared_ptr<const collision::MapSnapshot> map,
+                                       const PlannerConfig& config, const world::Bounds& bounds);
+
+/// StateValidityChecker wrapping the context's WholeBodyChecker (used by OMPL's peer planners
+/// and by si->isValid); counts through the checker's counters.
+class BodyStateValidityChecker : public ompl::base::StateValidityChecker {
+ public:
+  BodyStateValidityChecker(ompl::base::SpaceInformation* si, const PlanningContext* context);
+  bool isValid(const ompl::base::State* state) const override;
+
+ private:
+  const PlanningContext* context_;
+};
+
+}  // namespace planning
+}  // namespace humanoid_mldof
