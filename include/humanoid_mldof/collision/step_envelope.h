@@ -1,0 +1,89 @@
+// The step envelope: fixed primitives that contain the legs over a whole walking step.
+//
+// Definition. Frame B of a planning state is the base_link pose projected onto the sole plane:
+// origin on the ground under base_link, x forward, z up, yawed like base_link (the walking
+// generator keeps base_link level, yawed by the feet's mean yaw). For waist height z, the
+// envelope of each leg is ONE box, axis-aligned in B: the axis-aligned bounding box, in B, of
+// every collision shape of that leg's links (hip yaw link down to the sole) over every leg
+// posture whose sole lies in the step set
+//     x_rel ∈ [-(max_forward/2 + sway), max_forward/2 + sway],
+//     y_rel = ±(half stance + [-sway, max_lateral + sway])        (+ left leg, - right leg),
+//     yaw_rel ∈ [-max_turn, max_turn],  lift ∈ [0, swing_height],
+//     the whole (x_rel, y_rel) rotated about B's origin by ψ ∈ [-max_turn/2, max_turn/2],
+// (half stance = the hip's lateral offset; sway = how far base_link strays from the feet's
+// midpoint while the CoM swings), grown by `margin` on every side. The sole box's bottom is
+// clipped to z = +1e-6 so the floor (which the maps do not contain) is never touched.
+// The boxes are computed once per robot, limits and waist height grid (leg IK by KDL's LMA
+// solver at the corners and mid-points of the step set), and for a z between two grid heights
+// the union of both boxes is used. test_collision checks that leg postures sampled anywhere in
+// the step set (and the frames of generated steps) stay inside.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "humanoid_mldof/model/robot_model.h"
+
+namespace humanoid_mldof {
+namespace collision {
+
+/// Per-step limits of the walking generator (defaults: config/walking.yaml).
+struct StepLimits {
+  double max_forward = 0.20;             // [m]
+  double max_backward = 0.05;            // [m]
+  double max_lateral = 0.10;             // [m] outward, beyond the nominal stance
+  double max_turn = 0.2617993877991494;  // [rad] (15°)
+  double swing_height = 0.05;            // [m]
+  double sway = 0.06;                    // [m] base_link's deviation from the feet midpoint
+  double margin = 0.01;                  // [m] grown on every side of each box
+  double z_step = 0.01;                  // [m] waist-height grid of the precomputation
+};
+
+/// An axis-aligned box in frame B.
+struct EnvelopeBox {
+  Eigen::Vector3d min{0, 0, 0};
+  Eigen::Vector3d max{0, 0, 0};
+  bool contains(const Eigen::Vector3d& p, double tol = 0.0) const {
+    return (p.array() >= min.array() - tol).all() && (p.array() <= max.array() + tol).all();
+  }
+};
+
+class StepEnvelope {
+ public:
+  /// Precomputes the boxes on the waist grid [robot.minWaistHeight(), robot.maxWaistHeight()].
+  /// Throws CollisionError for non-finite or negative limits.
+  StepEnvelope(model::RobotModelConstPtr robot, const StepLimits& limits);
+  /// Shared per (robot, limits) in the process: the precomputation takes ~0.1 s.
+  static std::shared_ptr<const StepEnvelope> get(model::RobotModelConstPtr robot,
+                                                 const StepLimits& limits);
+
+  /// The two boxes (index model::Side) at waist height z. Throws CollisionError outside the
+  /// waist range.
+  std::array<EnvelopeBox, 2> boxes(double waist_height) const;
+  const StepLimits& limits() const { return limits_; }
+  /// True for links from a hip yaw link down to a sole (the links the envelope replaces).
+  const std::vector<bool>& legLinks() const { return leg_link_; }
+  double minWaist() const { return z0_; }
+  double maxWaist() const { return z0_ + dz_ * (grid_.size() - 1); }
+
+  /// Leg posture for a sole pose in B (x, y, yaw, lift) at waist z, by KDL LMA IK seeded with the
+  /// standing posture. Returns false if the pose is unreachable (residual > 1 mm). Used by the
+  /// precomputation and the tests.
+  bool legPosture(model::Side side, double waist_height, double x, double y, double yaw,
+                  double lift, model::JointVector* q) const;
+
+ private:
+  model::RobotModelConstPtr robot_;
+  StepLimits limits_;
+  std::vector<bool> leg_link_;
+  double z0_ = 0.0, dz_ = 0.0;
+  std::vector<std::array<EnvelopeBox, 2>> grid_;
+  struct Ik;
+  std::shared_ptr<Ik> ik_;
+};
+
+}  // namespace collision
+}  // namespace humanoid_mldof

@@ -1,0 +1,151 @@
+// Whole-body collision checking and the paper's collision preview against an OctoMap snapshot.
+//
+// State → body. A model::BodyState (x, y, θ, waist z, joint overrides) becomes the posture
+// robot->standingPosture(z) with the overrides applied; link shapes (the URDF's boxes, cylinders
+// and spheres) are placed by forward kinematics with base_link at world (x, y, z) yawed by θ, so
+// the soles stand on z = 0. isFree() replaces the leg links by the StepEnvelope (legs over a whole
+// step, see step_envelope.h) unless CheckerOptions::step_envelope is false; the floor is not in
+// the maps (no voxel below z = 0), and unknown space is free.
+//
+// How it is fast. Postures are cached in base_link (the upper body at standingPosture is the
+// same for every z, so without overrides no FK runs at all; other postures are cached by their
+// exact (z, overrides) value). A query first culls with the world AABB of the whole body against
+// the snapshot's 3-D prefix sums (O(1): free if no occupied voxel lies in it), then per shape,
+// then recursively splits the shape's voxel range, and tests single occupied voxels against the
+// shape: a voxel centre within r/2 of the (inflated) shape collides, one farther than r·√3/2 is
+// free, and only the few in between go to FCL's exact shape-vs-box narrow phase
+// (GJKSolver_libccd, the same code fcl::OcTree uses for its leaves). The preview is the same
+// query with the part's shapes inflated by D (a voxel "collides" when its distance to the shape is
+// ≤ D), never an FCL distance query against the octree.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "humanoid_mldof/collision/map_snapshot.h"
+#include "humanoid_mldof/collision/step_envelope.h"
+#include "humanoid_mldof/model/body_state.h"
+#include "humanoid_mldof/model/robot_model.h"
+
+namespace humanoid_mldof {
+namespace collision {
+
+/// The body parts that can trigger a DOF level (paper: the head first; torso and hands for the
+/// levels that move the chest and the arms).
+///   Head      = link "head" and its descendants
+///   Torso     = links "torso" and "base_link" (the chest and the waist)
+///   LeftHand  = link "l_wrist" and its descendants (hand, gripper)
+///   RightHand = link "r_wrist" and its descendants
+enum class BodyPart { Head = 0, Torso = 1, LeftHand = 2, RightHand = 3 };
+constexpr int kNumBodyParts = 4;
+/// "head", "torso", "left_hand", "right_hand". Throws CollisionError naming an unknown name.
+BodyPart bodyPartFromName(const std::string& name);
+std::string toString(BodyPart part);
+
+struct CheckerOptions {
+  double preview_distance = 0.2;          // D [m] (paper Table I: 0.2 m around the head)
+  bool step_envelope = true;              // isFree: legs replaced by the step envelope
+  StepLimits step_limits;                 // the walking generator's per-step limits
+  std::size_t posture_cache_size = 1024;  // postures kept per checker (cleared when full)
+};
+
+/// One collision primitive placed in some frame (base_link for postures, world for queries).
+struct PlacedShape {
+  model::CollisionShape::Type type = model::CollisionShape::Type::Box;
+  Eigen::Vector3d half{0, 0, 0};  // box: half extents; cylinder: (r, r, half length); sphere: r
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  int link = -1;           // index into RobotModel::links(); -1 for a step-envelope box
+  int side = -1;           // envelope boxes: model::Side; else -1
+  std::uint8_t parts = 0;  // bit (1 << BodyPart) for each part the shape belongs to
+};
+using PlacedShapes = std::vector<PlacedShape, Eigen::aligned_allocator<PlacedShape>>;
+
+/// World-frame AABB of a placed shape.
+void shapeAabb(const PlacedShape& s, Eigen::Vector3d* lo, Eigen::Vector3d* hi);
+
+class WholeBodyChecker {  // one per thread: the caches and counters are not synchronised
+ public:
+  /// Throws CollisionError for a null robot or map, D < 0 or NaN, bad step limits.
+  WholeBodyChecker(model::RobotModelConstPtr robot, MapSnapshotConstPtr map,
+                   CheckerOptions options = {});
+  ~WholeBodyChecker();
+
+  /// Whole body (legs = step envelope unless disabled) free of every occupied voxel. Counts one
+  /// collision check. Throws CollisionError for a non-finite state, a waist height outside the
+  /// robot's range or an override index out of range.
+  bool isFree(const model::BodyState& s);
+  /// Is an occupied voxel within D of body part p (at the exact posture)? Counts one preview.
+  bool previewFires(const model::BodyState& s, BodyPart p);
+  /// The exact posture at one instant (walking generator's frames): world pose of base_link and
+  /// all 30 joints. Returns the name of the first colliding link, or empty if free. Counts one
+  /// collision check.
+  std::string firstCollidingLink(const Eigen::Isometry3d& base_in_world,
+                                 const model::JointVector& q);
+
+  /// The shapes isFree() tests (envelope boxes included when enabled), in the world.
+  PlacedShapes worldShapes(const model::BodyState& s);
+  /// The exact-posture shapes of the state (no envelope), in the world.
+  PlacedShapes exactWorldShapes(const model::BodyState& s);
+  /// Same for an arbitrary base pose and posture.
+  PlacedShapes exactWorldShapes(const Eigen::Isometry3d& base_in_world,
+                                const model::JointVector& q) const;
+
+  /// Low level: does any occupied voxel lie within `inflation` of any of these world shapes?
+  bool anyOccupiedNear(const PlacedShapes& world_shapes, double inflation) const;
+
+  std::uint64_t collisionChecks() const { return collision_checks_; }
+  std::uint64_t previewChecks() const { return preview_checks_; }
+  void resetCounters() { collision_checks_ = preview_checks_ = 0; }
+
+  const CheckerOptions& options() const { return options_; }
+  const MapSnapshot& map() const { return *map_; }
+  MapSnapshotConstPtr mapPtr() const { return map_; }
+  /// Switch to another snapshot (e.g. MapStore::current() before a new plan).
+  void setMap(MapSnapshotConstPtr map);
+  const model::RobotModel& robot() const { return *robot_; }
+  const StepEnvelope& stepEnvelope() const { return *envelope_; }
+
+ private:
+  struct Posture;
+  const Posture& posture(const model::BodyState& s, bool envelope);
+  bool shapeHits(const PlacedShape& s, double inflation) const;
+  void validate(const model::BodyState& s) const;
+
+  model::RobotModelConstPtr robot_;
+  MapSnapshotConstPtr map_;
+  CheckerOptions options_;
+  std::shared_ptr<const StepEnvelope> envelope_;
+  std::vector<std::uint8_t> link_parts_;
+  std::unique_ptr<Posture> nominal_upper_;  // standing upper body, no overrides, no legs
+  std::map<std::vector<double>, std::unique_ptr<Posture>> cache_;
+  std::unique_ptr<Posture> scratch_;
+  std::uint64_t collision_checks_ = 0;
+  std::uint64_t preview_checks_ = 0;
+  struct Fcl;
+  std::unique_ptr<Fcl> fcl_;
+};
+
+/// The naïve baseline of bench_collision: every shape collided with the fcl::OcTree directly (no
+/// broadphase, no culling), and the preview as an FCL distance query against the octree.
+class NaiveChecker {
+ public:
+  explicit NaiveChecker(MapSnapshotConstPtr map);
+  ~NaiveChecker();
+  bool collides(const PlacedShapes& world_shapes) const;
+  /// Minimum FCL distance from the shapes to the octree (0 when colliding).
+  double distance(const PlacedShapes& world_shapes) const;
+
+ private:
+  MapSnapshotConstPtr map_;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace collision
+}  // namespace humanoid_mldof
