@@ -1,0 +1,132 @@
+// Commands -> footsteps and the support-phase timeline (issue 5, Deliver 1).
+//
+// A run of Move commands becomes one walking segment. Each command g = (dx, dy, dtheta) (robot
+// frame at the start of the command) is split into n equal sub-moves delta with delta^n = g in
+// SE(2) (constant-curvature arc); n is the smallest count whose steps respect the step limits.
+// The base pose after the last sub-move is set to start * g exactly, so the walked motion equals
+// the composition of the commands. Foot k of the segment lands at B_k * F(side), F = the foot's
+// nominal offset under its hip. Feet alternate; when the next foot would be the INNER foot of a
+// lateral or turning sub-move (its landing violates the inward limits), it first steps beside
+// the support foot instead, so the outer foot always leads (no leg crossing). A segment ends
+// with the feet side by side. A WaistHeight command stops walking (both feet down), changes the
+// height with a quintic profile (peak speed <= waist_change_speed) and walking continues.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/walking/walk_command.h"
+#include "humanoid_mldof/walking/walking_config.h"
+#include "humanoid_mldof/walking/walking_error.h"
+
+namespace humanoid_mldof {
+namespace walking {
+
+/// A planar pose in the world (odom) frame; for a sole: the sole frame (l_sole/r_sole) on the
+/// ground, for the base: base_link projected on the ground.
+struct SolePose {
+  double x = 0.0, y = 0.0, yaw = 0.0;
+
+  /// this * rel: `rel` expressed in this pose's frame.
+  SolePose compose(const SolePose& rel) const;
+  /// The pose of `other` in this pose's frame (this^-1 * other).
+  SolePose relative(const SolePose& other) const;
+  SolePose inverse() const;
+  Eigen::Vector2d position() const { return {x, y}; }
+};
+
+/// Yaw wrapped to (-pi, pi].
+double wrapAngle(double a);
+/// Midpoint of two poses, mean yaw (shortest way).
+SolePose midPose(const SolePose& a, const SolePose& b);
+
+enum class Support { Double, Left, Right };  // Left: the left foot supports, the right swings
+char supportLetter(Support s);               // 'D', 'L', 'R'
+
+/// One swing of one foot.
+struct Footstep {
+  model::Side swing = model::Side::Left;      // the foot that moves
+  SolePose from, to;                          // sole pose at lift-off and at touch-down (world)
+  double t_liftoff = 0.0, t_touchdown = 0.0;  // [s]
+  int command = -1;                           // index of the Move command it belongs to
+  bool squaring = false;  // true: steps beside the support foot (inner foot catching up)
+};
+
+/// One interval of the timeline. Phases are contiguous, the first starts at t = 0, and every
+/// boundary is a whole number of ticks (tick = config dt).
+struct Phase {
+  int tick_begin = 0, tick_end = 0;   // [tick_begin, tick_end)
+  double t_begin = 0.0, t_end = 0.0;  // = tick * dt [s]
+  Support support = Support::Double;
+  // Sole poses at the phase's start and end: only the swing foot moves, and only in single
+  // support; in double support begin == end.
+  SolePose left_begin, left_end, right_begin, right_end;
+  // Waist (base_link) height above the soles [m]; differs only in a waist-change phase (double
+  // support, walking stopped), following the quintic waistProfile().
+  double waist_begin = 0.0, waist_end = 0.0;
+  // ZMP reference [m, world]: linear from zmp_begin to zmp_end over the phase (constant in
+  // single support at the support sole's centre; a transfer in double support).
+  Eigen::Vector2d zmp_begin{0, 0}, zmp_end{0, 0};
+  int footstep = -1;  // index into FootstepPlan::footsteps for single support, else -1
+  int command = -1;   // command that produced this phase, -1 for standing/transfer phases
+
+  double duration() const { return t_end - t_begin; }
+  bool waistChange() const { return waist_begin != waist_end; }
+};
+
+/// Quintic 0 -> 1 profile with zero velocity and acceleration at both ends; s in [0, 1].
+/// Returns value, first and second derivative with respect to s.
+struct Quintic {
+  double p, dp, ddp;
+};
+Quintic quinticProfile(double s);
+
+struct FootstepPlan {
+  double dt = 0.005;
+  std::vector<Footstep> footsteps;
+  std::vector<Phase> phases;  // never empty: an empty command list gives one zero-length phase
+  double duration = 0.0;      // [s] = phases.back().t_end
+  int num_ticks = 0;          // duration / dt; the trajectory has num_ticks + 1 samples
+  SolePose start_base, final_base;   // final_base = start_base * commands, exactly
+  SolePose start_left, start_right;  // feet side by side under the hips
+  SolePose final_left, final_right;
+  double start_waist = 0.0, final_waist = 0.0;
+
+  /// True when the commands produce no motion (empty list, or only zero moves/changes).
+  bool empty() const { return num_ticks == 0; }
+  /// Index of the phase containing tick i (the last phase for i >= num_ticks).
+  int phaseIndexAtTick(int tick) const;
+  /// Waist height at tick i (quintic during waist changes) and its time derivatives.
+  double waistHeightAtTick(int tick, double* velocity = nullptr,
+                           double* acceleration = nullptr) const;
+  /// ZMP reference at tick i (the final value after the end).
+  Eigen::Vector2d zmpReferenceAtTick(int tick) const;
+  Support supportAtTick(int tick) const;
+};
+
+/// Nominal offset of a sole from base_link on the ground (the hip's x, y): the stance of
+/// RobotModel::standingPosture().
+SolePose nominalFootOffset(const model::RobotModel& model, model::Side side);
+
+/// Checks every command, then builds the plan. Throws WalkingError naming the command index and
+/// the reason for: NaN/inf values, a waist height leaving [model.minWaistHeight(),
+/// model.maxWaistHeight()], a step whose hip-ankle distance in double support exceeds
+/// thigh + shank - reach_margin at that waist height; also for a bad start state or config.
+/// start_base: base_link on the ground (x, y, yaw) in odom; start_waist: its height [m].
+FootstepPlan planFootsteps(const WalkCommands& commands, const SolePose& start_base,
+                           double start_waist, const model::RobotModel& model,
+                           const WalkingConfig& config);
+
+/// Landing of the swing foot relative to the support sole, mirrored for a right swing foot so
+/// that +y / +yaw point away from the support foot. Checked against the step limits.
+SolePose landingRelativeToSupport(const SolePose& support, const SolePose& swing,
+                                  model::Side swing_side);
+/// True when the two sole rectangles (length x width, centred on the poses) are at least
+/// `clearance` apart.
+bool solesClear(const SolePose& a, const SolePose& b, double length, double width,
+                double clearance);
+
+}  // namespace walking
+}  // namespace humanoid_mldof
