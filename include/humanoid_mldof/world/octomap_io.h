@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <octomap/OcTreeKey.h>
+
 #include "humanoid_mldof/world/world_error.h"
 
 namespace octomap {
@@ -34,6 +36,11 @@ struct OctomapMessage {
 OctomapMessage encodeOctomap(const octomap::OcTree& tree, bool binary);
 // Same as octomap_msgs' binaryMsgToMap / fullMsgToMap, validated. Throws WorldError.
 std::shared_ptr<octomap::OcTree> decodeOctomap(const OctomapMessage& msg);
+
+// Occupied voxels at the finest resolution (pruned leaves expanded): count, and the sorted keys
+// (ordered by k[0], k[1], k[2]).
+std::uint64_t countOccupiedVoxels(const octomap::OcTree& tree);
+std::vector<octomap::OcTreeKey> occupiedVoxelKeys(const octomap::OcTree& tree);
 
 }  // namespace world
 }  // namespace humanoid_mldof
