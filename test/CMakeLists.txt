@@ -3,7 +3,8 @@
 function(humanoid_mldof_gtest name file)
   cmake_parse_arguments(ARG "" "" "LINK" ${ARGN})
   catkin_add_gtest(${name} ${file} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)
-  target_link_libraries(${name} ${ARG_LINK})
+  # catkin links gtest itself; the tests use gtest's main.
+  target_link_libraries(${name} ${ARG_LINK} ${GTEST_MAIN_LIBRARIES})
   target_compile_options(${name} PRIVATE ${HUMANOID_MLDOF_WARNINGS})
 endfunction()
 

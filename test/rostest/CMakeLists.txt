@@ -1,0 +1,7 @@
+# rostests of the ROS interfaces. Each test node is a gtest that rostest launches.
+find_package(rostest REQUIRED)
+
+add_rostest_gtest(test_tf_soles tf_soles.test tf_soles_tester.cpp)
+target_link_libraries(test_tf_soles humanoid_mldof_model ${catkin_LIBRARIES})
+target_include_directories(test_tf_soles SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_compile_options(test_tf_soles PRIVATE ${HUMANOID_MLDOF_WARNINGS})
