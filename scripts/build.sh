@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs the Debian packages that are missing (scripts/packages.txt), then builds the package
+# in Release in the git-ignored catkin workspace .ws/ (the repository is linked into .ws/src).
+# Extra arguments go to catkin_make (e.g. `scripts/build.sh tests`).
+set -euo pipefail
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# catkin must run on Debian's python3, whatever python3 comes first on PATH.
+export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
+
+mapfile -t packages < <(grep -v '^\s*#' "$ROOT/scripts/packages.txt" | sed '/^\s*$/d')
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}\n' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "build.sh: installing ${#missing[@]} missing packages: ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo=sudo
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+
+WS="$ROOT/.ws"
+mkdir -p "$WS/src"
+ln -sfn "$ROOT" "$WS/src/humanoid_mldof"
+cd "$WS"
+echo "build.sh: building in $WS (Release)"
+catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+  -j"$(nproc)" "$@" > "$WS/build.log" 2>&1 || { tail -n 60 "$WS/build.log"; echo "build.sh: build failed (full log: $WS/build.log)"; exit 1; }
+grep -E "warning:" "$WS/build.log" | grep "humanoid_mldof/" | sort -u || true
+echo "build.sh: ok"

@@ -1,0 +1,12 @@
+# Source after scripts/build.sh: a shell where rosrun / roslaunch / rostest humanoid_mldof work.
+#   source scripts/env.sh
+_hm_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# ROS's Python tools must run on Debian's python3 (the first python3 on PATH may lack catkin_pkg).
+export PATH=/usr/bin:/bin:$PATH
+if [ ! -f "$_hm_root/.ws/devel/setup.bash" ]; then
+  echo "env.sh: no build yet; run scripts/build.sh first" >&2
+  return 1 2>/dev/null || exit 1
+fi
+source "$_hm_root/.ws/devel/setup.bash"
+export ROS_LOG_DIR="${ROS_LOG_DIR:-$_hm_root/.ws/log}"
+unset _hm_root
