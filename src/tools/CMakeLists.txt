@@ -10,3 +10,4 @@ function(humanoid_mldof_tool name)
 endfunction()
 
 humanoid_mldof_tool(model_info LINK humanoid_mldof_model)
+humanoid_mldof_tool(scenario_to_octomap LINK humanoid_mldof_world)
