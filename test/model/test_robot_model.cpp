@@ -50,7 +50,9 @@ TEST_F(RobotModelTest, HasThirtyActuatedJointsWithLimits) {
 TEST_F(RobotModelTest, TotalMassIsHrp2s) {
   EXPECT_NEAR(model_->totalMass(), 58.0, 0.5);
   for (const auto& l : model_->links()) {
-    if (l.mass > 0) EXPECT_GT(l.inertia.determinant(), 0.0) << l.name << ": inertia not positive";
+    if (l.mass > 0) {
+      EXPECT_GT(l.inertia.determinant(), 0.0) << l.name << ": inertia not positive";
+    }
   }
 }
 
