@@ -1,1 +1,9 @@
 # Core module 'walking': see include/humanoid_mldof/walking/.
+# One source per line: D1 (footsteps, preview control, CoM) and D2 (IK, swing, generator) add here.
+humanoid_mldof_core_library(walking
+  SOURCES
+    walking_config.cpp
+    footsteps.cpp
+    preview_control.cpp
+    com_trajectory.cpp
+  LINK humanoid_mldof_model Eigen3::Eigen yaml-cpp)

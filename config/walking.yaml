@@ -1,0 +1,35 @@
+# Walking pattern generator (include/humanoid_mldof/walking/walking_config.h).
+# SI units; angles in degrees (keys ending in _deg), converted to radians at load.
+# Every time must be a whole number of dt. Missing keys keep these defaults; unknown keys fail.
+
+# --- timing ---------------------------------------------------------------------------------
+dt: 0.005                      # control period T [s] (200 Hz)
+preview_time: 1.6              # preview horizon [s] -> N = 320 samples (0.8 s is too short)
+step_period: 0.8               # one step = double support + single support [s]
+double_support_ratio: 0.2      # share of the step in double support (0.16 s)
+initial_standing_time: 1.0     # still before the first ZMP transfer [s]
+final_standing_time: 1.0       # still after the last step, the CoM settles [s]
+stop_standing_time: 0.8        # still before and after a waist-height change [s]
+start_stop_transfer_time: 0.8  # first/last ZMP transfer of a walking segment [s]
+
+# --- step limits: swing-foot landing relative to the support sole (per step) -----------------
+max_forward: 0.15              # [m]
+max_backward: 0.05             # [m]
+max_lateral: 0.08              # outward beyond the nominal stance (2 x 0.095 m) [m]
+max_turn_deg: 15               # outward (toe-out) yaw per step [deg]
+max_turn_inward_deg: 0         # toe-in yaw per step [deg]; 0: turns always lead with the outer foot
+min_foot_separation: 0.16      # minimum lateral distance of the sole centres [m]
+sole_clearance: 0.01           # minimum gap between the two sole rectangles [m]
+reach_margin: 0.02             # hip-ankle distance <= thigh + shank - margin (double support) [m]
+
+# --- swing foot, waist ------------------------------------------------------------------------
+swing_height: 0.05             # swing-foot apex [m]
+waist_change_speed: 0.05       # peak speed of a waist-height change (quintic profile) [m/s]
+min_waist_change_time: 0.5     # shortest waist-height change [s]
+
+# --- ZMP preview control (Kajita 2003), cart-table model per axis ----------------------------
+gravity: 9.80665               # [m/s^2]
+Qe: 1.0                        # ZMP error weight
+Qx: 0.0                        # state-increment weight
+R: 1.0e-6                      # jerk-increment weight
+gain_height_quantum: 0.005     # gains cached per CoM height rounded to this [m]
