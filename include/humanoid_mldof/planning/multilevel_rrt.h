@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include <ompl/datastructures/NearestNeighbors.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/planning/state_space.h"
 
 namespace humanoid_mldof {
@@ -97,7 +99,9 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
                   GlobalState& out) const;
   /// GEN_STATE: every input of near's level applied; the in-bounds, collision-free result nearest
   /// to target wins (collision checks in order of distance, so usually one). False = Trapped.
-  bool genState(const TreeNode& near, const GlobalState& target, bool reversed, TreeNode& out);
+  /// max_distance: only candidates strictly nearer than this to target (CONNECT's progress).
+  bool genState(const TreeNode& near, const GlobalState& target, bool reversed, TreeNode& out,
+                double max_distance = std::numeric_limits<double>::infinity());
   /// NEAR_ENOUGH: metric distance within the configured tolerance.
   bool nearEnough(const GlobalState& a, const GlobalState& b) const;
   /// EXTEND_STATE_MULTIDOF(T, x): NEAREST_NEIGHBOR, GET_INPUTS, GEN_STATE, add. `added` gets
@@ -105,7 +109,8 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   ExtendResult extendStateMultiDof(SearchTree& tree, const GlobalState& x, TreeNode** added);
   /// Extends from a given node instead of the nearest (CONNECT's repetition).
   ExtendResult extendFrom(SearchTree& tree, const TreeNode& near, const GlobalState& x,
-                          TreeNode** added);
+                          TreeNode** added,
+                          double max_distance = std::numeric_limits<double>::infinity());
   /// RAND_STATE: uniform in bounds, θ, waist range, joint limits.
   void randState(GlobalState& out);
 
@@ -114,6 +119,8 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   const PlannerStats& stats() const { return stats_; }
   /// The solution as tree nodes from start root to goal (root of the goal tree for Connect).
   const std::vector<const TreeNode*>& solutionNodes() const { return solution_; }
+  /// Why the last solve() failed (empty after a success).
+  const std::string& lastError() const { return last_error_; }
 
  protected:
   /// Start and goal x^G from the problem definition; validates (bounds, collisions). Returns
@@ -122,7 +129,8 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   /// Collision-checks the straight motion a→b at the check step (not a and b themselves).
   bool motionFree(const GlobalState& a, const GlobalState& b);
   /// Turns solution_ into an OMPL path on the problem definition.
-  void publishSolution(bool approximate, double difference);
+  void publishSolution();
+  void freePlannerDataStates() const;
   void beginStats();
   void endStats();
 
@@ -137,6 +145,9 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   // Scratch buffers of GEN_STATE (no allocation in the hot loop).
   std::vector<GlobalState> candidates_;
   std::vector<std::pair<double, int>> order_;
+  std::vector<collision::BodyPart> parts_;  // trigger of each level
+  std::string last_error_;
+  mutable std::vector<ompl::base::State*> pd_states_;  // states handed out by getPlannerData
 };
 
 class MultiLevelRRT : public MultiLevelPlannerBase {
@@ -154,7 +165,7 @@ class MultiLevelRRTConnect : public MultiLevelPlannerBase {
 
  private:
   /// CONNECT: repeat EXTEND toward x while Advanced (and getting closer).
-  ExtendResult connect(SearchTree& tree, const GlobalState& x, TreeNode** last,
+  ExtendResult connect(SearchTree& tree, const GlobalState& x, const TreeNode** last,
                        const ompl::base::PlannerTerminationCondition& ptc);
 };
 

@@ -54,8 +54,8 @@ struct PlannerConfig {
   double nominal_waist_height = 0.0;
   /// NEAR_ENOUGH tolerance, in metric units.
   double near_enough = 0.1;
-  double goal_bias = 0.05;  // probability of sampling the goal (single-tree RRT)
-  double step_scale = 1.0;  // Δt scale: every input is multiplied by this
+  double goal_bias = 0.05;       // probability of sampling the goal (single-tree RRT)
+  double step_scale = 1.0;       // Δt scale: every input is multiplied by this
   int max_connect_steps = 1000;  // CONNECT gives up after this many Advanced steps
   /// Gap-bridge and path re-check interpolation: max translation [m] / rotation [rad] per
   /// sub-step.

@@ -1,0 +1,206 @@
+#include "humanoid_mldof/planning/plan.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include <octomap/OcTree.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+
+#include "humanoid_mldof/collision/map_snapshot.h"
+#include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/planning/multilevel_rrt.h"
+#include "humanoid_mldof/planning/state_space.h"
+
+namespace humanoid_mldof {
+namespace planning {
+
+namespace ob = ompl::base;
+using walking::WalkCommand;
+using walking::WalkCommands;
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+bool finitePose(const world::Pose2D& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
+}
+
+PathState toPathState(const TreeNode& n, const PlannerConfig& c) {
+  PathState p;
+  p.x = n.state[kDofX];
+  p.y = n.state[kDofY];
+  p.theta = n.state[kDofTheta];
+  p.z = n.state[kDofZ];
+  p.joints.assign(n.state.begin() + kNumBaseDofs, n.state.end());
+  p.level = n.level;
+  p.level_name = c.levels[n.level].name;
+  return p;
+}
+
+// The commands of one input of a level (Table I inputs are a single move or a single waist
+// step; a mixed input becomes the waist change, then the move). Joint steps have no command.
+void inputCommands(const PlannerConfig& c, int level, int input, WalkCommands& out) {
+  const DofLevel& lv = c.levels[level];
+  const std::vector<double>& u = lv.inputs[input];
+  double dx = 0, dy = 0, dth = 0, dz = 0;
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    const double v = u[k] * c.step_scale;
+    switch (lv.dof_indices[k]) {
+      case kDofX:
+        dx = v;
+        break;
+      case kDofY:
+        dy = v;
+        break;
+      case kDofTheta:
+        dth = v;
+        break;
+      case kDofZ:
+        dz = v;
+        break;
+      default:
+        break;
+    }
+  }
+  if (dz != 0.0) out.push_back(WalkCommand::waist(dz));
+  if (dx != 0.0 || dy != 0.0 || dth != 0.0) out.push_back(WalkCommand::move(dx, dy, dth));
+}
+
+}  // namespace
+
+WalkCommand relativeCommand(const PathState& a, const PathState& b) {
+  const double dz = b.z - a.z;
+  const double ex = b.x - a.x, ey = b.y - a.y;
+  const double dth = wrapAngle(b.theta - a.theta);
+  if (std::fabs(dz) > 1e-9) {
+    if (std::hypot(ex, ey) > 1e-9 || std::fabs(dth) > 1e-9)
+      throw PlanningError("relativeCommand: a move and a waist change at once");
+    return WalkCommand::waist(dz);
+  }
+  const double c = std::cos(a.theta), s = std::sin(a.theta);
+  return WalkCommand::move(c * ex + s * ey, -s * ex + c * ey, dth);
+}
+
+WalkCommands mergeCommands(const WalkCommands& out) {
+  // Runs of identical commands compose by summation when they are pure translations, pure
+  // turns or waist changes; a translate-and-turn does not, so those stay separate.
+  WalkCommands merged;
+  std::size_t i = 0;
+  while (i < out.size()) {
+    WalkCommand run = out[i];
+    const WalkCommand unit = out[i];
+    const bool summable = unit.type == WalkCommand::Type::WaistHeight || unit.dtheta == 0.0 ||
+                          (unit.dx == 0.0 && unit.dy == 0.0);
+    std::size_t j = i + 1;
+    while (summable && j < out.size() && out[j].type == unit.type && out[j].dx == unit.dx &&
+           out[j].dy == unit.dy && out[j].dtheta == unit.dtheta && out[j].dz == unit.dz) {
+      run.dx += unit.dx;
+      run.dy += unit.dy;
+      run.dtheta += unit.dtheta;
+      run.dz += unit.dz;
+      ++j;
+    }
+    merged.push_back(run);
+    i = j;
+  }
+  return merged;
+}
+
+PlanResult plan(const PlanRequest& req) {
+  PlanResult r;
+  r.planner = req.planner;
+  r.seed = req.seed;
+  try {
+    const auto& names = plannerNames();
+    if (std::find(names.begin(), names.end(), req.planner) == names.end())
+      throw PlanningError("unknown planner '" + req.planner +
+                          "' (multilevel-connect, multilevel-rrt, full-connect, full-rrt)");
+    if (!std::isfinite(req.time_limit_s) || req.time_limit_s <= 0.0)
+      throw PlanningError("time limit must be a positive number of seconds (got " +
+                          fmt(req.time_limit_s) + ")");
+    const world::Scenario& sc = req.scenario;
+    if (!finitePose(sc.start)) throw PlanningError("start pose is not finite (NaN or infinity)");
+    if (!finitePose(sc.goal)) throw PlanningError("goal pose is not finite (NaN or infinity)");
+    if (!sc.bounds.contains(sc.start.x, sc.start.y))
+      throw PlanningError("start (" + fmt(sc.start.x) + ", " + fmt(sc.start.y) +
+                          ") is outside the bounds");
+    if (!sc.bounds.contains(sc.goal.x, sc.goal.y))
+      throw PlanningError("goal (" + fmt(sc.goal.x) + ", " + fmt(sc.goal.y) +
+                          ") is outside the bounds");
+    for (std::size_t i = 0; i < req.config.levels.size(); ++i)
+      if (req.config.levels[i].inputs.empty())
+        throw PlanningError(req.config.source + ": levels[" + std::to_string(i) +
+                            "].inputs: empty input set");
+    model::RobotModelConstPtr robot = req.robot ? req.robot : model::RobotModel::loadDefault();
+    std::shared_ptr<const collision::MapSnapshot> map = req.map;
+    if (!map) map = collision::MapSnapshot::create(world::buildOctree(sc));
+    PlanningContextPtr ctx = makePlanningContext(robot, map, req.config, sc.bounds);
+    const GlobalState start = ctx->nominalState(sc.start.x, sc.start.y, sc.start.theta);
+    const GlobalState goal = ctx->nominalState(sc.goal.x, sc.goal.y, sc.goal.theta);
+    if (!ctx->isFree(start)) throw PlanningError("start state is in collision");
+    if (!ctx->isFree(goal)) throw PlanningError("goal state is in collision");
+
+    auto planner = makePlanner(req.planner, ctx, req.seed);
+    auto pdef = std::make_shared<ob::ProblemDefinition>(ctx->si);
+    ob::ScopedState<> s(ctx->si->getStateSpace()), g(ctx->si->getStateSpace());
+    ctx->space->fromGlobal(start, s.get());
+    ctx->space->fromGlobal(goal, g.get());
+    pdef->setStartAndGoalStates(s, g, ctx->config.near_enough);
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    ctx->checker->resetCounters();
+    const auto t0 = std::chrono::steady_clock::now();
+    const ob::PlannerStatus status =
+        planner->solve(ob::timedPlannerTerminationCondition(req.time_limit_s));
+    r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const PlannerStats& st = planner->stats();
+    r.collision_checks = st.collision_checks;
+    r.preview_checks = st.preview_checks;
+    r.level_switches = st.level_switches;
+    r.nodes = (planner->startTree() ? planner->startTree()->size() : 0) +
+              (planner->goalTree() ? planner->goalTree()->size() : 0);
+    if (req.keep_trees) r.planner_object = planner;
+    if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+      r.error =
+          planner->lastError().empty() ? std::string(status.asString()) : planner->lastError();
+      return r;
+    }
+    const auto& nodes = planner->solutionNodes();
+    WalkCommands commands;
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      r.path.push_back(toPathState(*nodes[i], ctx->config));
+      if (i == 0) continue;
+      const TreeNode* a = nodes[i - 1];
+      const TreeNode* b = nodes[i];
+      if (!b->goal_tree && b->parent == a && b->input >= 0) {
+        inputCommands(ctx->config, b->input_level, b->input, commands);  // start tree: a → b
+      } else if (a->goal_tree && a->parent == b && a->input >= 0) {
+        inputCommands(ctx->config, a->input_level, a->input, commands);  // goal tree, forward
+      } else {
+        const WalkCommand c = relativeCommand(r.path[i - 1], r.path[i]);  // the bridge
+        if (c.type == WalkCommand::Type::WaistHeight
+                ? c.dz != 0.0
+                : (c.dx != 0.0 || c.dy != 0.0 || c.dtheta != 0.0))
+          commands.push_back(c);
+      }
+      r.path_length_m += std::hypot(r.path[i].x - r.path[i - 1].x, r.path[i].y - r.path[i - 1].y);
+    }
+    r.commands = mergeCommands(commands);
+    r.solved = true;
+  } catch (const std::exception& e) {
+    r.solved = false;
+    r.error = e.what();
+  }
+  return r;
+}
+
+}  // namespace planning
+}  // namespace humanoid_mldof

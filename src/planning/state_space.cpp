@@ -1,0 +1,205 @@
+#include "humanoid_mldof/planning/state_space.h"
+
+#include <cmath>
+
+#include "humanoid_mldof/collision/map_snapshot.h"
+#include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/world/scenario.h"
+
+namespace humanoid_mldof {
+namespace planning {
+
+namespace ob = ompl::base;
+
+double wrapAngle(double a) {
+  a = std::remainder(a, 2.0 * M_PI);  // [-π, π]
+  return a <= -M_PI ? a + 2.0 * M_PI : a;
+}
+
+double Metric::distance(const double* a, const double* b, int n) const {
+  const double dx = a[kDofX] - b[kDofX];
+  const double dy = a[kDofY] - b[kDofY];
+  const double dz = a[kDofZ] - b[kDofZ];
+  // |q_a − (±q_b)|² for yaw quaternions (cos θ/2, 0, 0, sin θ/2) = 2 − 2|cos(Δθ/2)|.
+  const double dq2 = 2.0 - 2.0 * std::fabs(std::cos(0.5 * (a[kDofTheta] - b[kDofTheta])));
+  double dj2 = 0.0;
+  for (int i = kNumBaseDofs; i < n; ++i) dj2 += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(dx * dx + dy * dy + w_z * dz * dz + w_q * dq2 + w_joint * dj2);
+}
+
+GlobalStateSpace::GlobalStateSpace(int dimension, const Metric& metric)
+    : ob::RealVectorStateSpace(dimension), metric_(metric) {
+  setName("GlobalState" + getName());
+}
+
+double GlobalStateSpace::distance(const ob::State* a, const ob::State* b) const {
+  return metric_.distance(a->as<StateType>()->values, b->as<StateType>()->values, dimension_);
+}
+
+void GlobalStateSpace::interpolate(const ob::State* from, const ob::State* to, double t,
+                                   ob::State* state) const {
+  const double* f = from->as<StateType>()->values;
+  const double* g = to->as<StateType>()->values;
+  double* s = state->as<StateType>()->values;
+  for (unsigned int i = 0; i < dimension_; ++i) s[i] = f[i] + (g[i] - f[i]) * t;
+  s[kDofTheta] = wrapAngle(f[kDofTheta] + wrapAngle(g[kDofTheta] - f[kDofTheta]) * t);
+}
+
+void GlobalStateSpace::enforceBounds(ob::State* state) const {
+  double* s = state->as<StateType>()->values;
+  s[kDofTheta] = wrapAngle(s[kDofTheta]);
+  ob::RealVectorStateSpace::enforceBounds(state);
+}
+
+bool GlobalStateSpace::satisfiesBounds(const ob::State* state) const {
+  const double* s = state->as<StateType>()->values;
+  for (unsigned int i = 0; i < dimension_; ++i) {
+    if (!std::isfinite(s[i])) return false;
+    if (i == kDofTheta) continue;  // wraps
+    if (s[i] < bounds_.low[i] - std::numeric_limits<double>::epsilon() ||
+        s[i] > bounds_.high[i] + std::numeric_limits<double>::epsilon())
+      return false;
+  }
+  return true;
+}
+
+double GlobalStateSpace::getMaximumExtent() const {
+  double e2 = 0.0;
+  for (unsigned int i = 0; i < dimension_; ++i) {
+    const double d = bounds_.high[i] - bounds_.low[i];
+    if (i == kDofX || i == kDofY)
+      e2 += d * d;
+    else if (i == kDofZ)
+      e2 += metric_.w_z * d * d;
+    else if (i == kDofTheta)
+      e2 += metric_.w_q * 2.0;  // half a turn: |Δq|² = 2
+    else
+      e2 += metric_.w_joint * d * d;
+  }
+  return std::sqrt(e2);
+}
+
+GlobalState GlobalStateSpace::toGlobal(const ob::State* s) const {
+  const double* v = s->as<StateType>()->values;
+  return GlobalState(v, v + dimension_);
+}
+
+void GlobalStateSpace::fromGlobal(const GlobalState& g, ob::State* s) const {
+  double* v = s->as<StateType>()->values;
+  for (unsigned int i = 0; i < dimension_; ++i) v[i] = g[i];
+}
+
+model::BodyState PlanningContext::toBodyState(const GlobalState& g) const {
+  model::BodyState b;
+  b.x = g[kDofX];
+  b.y = g[kDofY];
+  b.theta = g[kDofTheta];
+  b.waist_height = g[kDofZ];
+  for (std::size_t i = 0; i < joint_model_index.size(); ++i)
+    b.joint_overrides.emplace_back(joint_model_index[i], g[kNumBaseDofs + i]);
+  return b;
+}
+
+GlobalState PlanningContext::nominalState(double x, double y, double theta) const {
+  GlobalState g(static_cast<std::size_t>(dimension()), 0.0);
+  g[kDofX] = x;
+  g[kDofY] = y;
+  g[kDofTheta] = wrapAngle(theta);
+  g[kDofZ] = nominal_waist_height;
+  const model::JointVector half = robot->halfSitting();
+  for (std::size_t i = 0; i < joint_model_index.size(); ++i)
+    g[kNumBaseDofs + i] = half[joint_model_index[i]];
+  return g;
+}
+
+bool PlanningContext::inBounds(const GlobalState& g) const {
+  const ob::RealVectorBounds& b = space->getBounds();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (!std::isfinite(g[i])) return false;
+    if (i == kDofTheta) continue;
+    if (g[i] < b.low[i] - 1e-9 || g[i] > b.high[i] + 1e-9) return false;
+  }
+  return true;
+}
+
+bool PlanningContext::isFree(const GlobalState& g) const {
+  if (!inBounds(g)) return false;
+  return checker->isFree(toBodyState(g));
+}
+
+PlanningContextPtr makePlanningContext(model::RobotModelConstPtr robot,
+                                       std::shared_ptr<const collision::MapSnapshot> map,
+                                       const PlannerConfig& config, const world::Bounds& bounds) {
+  if (!robot) throw PlanningError("makePlanningContext: no robot model");
+  if (!map) throw PlanningError("makePlanningContext: no map");
+  if (!(bounds.x_max > bounds.x_min) || !(bounds.y_max > bounds.y_min))
+    throw PlanningError("makePlanningContext: empty bounds");
+  if (config.levels.empty()) throw PlanningError(config.source + ": levels: no DOF level");
+  for (std::size_t i = 0; i < config.levels.size(); ++i)
+    if (config.levels[i].inputs.empty())
+      throw PlanningError(config.source + ": levels[" + std::to_string(i) +
+                          "].inputs: empty input set");
+  auto ctx = std::make_shared<PlanningContext>();
+  ctx->robot = robot;
+  ctx->map = map;
+  ctx->config = config;
+  // The model's reachable waist range must contain the planner's (else standingPosture throws).
+  if (config.waist_min < robot->minWaistHeight() - 1e-9 ||
+      config.waist_max > robot->maxWaistHeight() + 1e-9)
+    throw PlanningError(config.source + ": waist_height: [" + std::to_string(config.waist_min) +
+                        ", " + std::to_string(config.waist_max) + "] outside what the model " +
+                        robot->name() + " can stand at [" +
+                        std::to_string(robot->minWaistHeight()) + ", " +
+                        std::to_string(robot->maxWaistHeight()) + "]");
+  ctx->nominal_waist_height = config.nominal_waist_height > 0.0 ? config.nominal_waist_height
+                                                                : robot->halfSittingWaistHeight();
+  if (ctx->nominal_waist_height < config.waist_min || ctx->nominal_waist_height > config.waist_max)
+    throw PlanningError(config.source + ": waist_height: the nominal (half-sitting) height " +
+                        std::to_string(ctx->nominal_waist_height) + " is outside [min, max]");
+  const int n = numGlobalDofs(config);
+  ob::RealVectorBounds b(n);
+  b.setLow(kDofX, bounds.x_min);
+  b.setHigh(kDofX, bounds.x_max);
+  b.setLow(kDofY, bounds.y_min);
+  b.setHigh(kDofY, bounds.y_max);
+  b.setLow(kDofTheta, -M_PI);
+  b.setHigh(kDofTheta, M_PI);
+  b.setLow(kDofZ, config.waist_min);
+  b.setHigh(kDofZ, config.waist_max);
+  int k = kNumBaseDofs;
+  for (const auto& g : config.joint_groups) {
+    for (const std::string& j : g.second) {
+      const int idx = robot->jointIndex(j);
+      if (idx < 0)
+        throw PlanningError(config.source + ": joint_groups." + g.first + ": unknown joint '" + j +
+                            "' in robot " + robot->name());
+      ctx->joint_model_index.push_back(idx);
+      b.setLow(k, robot->joints()[idx].lower);
+      b.setHigh(k, robot->joints()[idx].upper);
+      ++k;
+    }
+  }
+  ctx->space =
+      std::make_shared<GlobalStateSpace>(n, Metric{config.w_z, config.w_q, config.w_joint});
+  ctx->space->setBounds(b);
+  collision::CheckerOptions options;
+  options.preview_distance = config.preview_distance;
+  ctx->checker = std::make_shared<collision::WholeBodyChecker>(robot, map, options);
+  ctx->si = std::make_shared<ob::SpaceInformation>(ctx->space);
+  ctx->si->setStateValidityChecker(
+      std::make_shared<BodyStateValidityChecker>(ctx->si.get(), ctx.get()));
+  ctx->si->setup();
+  return ctx;
+}
+
+BodyStateValidityChecker::BodyStateValidityChecker(ob::SpaceInformation* si,
+                                                   const PlanningContext* context)
+    : ob::StateValidityChecker(si), context_(context) {}
+
+bool BodyStateValidityChecker::isValid(const ob::State* state) const {
+  if (!si_->satisfiesBounds(state)) return false;
+  return context_->checker->isFree(context_->toBodyState(context_->space->toGlobal(state)));
+}
+
+}  // namespace planning
+}  // namespace humanoid_mldof
