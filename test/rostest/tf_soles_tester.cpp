@@ -12,14 +12,15 @@ using humanoid_mldof::model::RobotModel;
 namespace {
 
 // Publishes the posture until tf answers, then compares with the core model's FK.
-void expectSoles(const humanoid_mldof::model::JointVector& q) {
+// Returns base_link -> l_sole as tf gave it.
+geometry_msgs::TransformStamped expectSoles(const humanoid_mldof::model::JointVector& q) {
   auto model = RobotModel::loadDefault();
   ros::NodeHandle nh;
   ros::Publisher pub = nh.advertise<sensor_msgs::JointState>("joint_states", 10);
   tf2_ros::Buffer buffer;
   tf2_ros::TransformListener listener(buffer);
   const auto poses = model->forwardKinematics(q);
-
+  geometry_msgs::TransformStamped left;
   for (const char* sole : {"l_sole", "r_sole"}) {
     geometry_msgs::TransformStamped t;
     bool found = false;
@@ -36,7 +37,9 @@ void expectSoles(const humanoid_mldof::model::JointVector& q) {
       } catch (const tf2::TransformException&) {
       }
     }
-    ASSERT_TRUE(found) << "no tf base_link -> " << sole;
+    EXPECT_TRUE(found) << "no tf base_link -> " << sole;
+    if (!found) continue;
+    if (std::string(sole) == "l_sole") left = t;
     const Eigen::Isometry3d& expected = poses[model->linkIndex(sole)];
     EXPECT_NEAR(t.transform.translation.x, expected.translation().x(), 1e-6) << sole;
     EXPECT_NEAR(t.transform.translation.y, expected.translation().y(), 1e-6) << sole;
@@ -45,19 +48,15 @@ void expectSoles(const humanoid_mldof::model::JointVector& q) {
     const auto& r = t.transform.rotation;
     EXPECT_NEAR(std::abs(e.w() * r.w + e.x() * r.x + e.y() * r.y + e.z() * r.z), 1.0, 1e-6);
   }
+  return left;
 }
 
 }  // namespace
 
 TEST(TfSoles, HalfSittingSolesAreUnderTheHips) {
   auto model = RobotModel::loadDefault();
-  expectSoles(model->halfSitting());
+  const geometry_msgs::TransformStamped t = expectSoles(model->halfSitting());
   // Independent of the core FK: HRP-2 numbers (hip 0.095 m out, 0.6487 m below the waist).
-  tf2_ros::Buffer buffer;
-  tf2_ros::TransformListener listener(buffer);
-  geometry_msgs::TransformStamped t;
-  ASSERT_TRUE(buffer.canTransform("base_link", "l_sole", ros::Time(0), ros::Duration(5.0)));
-  t = buffer.lookupTransform("base_link", "l_sole", ros::Time(0));
   EXPECT_NEAR(t.transform.translation.y, 0.095, 1e-6);
   EXPECT_NEAR(t.transform.translation.z, -0.6487, 1e-3);
 }
