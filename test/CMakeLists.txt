@@ -9,6 +9,7 @@ function(humanoid_mldof_gtest name file)
 endfunction()
 
 humanoid_mldof_gtest(test_robot_model model/test_robot_model.cpp LINK humanoid_mldof_model)
+humanoid_mldof_gtest(test_world world/test_world.cpp LINK humanoid_mldof_world)
 humanoid_mldof_gtest(test_canvas viz/test_canvas.cpp LINK humanoid_mldof_viz)
 
 # rostests: test nodes are built here, launched by the .test files.

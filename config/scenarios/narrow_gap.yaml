@@ -12,4 +12,4 @@ goal: {x: 3.0, y: 0.0, theta_deg: 0.0}
 obstacles:
   - {size: [0.1, 2.3, 1.8], center: [1.55, -1.35, 0.9]}   # wall, y in [-2.5, -0.2]
   - {size: [0.1, 1.8, 1.8], center: [1.55, 1.6, 0.9]}     # wall, y in [0.7, 2.5]
-  - {size: [0.4, 0.4, 0.5], center: [0.7, 0.2, 0.25]}     # crate in front of the gap
+  - {size: [0.4, 0.4, 0.5], center: [0.8, -0.9, 0.25]}    # crate beside the approach
