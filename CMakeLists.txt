@@ -26,7 +26,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED cairo)
 
-add_message_files(DIRECTORY msg FILES Octomap.msg WalkCommand.msg)
+add_message_files(DIRECTORY msg FILES Octomap.msg WalkCommand.msg WalkPlan.msg)
 add_service_files(DIRECTORY srv FILES PlanToGoal.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
