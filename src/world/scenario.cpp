@@ -59,7 +59,8 @@ class Reader {
   YAML::Node required(const YAML::Node& map, const std::string& map_key,
                       const std::string& k) const {
     const YAML::Node n = map[k];
-    if (!n.IsDefined() || n.IsNull()) fail(join(map_key, k), "missing required key", map);
+    if (!n.IsDefined()) fail(join(map_key, k), "missing required key", map);
+    if (n.IsNull()) fail(join(map_key, k), "has no value", n);
     return n;
   }
 

@@ -725,6 +725,7 @@ TEST(ScenarioBadInput, WrongTypes) {
       },
       {"obstacles: expected a list"});
   expectWorldError([] { parse("- just\n- a list\n"); }, {"test.yaml", "expected a mapping"});
+  expectWorldError([] { parse(validWith("name: t", "name:")); }, {"name: has no value"});
   expectWorldError([] { parse(""); }, {"test.yaml", "empty scenario file"});
   expectWorldError([] { parse("name: [unclosed\n"); }, {"test.yaml", "YAML syntax error"});
 }
