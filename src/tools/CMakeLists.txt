@@ -11,3 +11,5 @@ endfunction()
 
 humanoid_mldof_tool(model_info LINK humanoid_mldof_model)
 humanoid_mldof_tool(scenario_to_octomap LINK humanoid_mldof_world)
+humanoid_mldof_tool(bench_collision LINK humanoid_mldof_collision humanoid_mldof_world)
+humanoid_mldof_tool(plan LINK humanoid_mldof_planning humanoid_mldof_viz nlohmann_json::nlohmann_json)

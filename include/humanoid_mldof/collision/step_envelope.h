@@ -32,9 +32,9 @@ namespace collision {
 
 /// Per-step limits of the walking generator (defaults: config/walking.yaml).
 struct StepLimits {
-  double max_forward = 0.20;             // [m]
+  double max_forward = 0.15;             // [m] swing-foot landing ahead of the support sole
   double max_backward = 0.05;            // [m]
-  double max_lateral = 0.10;             // [m] outward, beyond the nominal stance
+  double max_lateral = 0.08;             // [m] outward, beyond the nominal stance
   double max_turn = 0.2617993877991494;  // [rad] (15°)
   double swing_height = 0.05;            // [m]
   double sway = 0.06;                    // [m] base_link's deviation from the feet midpoint

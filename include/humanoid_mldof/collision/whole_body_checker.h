@@ -127,6 +127,7 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
   std::unique_ptr<Posture> scratch_;
   std::uint64_t collision_checks_ = 0;
   std::uint64_t preview_checks_ = 0;
+  double min_waist_ = 0.0, max_waist_ = 0.0;
   struct Fcl;
   std::unique_ptr<Fcl> fcl_;
 };

@@ -1,0 +1,510 @@
+#include "humanoid_mldof/collision/whole_body_checker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/detail/gjk_solver_libccd.h>
+
+#include "humanoid_mldof/collision/collision_error.h"
+
+namespace humanoid_mldof {
+namespace collision {
+
+using model::CollisionShape;
+
+BodyPart bodyPartFromName(const std::string& name) {
+  if (name == "head") return BodyPart::Head;
+  if (name == "torso") return BodyPart::Torso;
+  if (name == "left_hand") return BodyPart::LeftHand;
+  if (name == "right_hand") return BodyPart::RightHand;
+  throw CollisionError("unknown body part '" + name +
+                       "' (expected head, torso, left_hand or right_hand)");
+}
+
+std::string toString(BodyPart part) {
+  switch (part) {
+    case BodyPart::Head:
+      return "head";
+    case BodyPart::Torso:
+      return "torso";
+    case BodyPart::LeftHand:
+      return "left_hand";
+    case BodyPart::RightHand:
+      return "right_hand";
+  }
+  return "?";
+}
+
+void shapeAabb(const PlacedShape& s, Eigen::Vector3d* lo, Eigen::Vector3d* hi) {
+  const Eigen::Matrix3d& R = s.pose.linear();
+  Eigen::Vector3d e = Eigen::Vector3d::Zero();
+  switch (s.type) {
+    case CollisionShape::Type::Box:
+      e = R.cwiseAbs() * s.half;
+      break;
+    case CollisionShape::Type::Sphere:
+      e.setConstant(s.half.x());
+      break;
+    case CollisionShape::Type::Cylinder: {
+      const Eigen::Vector3d a = R.col(2);
+      for (int i = 0; i < 3; ++i)
+        e[i] = std::abs(a[i]) * s.half.z() + s.half.x() * std::sqrt(std::max(0.0, 1 - a[i] * a[i]));
+      break;
+    }
+  }
+  *lo = s.pose.translation() - e;
+  *hi = s.pose.translation() + e;
+}
+
+namespace {
+
+// Signed distance from p (in the shape's frame) to the shape.
+double pointDistance(const PlacedShape& s, const Eigen::Vector3d& p) {
+  switch (s.type) {
+    case CollisionShape::Type::Box: {
+      const Eigen::Vector3d q = p.cwiseAbs() - s.half;
+      return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+    }
+    case CollisionShape::Type::Sphere:
+      return p.norm() - s.half.x();
+    case CollisionShape::Type::Cylinder: {
+      const double rad = std::hypot(p.x(), p.y()) - s.half.x();
+      const double ax = std::abs(p.z()) - s.half.z();
+      return std::hypot(std::max(rad, 0.0), std::max(ax, 0.0)) + std::min(std::max(rad, ax), 0.0);
+    }
+  }
+  return 0.0;
+}
+
+PlacedShape placeShape(const CollisionShape& cs, const Eigen::Isometry3d& link_pose) {
+  PlacedShape ps;
+  ps.type = cs.type;
+  switch (cs.type) {
+    case CollisionShape::Type::Box:
+      ps.half = 0.5 * cs.size;
+      break;
+    case CollisionShape::Type::Cylinder:
+      ps.half = Eigen::Vector3d(cs.size.x(), cs.size.x(), 0.5 * cs.size.z());
+      break;
+    case CollisionShape::Type::Sphere:
+      ps.half.setConstant(cs.size.x());
+      break;
+  }
+  ps.pose = link_pose * cs.origin;
+  ps.link = cs.link;
+  return ps;
+}
+
+Eigen::Isometry3d stateTransform(const model::BodyState& s) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(s.theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(s.x, s.y, s.waist_height);
+  return T;
+}
+
+void transformAabb(const Eigen::Isometry3d& T, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                   Eigen::Vector3d* wlo, Eigen::Vector3d* whi) {
+  const Eigen::Vector3d c = T * (0.5 * (lo + hi));
+  const Eigen::Vector3d e = T.linear().cwiseAbs() * (0.5 * (hi - lo));
+  *wlo = c - e;
+  *whi = c + e;
+}
+
+}  // namespace
+
+struct WholeBodyChecker::Posture {
+  PlacedShapes shapes;  // in base_link
+  Eigen::Vector3d lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9};
+  std::array<Eigen::Vector3d, kNumBodyParts> part_lo, part_hi;
+  std::array<bool, kNumBodyParts> has_part{};
+
+  void add(const PlacedShape& s) {
+    shapes.push_back(s);
+    Eigen::Vector3d a, b;
+    shapeAabb(s, &a, &b);
+    lo = lo.cwiseMin(a);
+    hi = hi.cwiseMax(b);
+    for (int p = 0; p < kNumBodyParts; ++p) {
+      if (!(s.parts & (1u << p))) continue;
+      if (!has_part[p]) {
+        part_lo[p] = a;
+        part_hi[p] = b;
+        has_part[p] = true;
+      } else {
+        part_lo[p] = part_lo[p].cwiseMin(a);
+        part_hi[p] = part_hi[p].cwiseMax(b);
+      }
+    }
+  }
+};
+
+struct WholeBodyChecker::Fcl {
+  fcl::detail::GJKSolver_libccd<double> solver;
+  std::unique_ptr<NaiveChecker> fallback;  // for maps too large for the dense grid
+};
+
+WholeBodyChecker::WholeBodyChecker(model::RobotModelConstPtr robot, MapSnapshotConstPtr map,
+                                   CheckerOptions options)
+    : robot_(std::move(robot)), options_(options), fcl_(std::make_unique<Fcl>()) {
+  if (!robot_) throw CollisionError("WholeBodyChecker: the robot model is null");
+  if (!(options_.preview_distance >= 0.0) || !std::isfinite(options_.preview_distance)) {
+    std::ostringstream os;
+    os << "WholeBodyChecker: preview_distance " << options_.preview_distance
+       << " must be a finite number >= 0";
+    throw CollisionError(os.str());
+  }
+  setMap(std::move(map));
+  min_waist_ = robot_->minWaistHeight();  // (a bisection in the model: not per query)
+  max_waist_ = robot_->maxWaistHeight();
+  envelope_ = StepEnvelope::get(robot_, options_.step_limits);
+
+  const auto& links = robot_->links();
+  link_parts_.assign(links.size(), 0);
+  auto mark_subtree = [&](const char* root, BodyPart part) {
+    const int r = robot_->linkIndex(root);
+    if (r < 0)
+      throw CollisionError(std::string("WholeBodyChecker: the model has no link '") + root +
+                           "' (body part " + toString(part) + ")");
+    const std::uint8_t bit = 1u << static_cast<int>(part);
+    link_parts_[r] |= bit;
+    for (std::size_t i = r + 1; i < links.size(); ++i)
+      if (links[i].parent >= 0 && (link_parts_[links[i].parent] & bit)) link_parts_[i] |= bit;
+  };
+  mark_subtree("head", BodyPart::Head);
+  mark_subtree("l_wrist", BodyPart::LeftHand);
+  mark_subtree("r_wrist", BodyPart::RightHand);
+  for (const char* name : {"torso", "base_link"}) {
+    const int r = robot_->linkIndex(name);
+    if (r < 0)
+      throw CollisionError(std::string("WholeBodyChecker: the model has no link '") + name +
+                           "' (body part torso)");
+    link_parts_[r] |= 1u << static_cast<int>(BodyPart::Torso);
+  }
+
+  // The standing upper body is the same at every waist height (only the legs bend).
+  nominal_upper_ = std::make_unique<Posture>();
+  const model::JointVector q = robot_->halfSitting();
+  const model::LinkPoses poses = robot_->forwardKinematics(q);
+  for (const CollisionShape& cs : robot_->collisionShapes()) {
+    if (envelope_->legLinks()[cs.link]) continue;
+    PlacedShape ps = placeShape(cs, poses[cs.link]);
+    ps.parts = link_parts_[cs.link];
+    nominal_upper_->add(ps);
+  }
+  scratch_ = std::make_unique<Posture>();
+}
+
+WholeBodyChecker::~WholeBodyChecker() = default;
+
+void WholeBodyChecker::setMap(MapSnapshotConstPtr map) {
+  if (!map) throw CollisionError("WholeBodyChecker: the map snapshot is null");
+  map_ = std::move(map);
+  fcl_->fallback.reset();
+  if (!map_->hasGrid()) fcl_->fallback = std::make_unique<NaiveChecker>(map_);
+}
+
+void WholeBodyChecker::validate(const model::BodyState& s) const {
+  std::ostringstream os;
+  if (!std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.theta) ||
+      !std::isfinite(s.waist_height)) {
+    os << "WholeBodyChecker: non-finite state (x " << s.x << ", y " << s.y << ", theta " << s.theta
+       << ", waist " << s.waist_height << ")";
+    throw CollisionError(os.str());
+  }
+  if (s.waist_height < min_waist_ - 1e-9 || s.waist_height > max_waist_ + 1e-9) {
+    os << "WholeBodyChecker: waist height " << s.waist_height << " m is outside the robot's range ["
+       << min_waist_ << ", " << max_waist_ << "] m";
+    throw CollisionError(os.str());
+  }
+  for (const auto& o : s.joint_overrides) {
+    if (o.first < 0 || o.first >= static_cast<int>(robot_->numJoints()) ||
+        !std::isfinite(o.second)) {
+      os << "WholeBodyChecker: bad joint override (index " << o.first << ", value " << o.second
+         << ")";
+      throw CollisionError(os.str());
+    }
+  }
+}
+
+const WholeBodyChecker::Posture& WholeBodyChecker::posture(const model::BodyState& s,
+                                                           bool envelope) {
+  std::vector<double> key;
+  key.reserve(2 + 2 * s.joint_overrides.size());
+  key.push_back(envelope ? 1.0 : 0.0);
+  // With the envelope only the upper body is built, and it does not depend on the waist height;
+  // leg overrides are then irrelevant (the envelope covers every leg posture of a step).
+  key.push_back(envelope ? 0.0 : s.waist_height);
+  const std::vector<bool>& leg = envelope_->legLinks();
+  for (const auto& o : s.joint_overrides) {
+    if (envelope && leg[robot_->linkIndex(robot_->joints()[o.first].child_link)]) continue;
+    key.push_back(o.first);
+    key.push_back(o.second);
+  }
+  if (envelope && key.size() == 2) return *nominal_upper_;
+  auto it = cache_.find(key);
+  if (it != cache_.end()) return *it->second;
+  if (cache_.size() >= options_.posture_cache_size) cache_.clear();
+
+  model::JointVector q = robot_->standingPosture(s.waist_height);
+  for (const auto& o : s.joint_overrides) q[o.first] = o.second;
+  const model::LinkPoses poses = robot_->forwardKinematics(q);
+  auto p = std::make_unique<Posture>();
+  for (const CollisionShape& cs : robot_->collisionShapes()) {
+    if (envelope && leg[cs.link]) continue;
+    PlacedShape ps = placeShape(cs, poses[cs.link]);
+    ps.parts = link_parts_[cs.link];
+    p->add(ps);
+  }
+  const Posture& ref = *p;
+  cache_.emplace(std::move(key), std::move(p));
+  return ref;
+}
+
+namespace {
+
+// The search of one world shape (inflated by `inflation`) against the snapshot's dense grid.
+struct GridSearch {
+  const MapSnapshot& map;
+  const PlacedShape& shape;
+  double inflation;
+  const fcl::detail::GJKSolver_libccd<double>& solver;
+  Eigen::Matrix3d Rt;
+  Eigen::Vector3d t;
+  double res, near_r, far_r;
+
+  GridSearch(const MapSnapshot& m, const PlacedShape& s, double infl,
+             const fcl::detail::GJKSolver_libccd<double>& sv)
+      : map(m), shape(s), inflation(infl), solver(sv) {
+    Rt = s.pose.linear().transpose();
+    t = s.pose.translation();
+    res = m.resolution();
+    near_r = infl + 0.5 * res;                  // the voxel's inscribed ball reaches the shape
+    far_r = infl + 0.5 * res * std::sqrt(3.0);  // its circumscribed ball does not
+  }
+
+  double distance(const Eigen::Vector3d& world) const {
+    return pointDistance(shape, Rt * (world - t));
+  }
+
+  bool exactVoxel(const Eigen::Vector3d& c) const {
+    const fcl::Box<double> vox(res, res, res);
+    Eigen::Isometry3d tv = Eigen::Isometry3d::Identity();
+    tv.translation() = c;
+    auto test = [&](const auto& geom) {
+      if (inflation <= 0.0) return solver.shapeIntersect(geom, shape.pose, vox, tv, nullptr);
+      double d = 0.0;
+      const bool separate = solver.shapeDistance(geom, shape.pose, vox, tv, &d);
+      return !separate || d <= inflation;
+    };
+    switch (shape.type) {
+      case CollisionShape::Type::Box:
+        return test(fcl::Box<double>(2.0 * shape.half));
+      case CollisionShape::Type::Cylinder:
+        return test(fcl::Cylinder<double>(shape.half.x(), 2.0 * shape.half.z()));
+      case CollisionShape::Type::Sphere:
+        return test(fcl::Sphere<double>(shape.half.x()));
+    }
+    return true;
+  }
+
+  bool voxel(int i, int j, int k) const {
+    const Eigen::Vector3d c = map.voxelCenter(i, j, k);
+    const double d = distance(c);
+    if (d <= near_r) return true;
+    if (d > far_r) return false;
+    return exactVoxel(c);
+  }
+
+  bool search(const VoxelRange& r) const {
+    if (map.countOccupied(r) == 0) return false;
+    const int nx = r.hi[0] - r.lo[0] + 1, ny = r.hi[1] - r.lo[1] + 1, nz = r.hi[2] - r.lo[2] + 1;
+    if (nx * ny * nz <= 64) {
+      for (int k = r.lo[2]; k <= r.hi[2]; ++k)
+        for (int j = r.lo[1]; j <= r.hi[1]; ++j)
+          for (int i = r.lo[0]; i <= r.hi[0]; ++i)
+            if (map.occupied(i, j, k) && voxel(i, j, k)) return true;
+      return false;
+    }
+    // Whole region out of reach of the shape?
+    const Eigen::Vector3d lo = map.gridOrigin() + Eigen::Vector3d(r.lo[0], r.lo[1], r.lo[2]) * res;
+    const Eigen::Vector3d ext = Eigen::Vector3d(nx, ny, nz) * res;
+    if (distance(lo + 0.5 * ext) > inflation + 0.5 * ext.norm()) return false;
+    const int axis = nx >= ny && nx >= nz ? 0 : (ny >= nz ? 1 : 2);
+    VoxelRange a = r, b = r;
+    const int mid = (r.lo[axis] + r.hi[axis]) / 2;
+    a.hi[axis] = mid;
+    b.lo[axis] = mid + 1;
+    return search(a) || search(b);
+  }
+};
+
+}  // namespace
+
+bool WholeBodyChecker::shapeHits(const PlacedShape& s, double inflation) const {
+  if (!map_->hasGrid()) {
+    PlacedShapes one{s};
+    return inflation <= 0.0 ? fcl_->fallback->collides(one)
+                            : fcl_->fallback->distance(one) <= inflation;
+  }
+  Eigen::Vector3d lo, hi;
+  shapeAabb(s, &lo, &hi);
+  const VoxelRange r = map_->voxelRange(lo.array() - inflation, hi.array() + inflation);
+  if (map_->countOccupied(r) == 0) return false;
+  return GridSearch(*map_, s, inflation, fcl_->solver).search(r);
+}
+
+bool WholeBodyChecker::anyOccupiedNear(const PlacedShapes& world_shapes, double inflation) const {
+  for (const PlacedShape& s : world_shapes)
+    if (shapeHits(s, inflation)) return true;
+  return false;
+}
+
+bool WholeBodyChecker::isFree(const model::BodyState& s) {
+  ++collision_checks_;
+  validate(s);
+  const bool envelope = options_.step_envelope;
+  const Posture& p = posture(s, envelope);
+  const Eigen::Isometry3d T = stateTransform(s);
+  Eigen::Vector3d lo = p.lo, hi = p.hi;
+  std::array<PlacedShape, 2> env;
+  if (envelope) {
+    const std::array<EnvelopeBox, 2> boxes = envelope_->boxes(s.waist_height);
+    for (int i = 0; i < 2; ++i) {
+      env[i].type = CollisionShape::Type::Box;
+      env[i].half = 0.5 * (boxes[i].max - boxes[i].min);
+      env[i].pose.setIdentity();
+      env[i].pose.translation() =
+          0.5 * (boxes[i].max + boxes[i].min) - Eigen::Vector3d(0, 0, s.waist_height);
+      env[i].side = i;
+      lo = lo.cwiseMin(boxes[i].min - Eigen::Vector3d(0, 0, s.waist_height));
+      hi = hi.cwiseMax(boxes[i].max - Eigen::Vector3d(0, 0, s.waist_height));
+    }
+  }
+  if (map_->hasGrid()) {
+    Eigen::Vector3d wlo, whi;
+    transformAabb(T, lo, hi, &wlo, &whi);
+    if (map_->countOccupied(map_->voxelRange(wlo, whi)) == 0) return true;
+  }
+  PlacedShape w;
+  if (envelope) {
+    for (const PlacedShape& e : env) {
+      w = e;
+      w.pose = T * e.pose;
+      if (shapeHits(w, 0.0)) return false;
+    }
+  }
+  for (const PlacedShape& b : p.shapes) {
+    w = b;
+    w.pose = T * b.pose;
+    if (shapeHits(w, 0.0)) return false;
+  }
+  return true;
+}
+
+bool WholeBodyChecker::previewFires(const model::BodyState& s, BodyPart part) {
+  ++preview_checks_;
+  validate(s);
+  const int pi = static_cast<int>(part);
+  // The parts are upper-body links: the envelope-mode posture holds them exactly.
+  const Posture& p = posture(s, true);
+  if (!p.has_part[pi]) return false;
+  const double D = options_.preview_distance;
+  const Eigen::Isometry3d T = stateTransform(s);
+  if (map_->hasGrid()) {
+    Eigen::Vector3d wlo, whi;
+    transformAabb(T, p.part_lo[pi], p.part_hi[pi], &wlo, &whi);
+    if (map_->countOccupied(map_->voxelRange(wlo.array() - D, whi.array() + D)) == 0) return false;
+  }
+  const std::uint8_t bit = 1u << pi;
+  PlacedShape w;
+  for (const PlacedShape& b : p.shapes) {
+    if (!(b.parts & bit)) continue;
+    w = b;
+    w.pose = T * b.pose;
+    if (shapeHits(w, D)) return true;
+  }
+  return false;
+}
+
+std::string WholeBodyChecker::firstCollidingLink(const Eigen::Isometry3d& base_in_world,
+                                                 const model::JointVector& q) {
+  ++collision_checks_;
+  const PlacedShapes shapes = exactWorldShapes(base_in_world, q);
+  if (map_->hasGrid() && !shapes.empty()) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9), a, b;
+    for (const PlacedShape& s : shapes) {
+      shapeAabb(s, &a, &b);
+      lo = lo.cwiseMin(a);
+      hi = hi.cwiseMax(b);
+    }
+    if (map_->countOccupied(map_->voxelRange(lo, hi)) == 0) return {};
+  }
+  for (const PlacedShape& s : shapes)
+    if (shapeHits(s, 0.0)) return robot_->links()[s.link].name;
+  return {};
+}
+
+PlacedShapes WholeBodyChecker::worldShapes(const model::BodyState& s) {
+  validate(s);
+  const bool envelope = options_.step_envelope;
+  const Posture& p = posture(s, envelope);
+  const Eigen::Isometry3d T = stateTransform(s);
+  PlacedShapes out;
+  if (envelope) {
+    const std::array<EnvelopeBox, 2> boxes = envelope_->boxes(s.waist_height);
+    for (int i = 0; i < 2; ++i) {
+      PlacedShape e;
+      e.type = CollisionShape::Type::Box;
+      e.half = 0.5 * (boxes[i].max - boxes[i].min);
+      e.pose = T;
+      e.pose.translation() =
+          T * (0.5 * (boxes[i].max + boxes[i].min) - Eigen::Vector3d(0, 0, s.waist_height));
+      e.side = i;
+      out.push_back(e);
+    }
+  }
+  for (PlacedShape b : p.shapes) {
+    b.pose = T * b.pose;
+    out.push_back(b);
+  }
+  return out;
+}
+
+PlacedShapes WholeBodyChecker::exactWorldShapes(const model::BodyState& s) {
+  validate(s);
+  const Posture& p = posture(s, false);
+  const Eigen::Isometry3d T = stateTransform(s);
+  PlacedShapes out;
+  for (PlacedShape b : p.shapes) {
+    b.pose = T * b.pose;
+    out.push_back(b);
+  }
+  return out;
+}
+
+PlacedShapes WholeBodyChecker::exactWorldShapes(const Eigen::Isometry3d& base_in_world,
+                                                const model::JointVector& q) const {
+  if (q.size() != static_cast<Eigen::Index>(robot_->numJoints())) {
+    std::ostringstream os;
+    os << "WholeBodyChecker: joint vector has " << q.size() << " entries, the model has "
+       << robot_->numJoints();
+    throw CollisionError(os.str());
+  }
+  if (!q.allFinite() || !base_in_world.matrix().allFinite())
+    throw CollisionError("WholeBodyChecker: non-finite joint vector or base pose");
+  const model::LinkPoses poses = robot_->forwardKinematics(q);
+  PlacedShapes out;
+  for (const CollisionShape& cs : robot_->collisionShapes()) {
+    PlacedShape ps = placeShape(cs, base_in_world * poses[cs.link]);
+    ps.parts = link_parts_[cs.link];
+    out.push_back(ps);
+  }
+  return out;
+}
+
+}  // namespace collision
+}  // namespace humanoid_mldof
