@@ -7,7 +7,8 @@ dt: 0.005                      # control period T [s] (200 Hz)
 preview_time: 1.6              # preview horizon [s] -> N = 320 samples (0.8 s is too short)
 step_period: 0.8               # one step = double support + single support [s]
 double_support_ratio: 0.2      # share of the step in double support (0.16 s)
-initial_standing_time: 1.0     # still before the first ZMP transfer [s]
+initial_standing_time: 1.6     # still before the first ZMP transfer [s]; >= preview_time, so the
+                               # controller starts at rest without a transient (2 cm with 1.0 s)
 final_standing_time: 1.0       # still after the last step, the CoM settles [s]
 stop_standing_time: 0.8        # still before and after a waist-height change [s]
 start_stop_transfer_time: 0.8  # first/last ZMP transfer of a walking segment [s]

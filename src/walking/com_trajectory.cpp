@@ -85,7 +85,12 @@ CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& mod
       const double p = x[a](0) - z_eff / g * x[a](2);
       out.zmp_cart[i][a] = p;
       sum_e[a] += p - ref[i][a];
-      if (gains && gains != &G) {
+      if (!gains) {
+        // Start at rest: initialise the error integral so that the jerk is zero (the truncated
+        // preview sum does not cancel Gx x exactly away from the origin).
+        u[a] = 0.0;
+        sum_e[a] = control(G, i, a, 0.0) / G.Gi;
+      } else if (gains != &G) {
         // Bumpless switch: keep the jerk of the old gains at this tick, re-initialise the
         // error integral so that the new gains continue from it.
         u[a] = control(*gains, i, a, sum_e[a]);

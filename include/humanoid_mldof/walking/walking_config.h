@@ -10,13 +10,15 @@ namespace walking {
 /// keys ending in _deg, converted at load).
 struct WalkingConfig {
   // --- timing -------------------------------------------------------------------------------
-  double dt = 0.005;                   // control period T [s]
-  double preview_time = 1.6;           // preview horizon [s] (N = preview_time / dt samples)
-  double step_period = 0.8;            // one step = double support + single support [s]
-  double double_support_ratio = 0.2;   // share of step_period spent in double support
-  double initial_standing_time = 1.0;  // standing still before the first ZMP transfer [s]
-  double final_standing_time = 1.0;    // standing still after the last step (CoM settles) [s]
-  double stop_standing_time = 0.8;     // standing still before/after a waist-height change [s]
+  double dt = 0.005;                  // control period T [s]
+  double preview_time = 1.6;          // preview horizon [s] (N = preview_time / dt samples)
+  double step_period = 0.8;           // one step = double support + single support [s]
+  double double_support_ratio = 0.2;  // share of step_period spent in double support
+  // Standing still before the first ZMP transfer [s]; >= preview_time, so that the controller
+  // starts at rest without a transient.
+  double initial_standing_time = 1.6;
+  double final_standing_time = 1.0;  // standing still after the last step (CoM settles) [s]
+  double stop_standing_time = 0.8;   // standing still before/after a waist-height change [s]
   // The first and last ZMP transfer of a walking segment (mid-feet <-> first/last support sole)
   // take this long instead of the double-support time: a gentle start and stop.
   double start_stop_transfer_time = 0.8;

@@ -1,0 +1,405 @@
+// Commands -> footsteps: exact sums, step limits, outer foot first, timing, waist changes, and
+// every bad-input case of issue 5 rejected with a message naming the command.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "humanoid_mldof/walking/footsteps.h"
+#include "humanoid_mldof/walking/walking_config.h"
+
+using namespace humanoid_mldof;
+using namespace humanoid_mldof::walking;
+using model::Side;
+
+namespace {
+
+class FootstepsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { model_ = model::RobotModel::loadDefault(); }
+  static model::RobotModelConstPtr model_;
+
+  FootstepPlan plan(const WalkCommands& cmds, SolePose start = {}, double waist = -1) const {
+    return planFootsteps(cmds, start, waist < 0 ? model_->halfSittingWaistHeight() : waist, *model_,
+                         cfg_);
+  }
+  std::string error(const WalkCommands& cmds, int* index = nullptr, double waist = -1) const {
+    try {
+      plan(cmds, {}, waist);
+    } catch (const WalkingError& e) {
+      if (index) *index = e.commandIndex();
+      return e.what();
+    }
+    ADD_FAILURE() << "no WalkingError";
+    return {};
+  }
+  double separation() const {
+    return model_->legGeometry(Side::Left).hip.y() - model_->legGeometry(Side::Right).hip.y();
+  }
+
+  // Every swing: step limits, no crossing, soles apart; every phase: contiguous, whole ticks.
+  void checkInvariants(const FootstepPlan& p) const {
+    const model::LegGeometry& g = model_->legGeometry(Side::Left);
+    ASSERT_FALSE(p.phases.empty());
+    EXPECT_EQ(p.phases.front().tick_begin, 0);
+    for (std::size_t k = 0; k < p.phases.size(); ++k) {
+      const Phase& ph = p.phases[k];
+      EXPECT_GT(ph.tick_end, ph.tick_begin);
+      if (k > 0) {
+        const Phase& prev = p.phases[k - 1];
+        EXPECT_EQ(ph.tick_begin, prev.tick_end);
+        // Continuity of feet, waist and ZMP reference across phase boundaries.
+        EXPECT_NEAR(ph.left_begin.x, prev.left_end.x, 1e-12);
+        EXPECT_NEAR(ph.right_begin.y, prev.right_end.y, 1e-12);
+        EXPECT_NEAR(ph.waist_begin, prev.waist_end, 1e-12);
+        EXPECT_NEAR((ph.zmp_begin - prev.zmp_end).norm(), 0.0, 1e-12);
+      }
+      EXPECT_DOUBLE_EQ(ph.t_begin, ph.tick_begin * cfg_.dt);
+      // The left sole stays left of the right sole, never closer than the minimum separation.
+      for (const auto& lr : {std::make_pair(ph.left_begin, ph.right_begin),
+                             std::make_pair(ph.left_end, ph.right_end)}) {
+        const SolePose rel = landingRelativeToSupport(lr.second, lr.first, Side::Left);
+        EXPECT_GE(rel.y, cfg_.min_foot_separation - 1e-9);
+        EXPECT_TRUE(solesClear(lr.first, lr.second, g.sole_length, g.sole_width,
+                               cfg_.sole_clearance - 1e-9));
+      }
+      if (ph.support == Support::Double) {
+        EXPECT_DOUBLE_EQ(ph.left_begin.x, ph.left_end.x);
+        EXPECT_DOUBLE_EQ(ph.right_begin.y, ph.right_end.y);
+      } else {
+        // Single support: ZMP reference on the support sole, that sole fixed.
+        const bool left_support = ph.support == Support::Left;
+        const SolePose& s0 = left_support ? ph.left_begin : ph.right_begin;
+        const SolePose& s1 = left_support ? ph.left_end : ph.right_end;
+        EXPECT_EQ(s0.x, s1.x);
+        EXPECT_EQ(s0.yaw, s1.yaw);
+        EXPECT_NEAR((ph.zmp_begin - s0.position()).norm(), 0.0, 1e-12);
+        EXPECT_NEAR((ph.zmp_end - s0.position()).norm(), 0.0, 1e-12);
+        EXPECT_FALSE(ph.waistChange());
+        ASSERT_GE(ph.footstep, 0);
+      }
+    }
+    EXPECT_EQ(p.phases.back().tick_end, p.num_ticks);
+    EXPECT_NEAR(p.duration, p.num_ticks * cfg_.dt, 1e-12);
+    const int t_ss = std::lround(cfg_.singleSupportTime() / cfg_.dt);
+    for (std::size_t k = 0; k < p.footsteps.size(); ++k) {
+      const Footstep& f = p.footsteps[k];
+      // Step times exactly as configured.
+      EXPECT_NEAR(f.t_touchdown - f.t_liftoff, t_ss * cfg_.dt, 1e-12);
+      if (k > 0 && p.footsteps[k - 1].t_touchdown + cfg_.step_period < f.t_touchdown - 1e-9) {
+        // A new walking segment (after a stop): nothing to compare.
+      } else if (k > 0) {
+        EXPECT_NEAR(f.t_touchdown - p.footsteps[k - 1].t_touchdown, cfg_.step_period, 1e-12);
+        EXPECT_NE(f.swing, p.footsteps[k - 1].swing);  // feet alternate within a segment
+      }
+      const Phase& ss = p.phases[p.phaseIndexAtTick(std::lround(f.t_liftoff / cfg_.dt))];
+      const SolePose& support = f.swing == Side::Left ? ss.right_begin : ss.left_begin;
+      const SolePose rel = landingRelativeToSupport(support, f.to, f.swing);
+      EXPECT_LE(rel.x, cfg_.max_forward + 1e-9) << "step " << k;
+      EXPECT_GE(rel.x, -cfg_.max_backward - 1e-9) << "step " << k;
+      EXPECT_LE(rel.y, separation() + cfg_.max_lateral + 1e-9) << "step " << k;
+      EXPECT_LE(rel.yaw, cfg_.max_turn + 1e-9) << "step " << k;
+      EXPECT_GE(rel.yaw, -cfg_.max_turn_inward - 1e-9) << "step " << k;
+    }
+  }
+
+  void expectPoseNear(const SolePose& a, const SolePose& b, double tol) const {
+    EXPECT_NEAR(a.x, b.x, tol);
+    EXPECT_NEAR(a.y, b.y, tol);
+    EXPECT_NEAR(wrapAngle(a.yaw - b.yaw), 0.0, tol);
+  }
+
+  WalkingConfig cfg_ = WalkingConfig::defaults();
+};
+model::RobotModelConstPtr FootstepsTest::model_;
+
+}  // namespace
+
+TEST(SolePose, ComposeRelativeInverse) {
+  const SolePose a{1.0, -2.0, 0.7}, b{0.3, 0.4, -2.9};
+  const SolePose ab = a.compose(b);
+  const SolePose back = a.relative(ab);
+  EXPECT_NEAR(back.x, b.x, 1e-12);
+  EXPECT_NEAR(back.y, b.y, 1e-12);
+  EXPECT_NEAR(back.yaw, b.yaw, 1e-12);
+  const SolePose id = a.compose(a.inverse());
+  EXPECT_NEAR(std::hypot(id.x, id.y), 0.0, 1e-12);
+  EXPECT_NEAR(wrapAngle(3 * M_PI), M_PI, 1e-12);
+  const SolePose m = midPose({0, 0, 3.0}, {2, 0, -3.0});  // across +-pi: mean yaw is pi
+  EXPECT_NEAR(std::abs(m.yaw), M_PI, 1e-12);
+  EXPECT_NEAR(m.x, 1.0, 1e-12);
+}
+
+TEST(SolePose, SolesClearDetectsOverlap) {
+  EXPECT_TRUE(solesClear({0, 0, 0}, {0, 0.19, 0}, 0.217, 0.138, 0.01));
+  EXPECT_FALSE(solesClear({0, 0, 0}, {0, 0.14, 0}, 0.217, 0.138, 0.01));  // 2 mm gap < 1 cm
+  EXPECT_FALSE(solesClear({0, 0, 0}, {0.05, 0.1, 0.3}, 0.217, 0.138, 0.0));
+  EXPECT_TRUE(solesClear({0, 0, 0}, {0.3, 0, 0}, 0.217, 0.138, 0.05));
+}
+
+TEST_F(FootstepsTest, EmptyCommandListIsAClearNoOp) {
+  for (const WalkCommands& cmds :
+       {WalkCommands{}, WalkCommands{WalkCommand::move(0, 0, 0), WalkCommand::waist(0.0)}}) {
+    const FootstepPlan p = plan(cmds, {1.0, 2.0, 0.5});
+    EXPECT_TRUE(p.empty());
+    EXPECT_EQ(p.num_ticks, 0);
+    EXPECT_DOUBLE_EQ(p.duration, 0.0);
+    EXPECT_TRUE(p.footsteps.empty());
+    ASSERT_EQ(p.phases.size(), 1u);  // only the initial standing
+    EXPECT_EQ(p.phases[0].support, Support::Double);
+    expectPoseNear(p.final_base, {1.0, 2.0, 0.5}, 0.0);
+    expectPoseNear(p.final_left, p.start_left, 0.0);
+  }
+}
+
+TEST_F(FootstepsTest, StraightWalkSumsExactlyAndAlternates) {
+  const FootstepPlan p = plan({WalkCommand::move(1.0, 0.0, 0.0)});
+  checkInvariants(p);
+  // ceil(1.0 / 0.15) = 7 strides plus the closing step beside the support foot.
+  ASSERT_EQ(p.footsteps.size(), 8u);
+  EXPECT_TRUE(p.footsteps.back().squaring);
+  expectPoseNear(p.final_base, {1.0, 0.0, 0.0}, 1e-12);
+  expectPoseNear(p.final_left, {1.0, separation() / 2, 0.0}, 1e-12);
+  expectPoseNear(p.final_right, {1.0, -separation() / 2, 0.0}, 1e-12);
+  for (const Footstep& f : p.footsteps) EXPECT_GE(f.to.x, f.from.x);  // never backwards
+  // First ZMP transfer and the stop transfer take start_stop_transfer_time; the plan ends with
+  // the configured standing time.
+  EXPECT_NEAR(p.footsteps.front().t_liftoff,
+              cfg_.initial_standing_time + cfg_.start_stop_transfer_time, 1e-12);
+  EXPECT_NEAR(p.duration - p.footsteps.back().t_touchdown,
+              cfg_.start_stop_transfer_time + cfg_.final_standing_time, 1e-12);
+}
+
+TEST_F(FootstepsTest, BackwardWalkUsesTheBackwardLimit) {
+  const FootstepPlan p = plan({WalkCommand::move(-0.2, 0.0, 0.0)});
+  checkInvariants(p);
+  EXPECT_EQ(p.footsteps.size(), 5u);  // ceil(0.2 / 0.05) = 4 strides + closing step
+  expectPoseNear(p.final_base, {-0.2, 0.0, 0.0}, 1e-12);
+}
+
+TEST_F(FootstepsTest, SideStepLeadsWithTheOuterFoot) {
+  for (double dy : {0.3, -0.3}) {
+    const FootstepPlan p = plan({WalkCommand::move(0.0, dy, 0.0)});
+    checkInvariants(p);
+    expectPoseNear(p.final_base, {0.0, dy, 0.0}, 1e-12);
+    ASSERT_FALSE(p.footsteps.empty());
+    const Side outer = dy > 0 ? Side::Left : Side::Right;
+    // Outer foot steps out, inner foot closes: pairs, never a crossing step.
+    for (std::size_t k = 0; k < p.footsteps.size(); ++k) {
+      EXPECT_EQ(p.footsteps[k].swing,
+                k % 2 == 0 ? outer : (outer == Side::Left ? Side::Right : Side::Left));
+      const double moved = p.footsteps[k].to.y - p.footsteps[k].from.y;
+      EXPECT_GT(moved * dy, 0.0);  // every foot moves in the commanded direction
+    }
+    EXPECT_EQ(p.footsteps.size(), 8u);  // ceil(0.3 / 0.08) = 4 pairs
+  }
+}
+
+TEST_F(FootstepsTest, TurnInPlaceLeadsWithTheOuterFoot) {
+  for (double dth : {M_PI / 2, -M_PI / 2}) {
+    const FootstepPlan p = plan({WalkCommand::move(0.0, 0.0, dth)}, {0.5, -0.5, 0.2});
+    checkInvariants(p);
+    expectPoseNear(p.final_base, SolePose{0.5, -0.5, 0.2}.compose({0, 0, dth}), 1e-12);
+    ASSERT_FALSE(p.footsteps.empty());
+    EXPECT_EQ(p.footsteps.front().swing, dth > 0 ? Side::Left : Side::Right);
+    EXPECT_EQ(p.footsteps.size(), 12u);  // 90 / 15 = 6 pairs
+  }
+}
+
+TEST_F(FootstepsTest, SumOfStepsEqualsComposedCommands) {
+  const SolePose start{1.0, 2.0, 0.5};
+  const WalkCommands cmds = {WalkCommand::move(0.3, 0.1, 0.2),   WalkCommand::move(-0.1, 0, 0),
+                             WalkCommand::move(0.0, -0.2, -0.3), WalkCommand::waist(-0.1),
+                             WalkCommand::move(0.25, 0.05, 0.4), WalkCommand::move(0.4, 0, -0.1)};
+  const FootstepPlan p = plan(cmds, start);
+  checkInvariants(p);
+  SolePose expect = start;
+  for (const WalkCommand& c : cmds)
+    if (c.type == WalkCommand::Type::Move) expect = expect.compose({c.dx, c.dy, c.dtheta});
+  expectPoseNear(p.final_base, expect, 1e-12);
+  expectPoseNear(p.final_left, expect.compose(nominalFootOffset(*model_, Side::Left)), 1e-12);
+  expectPoseNear(p.final_right, expect.compose(nominalFootOffset(*model_, Side::Right)), 1e-12);
+  EXPECT_NEAR(p.final_waist, model_->halfSittingWaistHeight() - 0.1, 1e-12);
+  // Every step is attributed to a move command.
+  for (const Footstep& f : p.footsteps) {
+    ASSERT_GE(f.command, 0);
+    EXPECT_EQ(cmds[f.command].type, WalkCommand::Type::Move);
+  }
+}
+
+TEST_F(FootstepsTest, WaistChangeStopsChangesSmoothlyAndContinues) {
+  const double h0 = model_->halfSittingWaistHeight();
+  const WalkCommands cmds = {WalkCommand::move(0.3, 0, 0), WalkCommand::waist(-0.15),
+                             WalkCommand::move(0.3, 0, 0)};
+  const FootstepPlan p = plan(cmds);
+  checkInvariants(p);
+  int changes = 0;
+  for (const Phase& ph : p.phases) {
+    if (!ph.waistChange()) continue;
+    ++changes;
+    EXPECT_EQ(ph.support, Support::Double);
+    EXPECT_EQ(ph.command, 1);
+    // Feet side by side and still: walking has stopped.
+    const SolePose rel = ph.right_begin.relative(ph.left_begin);
+    EXPECT_NEAR(rel.x, 0.0, 1e-12);
+    EXPECT_NEAR(rel.yaw, 0.0, 1e-12);
+    EXPECT_NEAR(ph.waist_end - ph.waist_begin, -0.15, 1e-12);
+    EXPECT_GE(ph.duration(), 1.875 * 0.15 / cfg_.waist_change_speed - 1e-9);
+  }
+  EXPECT_EQ(changes, 1);
+  // Smooth, speed-limited height; steps before at h0, after at h0 - 0.15.
+  double max_speed = 0.0, prev = p.waistHeightAtTick(0);
+  for (int i = 1; i <= p.num_ticks; ++i) {
+    double v = 0.0;
+    const double h = p.waistHeightAtTick(i, &v);
+    EXPECT_LT(std::abs(h - prev), cfg_.waist_change_speed * cfg_.dt * 1.001);
+    max_speed = std::max(max_speed, std::abs(v));
+    prev = h;
+  }
+  EXPECT_LE(max_speed, cfg_.waist_change_speed + 1e-9);
+  EXPECT_GT(max_speed, 0.5 * cfg_.waist_change_speed);
+  for (const Footstep& f : p.footsteps) {
+    const double h = p.waistHeightAtTick(std::lround(f.t_liftoff / cfg_.dt));
+    EXPECT_NEAR(h, f.command == 0 ? h0 : h0 - 0.15, 1e-12);
+  }
+  EXPECT_GT(p.footsteps.back().command, 1);  // walking continued
+}
+
+TEST_F(FootstepsTest, LoweredWaistWalk) {
+  const double low = model_->minWaistHeight() + 0.02;
+  const FootstepPlan p = plan({WalkCommand::move(0.6, 0.0, 0.3)}, {}, low);
+  checkInvariants(p);
+  EXPECT_NEAR(p.waistHeightAtTick(p.num_ticks / 2), low, 1e-12);
+  expectPoseNear(p.final_base, {0.6, 0.0, 0.3}, 1e-12);
+}
+
+TEST_F(FootstepsTest, QueriesFollowThePhases) {
+  const FootstepPlan p = plan({WalkCommand::move(0.3, 0, 0)});
+  for (std::size_t k = 0; k < p.phases.size(); ++k) {
+    const Phase& ph = p.phases[k];
+    EXPECT_EQ(p.phaseIndexAtTick(ph.tick_begin), static_cast<int>(k));
+    EXPECT_EQ(p.phaseIndexAtTick(ph.tick_end - 1), static_cast<int>(k));
+    EXPECT_EQ(p.supportAtTick(ph.tick_begin), ph.support);
+  }
+  const Phase& ph = p.phases[1];  // the first (linear) ZMP transfer
+  const Eigen::Vector2d mid = p.zmpReferenceAtTick((ph.tick_begin + ph.tick_end) / 2);
+  EXPECT_NEAR((mid - 0.5 * (ph.zmp_begin + ph.zmp_end)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((p.zmpReferenceAtTick(p.num_ticks + 100) - p.phases.back().zmp_end).norm(), 0.0, 0.0);
+  const Quintic q0 = quinticProfile(0.0), q1 = quinticProfile(1.0), qh = quinticProfile(0.5);
+  EXPECT_DOUBLE_EQ(q0.p, 0.0);
+  EXPECT_DOUBLE_EQ(q1.p, 1.0);
+  EXPECT_DOUBLE_EQ(q0.dp + q1.dp + q0.ddp + q1.ddp, 0.0);
+  EXPECT_DOUBLE_EQ(qh.dp, 1.875);
+}
+
+TEST_F(FootstepsTest, StepLimitsComeFromTheConfig) {
+  cfg_.max_forward = 0.1;
+  const FootstepPlan p = plan({WalkCommand::move(1.0, 0.0, 0.0)});
+  checkInvariants(p);
+  EXPECT_EQ(p.footsteps.size(), 11u);
+  cfg_.step_period = 1.0;
+  const FootstepPlan q = plan({WalkCommand::move(0.3, 0.0, 0.0)});
+  checkInvariants(q);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input: rejected before anything is produced, the message names the command and reason.
+
+TEST_F(FootstepsTest, RejectsNaNAndInfinity) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  int index = -2;
+  std::string msg = error({WalkCommand::move(0.1, 0, 0), WalkCommand::move(nan, 0, 0)}, &index);
+  EXPECT_EQ(index, 1);
+  EXPECT_NE(msg.find("command 1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("finite"), std::string::npos) << msg;
+  msg =
+      error({WalkCommand::move(0.1, 0, 0), WalkCommand::move(0.1, 0, 0), WalkCommand::waist(-inf)},
+            &index);
+  EXPECT_EQ(index, 2);
+  EXPECT_NE(msg.find("command 2 (waist"), std::string::npos) << msg;
+  msg = error({WalkCommand::move(0, 0, inf)}, &index);
+  EXPECT_EQ(index, 0);
+  EXPECT_NE(msg.find("finite"), std::string::npos) << msg;
+}
+
+TEST_F(FootstepsTest, RejectsWaistHeightOutsideTheModelRange) {
+  int index = -2;
+  std::string msg = error({WalkCommand::move(0.2, 0, 0), WalkCommand::waist(-0.5)}, &index);
+  EXPECT_EQ(index, 1);
+  EXPECT_NE(msg.find("command 1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("outside the model's range"), std::string::npos) << msg;
+  msg = error({WalkCommand::waist(0.2)}, &index);
+  EXPECT_EQ(index, 0);
+  EXPECT_NE(msg.find("outside"), std::string::npos) << msg;
+  // The start height is checked too.
+  msg = error({WalkCommand::move(0.1, 0, 0)}, &index, model_->maxWaistHeight() + 0.01);
+  EXPECT_EQ(index, -1);
+  EXPECT_NE(msg.find("start waist height"), std::string::npos) << msg;
+}
+
+TEST_F(FootstepsTest, RejectsAStepBeyondTheLegsReach) {
+  // Near the top of the range the bent-knee leg has almost no horizontal reach left.
+  const double high = model_->maxWaistHeight() - 0.005;
+  const double dz = high - model_->halfSittingWaistHeight();
+  int index = -2;
+  const std::string msg =
+      error({WalkCommand::move(0.1, 0, 0), WalkCommand::waist(dz), WalkCommand::move(0.15, 0, 0)},
+            &index);
+  EXPECT_EQ(index, 2);
+  EXPECT_NE(msg.find("command 2 (move"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("reach"), std::string::npos) << msg;
+  // The same stride with a lower waist is within reach (reach grows as the waist drops).
+  EXPECT_NO_THROW(plan({WalkCommand::move(0.15, 0, 0)}));
+  EXPECT_NO_THROW(plan({WalkCommand::move(0.15, 0, 0)}, {}, model_->minWaistHeight()));
+  // Standing up there is fine: only steps need reach.
+  EXPECT_NO_THROW(plan({WalkCommand::waist(dz)}));
+}
+
+TEST_F(FootstepsTest, RejectsMalformedCommands) {
+  int index = -2;
+  WalkCommand bad = WalkCommand::move(0.1, 0, 0);
+  bad.dz = 0.1;
+  std::string msg = error({bad}, &index);
+  EXPECT_EQ(index, 0);
+  EXPECT_NE(msg.find("dz = 0"), std::string::npos) << msg;
+  WalkCommand bad_waist = WalkCommand::waist(-0.05);
+  bad_waist.dx = 0.1;
+  msg = error({bad_waist}, &index);
+  EXPECT_NE(msg.find("waist command"), std::string::npos) << msg;
+  msg = error({WalkCommand::move(0, 0, 7.0)}, &index);
+  EXPECT_NE(msg.find("360"), std::string::npos) << msg;
+}
+
+TEST_F(FootstepsTest, ConfigLoadsAndRejectsBadValues) {
+  const WalkingConfig file = WalkingConfig::load(WalkingConfig::defaultPath());
+  const WalkingConfig def = WalkingConfig::defaults();
+  EXPECT_DOUBLE_EQ(file.max_turn, def.max_turn);  // 15 deg in the YAML
+  EXPECT_NEAR(file.max_turn, 15.0 * M_PI / 180.0, 1e-15);
+  EXPECT_DOUBLE_EQ(file.step_period, def.step_period);
+  EXPECT_DOUBLE_EQ(file.R, def.R);
+  EXPECT_EQ(file.previewSamples(), 320);
+  EXPECT_NEAR(WalkingConfig::loadString("max_turn_deg: 10", "t").max_turn, 10 * M_PI / 180, 1e-15);
+  auto msg = [](const std::string& yaml) {
+    try {
+      WalkingConfig::loadString(yaml, "cfg.yaml");
+    } catch (const WalkingError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(msg("stepp_period: 0.8").find("cfg.yaml: unknown key 'stepp_period'"),
+            std::string::npos);
+  EXPECT_NE(msg("step_period: -1").find("step_period must be > 0"), std::string::npos);
+  EXPECT_NE(msg("step_period: 0.8123").find("whole number of dt"), std::string::npos);
+  EXPECT_NE(msg("double_support_ratio: 1.5").find("double_support_ratio"), std::string::npos);
+  EXPECT_NE(msg("R: fast").find("R must be a number"), std::string::npos);
+  EXPECT_NE(msg("[1, 2]").find("mapping"), std::string::npos);
+  EXPECT_NE(msg("a: [").find("not valid YAML"), std::string::npos);
+  try {
+    WalkingConfig::load("/nonexistent/walking.yaml");
+    ADD_FAILURE();
+  } catch (const WalkingError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/walking.yaml"), std::string::npos);
+  }
+}
