@@ -1,0 +1,618 @@
+// Tests of the multi-level DOF planner (issue 4): metric, config, Fig. 5 functions, the four
+// variants on every shipped scenario, the level rule on the trees, determinism, bad input.
+#include <gtest/gtest.h>
+
+#include <dirent.h>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <octomap/OcTree.h>
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+
+#include "humanoid_mldof/collision/map_snapshot.h"
+#include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/planning/multilevel_rrt.h"
+#include "humanoid_mldof/planning/plan.h"
+#include "humanoid_mldof/world/scenario.h"
+
+using namespace humanoid_mldof;
+using namespace humanoid_mldof::planning;
+
+namespace {
+
+const double kDeg = M_PI / 180.0;
+
+model::RobotModelConstPtr robot() {
+  static model::RobotModelConstPtr r = model::RobotModel::loadDefault();
+  return r;
+}
+
+PlannerConfig defaultConfig() {
+  static PlannerConfig c = loadPlannerConfig(defaultPlannerConfigPath());
+  return c;
+}
+
+std::string scenarioDir() { return std::string(HUMANOID_MLDOF_SHARE_DIR) + "/config/scenarios"; }
+
+std::vector<std::string> scenarioFiles() {
+  std::vector<std::string> files;
+  if (DIR* d = opendir(scenarioDir().c_str())) {
+    while (dirent* e = readdir(d)) {
+      const std::string n = e->d_name;
+      if (n.size() > 5 && n.substr(n.size() - 5) == ".yaml")
+        files.push_back(scenarioDir() + "/" + n);
+    }
+    closedir(d);
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Scenario + map, built once per file.
+struct Scene {
+  world::Scenario scenario;
+  collision::MapSnapshotConstPtr map;
+};
+const Scene& scene(const std::string& file) {
+  static std::map<std::string, Scene> cache;
+  auto it = cache.find(file);
+  if (it != cache.end()) return it->second;
+  Scene s;
+  s.scenario = world::loadScenario(file);
+  s.map = collision::MapSnapshot::create(world::buildOctree(s.scenario));
+  return cache.emplace(file, s).first->second;
+}
+
+// A simple in-code scene: one box obstacle list on bounds ±3 × ±2.
+Scene makeScene(const std::vector<world::Box>& boxes, world::Pose2D start, world::Pose2D goal) {
+  Scene s;
+  s.scenario.name = "test_scene";
+  s.scenario.bounds = {-3.0, 3.0, -2.0, 2.0};
+  s.scenario.resolution = 0.05;
+  s.scenario.start = start;
+  s.scenario.goal = goal;
+  s.scenario.obstacles = boxes;
+  s.map = collision::MapSnapshot::create(world::buildOctree(s.scenario));
+  return s;
+}
+
+world::Box box(double sx, double sy, double sz, double cx, double cy, double cz) {
+  world::Box b;
+  b.size = {sx, sy, sz};
+  b.center = {cx, cy, cz};
+  return b;
+}
+
+PlanningContextPtr contextFor(const Scene& s, const PlannerConfig& c = defaultConfig()) {
+  return makePlanningContext(robot(), s.map, c, s.scenario.bounds);
+}
+
+PlanRequest request(const Scene& s, const std::string& planner, std::uint32_t seed,
+                    double time_limit = 10.0) {
+  PlanRequest r;
+  r.scenario = s.scenario;
+  r.map = s.map;
+  r.robot = robot();
+  r.config = defaultConfig();
+  r.planner = planner;
+  r.seed = seed;
+  r.time_limit_s = time_limit;
+  return r;
+}
+
+GlobalState toGlobal(const PathState& p) {
+  GlobalState g = {p.x, p.y, p.theta, p.z};
+  g.insert(g.end(), p.joints.begin(), p.joints.end());
+  return g;
+}
+
+// Every state free and in bounds/waist range, every motion free at a fine interpolation
+// (1 cm, 2°), and the end NEAR_ENOUGH to the goal.
+void expectValidPath(const Scene& s, const PlanResult& r) {
+  ASSERT_TRUE(r.solved) << r.error;
+  ASSERT_GE(r.path.size(), 2u);
+  PlanningContextPtr ctx = contextFor(s);
+  const Metric& m = ctx->space->metric();
+  const GlobalState start =
+      ctx->nominalState(s.scenario.start.x, s.scenario.start.y, s.scenario.start.theta);
+  const GlobalState goal =
+      ctx->nominalState(s.scenario.goal.x, s.scenario.goal.y, s.scenario.goal.theta);
+  EXPECT_LT(m.distance(toGlobal(r.path.front()), start), 1e-9);
+  EXPECT_LE(m.distance(toGlobal(r.path.back()), goal), ctx->config.near_enough + 1e-9);
+  for (std::size_t i = 0; i < r.path.size(); ++i) {
+    const GlobalState a = toGlobal(r.path[i]);
+    ASSERT_TRUE(ctx->inBounds(a)) << "state " << i;
+    EXPECT_GE(a[kDofZ], ctx->config.waist_min - 1e-9);
+    EXPECT_LE(a[kDofZ], ctx->config.waist_max + 1e-9);
+    ASSERT_TRUE(ctx->isFree(a)) << "state " << i << " collides";
+    if (i == 0) continue;
+    const GlobalState b = toGlobal(r.path[i - 1]);
+    const double trans = std::hypot(a[0] - b[0], a[1] - b[1]);
+    const double rot = std::fabs(wrapAngle(a[2] - b[2]));
+    const double dz = std::fabs(a[3] - b[3]);
+    const int n =
+        static_cast<int>(std::ceil(std::max({trans / 0.01, rot / (2 * kDeg), dz / 0.01, 1.0})));
+    for (int k = 1; k < n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      GlobalState x = b;
+      for (std::size_t d = 0; d < x.size(); ++d) x[d] = b[d] + (a[d] - b[d]) * t;
+      x[kDofTheta] = wrapAngle(b[2] + wrapAngle(a[2] - b[2]) * t);
+      ASSERT_TRUE(ctx->isFree(x)) << "motion " << i - 1 << "->" << i << " collides at t=" << t;
+    }
+  }
+}
+
+}  // namespace
+
+// --- metric -----------------------------------------------------------------------------------
+
+TEST(Metric, QuaternionTermAndWeights) {
+  const Metric m{400.0, 2.0, 1.0};
+  const GlobalState a = {0, 0, 0, 0.6};
+  GlobalState b = a;
+  b[kDofTheta] = 10 * kDeg;
+  // Yaw quaternions (cos θ/2, 0, 0, sin θ/2): Σ Δq² = (1 − cos 5°)² + sin² 5° = 2 − 2 cos 5°.
+  const double dq2 = std::pow(1 - std::cos(5 * kDeg), 2) + std::pow(std::sin(5 * kDeg), 2);
+  EXPECT_NEAR(m.distance(a, b), std::sqrt(2.0 * dq2), 1e-12);
+  b = a;
+  b[kDofZ] += 0.05;
+  EXPECT_NEAR(m.distance(a, b), std::sqrt(400.0) * 0.05, 1e-12);
+  b = a;
+  b[kDofX] = 0.3;
+  b[kDofY] = -0.4;
+  EXPECT_NEAR(m.distance(a, b), 0.5, 1e-12);
+  // Half a turn is the largest orientation distance: |Δq|² = 2.
+  b = a;
+  b[kDofTheta] = M_PI;
+  EXPECT_NEAR(m.distance(a, b), 2.0, 1e-12);
+}
+
+TEST(Metric, ThetaWrapsAround) {
+  const Metric m{400.0, 2.0, 1.0};
+  const GlobalState a = {1, 2, 179 * kDeg, 0.5}, b = {1, 2, -179 * kDeg, 0.5};
+  const GlobalState c = {1, 2, 1 * kDeg, 0.5}, d = {1, 2, -1 * kDeg, 0.5};
+  EXPECT_NEAR(m.distance(a, b), m.distance(c, d), 1e-12);
+  EXPECT_LT(m.distance(a, b), 0.05);
+  EXPECT_NEAR(wrapAngle(3 * M_PI / 2), -M_PI / 2, 1e-12);
+  EXPECT_NEAR(wrapAngle(-M_PI), M_PI, 1e-12);
+}
+
+TEST(Metric, StateSpaceUsesIt) {
+  const Scene s = makeScene({}, {0, 0, 0}, {1, 0, 0});
+  PlanningContextPtr ctx = contextFor(s);
+  ompl::base::ScopedState<> a(ctx->space), b(ctx->space), c(ctx->space);
+  ctx->space->fromGlobal({0, 0, 170 * kDeg, 0.5}, a.get());
+  ctx->space->fromGlobal({1, 0, -170 * kDeg, 0.55}, b.get());
+  EXPECT_NEAR(
+      ctx->space->distance(a.get(), b.get()),
+      ctx->space->metric().distance(ctx->space->toGlobal(a.get()), ctx->space->toGlobal(b.get())),
+      1e-12);
+  // Interpolation takes the short way round through ±180°.
+  ctx->space->interpolate(a.get(), b.get(), 0.5, c.get());
+  EXPECT_NEAR(std::fabs(c[kDofTheta]), M_PI, 1e-9);
+  EXPECT_NEAR(c[kDofZ], 0.525, 1e-12);
+}
+
+// --- config -----------------------------------------------------------------------------------
+
+TEST(Config, TableOneDefaults) {
+  const PlannerConfig c = defaultConfig();
+  ASSERT_EQ(c.levels.size(), 2u);
+  EXPECT_EQ(c.levels[0].trigger, "");
+  EXPECT_EQ(c.levels[1].trigger, "head");
+  EXPECT_EQ(c.levels[0].dof_indices, (std::vector<int>{kDofX, kDofY, kDofTheta}));
+  EXPECT_EQ(c.levels[1].dof_indices, (std::vector<int>{kDofX, kDofY, kDofZ, kDofTheta}));
+  ASSERT_EQ(c.levels[0].inputs.size(), 5u);
+  ASSERT_EQ(c.levels[1].inputs.size(), 7u);
+  EXPECT_EQ(c.levels[0].inputs[0], (std::vector<double>{0.05, 0, 0}));
+  EXPECT_NEAR(c.levels[0].inputs[3][2], 10 * kDeg, 1e-12);  // degrees in the YAML
+  EXPECT_NEAR(c.levels[0].inputs[4][2], -10 * kDeg, 1e-12);
+  EXPECT_EQ(c.levels[1].inputs[3], (std::vector<double>{0, 0, 0.05, 0}));  // the z reading
+  EXPECT_EQ(c.levels[1].inputs[4], (std::vector<double>{0, 0, -0.05, 0}));
+  EXPECT_DOUBLE_EQ(c.w_z, 400.0);
+  EXPECT_DOUBLE_EQ(c.w_q, 2.0);
+  EXPECT_DOUBLE_EQ(c.preview_distance, 0.2);
+  EXPECT_DOUBLE_EQ(c.waist_min, 0.33);
+  EXPECT_DOUBLE_EQ(c.waist_max, 0.67);
+  EXPECT_TRUE(c.joint_groups.empty());  // torso is defined but no level uses it
+  EXPECT_EQ(numGlobalDofs(c), 4);
+}
+
+namespace {
+std::string configText() {
+  std::ifstream in(defaultPlannerConfigPath());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto p = text.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  if (p != std::string::npos) text.replace(p, from.size(), to);
+  return text;
+}
+void expectConfigError(const std::string& text, const std::string& needle) {
+  try {
+    parsePlannerConfig(text, "bad.yaml");
+    ADD_FAILURE() << "no error, expected one naming '" << needle << "'";
+  } catch (const PlanningError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << e.what();
+  }
+}
+}  // namespace
+
+TEST(Config, BadInputNamesTheKey) {
+  const std::string t = configText();
+  expectConfigError(replaced(t, "  w_z: 400.0\n", ""), "metric.w_z: missing");
+  expectConfigError(replaced(t, "preview_distance: 0.2", "preview_distanse: 0.2"),
+                    "preview_distanse: unknown key");
+  expectConfigError(replaced(t, "dofs: [x, y, z, theta]", "dofs: [x, y, w, theta]"),
+                    "levels[1].dofs[2]: unknown DOF 'w'");
+  expectConfigError(replaced(t, "      - [0.05, 0.0, 0.0]\n", "      - [0.05, 0.0]\n"),
+                    "levels[0].inputs[0]: expected 3 numbers");
+  expectConfigError(replaced(t, "trigger: head", "trigger: foot"), "levels[1].trigger");
+  expectConfigError(replaced(t, "w_q: 2.0", "w_q: -2.0"), "metric.w_q: must be > 0");
+  expectConfigError(replaced(t, "  max: 0.67", "  max: 0.2"), "waist_height");
+  expectConfigError(replaced(t, "w_q: 2.0", "w_q: two"), "metric.w_q: expected a number");
+  // An empty input set.
+  std::string empty =
+      t.substr(0, t.find("    inputs:               # Table I inputs (x, y, theta)"));
+  empty += "    inputs: []\n" + t.substr(t.find("  - name: xyztheta"));
+  expectConfigError(empty, "levels[0].inputs: empty input set");
+  EXPECT_THROW(loadPlannerConfig("/nonexistent/planner.yaml"), PlanningError);
+}
+
+TEST(Config, JointGroupLevelIsConfiguration) {
+  // A third level controlling the torso, triggered by the torso preview: no code change.
+  const std::string t = configText() +
+                        "  - name: torso\n    trigger: torso\n"
+                        "    dofs: [x, y, z, theta, torso]\n"
+                        "    inputs:\n      - [0, 0, 0, 0, 0, 5]\n      - [0, 0, 0, 0, 5, 0]\n";
+  const PlannerConfig c = parsePlannerConfig(t, "torso.yaml");
+  ASSERT_EQ(c.levels.size(), 3u);
+  ASSERT_EQ(c.joint_groups.size(), 1u);
+  EXPECT_EQ(numGlobalDofs(c), 6);
+  EXPECT_EQ(c.levels[2].dof_indices, (std::vector<int>{0, 1, 3, 2, 4, 5}));
+  EXPECT_NEAR(c.levels[2].inputs[0][5], 5 * kDeg, 1e-12);
+  const Scene s = makeScene({}, {0, 0, 0}, {1, 0, 0});
+  PlanningContextPtr ctx = makePlanningContext(robot(), s.map, c, s.scenario.bounds);
+  EXPECT_EQ(ctx->dimension(), 6);
+  const model::BodyState b = ctx->toBodyState(ctx->nominalState(0, 0, 0));
+  ASSERT_EQ(b.joint_overrides.size(), 2u);
+  EXPECT_EQ(b.joint_overrides[0].first, robot()->jointIndex("chest_yaw_joint"));
+  auto planner = makePlanner("multilevel-rrt", ctx, 1);
+  GlobalState out;
+  planner->applyInput(ctx->nominalState(0, 0, 0), 2, 0, false, out);
+  EXPECT_NEAR(out[5] - ctx->nominalState(0, 0, 0)[5], 5 * kDeg, 1e-12);
+}
+
+// --- the paper's functions --------------------------------------------------------------------
+
+TEST(Functions, InputsMoveInTheRobotFrame) {
+  const Scene s = makeScene({}, {0, 0, 0}, {1, 0, 0});
+  PlanningContextPtr ctx = contextFor(s);
+  auto p = makePlanner("multilevel-connect", ctx, 1);
+  const GlobalState x = ctx->nominalState(1.0, 0.5, 90 * kDeg);
+  GlobalState out, back;
+  p->applyInput(x, 0, 0, false, out);  // (0.05, 0, 0) facing +y
+  EXPECT_NEAR(out[kDofX], 1.0, 1e-12);
+  EXPECT_NEAR(out[kDofY], 0.55, 1e-12);
+  EXPECT_NEAR(out[kDofZ], x[kDofZ], 1e-12);
+  p->applyInput(x, 0, 1, false, out);  // (0, +0.05, 0): to the robot's left = -x
+  EXPECT_NEAR(out[kDofX], 0.95, 1e-12);
+  p->applyInput(x, 0, 3, false, out);  // +10°
+  EXPECT_NEAR(out[kDofTheta], 100 * kDeg, 1e-12);
+  p->applyInput(x, 1, 4, false, out);  // z −0.05: the robot stops and lowers its waist
+  EXPECT_NEAR(out[kDofZ], x[kDofZ] - 0.05, 1e-12);
+  EXPECT_NEAR(out[kDofX], x[kDofX], 1e-12);
+  EXPECT_NEAR(out[kDofY], x[kDofY], 1e-12);
+  EXPECT_EQ(p->getInputs(0).size(), 5u);
+  EXPECT_EQ(p->getInputs(1).size(), 7u);
+  // The goal tree's reversed input undoes the forward one, for every input of every level.
+  for (int level = 0; level < 2; ++level)
+    for (std::size_t i = 0; i < p->getInputs(level).size(); ++i) {
+      p->applyInput(x, level, static_cast<int>(i), true, back);
+      p->applyInput(back, level, static_cast<int>(i), false, out);
+      EXPECT_LT(ctx->space->metric().distance(out, x), 1e-12) << level << " " << i;
+    }
+}
+
+TEST(Functions, ConvertAndGlobalStateRoundTrip) {
+  const Scene s = makeScene({}, {0, 0, 0}, {1, 0, 0});
+  PlanningContextPtr ctx = contextFor(s);
+  auto p = makePlanner("multilevel-connect", ctx, 1);
+  const GlobalState x = {0.3, -0.2, 0.7, 0.45};
+  const std::vector<double> xc0 = p->convertState(x, 0);
+  EXPECT_EQ(xc0, (std::vector<double>{0.3, -0.2, 0.7}));
+  const std::vector<double> xc1 = p->convertState(x, 1);
+  EXPECT_EQ(xc1, (std::vector<double>{0.3, -0.2, 0.45, 0.7}));
+  EXPECT_EQ(p->globalState(xc0, 0, x), x);
+  EXPECT_EQ(p->globalState(xc1, 1, x), x);
+  // The base level does not control z: GLOBAL_STATE keeps the node's waist height.
+  const GlobalState other = {9, 9, 0, 0.6};
+  const GlobalState g = p->globalState(xc0, 0, other);
+  EXPECT_EQ(g, (GlobalState{0.3, -0.2, 0.7, 0.6}));
+  EXPECT_THROW(p->globalState(xc0, 1, x), PlanningError);
+}
+
+TEST(Functions, NearEnough) {
+  const Scene s = makeScene({}, {0, 0, 0}, {1, 0, 0});
+  PlanningContextPtr ctx = contextFor(s);
+  auto p = makePlanner("multilevel-connect", ctx, 1);
+  const GlobalState a = {0, 0, 0, 0.6};
+  EXPECT_TRUE(p->nearEnough(a, a));
+  EXPECT_TRUE(p->nearEnough(a, {0.09, 0, 0, 0.6}));
+  EXPECT_FALSE(p->nearEnough(a, {0.11, 0, 0, 0.6}));
+  EXPECT_FALSE(p->nearEnough(a, {0, 0, 0, 0.65}));         // one z step is far (w_z)
+  EXPECT_FALSE(p->nearEnough(a, {0, 0, 10 * kDeg, 0.6}));  // one turn input is not near
+  EXPECT_TRUE(p->nearEnough({0, 0, M_PI, 0.6}, {0.05, 0, -M_PI + 0.01, 0.6}));
+}
+
+TEST(Functions, GenStateKeepsTheFreeInputNearestToTheTarget) {
+  // A wall right in front: forward is blocked, so GEN_STATE must pick a free input.
+  const Scene s = makeScene({box(0.2, 3.0, 2.0, 0.45, 0.0, 1.0)}, {0, 0, 0}, {-1, 0, 0});
+  PlanningContextPtr ctx = contextFor(s);
+  auto p = makePlanner("multilevel-rrt", ctx, 1);
+  TreeNode near;
+  near.state = ctx->nominalState(0.0, 0.0, 0.0);
+  near.level = 0;
+  TreeNode out;
+  // Target straight ahead, far: forward is nearest but must not collide... find x where the
+  // forward step collides and the sidestep doesn't.
+  double x = 0.0;
+  GlobalState fwd;
+  for (; x > -1.0; x -= 0.01) {
+    near.state = ctx->nominalState(x, 0.0, 0.0);
+    p->applyInput(near.state, 0, 0, false, fwd);
+    if (ctx->isFree(near.state) && !ctx->isFree(fwd)) break;
+  }
+  ASSERT_GT(x, -1.0);
+  ASSERT_TRUE(p->genState(near, ctx->nominalState(3.0, 0.3, 0.0), false, out));
+  EXPECT_EQ(out.input, 1);  // +y sidestep: the free input nearest to a target ahead-left
+  EXPECT_TRUE(ctx->isFree(out.state));
+  // Enclosed in the base level: every input collides → Trapped.
+  const Scene box_scene =
+      makeScene({box(0.1, 1.0, 2.0, 0.3, 0, 1), box(0.1, 1.0, 2.0, -0.3, 0, 1),
+                 box(1.0, 0.1, 2.0, 0, 0.36, 1), box(1.0, 0.1, 2.0, 0, -0.36, 1)},
+                {0, 0, 0}, {1, 0, 0});
+  PlanningContextPtr ctx2 = contextFor(box_scene);
+  auto p2 = makePlanner("multilevel-rrt", ctx2, 1);
+  near.state = ctx2->nominalState(0.0, 0.0, 0.0);
+  if (ctx2->isFree(near.state)) {
+    GlobalState step;
+    bool any_free = false;
+    for (int i = 0; i < 5; ++i) {
+      p2->applyInput(near.state, 0, i, false, step);
+      any_free = any_free || ctx2->isFree(step);
+    }
+    EXPECT_EQ(p2->genState(near, ctx2->nominalState(2, 0, 0), false, out), any_free);
+  }
+}
+
+// --- planning on every scenario ---------------------------------------------------------------
+
+class Scenarios : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Scenarios, EveryVariantFindsAValidPath) {
+  ASSERT_FALSE(scenarioFiles().empty());
+  for (const std::string& file : scenarioFiles()) {
+    const Scene& s = scene(file);
+    const PlanResult r = plan(request(s, GetParam(), 7, 20.0));
+    SCOPED_TRACE(s.scenario.name + " " + GetParam());
+    expectValidPath(s, r);
+    EXPECT_GT(r.collision_checks, 0u);
+    EXPECT_FALSE(r.commands.empty());
+    if (GetParam().rfind("full", 0) == 0) {
+      for (const auto& st : r.path) EXPECT_EQ(st.level, 1);
+      EXPECT_EQ(r.level_switches, 0u);
+      EXPECT_EQ(r.preview_checks, 0u);
+    } else {
+      EXPECT_GT(r.preview_checks, 0u);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Planners, Scenarios,
+                         ::testing::Values("multilevel-connect", "multilevel-rrt", "full-connect",
+                                           "full-rrt"));
+
+TEST(LevelRule, AugmentedExactlyWherePreviewFiresOnTheTrees) {
+  for (const std::string name : {"paper_table1.yaml", "low_beam.yaml"}) {
+    const Scene& s = scene(scenarioDir() + "/" + name);
+    for (const std::string planner : {"multilevel-connect", "multilevel-rrt"}) {
+      PlanRequest req = request(s, planner, 3, 20.0);
+      req.keep_trees = true;
+      const PlanResult r = plan(req);
+      ASSERT_TRUE(r.solved) << r.error;
+      const auto& ctx = r.planner_object->context();
+      int augmented = 0;
+      std::size_t n = 0;
+      for (const SearchTree* t : {r.planner_object->startTree(), r.planner_object->goalTree()}) {
+        if (!t) continue;
+        for (const auto& node : t->nodes()) {
+          const bool fires =
+              ctx.checker->previewFires(ctx.toBodyState(node->state), collision::BodyPart::Head);
+          EXPECT_EQ(node->level, fires ? 1 : 0) << name << " " << planner;
+          augmented += node->level;
+          ++n;
+          // z only changes along edges expanded at the augmented level.
+          if (node->parent && node->input >= 0 && node->input_level == 0) {
+            EXPECT_EQ(node->state[kDofZ], node->parent->state[kDofZ]);
+          }
+        }
+      }
+      EXPECT_GT(augmented, 0) << name << " " << planner;
+      EXPECT_GT(r.level_switches, 0u);
+      // The path passes under the beam: the waist went down somewhere.
+      double zmin = 1.0;
+      for (const auto& st : r.path) zmin = std::min(zmin, st.z);
+      EXPECT_LT(zmin, ctx.nominal_waist_height - 0.04) << name << " " << planner;
+      // getPlannerData: every vertex, tagged with its level.
+      ompl::base::PlannerData data(ctx.si);
+      r.planner_object->getPlannerData(data);
+      EXPECT_EQ(data.numVertices(), n);
+      EXPECT_EQ(data.numEdges(), n - (r.planner_object->goalTree() ? 2 : 1));
+      int tagged = 0;
+      for (unsigned i = 0; i < data.numVertices(); ++i) tagged += data.getVertex(i).getTag();
+      EXPECT_EQ(tagged, augmented);
+    }
+  }
+}
+
+TEST(LevelRule, FullVariantsNeverDropZ) {
+  const Scene& s = scene(scenarioDir() + "/paper_table1.yaml");
+  for (const std::string planner : {"full-connect", "full-rrt"}) {
+    PlanRequest req = request(s, planner, 5, 20.0);
+    req.keep_trees = true;
+    const PlanResult r = plan(req);
+    ASSERT_TRUE(r.solved) << r.error;
+    for (const SearchTree* t : {r.planner_object->startTree(), r.planner_object->goalTree()}) {
+      if (!t) continue;
+      for (const auto& node : t->nodes()) EXPECT_EQ(node->level, 1);
+    }
+  }
+}
+
+// --- determinism ------------------------------------------------------------------------------
+
+namespace {
+std::string fingerprint(const PlanResult& r) {
+  std::ostringstream os;
+  os.precision(17);
+  os << r.solved << " " << r.nodes << " " << r.collision_checks << " " << r.preview_checks << " "
+     << r.level_switches << " " << r.path_length_m << "|";
+  for (const auto& s : r.path) os << s.x << "," << s.y << "," << s.theta << "," << s.z << ";";
+  for (const auto& c : r.commands)
+    os << c.dx << "," << c.dy << "," << c.dtheta << "," << c.dz << ";";
+  return os.str();
+}
+}  // namespace
+
+TEST(Determinism, SameSeedSameOutputDifferentSeedDifferentTree) {
+  const Scene& s = scene(scenarioDir() + "/paper_table1.yaml");
+  for (const std::string& planner : plannerNames()) {
+    const PlanResult a = plan(request(s, planner, 11));
+    const PlanResult b = plan(request(s, planner, 11));
+    const PlanResult c = plan(request(s, planner, 12));
+    ASSERT_TRUE(a.solved && c.solved) << a.error << c.error;
+    EXPECT_EQ(fingerprint(a), fingerprint(b)) << planner;
+    EXPECT_NE(fingerprint(a), fingerprint(c)) << planner;
+  }
+}
+
+// --- commands ---------------------------------------------------------------------------------
+
+TEST(Commands, MergedAndReproduceThePath) {
+  const Scene& s = scene(scenarioDir() + "/paper_table1.yaml");
+  const PlanResult r = plan(request(s, "multilevel-connect", 2));
+  ASSERT_TRUE(r.solved) << r.error;
+  // Replaying the commands from the start reaches the path's end.
+  double x = r.path.front().x, y = r.path.front().y, th = r.path.front().theta,
+         z = r.path.front().z;
+  for (std::size_t i = 0; i < r.commands.size(); ++i) {
+    const auto& c = r.commands[i];
+    if (i > 0) {
+      const auto& p = r.commands[i - 1];
+      const bool same =
+          p.type == c.type && p.dx == c.dx && p.dy == c.dy && p.dtheta == c.dtheta && p.dz == c.dz;
+      EXPECT_FALSE(same) << "unmerged equal commands at " << i;
+    }
+    if (c.type == walking::WalkCommand::Type::WaistHeight) {
+      z += c.dz;
+    } else {
+      x += std::cos(th) * c.dx - std::sin(th) * c.dy;
+      y += std::sin(th) * c.dx + std::cos(th) * c.dy;
+      th = wrapAngle(th + c.dtheta);
+    }
+  }
+  EXPECT_NEAR(x, r.path.back().x, 1e-6);
+  EXPECT_NEAR(y, r.path.back().y, 1e-6);
+  EXPECT_NEAR(std::fabs(wrapAngle(th - r.path.back().theta)), 0.0, 1e-6);
+  EXPECT_NEAR(z, r.path.back().z, 1e-6);
+  EXPECT_LT(r.commands.size(), r.path.size());  // merging did something
+  const walking::WalkCommands merged =
+      mergeCommands({walking::WalkCommand::move(0.05, 0, 0), walking::WalkCommand::move(0.05, 0, 0),
+                     walking::WalkCommand::move(0, 0, 0.1), walking::WalkCommand::waist(-0.05),
+                     walking::WalkCommand::waist(-0.05), walking::WalkCommand::waist(0.05)});
+  ASSERT_EQ(merged.size(), 4u);
+  EXPECT_NEAR(merged[0].dx, 0.1, 1e-12);
+  EXPECT_NEAR(merged[2].dz, -0.1, 1e-12);
+  EXPECT_NEAR(merged[3].dz, 0.05, 1e-12);
+}
+
+// --- bad input --------------------------------------------------------------------------------
+
+namespace {
+void expectFails(const PlanRequest& req, const std::string& needle, double max_time_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanResult r = plan(req);
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_FALSE(r.solved);
+  EXPECT_NE(r.error.find(needle), std::string::npos) << "error: '" << r.error << "'";
+  EXPECT_LT(dt, max_time_s) << r.error;
+  EXPECT_TRUE(r.path.empty());
+  EXPECT_TRUE(r.commands.empty());
+}
+}  // namespace
+
+TEST(BadInput, EachCaseFailsWithAReason) {
+  const Scene& s = scene(scenarioDir() + "/paper_table1.yaml");
+  PlanRequest req = request(s, "multilevel-connect", 1, 1.0);
+  {
+    PlanRequest r = req;
+    r.scenario.start = {1.0, 0.0, 0.0};  // inside Obstacle 1
+    expectFails(r, "start state is in collision", 1.0);
+    r = req;
+    r.scenario.goal = {1.0, 0.2, 0.0};
+    expectFails(r, "goal state is in collision", 1.0);
+  }
+  {
+    PlanRequest r = req;
+    r.scenario.start.x = 7.0;
+    expectFails(r, "start (7, 0) is outside the bounds", 1.0);
+    r = req;
+    r.scenario.goal.y = -3.5;
+    expectFails(r, "goal (3.5, -3.5) is outside the bounds", 1.0);
+    r = req;
+    r.scenario.start.theta = std::nan("");
+    expectFails(r, "start pose is not finite", 1.0);
+    r = req;
+    r.scenario.goal.x = std::nan("");
+    expectFails(r, "goal pose is not finite", 1.0);
+  }
+  for (double t : {0.0, -1.0, std::nan("")}) {
+    PlanRequest r = req;
+    r.time_limit_s = t;
+    expectFails(r, "time limit must be a positive number", 1.0);
+  }
+  {
+    PlanRequest r = req;
+    r.planner = "rrt-star";
+    expectFails(r, "unknown planner 'rrt-star'", 1.0);
+    r = req;
+    r.config.levels[1].inputs.clear();
+    expectFails(r, "levels[1].inputs: empty input set", 1.0);
+  }
+}
+
+TEST(BadInput, EnclosedGoalFailsWithinTheTimeLimit) {
+  // The goal stands in a closed room (walls 2 m high around it): no path exists.
+  const Scene s =
+      makeScene({box(0.1, 1.4, 2.0, 1.3, 1.0, 1.0), box(0.1, 1.4, 2.0, 2.7, 1.0, 1.0),
+                 box(1.5, 0.1, 2.0, 2.0, 0.25, 1.0), box(1.5, 0.1, 2.0, 2.0, 1.75, 1.0)},
+                {-1.0, 0.0, 0.0}, {2.0, 1.0, 0.0});
+  for (const std::string& planner : plannerNames()) {
+    PlanRequest r = request(s, planner, 1, 0.5);
+    const PlanResult res = plan(r);
+    expectFails(r, "no path found within the time limit", 1.5);
+    if (planner.find("connect") != std::string::npos) {
+      EXPECT_NE(res.error.find("goal looks enclosed"), std::string::npos) << res.error;
+    }
+  }
+}
