@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
         s.theta = ut(rng);
         s.waist_height = uz(rng);
       }
-      std::vector<double> t_check, t_naive, t_prev, t_naive_prev;
+      std::vector<double> t_check, t_naive, t_prev, t_naive_prev, near_check, near_naive;
       long disagree_check = 0, disagree_prev = 0, colliding = 0, firing = 0;
       const auto head_bit = 1u << static_cast<int>(hc::BodyPart::Head);
       for (long i = 0; i < states; ++i) {
@@ -131,6 +131,17 @@ int main(int argc, char** argv) {
           if (p.parts & head_bit) head.push_back(p);
         t_naive.push_back(timeUs([&] { naive_hit = naive.collides(shapes); }));
         t_naive_prev.push_back(timeUs([&] { naive_fires = naive.distance(head) <= D; }));
+        // "Near": some occupied voxel inside the body's world AABB (the first cull fails).
+        Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo, a, b;
+        for (const auto& p : shapes) {
+          hc::shapeAabb(p, &a, &b);
+          lo = lo.cwiseMin(a);
+          hi = hi.cwiseMax(b);
+        }
+        if (map->countOccupied(map->voxelRange(lo, hi)) > 0) {
+          near_check.push_back(t_check.back());
+          near_naive.push_back(t_naive.back());
+        }
         colliding += !free;
         firing += fires;
         disagree_check += free == naive_hit;
@@ -155,6 +166,9 @@ int main(int argc, char** argv) {
                     disagree_prev);
         std::printf("%8s colliding states %ld (%.1f%%), head preview fires %ld (%.1f%%)\n", "",
                     colliding, 100.0 * colliding / states, firing, 100.0 * firing / states);
+        std::printf("%8s near-obstacle states %zu: check %.2f us, naive %.2f us (%.1fx)\n", "",
+                    near_check.size(), median(near_check), median(near_naive),
+                    median(near_naive) / std::max(1e-9, median(near_check)));
       }
     }
     if (!json)

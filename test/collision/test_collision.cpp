@@ -1,0 +1,527 @@
+// Whole-body checking and the collision preview against a brute-force FCL reference, the floor,
+// counters, snapshots under concurrent replacement, and bad input.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <thread>
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include "humanoid_mldof/collision/collision_error.h"
+#include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/world/scenario.h"
+
+namespace hc = humanoid_mldof::collision;
+namespace hm = humanoid_mldof::model;
+namespace hw = humanoid_mldof::world;
+
+namespace {
+
+hm::RobotModelConstPtr robot() {
+  static const hm::RobotModelConstPtr r = hm::RobotModel::loadDefault();
+  return r;
+}
+
+std::vector<std::string> scenarioFiles() {
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator("config/scenarios"))
+    if (e.path().extension() == ".yaml") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// --- the brute-force reference: the URDF's primitives (placed by the model's FK, not by the
+// checker) against every occupied OctoMap leaf near them, each pair by FCL ---------------------
+struct RefShape {
+  std::shared_ptr<fcl::CollisionGeometry<double>> geom;
+  Eigen::Isometry3d pose;
+  int link;
+};
+
+std::vector<RefShape> referenceShapes(const Eigen::Isometry3d& base, const hm::JointVector& q) {
+  const hm::LinkPoses poses = robot()->forwardKinematics(q);
+  std::vector<RefShape> out;
+  for (const hm::CollisionShape& cs : robot()->collisionShapes()) {
+    RefShape r;
+    switch (cs.type) {
+      case hm::CollisionShape::Type::Box:
+        r.geom = std::make_shared<fcl::Box<double>>(cs.size);
+        break;
+      case hm::CollisionShape::Type::Cylinder:
+        r.geom = std::make_shared<fcl::Cylinder<double>>(cs.size.x(), cs.size.z());
+        break;
+      case hm::CollisionShape::Type::Sphere:
+        r.geom = std::make_shared<fcl::Sphere<double>>(cs.size.x());
+        break;
+    }
+    r.pose = base * poses[cs.link] * cs.origin;
+    r.link = cs.link;
+    out.push_back(r);
+  }
+  return out;
+}
+
+Eigen::Isometry3d stateBase(const hm::BodyState& s) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(s.theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(s.x, s.y, s.waist_height);
+  return T;
+}
+
+// Minimum distance from the shape to occupied leaves within `reach` of its AABB; 0 if touching,
+// +inf if none. With `stop_below` the search ends as soon as a distance <= it is found.
+double referenceDistance(const octomap::OcTree& tree, const RefShape& r, double reach,
+                         double stop_below = -1.0) {
+  fcl::CollisionObject<double> obj(r.geom, r.pose);
+  obj.computeAABB();
+  const fcl::AABB<double>& bb = obj.getAABB();
+  const octomap::point3d lo(bb.min_.x() - reach, bb.min_.y() - reach, bb.min_.z() - reach);
+  const octomap::point3d hi(bb.max_.x() + reach, bb.max_.y() + reach, bb.max_.z() + reach);
+  double best = std::numeric_limits<double>::infinity();
+  for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const double size = it.getSize();
+    auto box = std::make_shared<fcl::Box<double>>(size, size, size);
+    Eigen::Isometry3d tf = Eigen::Isometry3d::Identity();
+    tf.translation() = Eigen::Vector3d(it.getX(), it.getY(), it.getZ());
+    fcl::CollisionObject<double> leaf(box, tf);
+    fcl::CollisionRequest<double> creq;
+    fcl::CollisionResult<double> cres;
+    if (fcl::collide(&obj, &leaf, creq, cres) > 0) return 0.0;
+    if (reach > 0.0) {
+      fcl::DistanceRequest<double> dreq;
+      fcl::DistanceResult<double> dres;
+      fcl::distance(&obj, &leaf, dreq, dres);
+      best = std::min(best, std::max(0.0, dres.min_distance));
+      if (best <= stop_below) return best;
+    }
+  }
+  return best;
+}
+
+bool referenceCollides(const octomap::OcTree& tree, const std::vector<RefShape>& shapes) {
+  for (const RefShape& r : shapes)
+    if (referenceDistance(tree, r, 0.0) == 0.0) return true;
+  return false;
+}
+
+double referenceBodyDistance(const octomap::OcTree& tree, const std::vector<RefShape>& shapes,
+                             double reach) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const RefShape& r : shapes) best = std::min(best, referenceDistance(tree, r, reach));
+  return best;
+}
+
+// Random states: half uniform over the bounds, half near an obstacle (where the answers differ).
+std::vector<hm::BodyState> randomStates(const hw::Scenario& sc, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double z_lo = std::max(0.33, robot()->minWaistHeight());
+  const double z_hi = std::min(0.67, robot()->maxWaistHeight());
+  std::vector<hm::BodyState> out(n);
+  for (int i = 0; i < n; ++i) {
+    hm::BodyState& s = out[i];
+    if (i % 2 == 0 || sc.obstacles.empty()) {
+      s.x = sc.bounds.x_min + u01(rng) * (sc.bounds.x_max - sc.bounds.x_min);
+      s.y = sc.bounds.y_min + u01(rng) * (sc.bounds.y_max - sc.bounds.y_min);
+    } else {
+      const hw::Box& b = sc.obstacles[rng() % sc.obstacles.size()];
+      const double r = 0.5 * b.size.head<2>().norm() + 0.6;
+      s.x = std::clamp(b.center.x() + (2 * u01(rng) - 1) * r, sc.bounds.x_min, sc.bounds.x_max);
+      s.y = std::clamp(b.center.y() + (2 * u01(rng) - 1) * r, sc.bounds.y_min, sc.bounds.y_max);
+    }
+    s.theta = (2 * u01(rng) - 1) * M_PI;
+    s.waist_height = z_lo + u01(rng) * (z_hi - z_lo);
+  }
+  return out;
+}
+
+hc::MapSnapshotConstPtr scenarioMap(const std::string& file, double res) {
+  return hc::MapSnapshot::create(hw::buildOctree(hw::loadScenario(file), res));
+}
+
+}  // namespace
+
+// Exactness on 10,000 random states of every shipped scenario. 0.05 m maps: at 0.02 m the
+// brute-force reference (FCL per occupied leaf) over 5 × 10,000 states would exceed the 60 s
+// budget of this binary; the 0.02 m grid is exercised by the Table I test below.
+TEST(WholeBodyChecker, ExactPostureAgreesWithBruteForceOnAllScenarios) {
+  const double res = 0.05;
+  for (const std::string& file : scenarioFiles()) {
+    SCOPED_TRACE(file);
+    const hw::Scenario sc = hw::loadScenario(file);
+    auto map = hc::MapSnapshot::create(hw::buildOctree(sc, res));
+    hc::CheckerOptions exact;
+    exact.step_envelope = false;
+    hc::WholeBodyChecker checker(robot(), map, exact);
+    hc::WholeBodyChecker with_envelope(robot(), map);
+    int colliding = 0, band = 0;
+    const auto states = randomStates(sc, 10000, 7);
+    for (const hm::BodyState& s : states) {
+      const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
+      const bool ref = referenceCollides(map->octree(), shapes);
+      const bool fast_free = checker.isFree(s);
+      colliding += ref;
+      if (ref) {
+        ASSERT_FALSE(fast_free) << "reference collides, checker says free at x " << s.x << " y "
+                                << s.y << " theta " << s.theta << " z " << s.waist_height;
+      } else if (!fast_free) {
+        ++band;
+        const double d = referenceBodyDistance(map->octree(), shapes, res);
+        ASSERT_LT(d, res) << "checker collides " << d << " m from the nearest voxel";
+      }
+      // The envelope contains the standing legs: exact collision implies envelope collision.
+      if (!fast_free) {
+        EXPECT_FALSE(with_envelope.isFree(s));
+      }
+    }
+    EXPECT_GT(colliding, 200) << "too few colliding states to test anything";
+    EXPECT_LT(colliding, 9800);
+    std::printf("%s: %d/10000 colliding, %d inside the one-voxel band\n", sc.name.c_str(),
+                colliding, band);
+  }
+}
+
+TEST(WholeBodyChecker, TableOneAtTwoCentimetres) {
+  const double res = 0.02;
+  const std::string file = "config/scenarios/paper_table1.yaml";
+  const hw::Scenario sc = hw::loadScenario(file);
+  auto map = hc::MapSnapshot::create(hw::buildOctree(sc, res));
+  hc::CheckerOptions exact;
+  exact.step_envelope = false;
+  hc::WholeBodyChecker checker(robot(), map, exact);
+  int colliding = 0;
+  for (const hm::BodyState& s : randomStates(sc, 3000, 11)) {
+    const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
+    const bool ref = referenceCollides(map->octree(), shapes);
+    const bool fast_free = checker.isFree(s);
+    colliding += ref;
+    if (ref) {
+      ASSERT_FALSE(fast_free);
+    }
+    if (!ref && !fast_free) {
+      ASSERT_LT(referenceBodyDistance(map->octree(), shapes, res), res);
+    }
+  }
+  EXPECT_GT(colliding, 100);
+}
+
+// The preview fires exactly when an occupied voxel lies within D of the part (modulo one voxel).
+TEST(WholeBodyChecker, PreviewAgreesWithBruteForceDistance) {
+  const double res = 0.05;
+  for (const std::string& file : scenarioFiles()) {
+    SCOPED_TRACE(file);
+    const hw::Scenario sc = hw::loadScenario(file);
+    auto map = hc::MapSnapshot::create(hw::buildOctree(sc, res));
+    hc::WholeBodyChecker checker(robot(), map);
+    const double D = checker.options().preview_distance;
+    int fired = 0, n = 0;
+    const auto states = randomStates(sc, 10000, 3);
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      const hm::BodyState& s = states[i];
+      const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
+      // The head on every state, torso and hands on every 5th.
+      for (int p = 0; p < hc::kNumBodyParts; ++p) {
+        if (p > 0 && i % 5 != 0) continue;
+        const hc::BodyPart part = static_cast<hc::BodyPart>(p);
+        std::vector<RefShape> part_shapes;
+        for (const RefShape& r : shapes) {
+          const std::string& name = robot()->links()[r.link].name;
+          const bool in = part == hc::BodyPart::Head    ? name == "head"
+                          : part == hc::BodyPart::Torso ? name == "torso" || name == "base_link"
+                          : part == hc::BodyPart::LeftHand
+                              ? name.rfind("l_wrist", 0) == 0 || name.rfind("l_gripper", 0) == 0
+                              : name.rfind("r_wrist", 0) == 0 || name.rfind("r_gripper", 0) == 0;
+          if (in) part_shapes.push_back(r);
+        }
+        ASSERT_FALSE(part_shapes.empty());
+        const double d = referenceBodyDistance(map->octree(), part_shapes, D + res);
+        const bool fires = checker.previewFires(s, part);
+        ++n;
+        fired += fires;
+        if (std::abs(d - D) >= res) {
+          ASSERT_EQ(fires, d <= D) << hc::toString(part) << " at distance " << d;
+        }
+        if (d <= D) {
+          ASSERT_TRUE(fires) << hc::toString(part) << " at distance " << d;
+        }
+      }
+    }
+    EXPECT_GT(fired, 100);
+    EXPECT_LT(fired, n - 100);
+  }
+}
+
+TEST(WholeBodyChecker, PreviewDistanceIsD) {
+  // One wall in front of the head: its near face at a known distance from the head box.
+  const hm::BodyState s{0.0, 0.0, 0.0, robot()->halfSittingWaistHeight(), {}};
+  hc::WholeBodyChecker probe(robot(),
+                             hc::MapSnapshot::create(std::make_shared<octomap::OcTree>(0.01)));
+  double head_front = -1e9, head_lo = 1e9, head_hi = -1e9;
+  for (const hc::PlacedShape& p : probe.exactWorldShapes(s)) {
+    if (robot()->links()[p.link].name != "head") continue;
+    Eigen::Vector3d lo, hi;
+    hc::shapeAabb(p, &lo, &hi);
+    head_front = std::max(head_front, hi.x());
+    head_lo = std::min(head_lo, lo.z());
+    head_hi = std::max(head_hi, hi.z());
+  }
+  for (double gap : {0.17, 0.23}) {
+    auto tree = std::make_shared<octomap::OcTree>(0.01);
+    // Wall from head_front + gap (voxel faces on the 1 cm lattice) 0.1 m deep, at head height.
+    const double x0 = std::ceil((head_front + gap) / 0.01) * 0.01;
+    for (double x = x0 + 0.005; x < x0 + 0.1; x += 0.01)
+      for (double y = -0.3; y < 0.3; y += 0.01)
+        for (double z = head_lo; z < head_hi; z += 0.01) tree->updateNode(x, y, z, true);
+    hc::WholeBodyChecker checker(robot(), hc::MapSnapshot::create(tree));
+    EXPECT_EQ(checker.previewFires(s, hc::BodyPart::Head), x0 - head_front <= 0.2) << gap;
+    EXPECT_TRUE(checker.isFree(s));
+  }
+}
+
+TEST(WholeBodyChecker, FirstCollidingLinkAtArbitraryPostures) {
+  auto map = scenarioMap("config/scenarios/paper_table1.yaml", 0.05);
+  hc::WholeBodyChecker checker(robot(), map);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int hits = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double z = 0.4 + 0.25 * u01(rng);
+    hm::JointVector q = robot()->standingPosture(z);
+    // Random arms, chest and head inside the joint limits.
+    for (std::size_t j = 0; j < robot()->numJoints(); ++j) {
+      const std::string& name = robot()->joints()[j].name;
+      if (name.find("hip") != std::string::npos || name.find("knee") != std::string::npos ||
+          name.find("ankle") != std::string::npos)
+        continue;
+      const auto& info = robot()->joints()[j];
+      q[j] = info.lower + u01(rng) * (info.upper - info.lower);
+    }
+    Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+    base.linear() =
+        Eigen::AngleAxisd(2 * M_PI * u01(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    base.translation() = Eigen::Vector3d(0.3 + 2.2 * u01(rng), -1.0 + 2.0 * u01(rng), z);
+    const auto shapes = referenceShapes(base, q);
+    const std::string link = checker.firstCollidingLink(base, q);
+    const bool ref = referenceCollides(map->octree(), shapes);
+    if (ref) {
+      ASSERT_FALSE(link.empty());
+    } else if (!link.empty()) {
+      ASSERT_LT(referenceBodyDistance(map->octree(), shapes, 0.05), 0.05);
+    }
+    if (!link.empty()) {
+      ++hits;
+      // The named link itself is (within the band) in collision.
+      double d = std::numeric_limits<double>::infinity();
+      for (const RefShape& r : shapes)
+        if (robot()->links()[r.link].name == link)
+          d = std::min(d, referenceDistance(map->octree(), r, 0.05));
+      EXPECT_LT(d, 0.05) << link;
+    }
+  }
+  EXPECT_GT(hits, 50);
+  EXPECT_EQ(checker.collisionChecks(), 2000u);
+}
+
+TEST(WholeBodyChecker, FloorIsNotAnObstacle) {
+  // Scenario maps have no voxel below z = 0.
+  for (const std::string& file : scenarioFiles()) {
+    auto map = scenarioMap(file, 0.05);
+    EXPECT_GE(map->occupiedMin().z(), 0.0) << file;
+    for (auto it = map->octree().begin_leafs(); it != map->octree().end_leafs(); ++it) {
+      if (map->octree().isNodeOccupied(*it)) {
+        ASSERT_GE(it.getZ() - 0.5 * it.getSize(), -1e-9) << file;
+      }
+    }
+  }
+  const double res = 0.02;
+  const hm::BodyState s{0.0, 0.0, 0.3, robot()->halfSittingWaistHeight(), {}};
+  // A sensor map's floor layer (voxels just below z = 0) under the soles is ignored.
+  auto floor = std::make_shared<octomap::OcTree>(res);
+  for (double x = -1; x < 1; x += res)
+    for (double y = -1; y < 1; y += res) floor->updateNode(x + 0.01, y + 0.01, -0.01, true);
+  hc::CheckerOptions exact;
+  exact.step_envelope = false;
+  for (bool envelope : {false, true}) {
+    exact.step_envelope = envelope;
+    hc::WholeBodyChecker c(robot(), hc::MapSnapshot::create(floor), exact);
+    EXPECT_TRUE(c.isFree(s));
+    EXPECT_EQ(c.firstCollidingLink(Eigen::Isometry3d(Eigen::Translation3d(0, 0, s.waist_height)),
+                                   robot()->standingPosture(s.waist_height)),
+              "");
+  }
+  // ...but one voxel resting on the floor under a sole is a collision of that foot.
+  auto pebble = std::make_shared<octomap::OcTree>(res);
+  pebble->updateNode(0.01, -0.09, 0.01, true);
+  hc::WholeBodyChecker c(robot(), hc::MapSnapshot::create(pebble));
+  EXPECT_FALSE(c.isFree({0.0, 0.0, 0.0, robot()->halfSittingWaistHeight(), {}}));
+  EXPECT_EQ(c.firstCollidingLink(Eigen::Isometry3d(Eigen::Translation3d(0, 0, s.waist_height)),
+                                 robot()->standingPosture(s.waist_height)),
+            "r_ankle");
+}
+
+TEST(WholeBodyChecker, OverridesMoveTheBodyAndAreCached) {
+  // An arm raised straight forward into a wall that the lowered arm clears.
+  const double z = robot()->halfSittingWaistHeight();
+  auto tree = std::make_shared<octomap::OcTree>(0.02);
+  for (double y = -1; y < 1; y += 0.02)
+    for (double zz = 0.01; zz < 1.8; zz += 0.02) tree->updateNode(0.55, y, zz, true);
+  hc::WholeBodyChecker c(robot(), hc::MapSnapshot::create(tree));
+  hm::BodyState s{0.0, 0.0, 0.0, z, {}};
+  EXPECT_TRUE(c.isFree(s));
+  const int sp = robot()->jointIndex("r_shoulder_pitch_joint");
+  s.joint_overrides = {{sp, -M_PI / 2}};
+  EXPECT_FALSE(c.isFree(s));
+  EXPECT_FALSE(c.isFree(s));  // cached posture, same answer
+  EXPECT_TRUE(c.previewFires(s, hc::BodyPart::RightHand));
+  EXPECT_FALSE(c.previewFires(s, hc::BodyPart::LeftHand));
+  EXPECT_EQ(c.firstCollidingLink(Eigen::Isometry3d(Eigen::Translation3d(0, 0, z)),
+                                 [&] {
+                                   hm::JointVector q = robot()->standingPosture(z);
+                                   q[sp] = -M_PI / 2;
+                                   return q;
+                                 }())
+                .rfind("r_", 0),
+            0u);
+}
+
+TEST(WholeBodyChecker, CountsEveryCheckAndPreview) {
+  hc::WholeBodyChecker c(robot(), scenarioMap("config/scenarios/paper_table1.yaml", 0.05));
+  const hm::BodyState s{0.0, 0.0, 0.0, 0.6, {}};
+  for (int i = 0; i < 7; ++i) c.isFree(s);
+  for (int i = 0; i < 5; ++i) c.previewFires(s, hc::BodyPart::Head);
+  c.firstCollidingLink(Eigen::Isometry3d::Identity(), robot()->halfSitting());
+  EXPECT_EQ(c.collisionChecks(), 8u);
+  EXPECT_EQ(c.previewChecks(), 5u);
+  c.resetCounters();
+  EXPECT_EQ(c.collisionChecks(), 0u);
+  EXPECT_EQ(c.previewChecks(), 0u);
+}
+
+TEST(WholeBodyChecker, LowBeamNeedsALowWaist) {
+  // Table I: under obstacle 2 (underside 1.4 m) the robot passes only with a lowered waist.
+  auto map = scenarioMap("config/scenarios/paper_table1.yaml", 0.02);
+  hc::WholeBodyChecker c(robot(), map);
+  EXPECT_FALSE(c.isFree({2.0, 1.5, 0.0, robot()->halfSittingWaistHeight(), {}}));
+  EXPECT_TRUE(c.isFree({2.0, 1.5, 0.0, 0.40, {}}));
+  EXPECT_TRUE(
+      c.previewFires({1.6, 1.5, 0.0, robot()->halfSittingWaistHeight(), {}}, hc::BodyPart::Head));
+  EXPECT_FALSE(
+      c.previewFires({0.0, 2.0, 0.0, robot()->halfSittingWaistHeight(), {}}, hc::BodyPart::Head));
+}
+
+TEST(MapSnapshot, GridMatchesTheOctree) {
+  const hw::Scenario sc = hw::loadScenario("config/scenarios/cluttered_room.yaml");
+  auto tree = hw::buildOctree(sc, 0.05);
+  auto map = hc::MapSnapshot::create(tree);
+  ASSERT_TRUE(map->hasGrid());
+  std::size_t n = 0;
+  const auto& g = map->gridSize();
+  for (int k = 0; k < g[2]; ++k)
+    for (int j = 0; j < g[1]; ++j)
+      for (int i = 0; i < g[0]; ++i) {  // NOLINT
+        const Eigen::Vector3d c = map->voxelCenter(i, j, k);
+        const octomap::OcTreeNode* node = tree->search(c.x(), c.y(), c.z());
+        const bool occ = node && tree->isNodeOccupied(node);
+        ASSERT_EQ(map->occupied(i, j, k), occ) << i << " " << j << " " << k;
+        n += occ;
+      }
+  EXPECT_EQ(n, map->occupiedVoxels());
+  hc::VoxelRange all;
+  all.lo = {0, 0, 0};
+  all.hi = {g[0] - 1, g[1] - 1, g[2] - 1};
+  EXPECT_EQ(map->countOccupied(all), n);
+  EXPECT_TRUE(map->voxelRange({100, 100, 100}, {101, 101, 101}).empty());
+}
+
+// A MapStore replaced while a reader checks: the reader always sees one whole snapshot (its
+// answers are those of map A or of map B, never a mix), and a replaced snapshot stays valid for
+// the reader that holds it.
+TEST(MapStore, ReplacementWhileReading) {
+  const hw::Scenario sc = hw::loadScenario("config/scenarios/paper_table1.yaml");
+  std::shared_ptr<const octomap::OcTree> tree_a = hw::buildOctree(sc, 0.05);
+  std::shared_ptr<const octomap::OcTree> tree_b = std::make_shared<octomap::OcTree>(0.05);
+  const auto states = randomStates(sc, 200, 9);
+  std::vector<bool> expect_a, expect_b;
+  {
+    hc::WholeBodyChecker a(robot(), hc::MapSnapshot::create(tree_a));
+    for (const auto& s : states) expect_a.push_back(a.isFree(s));
+  }
+  ASSERT_NE(std::count(expect_a.begin(), expect_a.end(), false), 0);
+  expect_b.assign(states.size(), true);
+
+  hc::MapStore store(hc::MapSnapshot::create(tree_a));
+  std::atomic<bool> stop{false};
+  std::atomic<int> rounds{0}, bad{0};
+  std::thread reader([&] {
+    hc::WholeBodyChecker checker(robot(), store.current());
+    while (!stop.load()) {
+      auto snap = store.current();
+      checker.setMap(snap);
+      const bool is_a = snap->occupiedVoxels() > 0;
+      for (std::size_t i = 0; i < states.size(); ++i)
+        if (checker.isFree(states[i]) != (is_a ? expect_a[i] : expect_b[i])) ++bad;
+      ++rounds;
+    }
+  });
+  std::weak_ptr<const hc::MapSnapshot> first = store.current();
+  for (int i = 0; i < 60; ++i) {
+    // A new snapshot is built off to the side (the expensive part) and swapped in.
+    store.publish(hc::MapSnapshot::create(i % 2 ? tree_a : tree_b));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  while (rounds.load() < 20) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  stop = true;
+  reader.join();
+  EXPECT_EQ(bad.load(), 0);
+  EXPECT_EQ(store.version(), 60u);
+  EXPECT_TRUE(first.expired());  // nobody holds the first snapshot any more
+}
+
+TEST(BadInput, ErrorsNameTheProblem) {
+  auto expect_error = [](auto&& f, const std::string& needle) {
+    try {
+      f();
+      ADD_FAILURE() << "no error, expected one mentioning '" << needle << "'";
+    } catch (const hc::CollisionError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  auto map = hc::MapSnapshot::create(std::make_shared<octomap::OcTree>(0.05));
+  expect_error([] { hc::MapSnapshot::create(nullptr); }, "null");
+  expect_error([&] { hc::WholeBodyChecker(nullptr, map); }, "robot model is null");
+  expect_error([&] { hc::WholeBodyChecker(robot(), nullptr); }, "map snapshot is null");
+  hc::CheckerOptions o;
+  o.preview_distance = -0.1;
+  expect_error([&] { hc::WholeBodyChecker(robot(), map, o); }, "preview_distance");
+  o.preview_distance = std::nan("");
+  expect_error([&] { hc::WholeBodyChecker(robot(), map, o); }, "preview_distance");
+  o = hc::CheckerOptions();
+  o.step_limits.max_forward = -1;
+  expect_error([&] { hc::WholeBodyChecker(robot(), map, o); }, "max_forward");
+  expect_error([] { hc::bodyPartFromName("foot"); }, "unknown body part 'foot'");
+  EXPECT_EQ(hc::bodyPartFromName("left_hand"), hc::BodyPart::LeftHand);
+  EXPECT_EQ(hc::toString(hc::BodyPart::RightHand), "right_hand");
+
+  hc::WholeBodyChecker c(robot(), map);
+  expect_error([&] { c.isFree({std::nan(""), 0, 0, 0.6, {}}); }, "non-finite");
+  expect_error([&] { c.isFree({0, 0, 0, 1.5, {}}); }, "waist height 1.5");
+  expect_error([&] { c.previewFires({0, 0, 0, 0.05, {}}, hc::BodyPart::Head); }, "waist height");
+  expect_error([&] { c.isFree({0, 0, 0, 0.6, {{30, 0.0}}}); }, "joint override (index 30");
+  expect_error([&] { c.isFree({0, 0, 0, 0.6, {{3, INFINITY}}}); }, "joint override");
+  expect_error([&] { c.firstCollidingLink(Eigen::Isometry3d::Identity(), hm::JointVector(3)); },
+               "3 entries");
+  hm::JointVector q = robot()->halfSitting();
+  q[0] = std::nan("");
+  expect_error([&] { c.firstCollidingLink(Eigen::Isometry3d::Identity(), q); }, "non-finite");
+  expect_error([&] { c.setMap(nullptr); }, "null");
+}
