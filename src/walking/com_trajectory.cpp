@@ -35,17 +35,52 @@ CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& mod
   std::vector<Eigen::Vector2d> ref(n + N);
   for (int i = 0; i < n + N; ++i) ref[i] = plan.zmpReferenceAtTick(std::min(i, K));
 
-  // CoM height per tick (the model's standing posture at the waist height; FK only when the
-  // waist moves), its second derivative, and the cart-table's effective height.
+  // CoM height per tick: the model's standing posture at the waist height. During a waist
+  // change, f(h) = comHeight(h) - h is interpolated through Chebyshev nodes (f is smooth, nearly
+  // linear in h) instead of one FK per tick; elsewhere one FK per distinct height.
   std::vector<double> waist(n), zc(n), zdd(n, 0.0), zd(n, 0.0);
   double last_h = std::nan(""), last_zc = 0.0;
-  for (int i = 0; i < n; ++i) {
-    waist[i] = plan.waistHeightAtTick(i);
-    if (waist[i] != last_h) {
-      last_h = waist[i];
-      last_zc = comHeight(model, last_h);
+  for (int i = 0; i < n; ++i) waist[i] = plan.waistHeightAtTick(i);
+  for (const Phase& ph : plan.phases) {
+    if (ph.tick_end <= ph.tick_begin && K > 0) continue;
+    const int end = ph.tick_end == K ? n : ph.tick_end;  // the last phase owns the last sample
+    if (!ph.waistChange()) {
+      for (int i = ph.tick_begin; i < end; ++i) {
+        if (waist[i] != last_h) {
+          last_h = waist[i];
+          last_zc = comHeight(model, last_h);
+        }
+        zc[i] = last_zc;
+      }
+      continue;
     }
-    zc[i] = last_zc;
+    constexpr int kNodes = 7;
+    const double mid = 0.5 * (ph.waist_begin + ph.waist_end);
+    const double half = 0.5 * (ph.waist_end - ph.waist_begin);
+    double node[kNodes], fval[kNodes], weight[kNodes];
+    for (int k = 0; k < kNodes; ++k) {
+      const double a = M_PI * (2 * k + 1) / (2 * kNodes);
+      node[k] = mid + half * std::cos(a);
+      fval[k] = comHeight(model, node[k]) - node[k];
+      weight[k] = (k % 2 ? -1.0 : 1.0) * std::sin(a);
+    }
+    for (int i = ph.tick_begin; i < end; ++i) {
+      const double h = waist[i];
+      double num = 0.0, den = 0.0, f = 0.0;
+      bool at_node = false;
+      for (int k = 0; k < kNodes && !at_node; ++k) {
+        if (h == node[k]) {
+          f = fval[k];
+          at_node = true;
+        } else {
+          const double w = weight[k] / (h - node[k]);
+          num += w * fval[k];
+          den += w;
+        }
+      }
+      zc[i] = h + (at_node ? f : num / den);
+    }
+    last_h = std::nan("");
   }
   for (int i = 1; i + 1 < n; ++i) {
     zd[i] = (zc[i + 1] - zc[i - 1]) / (2.0 * dt);
@@ -71,15 +106,22 @@ CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& mod
   Eigen::Vector3d x[2] = {Eigen::Vector3d(ref[0].x(), 0, 0), Eigen::Vector3d(ref[0].y(), 0, 0)};
   double sum_e[2] = {0.0, 0.0};
   const PreviewGains* gains = nullptr;
-  auto control = [&](const PreviewGains& G, int i, int axis, double S) {
-    double u = -G.Gi * S - G.Gx.dot(x[axis]);
+  // Preview term -sum_j Gp(j) p_ref(i + j) of both axes, and the full control law.
+  auto preview = [&](const PreviewGains& G, int i) {
+    Eigen::Vector2d acc(0.0, 0.0);
     const double* gp = G.Gp.data();
-    for (int j = 1; j <= N; ++j) u -= gp[j - 1] * ref[i + j][axis];
-    return u;
+    const Eigen::Vector2d* r = &ref[i + 1];
+    for (int j = 0; j < N; ++j) acc -= gp[j] * r[j];
+    return acc;
+  };
+  auto control = [&](const PreviewGains& G, const Eigen::Vector2d& pre, int axis, double S) {
+    return -G.Gi * S - G.Gx.dot(x[axis]) + pre[axis];
   };
   for (int i = 0; i < n; ++i) {
     const double z_eff = zc[i] * g / (g + zdd[i]);
     const PreviewGains& G = cache->get(z_eff);
+    const Eigen::Vector2d pre = preview(G, i);
+    const Eigen::Vector2d pre_old = gains && gains != &G ? preview(*gains, i) : pre;
     double u[2];
     for (int a = 0; a < 2; ++a) {
       const double p = x[a](0) - z_eff / g * x[a](2);
@@ -89,15 +131,15 @@ CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& mod
         // Start at rest: initialise the error integral so that the jerk is zero (the truncated
         // preview sum does not cancel Gx x exactly away from the origin).
         u[a] = 0.0;
-        sum_e[a] = control(G, i, a, 0.0) / G.Gi;
+        sum_e[a] = control(G, pre, a, 0.0) / G.Gi;
       } else if (gains != &G) {
         // Bumpless switch: keep the jerk of the old gains at this tick, re-initialise the
         // error integral so that the new gains continue from it.
-        u[a] = control(*gains, i, a, sum_e[a]);
+        u[a] = control(*gains, pre_old, a, sum_e[a]);
         sum_e[a] = 0.0;
-        sum_e[a] = -(u[a] - control(G, i, a, 0.0)) / G.Gi;
+        sum_e[a] = -(u[a] - control(G, pre, a, 0.0)) / G.Gi;
       } else {
-        u[a] = control(G, i, a, sum_e[a]);
+        u[a] = control(G, pre, a, sum_e[a]);
       }
     }
     gains = &G;

@@ -51,19 +51,33 @@ PreviewGains computePreviewGains(double zc, const WalkingConfig& config) {
   g.Qt.block<3, 3>(1, 1) = config.Qx * Eigen::Matrix3d::Identity();
   g.R = config.R;
 
-  // Fixed-point iteration of the Riccati recursion from P = Qt until it stops changing.
-  Eigen::Matrix4d P = g.Qt;
-  const int max_iterations = 200000;
+  // Structured doubling (SDA): H_k converges quadratically to the DARE solution, then the
+  // plain Riccati recursion polishes it until it stops changing.
+  Eigen::Matrix4d Ak = g.At, Gk = g.bt * g.bt.transpose() / g.R, Hk = g.Qt;
+  const Eigen::Matrix4d I = Eigen::Matrix4d::Identity();
   int it = 0;
-  for (; it < max_iterations; ++it) {
+  for (; it < 64; ++it) {
+    const Eigen::Matrix4d W = (I + Gk * Hk).inverse();
+    const Eigen::Matrix4d AW = Ak * W;
+    const Eigen::Matrix4d H_next = Hk + Ak.transpose() * Hk * W * Ak;
+    Gk = Gk + AW * Gk * Ak.transpose();
+    Ak = AW * Ak;
+    const double change = (H_next - Hk).norm();
+    Hk = 0.5 * (H_next + H_next.transpose());
+    if (change <= 1e-14 * Hk.norm()) break;
+  }
+  Eigen::Matrix4d P = Hk;
+  if (!P.allFinite()) P = g.Qt;  // fall back to the plain recursion from Qt
+  const int max_iterations = 200000;
+  for (int k = 0;; ++k, ++it) {
+    if (k == max_iterations)
+      throw WalkingError("preview control: the Riccati iteration did not converge for z_c = " +
+                         std::to_string(zc));
     const Eigen::Matrix4d next = riccati(P, g.At, g.bt, g.Qt, g.R);
     const double change = (next - P).norm();
     P = next;
     if (change <= 1e-13 * P.norm()) break;
   }
-  if (it == max_iterations)
-    throw WalkingError("preview control: the Riccati iteration did not converge for z_c = " +
-                       std::to_string(zc));
   g.P = P;
   g.riccati_iterations = it + 1;
 

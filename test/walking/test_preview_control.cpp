@@ -55,7 +55,7 @@ class PreviewTest : public ::testing::Test {
       EXPECT_NEAR((c.zmp_ref[i] - r.plan.zmpReferenceAtTick(static_cast<int>(i))).norm(), 0.0,
                   1e-12);
       // CoM height follows the waist height through the model.
-      EXPECT_NEAR(c.com[i].z(), comHeight(*model_, c.waist_height[i]), 1e-12);
+      EXPECT_NEAR(c.com[i].z(), comHeight(*model_, c.waist_height[i]), 1e-9);
       // Cart-table relation p = c - z/(g + z'') c''.
       const double zeff = c.com[i].z() * g / (g + c.com_acc[i].z());
       const Eigen::Vector2d p = c.com[i].head<2>() - zeff / g * c.com_acc[i].head<2>();
