@@ -6,4 +6,9 @@ humanoid_mldof_core_library(walking
     footsteps.cpp
     preview_control.cpp
     com_trajectory.cpp
-  LINK humanoid_mldof_model Eigen3::Eigen yaml-cpp)
+    leg_ik.cpp
+    swing_trajectory.cpp
+    pattern_generator.cpp
+    multibody_zmp.cpp
+    motion_check.cpp
+  LINK humanoid_mldof_model humanoid_mldof_collision Eigen3::Eigen yaml-cpp)

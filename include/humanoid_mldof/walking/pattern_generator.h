@@ -1,0 +1,123 @@
+// The 200 Hz walking pattern: footstep plan + preview-control CoM -> whole-body motion
+// (issue 5, Deliver 3-4).
+//
+// Per tick t_i = i * dt:
+//  - soles: the support sole stays where it landed; the swing sole follows swingFoot()
+//    (quintic in x, y, yaw, a smooth bump in z) over the single-support phase;
+//  - base_link orientation: yaw = the feet's mean yaw (roll = pitch = 0); height = the phase's
+//    waist height (CoMTrajectory::waist_height);
+//  - base_link x, y: chosen so that the WHOLE-BODY CoM (link masses of the URDF, legs by the IK
+//    below) equals the preview-control CoM: iterations base += J^-1 (com_ref - com(q)), J the
+//    CoM-to-base Jacobian with the soles fixed (computed once at the nominal stance), warm-started
+//    from the previous tick's base-CoM offset (com_iterations, default 2: residual ~1e-8 m);
+//  - legs: closed-form LegIk for both soles; the upper body holds half-sitting (or the joint
+//    overrides of a planned joint group, constant over the walk).
+// Cost per tick: the upper body's CoM contribution is constant in base_link and computed once;
+// per iteration only the leg links are composed from their KDL segments' joint origin, axis and
+// tip frame (no full FK, no allocation). Joint velocities are central differences of the joint
+// positions.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/walking/com_trajectory.h"
+#include "humanoid_mldof/walking/footsteps.h"
+#include "humanoid_mldof/walking/walk_command.h"
+#include "humanoid_mldof/walking/walking_config.h"
+
+namespace humanoid_mldof {
+namespace walking {
+
+/// One 5 ms tick of the motion, odom frame.
+struct WalkFrame {
+  double t = 0.0;  // [s]
+  Support support = Support::Double;
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  // base_link in odom
+  Eigen::Vector3d com{0, 0, 0};      // whole-body CoM of the generated posture (model masses)
+  Eigen::Vector3d com_ref{0, 0, 0};  // preview-control CoM it was made to match
+  Eigen::Vector2d zmp{0, 0};         // ZMP of the cart-table model
+  Eigen::Vector2d zmp_ref{0, 0};     // ZMP reference
+  Eigen::Isometry3d l_sole = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d r_sole = Eigen::Isometry3d::Identity();
+  SolePose left, right;  // the soles' ground projections (x, y, yaw)
+};
+
+struct WalkMotion {
+  double dt = 0.005;
+  std::vector<std::string> joint_names;  // RobotModel::jointNames() (URDF names), rows of q
+  std::vector<WalkFrame> frames;
+  Eigen::MatrixXd q;     // joint positions [rad], one column per frame
+  Eigen::MatrixXd qdot;  // joint velocities [rad/s], one column per frame
+  /// (frame, joint) samples outside the URDF limits (the IK never clips), and the first one.
+  int joint_limit_violations = 0;
+  std::string first_limit_violation;
+  /// max over frames of |com - com_ref| in x, y [m] (the base fixed-point residual).
+  double max_com_residual = 0.0;
+
+  std::size_t size() const { return frames.size(); }
+  double duration() const { return frames.empty() ? 0.0 : frames.back().t; }
+  model::JointVector jointPositions(std::size_t frame) const { return q.col(frame); }
+  model::JointVector jointVelocities(std::size_t frame) const { return qdot.col(frame); }
+  /// max over frames and joints of |qdot| / URDF velocity limit.
+  double maxJointVelocityRatio(const model::RobotModel& model) const;
+};
+
+struct PatternGeneratorOptions {
+  /// Planned joint-group positions (joint index in RobotModel::jointNames() order, [rad]) held
+  /// over the walk instead of half-sitting. Leg joints are rejected (the legs walk).
+  std::vector<std::pair<int, double>> joint_overrides;
+  int com_iterations = 2;  // base-position corrections per tick (>= 1)
+};
+
+/// Everything one walk produces.
+struct WalkResult {
+  FootstepPlan plan;
+  CoMTrajectory com;
+  WalkMotion motion;
+};
+
+class PatternGenerator {
+ public:
+  /// Throws WalkingError for a bad config or options (naming the field / joint).
+  PatternGenerator(model::RobotModelConstPtr model, const WalkingConfig& config,
+                   PatternGeneratorOptions options = {});
+  ~PatternGenerator();
+  PatternGenerator(const PatternGenerator&) = delete;
+  PatternGenerator& operator=(const PatternGenerator&) = delete;
+
+  /// Whole-body motion of a plan and its CoM trajectory (generateCoM(plan, ...)). Throws
+  /// WalkingError naming the tick when a sole is out of the leg's reach (the plan's checks make
+  /// that a bug, not an input error).
+  WalkMotion generate(const FootstepPlan& plan, const CoMTrajectory& com) const;
+
+  /// Commands -> planFootsteps -> generateCoM -> generate. Every command is validated before any
+  /// motion is produced (WalkingError naming the command index and the reason); an empty list
+  /// gives a one-frame standing motion. start_base: base_link on the ground in odom;
+  /// start_waist: its height above the soles [m].
+  WalkResult walk(const WalkCommands& commands, const SolePose& start_base,
+                  double start_waist) const;
+
+  const model::RobotModel& model() const { return *model_; }
+  const WalkingConfig& config() const { return config_; }
+  /// Joint positions of the upper body (half-sitting + overrides); legs are overwritten per tick.
+  const model::JointVector& nominalPosture() const { return nominal_; }
+
+ private:
+  struct Legs;  // per-leg IK and the leg links' KDL segments
+  model::RobotModelConstPtr model_;
+  WalkingConfig config_;
+  PatternGeneratorOptions options_;
+  model::JointVector nominal_;
+  std::unique_ptr<Legs> legs_;
+  std::unique_ptr<PreviewGainCache> gains_;  // reused across walk() calls (mutable cache)
+};
+
+}  // namespace walking
+}  // namespace humanoid_mldof

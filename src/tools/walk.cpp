@@ -1,0 +1,445 @@
+// walk: replay a plan (or a commands file) through the walking pattern generator, offline.
+//
+//   walk (--plan-json FILE | --commands FILE) [--scenario FILE] [--config walking.yaml]
+//        [--json] [--csv OUT.csv] [--png OUT.png]
+//
+// --plan-json reads what `plan --json` prints: "commands" ([{type: move, dx, dy, dtheta[rad]} |
+// {type: waist, dz}]) and "path"[0] (start x, y, theta[rad], z = waist height).
+// --commands reads a YAML (or JSON) file: either a list of commands or a map
+//   start: {x: 0, y: 0, theta_deg: 0, z: 0.649}   # optional; default: the scenario's start (or
+//                                                 # the origin) at the half-sitting waist height
+//   commands:
+//     - {type: move, dx: 0.5, dy: 0.0, dtheta_deg: 10}   # or dtheta: <rad>
+//     - {type: waist, dz: -0.1}
+// --scenario: the executed motion is collision-checked frame by frame against its map.
+// Plain C++ (no ROS master needed). Exit code 0 on success, 1 on any error (named on stderr).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
+
+#include "humanoid_mldof/collision/map_snapshot.h"
+#include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/viz/canvas.h"
+#include "humanoid_mldof/walking/motion_check.h"
+#include "humanoid_mldof/walking/multibody_zmp.h"
+#include "humanoid_mldof/walking/pattern_generator.h"
+#include "humanoid_mldof/walking/walking_config.h"
+#include "humanoid_mldof/walking/walking_error.h"
+#include "humanoid_mldof/world/scenario.h"
+
+namespace hm = humanoid_mldof;
+namespace hw = humanoid_mldof::walking;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+const char* kUsage =
+    "usage: walk (--plan-json FILE | --commands FILE) [--scenario FILE] [--config FILE]\n"
+    "            [--json] [--csv OUT.csv] [--png OUT.png]\n";
+
+struct Options {
+  std::string plan_json, commands, scenario, config, csv, png;
+  bool json = false;
+};
+
+Options parseArgs(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](std::string* dst) {
+      if (i + 1 >= argc) throw UsageError(a + " needs a value");
+      *dst = argv[++i];
+    };
+    if (a == "--plan-json") {
+      value(&o.plan_json);
+    } else if (a == "--commands") {
+      value(&o.commands);
+    } else if (a == "--scenario") {
+      value(&o.scenario);
+    } else if (a == "--config") {
+      value(&o.config);
+    } else if (a == "--csv") {
+      value(&o.csv);
+    } else if (a == "--png") {
+      value(&o.png);
+    } else if (a == "--json") {
+      o.json = true;
+    } else if (a == "-h" || a == "--help") {
+      std::cout << kUsage;
+      std::exit(0);
+    } else {
+      throw UsageError("unknown argument '" + a + "'");
+    }
+  }
+  if (o.plan_json.empty() == o.commands.empty())
+    throw UsageError("give exactly one of --plan-json FILE and --commands FILE");
+  return o;
+}
+
+struct Input {
+  hw::WalkCommands commands;
+  hw::SolePose start;
+  std::optional<double> start_waist;  // none: half-sitting
+  bool has_start = false;
+};
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+double jsonNumber(const json& j, const std::string& key, const std::string& where) {
+  if (!j.contains(key)) throw std::runtime_error(where + ": missing key '" + key + "'");
+  const json& v = j.at(key);
+  if (v.is_null()) return std::nan("");  // NaN is written as null; the generator rejects it
+  if (!v.is_number()) throw std::runtime_error(where + "." + key + ": expected a number");
+  return v.get<double>();
+}
+
+Input readPlanJson(const std::string& path) {
+  json j;
+  try {
+    j = json::parse(readFile(path));
+  } catch (const json::parse_error& e) {
+    throw std::runtime_error(path + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object())
+    throw std::runtime_error(path + ": expected the JSON object `plan --json` prints");
+  if (j.contains("solved") && j["solved"].is_boolean() && !j["solved"].get<bool>()) {
+    std::string why = j.contains("error") && j["error"].is_string() ? j["error"].get<std::string>()
+                                                                    : "no reason given";
+    throw std::runtime_error(path + ": the plan was not solved (" + why + ")");
+  }
+  Input in;
+  if (!j.contains("commands") || !j["commands"].is_array())
+    throw std::runtime_error(path + ": missing array 'commands'");
+  if (!j.contains("path") || !j["path"].is_array() || j["path"].empty())
+    throw std::runtime_error(path + ": missing non-empty array 'path' (path[0] is the start)");
+  const json& p0 = j["path"][0];
+  const std::string w0 = path + ": path[0]";
+  in.start = {jsonNumber(p0, "x", w0), jsonNumber(p0, "y", w0), jsonNumber(p0, "theta", w0)};
+  in.start_waist = jsonNumber(p0, "z", w0);
+  in.has_start = true;
+  for (std::size_t i = 0; i < j["commands"].size(); ++i) {
+    const json& c = j["commands"][i];
+    const std::string where = path + ": commands[" + std::to_string(i) + "]";
+    if (!c.is_object() || !c.contains("type") || !c["type"].is_string())
+      throw std::runtime_error(where + ": expected an object with a string 'type'");
+    const std::string type = c["type"];
+    if (type == "move") {
+      in.commands.push_back(hw::WalkCommand::move(
+          jsonNumber(c, "dx", where), jsonNumber(c, "dy", where), jsonNumber(c, "dtheta", where)));
+    } else if (type == "waist") {
+      in.commands.push_back(hw::WalkCommand::waist(jsonNumber(c, "dz", where)));
+    } else {
+      throw std::runtime_error(where + ": unknown type '" + type + "' (move or waist)");
+    }
+  }
+  return in;
+}
+
+double yamlNumber(const YAML::Node& n, const std::string& where) {
+  if (!n.IsScalar()) throw std::runtime_error(where + ": expected a number");
+  const std::string s = n.Scalar();
+  if (s == ".nan" || s == "nan" || s == "NaN") return std::nan("");
+  try {
+    return n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw std::runtime_error(where + ": expected a number, got '" + s + "'");
+  }
+}
+
+void rejectUnknown(const YAML::Node& map, const std::vector<std::string>& allowed,
+                   const std::string& where) {
+  for (const auto& kv : map) {
+    const std::string k = kv.first.as<std::string>();
+    bool ok = false;
+    for (const auto& a : allowed) ok = ok || a == k;
+    if (!ok) throw std::runtime_error(where + ": unknown key '" + k + "'");
+  }
+}
+
+Input readCommandsFile(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw std::runtime_error(path + ": cannot open file");
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": not valid YAML/JSON: " + e.what());
+  }
+  Input in;
+  YAML::Node list;
+  if (root.IsSequence()) {
+    list = root;
+  } else if (root.IsMap()) {
+    rejectUnknown(root, {"start", "commands"}, path);
+    if (!root["commands"] || !root["commands"].IsSequence())
+      throw std::runtime_error(path + ": missing list 'commands'");
+    list = root["commands"];
+    if (const YAML::Node s = root["start"]) {
+      const std::string w = path + ": start";
+      if (!s.IsMap()) throw std::runtime_error(w + ": expected a map {x, y, theta_deg, z}");
+      rejectUnknown(s, {"x", "y", "theta_deg", "z"}, w);
+      for (const char* k : {"x", "y", "theta_deg"})
+        if (!s[k]) throw std::runtime_error(w + ": missing key '" + k + "'");
+      in.start = {yamlNumber(s["x"], w + ".x"), yamlNumber(s["y"], w + ".y"),
+                  yamlNumber(s["theta_deg"], w + ".theta_deg") * kDeg};
+      if (s["z"]) in.start_waist = yamlNumber(s["z"], w + ".z");
+      in.has_start = true;
+    }
+  } else if (root.IsNull()) {
+    return in;  // an empty file: no commands
+  } else {
+    throw std::runtime_error(path + ": expected a list of commands or a map with 'commands'");
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node c = list[i];
+    const std::string where = path + ": commands[" + std::to_string(i) + "]";
+    if (!c.IsMap() || !c["type"]) throw std::runtime_error(where + ": expected a map with 'type'");
+    const std::string type = c["type"].as<std::string>();
+    if (type == "move") {
+      rejectUnknown(c, {"type", "dx", "dy", "dtheta", "dtheta_deg"}, where);
+      if (c["dtheta"] && c["dtheta_deg"])
+        throw std::runtime_error(where + ": give dtheta [rad] or dtheta_deg, not both");
+      const double dx = c["dx"] ? yamlNumber(c["dx"], where + ".dx") : 0.0;
+      const double dy = c["dy"] ? yamlNumber(c["dy"], where + ".dy") : 0.0;
+      const double dth = c["dtheta"] ? yamlNumber(c["dtheta"], where + ".dtheta")
+                         : c["dtheta_deg"]
+                             ? yamlNumber(c["dtheta_deg"], where + ".dtheta_deg") * kDeg
+                             : 0.0;
+      in.commands.push_back(hw::WalkCommand::move(dx, dy, dth));
+    } else if (type == "waist") {
+      rejectUnknown(c, {"type", "dz"}, where);
+      if (!c["dz"]) throw std::runtime_error(where + ": missing key 'dz'");
+      in.commands.push_back(hw::WalkCommand::waist(yamlNumber(c["dz"], where + ".dz")));
+    } else {
+      throw std::runtime_error(where + ": unknown type '" + type + "' (move or waist)");
+    }
+  }
+  return in;
+}
+
+// start * commands, composed directly (independent of the footstep planner).
+hw::SolePose composeCommands(const hw::SolePose& start, const hw::WalkCommands& cmds) {
+  Eigen::Isometry2d t = Eigen::Translation2d(start.x, start.y) * Eigen::Rotation2Dd(start.yaw);
+  for (const auto& c : cmds)
+    if (c.type == hw::WalkCommand::Type::Move)
+      t = t * (Eigen::Translation2d(c.dx, c.dy) * Eigen::Rotation2Dd(c.dtheta));
+  return {t.translation().x(), t.translation().y(), Eigen::Rotation2Dd(t.linear()).angle()};
+}
+
+void writeCsv(const std::string& path, const hw::WalkMotion& mo) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error(path + ": cannot write the CSV file");
+  std::fputs(
+      "t,base_x,base_y,base_z,base_yaw,com_x,com_y,com_z,zmp_x,zmp_y,zmp_ref_x,zmp_ref_y,support,"
+      "l_sole_x,l_sole_y,l_sole_yaw,r_sole_x,r_sole_y,r_sole_yaw",
+      f);
+  for (const auto& n : mo.joint_names) std::fprintf(f, ",%s", n.c_str());
+  std::fputc('\n', f);
+  for (std::size_t k = 0; k < mo.size(); ++k) {
+    const auto& fr = mo.frames[k];
+    const Eigen::Vector3d b = fr.base.translation();
+    const double yaw = std::atan2(fr.base.linear()(1, 0), fr.base.linear()(0, 0));
+    std::fprintf(f, "%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%c", fr.t, b.x(),
+                 b.y(), b.z(), yaw, fr.com.x(), fr.com.y(), fr.com.z(), fr.zmp.x(), fr.zmp.y(),
+                 fr.zmp_ref.x(), fr.zmp_ref.y(), hw::supportLetter(fr.support));
+    std::fprintf(f, ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", fr.left.x, fr.left.y, fr.left.yaw, fr.right.x,
+                 fr.right.y, fr.right.yaw);
+    for (Eigen::Index j = 0; j < mo.q.rows(); ++j) std::fprintf(f, ",%.6f", mo.q(j, k));
+    std::fputc('\n', f);
+  }
+  if (std::fclose(f) != 0) throw std::runtime_error(path + ": error writing the CSV file");
+}
+
+void writePng(const std::string& path, const hw::WalkResult& r,
+              const std::vector<Eigen::Vector2d>& mb_zmp, const hm::model::RobotModel& m) {
+  namespace viz = hm::viz;
+  const hw::WalkMotion& mo = r.motion;
+  viz::Canvas canvas(1400, 1000);
+  canvas.setTitle("walk: CoM, ZMP and support polygons");
+  viz::Panel& top = canvas.addPanel(0.0, 0.0, 0.55, 1.0);
+  viz::Panel& px = canvas.addPanel(0.55, 0.0, 0.45, 0.5);
+  viz::Panel& py = canvas.addPanel(0.55, 0.5, 0.45, 0.5);
+  top.setTitle("from above (odom)");
+  top.setXLabel("x [m]");
+  top.setYLabel("y [m]");
+  top.setEqualAspect();
+  const auto& g = m.legGeometry(hm::model::Side::Left);
+  const viz::Point2 sole(g.sole_length, g.sole_width);
+  // Every sole placement: the start feet and each landing.
+  auto drawSole = [&](const hw::SolePose& p, viz::Color c) {
+    top.rotatedRect({p.x, p.y}, sole, p.yaw, c.withAlpha(0.15), c, 1.0);
+  };
+  drawSole(r.plan.start_left, viz::Color::blue());
+  drawSole(r.plan.start_right, viz::Color::red());
+  for (const auto& s : r.plan.footsteps)
+    drawSole(s.to, s.swing == hm::model::Side::Left ? viz::Color::blue() : viz::Color::red());
+  viz::Points2 com, zmp_ref, zmp_cart, zmp_mb;
+  for (std::size_t k = 0; k < mo.size(); ++k) {
+    com.emplace_back(mo.frames[k].com.x(), mo.frames[k].com.y());
+    zmp_ref.emplace_back(mo.frames[k].zmp_ref);
+    zmp_cart.emplace_back(mo.frames[k].zmp);
+    zmp_mb.emplace_back(mb_zmp[k]);
+  }
+  const viz::Color c_com = viz::Color::black(), c_ref = viz::Color::green(),
+                   c_cart = viz::Color::orange(), c_mb = viz::palette(4);
+  top.polyline(zmp_ref, c_ref, 1.5);
+  top.polyline(zmp_mb, c_mb, 1.0);
+  top.polyline(zmp_cart, c_cart, 1.0);
+  top.polyline(com, c_com, 2.0);
+  top.legend("CoM", c_com, viz::Marker::Line);
+  top.legend("ZMP reference", c_ref, viz::Marker::Line);
+  top.legend("ZMP cart-table", c_cart, viz::Marker::Line);
+  top.legend("ZMP multibody", c_mb, viz::Marker::Line);
+  top.legend("left sole", viz::Color::blue());
+  top.legend("right sole", viz::Color::red());
+
+  for (int axis = 0; axis < 2; ++axis) {
+    viz::Panel& p = axis == 0 ? px : py;
+    p.setTitle(axis == 0 ? "x against time" : "y against time");
+    p.setXLabel("t [s]");
+    p.setYLabel(axis == 0 ? "x [m]" : "y [m]");
+    viz::Points2 a, b, c, d;
+    for (std::size_t k = 0; k < mo.size(); ++k) {
+      const double t = mo.frames[k].t;
+      a.emplace_back(t, mo.frames[k].com[axis]);
+      b.emplace_back(t, mo.frames[k].zmp_ref[axis]);
+      c.emplace_back(t, mo.frames[k].zmp[axis]);
+      d.emplace_back(t, mb_zmp[k][axis]);
+    }
+    p.polyline(b, c_ref, 1.5);
+    p.polyline(d, c_mb, 1.0);
+    p.polyline(c, c_cart, 1.0);
+    p.polyline(a, c_com, 2.0);
+    p.legend("CoM", c_com, viz::Marker::Line);
+    p.legend("ZMP ref", c_ref, viz::Marker::Line);
+    p.legend("ZMP cart", c_cart, viz::Marker::Line);
+    p.legend("ZMP multibody", c_mb, viz::Marker::Line);
+  }
+  canvas.save(path);
+}
+
+int run(int argc, char** argv) {
+  const Options opt = parseArgs(argc, argv);
+  const auto robot = hm::model::RobotModel::loadDefault();
+  const hw::WalkingConfig config = opt.config.empty()
+                                       ? hw::WalkingConfig::load(hw::WalkingConfig::defaultPath())
+                                       : hw::WalkingConfig::load(opt.config);
+  Input in = opt.plan_json.empty() ? readCommandsFile(opt.commands) : readPlanJson(opt.plan_json);
+
+  std::optional<hm::world::Scenario> scenario;
+  if (!opt.scenario.empty()) scenario = hm::world::loadScenario(opt.scenario);
+  if (!in.has_start && scenario) {
+    in.start = {scenario->start.x, scenario->start.y, scenario->start.theta};
+  }
+  const double waist = in.start_waist ? *in.start_waist : robot->halfSittingWaistHeight();
+
+  const hw::PatternGenerator generator(robot, config);
+  const auto t0 = std::chrono::steady_clock::now();
+  const hw::WalkResult r = generator.walk(in.commands, in.start, waist);
+  const double gen_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const hw::WalkMotion& mo = r.motion;
+
+  // Multibody ZMP against the support polygon of each tick.
+  const std::vector<Eigen::Vector2d> mb = hw::multibodyZmp(*robot, mo);
+  double min_margin = std::numeric_limits<double>::infinity();
+  double min_margin_t = 0.0;
+  for (std::size_t k = 0; k < mo.size(); ++k) {
+    const auto& f = mo.frames[k];
+    const double d = hw::supportPolygon(f.support, f.l_sole, f.r_sole, *robot).signedMargin(mb[k]);
+    if (d < min_margin) {
+      min_margin = d;
+      min_margin_t = f.t;
+    }
+  }
+  const hw::SolePose goal = composeCommands(in.start, in.commands);
+  const hw::SolePose fin = hw::midPose(mo.frames.back().left, mo.frames.back().right);
+  const double pose_err = std::hypot(fin.x - goal.x, fin.y - goal.y);
+  const double yaw_err = std::fabs(hw::wrapAngle(fin.yaw - goal.yaw));
+
+  std::optional<hw::MotionCollision> hit;
+  if (scenario) {
+    auto tree = hm::world::buildOctree(*scenario);
+    hm::collision::WholeBodyChecker checker(robot, hm::collision::MapSnapshot::create(tree));
+    hit = hw::checkMotion(checker, mo);
+  }
+
+  if (!opt.csv.empty()) writeCsv(opt.csv, mo);
+  if (!opt.png.empty()) writePng(opt.png, r, mb, *robot);
+
+  const double vel_ratio = mo.maxJointVelocityRatio(*robot);
+  const double zmp_err = r.com.maxZmpTrackingError();
+  if (opt.json) {
+    json j;
+    j["frames"] = mo.size();
+    j["duration_s"] = mo.duration();
+    j["generation_time_s"] = gen_time;
+    j["steps"] = r.plan.footsteps.size();
+    j["max_zmp_tracking_error_m"] = zmp_err;
+    j["min_zmp_support_margin_m"] = min_margin;
+    j["joint_limit_violations"] = mo.joint_limit_violations;
+    j["max_joint_velocity_ratio"] = vel_ratio;
+    j["final_pose_error_m"] = pose_err;
+    j["final_yaw_error_rad"] = yaw_err;
+    j["collision"] = hit ? json{{"time_s", hit->time_s}, {"link", hit->link}} : json(nullptr);
+    std::cout << j.dump() << std::endl;
+  } else {
+    std::printf("frames                    %zu (dt %.3f s)\n", mo.size(), mo.dt);
+    std::printf("duration                  %.3f s\n", mo.duration());
+    std::printf("generation time           %.2f ms (%.0fx real time)\n", gen_time * 1e3,
+                gen_time > 0 ? mo.duration() / gen_time : 0.0);
+    std::printf("steps                     %zu\n", r.plan.footsteps.size());
+    std::printf("max ZMP tracking error    %.4f m (cart-table vs reference)\n", zmp_err);
+    std::printf("min ZMP support margin    %.4f m (multibody, at t = %.3f s)\n", min_margin,
+                min_margin_t);
+    std::printf("joint limit violations    %d%s%s\n", mo.joint_limit_violations,
+                mo.joint_limit_violations ? ", first: " : "", mo.first_limit_violation.c_str());
+    std::printf("max joint velocity ratio  %.3f (of the URDF limit)\n", vel_ratio);
+    std::printf("final pose error          %.4f m, %.4f rad\n", pose_err, yaw_err);
+    if (!scenario)
+      std::printf("collision                 not checked (no --scenario)\n");
+    else if (hit)
+      std::printf("collision                 at t = %.3f s, link %s\n", hit->time_s,
+                  hit->link.c_str());
+    else
+      std::printf("collision                 none\n");
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const UsageError& e) {
+    std::cerr << "walk: " << e.what() << "\n" << kUsage;
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "walk: " << e.what() << "\n";
+    return 1;
+  }
+}
