@@ -25,7 +25,7 @@ reach_margin: 0.02             # hip-ankle distance <= thigh + shank - margin (d
 
 # --- swing foot, waist ------------------------------------------------------------------------
 swing_height: 0.05             # swing-foot apex [m]
-waist_change_speed: 0.05       # peak speed of a waist-height change (quintic profile) [m/s]
+waist_change_speed: 0.1        # peak speed of a waist-height change (quintic profile) [m/s]
 min_waist_change_time: 0.5     # shortest waist-height change [s]
 
 # --- ZMP preview control (Kajita 2003), cart-table model per axis ----------------------------

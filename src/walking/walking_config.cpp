@@ -70,10 +70,11 @@ void WalkingConfig::validate(const std::string& source) const {
   positive("max_forward", max_forward);
   nonneg("max_backward", max_backward);
   nonneg("max_lateral", max_lateral);
-  positive("max_turn", max_turn);
-  if (max_turn >= M_PI / 2) fail("max_turn", "must be below 90 deg");
-  nonneg("max_turn_inward", max_turn_inward);
-  if (max_turn_inward >= M_PI / 2) fail("max_turn_inward", "must be below 90 deg");
+  positive("max_turn (YAML max_turn_deg)", max_turn);
+  if (max_turn >= M_PI / 2) fail("max_turn (YAML max_turn_deg)", "must be below 90 deg");
+  nonneg("max_turn_inward (YAML max_turn_inward_deg)", max_turn_inward);
+  if (max_turn_inward >= M_PI / 2)
+    fail("max_turn_inward (YAML max_turn_inward_deg)", "must be below 90 deg");
   positive("min_foot_separation", min_foot_separation);
   nonneg("sole_clearance", sole_clearance);
   nonneg("reach_margin", reach_margin);

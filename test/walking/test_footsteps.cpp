@@ -394,6 +394,9 @@ TEST_F(FootstepsTest, ConfigLoadsAndRejectsBadValues) {
   EXPECT_NE(msg("step_period: 0.8123").find("whole number of dt"), std::string::npos);
   EXPECT_NE(msg("double_support_ratio: 1.5").find("double_support_ratio"), std::string::npos);
   EXPECT_NE(msg("R: fast").find("R must be a number"), std::string::npos);
+  EXPECT_NE(msg("max_turn_deg: -5").find("max_turn_deg"), std::string::npos);
+  EXPECT_NE(msg("preview_time: .nan").find("preview_time must be a finite number"),
+            std::string::npos);
   EXPECT_NE(msg("[1, 2]").find("mapping"), std::string::npos);
   EXPECT_NE(msg("a: [").find("not valid YAML"), std::string::npos);
   try {
@@ -402,4 +405,28 @@ TEST_F(FootstepsTest, ConfigLoadsAndRejectsBadValues) {
   } catch (const WalkingError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/walking.yaml"), std::string::npos);
   }
+}
+
+TEST_F(FootstepsTest, PaperInputSetSequence) {
+  // Table I's inputs, (0.05, 0, 0), (0, +-0.05, 0), (0, 0, +-10 deg) and waist +-0.05 m, as a
+  // planner emits them (equal consecutive inputs merged).
+  const double d10 = 10.0 * M_PI / 180.0;
+  const WalkCommands cmds = {WalkCommand::move(0.5, 0, 0),   WalkCommand::move(0, 0.05, 0),
+                             WalkCommand::move(0.3, 0, 0),   WalkCommand::move(0, 0, d10),
+                             WalkCommand::move(0.05, 0, 0),  WalkCommand::move(0, -0.05, 0),
+                             WalkCommand::move(0, 0, -d10),  WalkCommand::waist(-0.05),
+                             WalkCommand::waist(-0.15),      WalkCommand::move(0.6, 0, 0),
+                             WalkCommand::waist(0.2),        WalkCommand::move(0, 0, -2 * d10),
+                             WalkCommand::move(0.5, 0.05, 0)};
+  const SolePose start{-3.0, 0.5, 0.0};
+  const FootstepPlan p = plan(cmds, start);
+  checkInvariants(p);
+  SolePose expect = start;
+  for (const WalkCommand& c : cmds)
+    if (c.type == WalkCommand::Type::Move) expect = expect.compose({c.dx, c.dy, c.dtheta});
+  expectPoseNear(p.final_base, expect, 1e-12);
+  EXPECT_NEAR(p.final_waist, p.start_waist, 1e-12);
+  int changes = 0;
+  for (const Phase& ph : p.phases) changes += ph.waistChange();
+  EXPECT_EQ(changes, 3);
 }

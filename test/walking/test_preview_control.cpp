@@ -179,6 +179,16 @@ TEST_F(PreviewTest, StopChangeHeightContinue) {
   EXPECT_NEAR(r.com.com.back().z(), comHeight(*model_, h0 - 0.05), 1e-12);
 }
 
+TEST_F(PreviewTest, PaperInputSetSequence) {
+  const double d10 = 10.0 * M_PI / 180.0;
+  checkWalk(
+      run({WalkCommand::move(0.5, 0, 0), WalkCommand::move(0, 0.05, 0),
+           WalkCommand::move(0, 0, d10), WalkCommand::move(0.05, 0, 0),
+           WalkCommand::move(0, -0.05, 0), WalkCommand::waist(-0.2), WalkCommand::move(0.6, 0, 0),
+           WalkCommand::waist(0.2), WalkCommand::move(0, 0, -d10), WalkCommand::move(0.3, 0, 0)}),
+      "paper input-set sequence");
+}
+
 TEST_F(PreviewTest, LongerPreviewTracksBetter) {
   WalkingConfig short_cfg = kCfg;
   short_cfg.preview_time = 0.8;

@@ -36,7 +36,7 @@ struct WalkingConfig {
 
   // --- swing foot, waist -----------------------------------------------------------------
   double swing_height = 0.05;          // swing-foot apex above the ground [m]
-  double waist_change_speed = 0.05;    // peak speed of a waist-height change [m/s]
+  double waist_change_speed = 0.1;     // peak speed of a waist-height change [m/s]
   double min_waist_change_time = 0.5;  // shortest waist-height change [s]
 
   // --- preview control (Kajita 2003) --------------------------------------------------------
