@@ -20,3 +20,4 @@ humanoid_mldof_gtest(test_pattern_generator walking/test_pattern_generator.cpp L
 humanoid_mldof_gtest(test_preview_control walking/test_preview_control.cpp LINK humanoid_mldof_walking)
 humanoid_mldof_gtest(test_planning planning/test_planning.cpp LINK humanoid_mldof_planning)
 humanoid_mldof_gtest(test_collision collision/test_collision.cpp LINK humanoid_mldof_collision humanoid_mldof_world)
+humanoid_mldof_gtest(test_step_envelope collision/test_step_envelope.cpp LINK humanoid_mldof_collision humanoid_mldof_walking)

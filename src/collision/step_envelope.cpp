@@ -4,10 +4,7 @@
 #include <mutex>
 #include <sstream>
 
-#include <kdl/chain.hpp>
-#include <kdl/chainfksolverpos_recursive.hpp>
-#include <kdl/chainiksolverpos_lma.hpp>
-#include <kdl/tree.hpp>
+#include <Eigen/Geometry>
 
 #include "humanoid_mldof/collision/collision_error.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
@@ -44,17 +41,65 @@ void grow(EnvelopeBox* b, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) 
 
 }  // namespace
 
-// KDL chains base_link → sole with the LMA solver, one per leg.
+// Closed-form 6-DOF leg IK (Kajita's textbook: knee by the law of cosines, ankle pitch/roll,
+// then hip yaw/roll/pitch from the rotation matrix) for this URDF's leg (hip axes z-x-y meeting
+// at LegGeometry::hip, knee and ankle pitch y, ankle roll x). The walking module has its own
+// solver but depends on this library, so the envelope carries this small copy; every solution
+// is verified against the model's KDL forward kinematics before it is used.
 struct StepEnvelope::Ik {
-  struct Leg {
-    KDL::Chain chain;
-    std::unique_ptr<KDL::ChainIkSolverPos_LMA> ik;
-    std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk;
-    std::vector<int> joint;  // chain joint → model joint index
-  };
-  std::array<Leg, 2> legs;
-  std::mutex mutex;  // the KDL solvers keep internal state
+  std::array<int, 2> sole_link{-1, -1};
 };
+
+namespace {
+Eigen::Matrix3d rotX(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).matrix(); }
+Eigen::Matrix3d rotY(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).matrix(); }
+Eigen::Matrix3d rotZ(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).matrix(); }
+}  // namespace
+
+bool StepEnvelope::solveLeg(model::Side side, const model::JointVector& standing,
+                            double waist_height, double x, double y, double yaw, double lift,
+                            model::JointVector* q, model::LinkPoses* poses) const {
+  const model::LegGeometry& g = robot_->legGeometry(side);
+  const double a = g.thigh, b = g.shank;
+  const Eigen::Matrix3d R = rotZ(yaw);
+  const Eigen::Vector3d sole(x, y, lift - waist_height);
+  const Eigen::Vector3d ankle = sole + R * Eigen::Vector3d(0, 0, g.ankle_height);
+  const Eigen::Vector3d r = R.transpose() * (g.hip - ankle);
+  const double c = r.norm();
+  const double c_knee = (c * c - a * a - b * b) / (2.0 * a * b);
+  if (!(c_knee > -1.0 && c_knee < 1.0)) return false;
+  const double knee = std::acos(c_knee);
+  const double ankle_sub = std::asin(std::min(1.0, (a / c) * std::sin(M_PI - knee)));
+  double ankle_roll = std::atan2(r.y(), r.z());
+  if (ankle_roll > M_PI / 2) ankle_roll -= M_PI;
+  if (ankle_roll < -M_PI / 2) ankle_roll += M_PI;
+  const double sign_z = r.z() >= 0.0 ? 1.0 : -1.0;
+  const double ankle_pitch = -std::atan2(r.x(), sign_z * std::hypot(r.y(), r.z())) - ankle_sub;
+  const Eigen::Matrix3d rot = R * rotX(-ankle_roll) * rotY(-ankle_pitch - knee);
+  const double hip_yaw = std::atan2(-rot(0, 1), rot(1, 1));
+  const double cz = std::cos(hip_yaw), sz = std::sin(hip_yaw);
+  const double hip_roll = std::atan2(rot(2, 1), -rot(0, 1) * sz + rot(1, 1) * cz);
+  const double hip_pitch = std::atan2(-rot(2, 0), rot(2, 2));
+  const std::array<double, 6> v{hip_yaw, hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll};
+  const std::array<int, 6> j = robot_->legJoints(side);
+  *q = standing;
+  for (int i = 0; i < 6; ++i) {
+    const model::JointInfo& info = robot_->joints()[j[i]];
+    // Postures beyond the joint limits never occur in a generated step.
+    if (v[i] < info.lower - 1e-9 || v[i] > info.upper + 1e-9) return false;
+    (*q)[j[i]] = v[i];
+  }
+  *poses = robot_->forwardKinematics(*q);
+  const Eigen::Isometry3d& got = (*poses)[ik_->sole_link[static_cast<int>(side)]];
+  return (got.translation() - sole).norm() < 1e-6 && (got.linear() - R).norm() < 1e-6;
+}
+
+bool StepEnvelope::legPosture(model::Side side, double waist_height, double x, double y, double yaw,
+                              double lift, model::JointVector* q) const {
+  model::LinkPoses poses;
+  return solveLeg(side, robot_->standingPosture(waist_height), waist_height, x, y, yaw, lift, q,
+                  &poses);
+}
 
 StepEnvelope::StepEnvelope(model::RobotModelConstPtr robot, const StepLimits& limits)
     : robot_(std::move(robot)), limits_(limits), ik_(std::make_shared<Ik>()) {
@@ -68,26 +113,14 @@ StepEnvelope::StepEnvelope(model::RobotModelConstPtr robot, const StepLimits& li
     const int root = robot_->linkIndex(robot_->joints()[hip_yaw].child_link);
     if (root < 0) throw CollisionError("StepEnvelope: hip yaw link not found in the model");
     leg_side[root] = static_cast<int>(side);
+    const char* sole = side == model::Side::Left ? "l_sole" : "r_sole";
+    ik_->sole_link[static_cast<int>(side)] = robot_->linkIndex(sole);
+    if (ik_->sole_link[static_cast<int>(side)] < 0)
+      throw CollisionError(std::string("StepEnvelope: the model has no link ") + sole);
   }
   for (std::size_t i = 0; i < links.size(); ++i) {
     if (leg_side[i] < 0 && links[i].parent >= 0) leg_side[i] = leg_side[links[i].parent];
     leg_link_[i] = leg_side[i] >= 0;
-  }
-
-  for (model::Side side : {model::Side::Right, model::Side::Left}) {
-    Ik::Leg& leg = ik_->legs[static_cast<int>(side)];
-    const std::string sole = side == model::Side::Left ? "l_sole" : "r_sole";
-    if (!robot_->kdlTree().getChain("base_link", sole, leg.chain))
-      throw CollisionError("StepEnvelope: no KDL chain base_link → " + sole);
-    for (unsigned s = 0; s < leg.chain.getNrOfSegments(); ++s) {
-      const KDL::Joint& j = leg.chain.getSegment(s).getJoint();
-      if (j.getType() == KDL::Joint::None) continue;
-      const int idx = robot_->jointIndex(j.getName());
-      if (idx < 0) throw CollisionError("StepEnvelope: unknown chain joint " + j.getName());
-      leg.joint.push_back(idx);
-    }
-    leg.ik = std::make_unique<KDL::ChainIkSolverPos_LMA>(leg.chain, 1e-10, 200);
-    leg.fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(leg.chain);
   }
 
   // Waist-height grid.
@@ -107,16 +140,17 @@ StepEnvelope::StepEnvelope(model::RobotModelConstPtr robot, const StepLimits& li
   const double t = limits_.max_turn;
   constexpr int kNx = 5, kNy = 3;
 
-  for (std::size_t g = 0; g < grid_.size(); ++g) {
-    const double z = z0_ + dz_ * g;
+  for (std::size_t gi = 0; gi < grid_.size(); ++gi) {
+    const double z = z0_ + dz_ * gi;
+    const model::JointVector standing = robot_->standingPosture(z);
     for (model::Side side : {model::Side::Right, model::Side::Left}) {
       const int si = static_cast<int>(side);
       const double sgn = side == model::Side::Left ? 1.0 : -1.0;
+      const Eigen::Vector3d hip = robot_->legGeometry(side).hip;
       EnvelopeBox box;
       box.min = Eigen::Vector3d::Constant(1e9);
       box.max = Eigen::Vector3d::Constant(-1e9);
-      auto add_posture = [&](const model::JointVector& q) {
-        const model::LinkPoses poses = robot_->forwardKinematics(q);
+      auto add_posture = [&](const model::LinkPoses& poses) {
         for (const model::CollisionShape& cs : shapes) {
           if (leg_side[cs.link] != si) continue;
           PlacedShape ps;
@@ -132,7 +166,9 @@ StepEnvelope::StepEnvelope(model::RobotModelConstPtr robot, const StepLimits& li
           grow(&box, lo, hi);
         }
       };
-      add_posture(robot_->standingPosture(z));
+      add_posture(robot_->forwardKinematics(standing));
+      model::JointVector q;
+      model::LinkPoses poses;
       for (int ix = 0; ix < kNx; ++ix)
         for (int iy = 0; iy < kNy; ++iy)
           for (double yaw : {-t, 0.0, t})
@@ -141,41 +177,35 @@ StepEnvelope::StepEnvelope(model::RobotModelConstPtr robot, const StepLimits& li
                 const double x = x_lo + (x_hi - x_lo) * ix / (kNx - 1);
                 const double y = sgn * (y_in + (y_out - y_in) * iy / (kNy - 1));
                 const double c = std::cos(psi), s = std::sin(psi);
-                model::JointVector q;
-                if (legPosture(side, z, c * x - s * y, s * x + c * y, yaw + psi, lift, &q))
-                  add_posture(q);
+                const Eigen::Vector4d target(c * x - s * y, s * x + c * y, yaw + psi, lift);
+                if (solveLeg(side, standing, z, target[0], target[1], target[2], target[3], &q,
+                             &poses)) {
+                  add_posture(poses);
+                  continue;
+                }
+                // Out of reach: the farthest reachable pose on the way from the foot under the
+                // hip, so the reachable part of the step set is still covered.
+                const Eigen::Vector4d home(hip.x(), hip.y(), 0.0, 0.0);
+                double ok = 0.0, bad = 1.0;
+                model::LinkPoses best;
+                for (int it = 0; it < 10; ++it) {
+                  const double mid = 0.5 * (ok + bad);
+                  const Eigen::Vector4d p = home + mid * (target - home);
+                  if (solveLeg(side, standing, z, p[0], p[1], p[2], p[3], &q, &poses)) {
+                    ok = mid;
+                    best = poses;
+                  } else {
+                    bad = mid;
+                  }
+                }
+                if (!best.empty()) add_posture(best);
               }
       box.min -= Eigen::Vector3d::Constant(limits_.margin);
       box.max += Eigen::Vector3d::Constant(limits_.margin);
       box.min.z() = std::max(box.min.z(), kSoleClearance);
-      grid_[g][si] = box;
+      grid_[gi][si] = box;
     }
   }
-}
-
-bool StepEnvelope::legPosture(model::Side side, double waist_height, double x, double y, double yaw,
-                              double lift, model::JointVector* q) const {
-  *q = robot_->standingPosture(waist_height);
-  Ik::Leg& leg = ik_->legs[static_cast<int>(side)];
-  const unsigned n = leg.chain.getNrOfJoints();
-  KDL::JntArray init(n), out(n);
-  for (unsigned i = 0; i < n; ++i) init(i) = (*q)[leg.joint[i]];
-  const KDL::Frame goal(KDL::Rotation::RotZ(yaw), KDL::Vector(x, y, lift - waist_height));
-  KDL::Frame reached;
-  {
-    std::lock_guard<std::mutex> lock(ik_->mutex);
-    leg.ik->CartToJnt(init, goal, out);
-    leg.fk->JntToCart(out, reached);
-  }
-  const KDL::Twist err = KDL::diff(reached, goal);
-  if (err.vel.Norm() > 1e-3 || err.rot.Norm() > 1e-3) return false;
-  for (unsigned i = 0; i < n; ++i) (*q)[leg.joint[i]] = out(i);
-  // Postures beyond the joint limits never occur in a generated step.
-  for (unsigned i = 0; i < n; ++i) {
-    const model::JointInfo& j = robot_->joints()[leg.joint[i]];
-    if (out(i) < j.lower - 1e-9 || out(i) > j.upper + 1e-9) return false;
-  }
-  return true;
 }
 
 std::array<EnvelopeBox, 2> StepEnvelope::boxes(double z) const {

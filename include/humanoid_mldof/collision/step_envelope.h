@@ -13,8 +13,9 @@
 // (half stance = the hip's lateral offset; sway = how far base_link strays from the feet's
 // midpoint while the CoM swings), grown by `margin` on every side. The sole box's bottom is
 // clipped to z = +1e-6 so the floor (which the maps do not contain) is never touched.
-// The boxes are computed once per robot, limits and waist height grid (leg IK by KDL's LMA
-// solver at the corners and mid-points of the step set), and for a z between two grid heights
+// The boxes are computed once per robot, limits and waist height grid (closed-form leg IK at
+// the corners and mid-points of the step set; an unreachable sample is replaced by the farthest
+// reachable pose towards it from the foot under the hip), and for a z between two grid heights
 // the union of both boxes is used. test_collision checks that leg postures sampled anywhere in
 // the step set (and the frames of generated steps) stay inside.
 #pragma once
@@ -69,9 +70,9 @@ class StepEnvelope {
   double minWaist() const { return z0_; }
   double maxWaist() const { return z0_ + dz_ * (grid_.size() - 1); }
 
-  /// Leg posture for a sole pose in B (x, y, yaw, lift) at waist z, by KDL LMA IK seeded with the
-  /// standing posture. Returns false if the pose is unreachable (residual > 1 mm). Used by the
-  /// precomputation and the tests.
+  /// Leg posture (the standing posture with this leg's 6 joints solved) for a sole pose in B
+  /// (x, y, yaw, lift; sole level) at waist z, by closed-form leg IK verified with the model's
+  /// FK. Returns false if the pose is out of reach or beyond the joint limits.
   bool legPosture(model::Side side, double waist_height, double x, double y, double yaw,
                   double lift, model::JointVector* q) const;
 
@@ -81,6 +82,9 @@ class StepEnvelope {
   std::vector<bool> leg_link_;
   double z0_ = 0.0, dz_ = 0.0;
   std::vector<std::array<EnvelopeBox, 2>> grid_;
+  bool solveLeg(model::Side side, const model::JointVector& standing, double waist_height, double x,
+                double y, double yaw, double lift, model::JointVector* q,
+                model::LinkPoses* poses) const;
   struct Ik;
   std::shared_ptr<Ik> ik_;
 };
