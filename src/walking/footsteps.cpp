@@ -275,13 +275,14 @@ class Planner {
     const SolePose r = swing == Side::Right ? to : right_;
     const double need = reachNeeded(l, r, waist);
     if (need > reachLimit())
-      throw WalkingError(describe(commands_, command) + ": step " + std::to_string(items_.size()) +
-                             " exceeds the leg's reach at waist " + "height " + fmt(waist) +
+      throw WalkingError(describe(commands_, command) + ": footstep " + std::to_string(steps_) +
+                             " exceeds the leg's reach at waist height " + fmt(waist) +
                              " m: hip-ankle distance " + fmt(need) +
                              " m > thigh + shank - reach_margin = " + fmt(reachLimit()) + " m",
                          command);
     Item it{true, {swing, foot, to, command, squaring}, {}};
     items_.push_back(it);
+    ++steps_;
     foot = to;
   }
 
@@ -405,6 +406,7 @@ class Planner {
   bool square_ = true, has_swung_ = false;
   Side last_swing_ = Side::Right;
   int last_command_ = -1;
+  int steps_ = 0;  // footsteps so far (error messages count them from 0)
   double final_waist_ = 0.0;
   std::vector<Item> items_;
 };

@@ -348,7 +348,7 @@ TEST_F(FootstepsTest, RejectsAStepBeyondTheLegsReach) {
             &index);
   EXPECT_EQ(index, 2);
   EXPECT_NE(msg.find("command 2 (move"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("reach"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("footstep 2 exceeds the leg's reach"), std::string::npos) << msg;
   // The same stride with a lower waist is within reach (reach grows as the waist drops).
   EXPECT_NO_THROW(plan({WalkCommand::move(0.15, 0, 0)}));
   EXPECT_NO_THROW(plan({WalkCommand::move(0.15, 0, 0)}, {}, model_->minWaistHeight()));
