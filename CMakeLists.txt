@@ -62,8 +62,9 @@ add_subdirectory(src/walking)
 add_subdirectory(src/viz)
 add_subdirectory(src/benchmark)
 
-# Command-line tools (no ROS master needed) and ROS nodes.
+# Command-line tools (no ROS master needed), the ROS glue library and the ROS nodes.
 add_subdirectory(src/tools)
+add_subdirectory(src/ros)
 add_subdirectory(src/nodes)
 
 if(CATKIN_ENABLE_TESTING)
