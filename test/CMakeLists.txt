@@ -11,6 +11,8 @@ endfunction()
 humanoid_mldof_gtest(test_robot_model model/test_robot_model.cpp LINK humanoid_mldof_model)
 humanoid_mldof_gtest(test_world world/test_world.cpp LINK humanoid_mldof_world)
 humanoid_mldof_gtest(test_canvas viz/test_canvas.cpp LINK humanoid_mldof_viz)
+humanoid_mldof_gtest(test_ompl_peers benchmark/test_ompl_peers.cpp LINK humanoid_mldof_benchmark)
+humanoid_mldof_gtest(test_bench benchmark/test_bench.cpp LINK humanoid_mldof_benchmark)
 
 # rostests: test nodes are built here, launched by the .test files.
 add_subdirectory(rostest)

@@ -1,0 +1,340 @@
+#include "humanoid_mldof/benchmark/ompl_peers.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/control/DirectedControlSampler.h>
+#include <ompl/control/StatePropagator.h>
+#include <ompl/control/planners/rrt/RRT.h>
+#include <ompl/control/spaces/RealVectorControlSpace.h>
+#include <ompl/geometric/planners/quotientspace/QRRT.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+
+namespace ob = ompl::base;
+namespace oc = ompl::control;
+namespace og = ompl::geometric;
+
+namespace humanoid_mldof {
+namespace benchmark {
+
+namespace {
+
+double wrap(double a) {
+  a = std::remainder(a, 2.0 * M_PI);  // [-π, π]
+  return a <= -M_PI ? a + 2.0 * M_PI : a;
+}
+
+// QRRT with the range of every level set (MultiQuotient keeps its levels protected).
+class QrrtPeer : public og::MultiQuotient<og::QRRTImpl> {
+ public:
+  QrrtPeer(std::vector<ob::SpaceInformationPtr>& levels, double range)
+      : og::MultiQuotient<og::QRRTImpl>(levels, "ompl-qrrt") {
+    for (auto* q : quotientSpaces_) static_cast<og::QRRTImpl*>(q)->setRange(range);
+  }
+};
+
+// One discrete input per propagation step (duration = steps × step size 1).
+class DiscreteInputPropagator : public oc::StatePropagator {
+ public:
+  DiscreteInputPropagator(oc::SpaceInformation* si, const PeerSetup* setup)
+      : oc::StatePropagator(si), setup_(setup) {}
+  void propagate(const ob::State* state, const oc::Control* control, double duration,
+                 ob::State* result) const override {
+    const int n = static_cast<int>(setup_->problem().inputs.size());
+    const int k = std::clamp(
+        static_cast<int>(
+            std::lround(control->as<oc::RealVectorControlSpace::ControlType>()->values[0])),
+        0, n - 1);
+    const long steps = std::max(0L, std::lround(duration / si_->getPropagationStepSize()));
+    Xytz v = setup_->toXytz(state);
+    for (long i = 0; i < steps; ++i) v = setup_->applyInput(v, k);
+    setup_->fromXytz(v, result);
+  }
+
+ private:
+  const PeerSetup* setup_;
+};
+
+// Tries EVERY discrete input from the source, then keeps the in-bounds, collision-free result
+// nearest to the target (validity checked in order of distance, so usually one check) — the
+// same rule as the multi-level planner's GEN_STATE. Returns 0 steps when all are blocked.
+class NearestInputSampler : public oc::DirectedControlSampler {
+ public:
+  NearestInputSampler(const oc::SpaceInformation* si, const PeerSetup* setup)
+      : oc::DirectedControlSampler(si), setup_(setup) {
+    for (std::size_t i = 0; i < setup_->problem().inputs.size(); ++i) {
+      candidates_.push_back(si_->allocState());
+    }
+    order_.resize(candidates_.size());
+  }
+  ~NearestInputSampler() override {
+    for (auto* s : candidates_) si_->freeState(s);
+  }
+  unsigned int sampleTo(oc::Control* control, const ob::State* source, ob::State* dest) override {
+    const Xytz from = setup_->toXytz(source);
+    for (std::size_t k = 0; k < candidates_.size(); ++k) {
+      setup_->fromXytz(setup_->applyInput(from, static_cast<int>(k)), candidates_[k]);
+      order_[k] = {si_->distance(candidates_[k], dest), static_cast<int>(k)};
+    }
+    std::sort(order_.begin(), order_.end());
+    for (const auto& o : order_) {
+      ob::State* c = candidates_[o.second];
+      if (!si_->satisfiesBounds(c)) continue;
+      if (!setup_->motionValid(from, setup_->toXytz(c))) continue;
+      si_->copyState(dest, c);
+      control->as<oc::RealVectorControlSpace::ControlType>()->values[0] = o.second;
+      return 1;
+    }
+    return 0;
+  }
+  unsigned int sampleTo(oc::Control* control, const oc::Control* /*previous*/,
+                        const ob::State* source, ob::State* dest) override {
+    return sampleTo(control, source, dest);
+  }
+
+ private:
+  const PeerSetup* setup_;
+  std::vector<ob::State*> candidates_;
+  std::vector<std::pair<double, int>> order_;
+};
+
+// OMPL's motion-validator interface over PeerSetup::motionValid.
+class PeerMotionValidator : public ob::MotionValidator {
+ public:
+  PeerMotionValidator(ob::SpaceInformation* si, const PeerSetup* setup)
+      : ob::MotionValidator(si), setup_(setup) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const bool ok = setup_->motionValid(setup_->toXytz(s1), setup_->toXytz(s2));
+    (ok ? valid_ : invalid_)++;
+    return ok;
+  }
+  // Last valid state by bisection-free marching at the check step (rarely used by the peers).
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    const Xytz a = setup_->toXytz(s1), b = setup_->toXytz(s2);
+    const PeerProblem& p = setup_->problem();
+    const double dth = std::remainder(b[2] - a[2], 2.0 * M_PI);
+    const int n = std::max(
+        1, static_cast<int>(std::ceil(std::max(
+               {std::hypot(b[0] - a[0], b[1] - a[1]) / p.check_step_m,
+                std::abs(b[3] - a[3]) / p.check_step_m, std::abs(dth) / p.check_step_rad}))));
+    for (int k = 1; k <= n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      const Xytz m{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), wrap(a[2] + t * dth),
+                   a[3] + t * (b[3] - a[3])};
+      if (!p.is_free(m)) {
+        const double tv = static_cast<double>(k - 1) / n;
+        if (last_valid.first != nullptr)
+          si_->getStateSpace()->interpolate(s1, s2, tv, last_valid.first);
+        last_valid.second = tv;
+        invalid_++;
+        return false;
+      }
+    }
+    valid_++;
+    return true;
+  }
+
+ private:
+  const PeerSetup* setup_;
+};
+
+std::shared_ptr<ob::SE2StateSpace> makeSe2(const PeerProblem& p) {
+  auto se2 = std::make_shared<ob::SE2StateSpace>();
+  ob::RealVectorBounds b(2);
+  b.setLow(0, p.x_min);
+  b.setHigh(0, p.x_max);
+  b.setLow(1, p.y_min);
+  b.setHigh(1, p.y_max);
+  se2->setBounds(b);
+  // One turn input measures as one translation input (see the header).
+  se2->setSubspaceWeight(1, p.step_m / p.step_rad);
+  return se2;
+}
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("PeerProblem: " + what);
+}
+
+}  // namespace
+
+NearEnoughGoal::NearEnoughGoal(const ob::SpaceInformationPtr& si,
+                               std::function<double(const ob::State*)> distance_to_goal)
+    : ob::GoalState(si), distance_to_goal_(std::move(distance_to_goal)) {}
+
+double NearEnoughGoal::distanceGoal(const ob::State* st) const { return distance_to_goal_(st); }
+
+const std::vector<std::string>& PeerSetup::plannerNames() {
+  static const std::vector<std::string> kNames = {"ompl-rrtconnect", "ompl-rrt", "ompl-qrrt",
+                                                  "ompl-control-rrt"};
+  return kNames;
+}
+
+PeerSetup::PeerSetup(PeerProblem problem) : problem_(std::move(problem)) {
+  const PeerProblem& p = problem_;
+  require(p.x_max > p.x_min && p.y_max > p.y_min, "bounds: need x_min < x_max and y_min < y_max");
+  require(p.z_max > p.z_min, "z_min/z_max: need z_min < z_max");
+  require(p.step_m > 0 && p.step_rad > 0, "step_m and step_rad must be > 0");
+  require(p.check_step_m > 0 && p.check_step_rad > 0,
+          "check_step_m and check_step_rad must be > 0");
+  require(!p.inputs.empty(), "inputs: the input set is empty");
+  require(static_cast<bool>(p.is_free), "is_free: no validity function");
+  require(static_cast<bool>(p.goal_distance), "goal_distance: no metric");
+  require(p.goal_tolerance > 0, "goal_tolerance must be > 0");
+  for (double v : {p.start[0], p.start[1], p.start[2], p.start[3], p.goal[0], p.goal[1], p.goal[2],
+                   p.goal[3]}) {
+    require(std::isfinite(v), "start/goal: not finite");
+  }
+
+  // SE2 × R(z).
+  auto z = std::make_shared<ob::RealVectorStateSpace>(1);
+  z->setBounds(p.z_min, p.z_max);
+  auto compound = std::make_shared<ob::CompoundStateSpace>();
+  compound->addSubspace(makeSe2(p), 1.0);
+  compound->addSubspace(z, 1.0);
+  compound->setName("SE2xZ");
+  compound->lock();
+  space_ = compound;
+  // A range-long motion is checked at its end only (one check per step, like one input).
+  const double resolution = std::min(1.0, p.step_m / space_->getMaximumExtent());
+
+  si_ = std::make_shared<ob::SpaceInformation>(space_);
+  si_->setStateValidityChecker([this](const ob::State* s) { return problem_.is_free(toXytz(s)); });
+  si_->setStateValidityCheckingResolution(resolution);
+  si_->setMotionValidator(std::make_shared<PeerMotionValidator>(si_.get(), this));
+  si_->setup();
+
+  // QRRT's (x, y, θ) level: free at the lowest or at the nominal waist (relaxation, see header).
+  base_space_ = makeSe2(p);
+  base_si_ = std::make_shared<ob::SpaceInformation>(base_space_);
+  base_si_->setStateValidityChecker([this](const ob::State* s) {
+    const auto* se2 = s->as<ob::SE2StateSpace::StateType>();
+    const Xytz low{se2->getX(), se2->getY(), se2->getYaw(), problem_.z_min};
+    if (problem_.is_free(low)) return true;
+    const Xytz nominal{se2->getX(), se2->getY(), se2->getYaw(), problem_.nominal_z};
+    return problem_.is_free(nominal);
+  });
+  base_si_->setStateValidityCheckingResolution(
+      std::min(1.0, p.step_m / base_space_->getMaximumExtent()));
+  base_si_->setup();
+
+  // Discrete inputs as a 1-D control (the input index), one input per step.
+  auto cspace = std::make_shared<oc::RealVectorControlSpace>(space_, 1);
+  ob::RealVectorBounds cbounds(1);
+  cbounds.setLow(0.0);
+  cbounds.setHigh(static_cast<double>(p.inputs.size() - 1));
+  cspace->setBounds(cbounds);
+  control_si_ = std::make_shared<oc::SpaceInformation>(space_, cspace);
+  control_si_->setStateValidityChecker(
+      [this](const ob::State* s) { return problem_.is_free(toXytz(s)); });
+  control_si_->setStateValidityCheckingResolution(resolution);
+  control_si_->setStatePropagator(
+      std::make_shared<DiscreteInputPropagator>(control_si_.get(), this));
+  control_si_->setPropagationStepSize(1.0);
+  control_si_->setMinMaxControlDuration(1, 1);
+  control_si_->setDirectedControlSamplerAllocator([this](const oc::SpaceInformation* si) {
+    return std::make_shared<NearestInputSampler>(si, this);
+  });
+  control_si_->setup();
+}
+
+PeerSetup::~PeerSetup() = default;
+
+Xytz PeerSetup::toXytz(const ob::State* s) const {
+  const auto* cs = s->as<ob::CompoundState>();
+  const auto* se2 = cs->as<ob::SE2StateSpace::StateType>(0);
+  return {se2->getX(), se2->getY(), se2->getYaw(),
+          cs->as<ob::RealVectorStateSpace::StateType>(1)->values[0]};
+}
+
+void PeerSetup::fromXytz(const Xytz& v, ob::State* s) const {
+  auto* cs = s->as<ob::CompoundState>();
+  auto* se2 = cs->as<ob::SE2StateSpace::StateType>(0);
+  se2->setXY(v[0], v[1]);
+  se2->setYaw(wrap(v[2]));
+  cs->as<ob::RealVectorStateSpace::StateType>(1)->values[0] = v[3];
+}
+
+bool PeerSetup::motionValid(const Xytz& a, const Xytz& b) const {
+  const PeerProblem& p = problem_;
+  if (!p.is_free(b)) return false;
+  if (p.motion_clear && p.motion_clear(a, b)) return true;
+  const double dth = std::remainder(b[2] - a[2], 2.0 * M_PI);
+  const int n = std::max(
+      1, static_cast<int>(std::ceil(std::max({std::hypot(b[0] - a[0], b[1] - a[1]) / p.check_step_m,
+                                              std::abs(b[3] - a[3]) / p.check_step_m,
+                                              std::abs(dth) / p.check_step_rad}))));
+  for (int k = 1; k < n; ++k) {
+    const double t = static_cast<double>(k) / n;
+    if (!p.is_free({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), wrap(a[2] + t * dth),
+                    a[3] + t * (b[3] - a[3])})) {
+      return false;
+    }
+  }
+  return true;
+}
+
+Xytz PeerSetup::applyInput(const Xytz& from, int index) const {
+  const Xytz& u = problem_.inputs.at(static_cast<std::size_t>(index));
+  const double c = std::cos(from[2]), s = std::sin(from[2]);
+  return {from[0] + c * u[0] - s * u[1], from[1] + s * u[0] + c * u[1], wrap(from[2] + u[2]),
+          from[3] + u[3]};
+}
+
+void PeerSetup::setStartAndGoal(ob::ProblemDefinition& pdef) const {
+  const ob::SpaceInformationPtr& si = pdef.getSpaceInformation();
+  pdef.clearStartStates();
+  pdef.clearSolutionPaths();
+  ob::ScopedState<> start(si->getStateSpace());
+  fromXytz(problem_.start, start.get());
+  pdef.addStartState(start);
+  auto goal = std::make_shared<NearEnoughGoal>(
+      si, [this](const ob::State* s) { return problem_.goal_distance(toXytz(s), problem_.goal); });
+  ob::ScopedState<> g(si->getStateSpace());
+  fromXytz(problem_.goal, g.get());
+  goal->setState(g);
+  goal->setThreshold(problem_.goal_tolerance);
+  pdef.setGoal(goal);
+}
+
+ob::ProblemDefinitionPtr PeerSetup::makeProblemDefinition(bool control) const {
+  auto pdef = std::make_shared<ob::ProblemDefinition>(
+      control ? std::static_pointer_cast<ob::SpaceInformation>(control_si_) : si_);
+  setStartAndGoal(*pdef);
+  return pdef;
+}
+
+ob::PlannerPtr PeerSetup::makePlanner(const std::string& name) const {
+  if (name == "ompl-rrtconnect") {
+    auto p = std::make_shared<og::RRTConnect>(si_);
+    p->setRange(problem_.step_m);
+    p->setName(name);
+    return p;
+  }
+  if (name == "ompl-rrt") {
+    auto p = std::make_shared<og::RRT>(si_);
+    p->setRange(problem_.step_m);
+    p->setName(name);
+    return p;
+  }
+  if (name == "ompl-qrrt") {
+    std::vector<ob::SpaceInformationPtr> levels{base_si_, si_};
+    return std::make_shared<QrrtPeer>(levels, problem_.step_m);
+  }
+  if (name == "ompl-control-rrt") {
+    auto p = std::make_shared<oc::RRT>(control_si_);
+    p->setName(name);
+    return p;
+  }
+  throw std::invalid_argument("unknown OMPL peer planner '" + name +
+                              "' (known: ompl-rrtconnect, ompl-rrt, ompl-qrrt, ompl-control-rrt)");
+}
+
+}  // namespace benchmark
+}  // namespace humanoid_mldof
