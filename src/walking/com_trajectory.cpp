@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 namespace humanoid_mldof {
 namespace walking {
@@ -106,6 +107,7 @@ CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& mod
   Eigen::Vector3d x[2] = {Eigen::Vector3d(ref[0].x(), 0, 0), Eigen::Vector3d(ref[0].y(), 0, 0)};
   double sum_e[2] = {0.0, 0.0};
   const PreviewGains* gains = nullptr;
+  std::set<const PreviewGains*> used;
   // Preview term -sum_j Gp(j) p_ref(i + j) of both axes, and the full control law.
   auto preview = [&](const PreviewGains& G, int i) {
     Eigen::Vector2d acc(0.0, 0.0);
@@ -143,13 +145,14 @@ CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& mod
       }
     }
     gains = &G;
+    used.insert(&G);
     out.com[i] = Eigen::Vector3d(x[0](0), x[1](0), zc[i]);
     out.com_vel[i] = Eigen::Vector3d(x[0](1), x[1](1), zd[i]);
     out.com_acc[i] = Eigen::Vector3d(x[0](2), x[1](2), zdd[i]);
     out.support[i] = plan.supportAtTick(i);
     for (int a = 0; a < 2; ++a) x[a] = A * x[a] + b * u[a];
   }
-  out.gain_sets = cache->size();
+  out.gain_sets = used.size();
   return out;
 }
 

@@ -374,7 +374,33 @@ TEST_F(FootstepsTest, RejectsMalformedCommands) {
 TEST_F(FootstepsTest, ConfigLoadsAndRejectsBadValues) {
   const WalkingConfig file = WalkingConfig::load(WalkingConfig::defaultPath());
   const WalkingConfig def = WalkingConfig::defaults();
-  EXPECT_DOUBLE_EQ(file.max_turn, def.max_turn);  // 15 deg in the YAML
+  // config/walking.yaml holds exactly the built-in defaults.
+  const double WalkingConfig::*fields[] = {&WalkingConfig::dt,
+                                           &WalkingConfig::preview_time,
+                                           &WalkingConfig::step_period,
+                                           &WalkingConfig::double_support_ratio,
+                                           &WalkingConfig::initial_standing_time,
+                                           &WalkingConfig::final_standing_time,
+                                           &WalkingConfig::stop_standing_time,
+                                           &WalkingConfig::start_stop_transfer_time,
+                                           &WalkingConfig::max_forward,
+                                           &WalkingConfig::max_backward,
+                                           &WalkingConfig::max_lateral,
+                                           &WalkingConfig::max_turn_inward,
+                                           &WalkingConfig::min_foot_separation,
+                                           &WalkingConfig::sole_clearance,
+                                           &WalkingConfig::reach_margin,
+                                           &WalkingConfig::swing_height,
+                                           &WalkingConfig::waist_change_speed,
+                                           &WalkingConfig::min_waist_change_time,
+                                           &WalkingConfig::gravity,
+                                           &WalkingConfig::Qe,
+                                           &WalkingConfig::Qx,
+                                           &WalkingConfig::R,
+                                           &WalkingConfig::gain_height_quantum};
+  for (std::size_t k = 0; k < sizeof(fields) / sizeof(fields[0]); ++k)
+    EXPECT_DOUBLE_EQ(file.*fields[k], def.*fields[k]) << "field " << k;
+  EXPECT_NEAR(file.max_turn, def.max_turn, 1e-15);  // 15 deg in the YAML
   EXPECT_NEAR(file.max_turn, 15.0 * M_PI / 180.0, 1e-15);
   EXPECT_DOUBLE_EQ(file.step_period, def.step_period);
   EXPECT_DOUBLE_EQ(file.R, def.R);

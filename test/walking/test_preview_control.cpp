@@ -141,6 +141,17 @@ TEST(PreviewGains, CacheByQuantisedHeight) {
   const PreviewGains& b = cache.get(0.80);
   EXPECT_NE(&b, &a);
   EXPECT_EQ(cache.size(), 2u);
+  // A shared cache skips the DARE on reuse; gain_sets counts the sets one trajectory used.
+  const auto model = model::RobotModel::loadDefault();
+  const FootstepPlan plan = planFootsteps({WalkCommand::move(0.2, 0, 0)}, {},
+                                          model->halfSittingWaistHeight(), *model, kCfg);
+  const CoMTrajectory t1 = generateCoM(plan, *model, kCfg, &cache);
+  const std::size_t cached = cache.size();
+  const CoMTrajectory t2 = generateCoM(plan, *model, kCfg, &cache);
+  EXPECT_EQ(cache.size(), cached);
+  EXPECT_EQ(t1.gain_sets, 1u);
+  EXPECT_EQ(t2.gain_sets, 1u);
+  EXPECT_EQ(t1.com.back(), t2.com.back());
   EXPECT_NEAR(a.zc, 0.79, 1e-12);
 }
 

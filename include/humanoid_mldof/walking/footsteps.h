@@ -45,7 +45,9 @@ SolePose midPose(const SolePose& a, const SolePose& b);
 enum class Support { Double, Left, Right };  // Left: the left foot supports, the right swings
 char supportLetter(Support s);               // 'D', 'L', 'R'
 
-/// One swing of one foot.
+/// One swing of one foot. Timing: every step is a double-support ZMP transfer then a single
+/// support of singleSupportTime(); consecutive touch-downs of a walking segment are step_period
+/// apart. The first step of a segment starts with a start_stop_transfer_time transfer instead.
 struct Footstep {
   model::Side swing = model::Side::Left;      // the foot that moves
   SolePose from, to;                          // sole pose at lift-off and at touch-down (world)
