@@ -25,9 +25,9 @@ near_enough: 0.1          # NEAR_ENOUGH tolerance, metric units (10 deg ~ 0.123,
 goal_bias: 0.05           # probability of sampling the goal (multilevel-rrt / full-rrt)
 step_scale: 1.0           # Delta t: every input is scaled by this
 max_connect_steps: 1000   # CONNECT gives up after this many Advanced steps
-check_step:               # interpolation of bridge / shortcut / path re-checks
-  translation: 0.02
-  rotation_deg: 5.0
+check_step:               # motion checks near obstacles, bridges, shortcuts (1 cm / 2 deg)
+  translation: 0.01
+  rotation_deg: 2.0
 shortcut: false           # post-process (keeps the command form, re-checks collisions)
 
 # Joint groups a level may control, {name: [joint names]}: e.g. the torso for a later level.

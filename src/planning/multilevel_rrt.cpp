@@ -20,6 +20,12 @@ namespace ob = ompl::base;
 
 namespace {
 
+// Half-width of the square around the goal that goal-zoom samples are drawn from [m].
+constexpr double kGoalZoom = 0.5;
+
+// Upper bound on the distance from a planned joint to any body point it moves (arm reach) [m].
+constexpr double kMaxLeverArm = 1.0;
+
 // GNAT picks its first pivot with an RNG seeded from OMPL's global seed sequence, so two solves
 // in one process would build different GNATs and break ties differently. Seed it from ours.
 class SeededKCenters : public ompl::GreedyKCenters<TreeNode*> {
@@ -38,6 +44,22 @@ collision::BodyPart partOf(const std::string& trigger) {
   if (trigger == "left_hand") return collision::BodyPart::LeftHand;
   if (trigger == "right_hand") return collision::BodyPart::RightHand;
   throw PlanningError("unknown trigger body part '" + trigger + "'");
+}
+
+}  // namespace
+
+namespace {
+
+// Area of the xy bounding box of a tree's states.
+double xyArea(const SearchTree& t) {
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const auto& n : t.nodes()) {
+    x0 = std::min(x0, n->state[kDofX]);
+    x1 = std::max(x1, n->state[kDofX]);
+    y0 = std::min(y0, n->state[kDofY]);
+    y1 = std::max(y1, n->state[kDofY]);
+  }
+  return t.size() ? (x1 - x0) * (y1 - y0) : 0.0;
 }
 
 }  // namespace
@@ -208,6 +230,7 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
   std::sort(order_.begin(), order_.end());
   for (const auto& di : order_) {
     if (!context_->checker->isFree(context_->toBodyState(candidates_[di.second]))) continue;
+    if (!stepFree(near.state, candidates_[di.second])) continue;
     out.state = candidates_[di.second];
     out.parent = &near;
     out.input = di.second;
@@ -245,6 +268,28 @@ ExtendResult MultiLevelPlannerBase::extendFrom(SearchTree& tree, const TreeNode&
   return nearEnough(n->state, x) ? ExtendResult::Reached : ExtendResult::Advanced;
 }
 
+ExtendResult MultiLevelPlannerBase::connect(SearchTree& tree, const GlobalState& x,
+                                            const TreeNode** last,
+                                            const ob::PlannerTerminationCondition& ptc,
+                                            const std::function<bool(const TreeNode&)>& stop) {
+  const Metric& m = context_->space->metric();
+  const TreeNode* near = tree.nearestNeighbor(x);
+  *last = near;
+  if (nearEnough(near->state, x)) return ExtendResult::Reached;
+  // Repeat EXTEND while Advanced; each step continues from the node just added (it is the
+  // tree's nearest to x, as every step gets strictly closer) and must get closer, so the
+  // discrete inputs cannot oscillate.
+  for (int step = 0; step < context_->config.max_connect_steps && !ptc; ++step) {
+    TreeNode* added = nullptr;
+    const ExtendResult r = extendFrom(tree, *near, x, &added, m.distance(near->state, x));
+    if (r == ExtendResult::Trapped) return r;
+    *last = near = added;
+    if (r == ExtendResult::Reached) return r;
+    if (stop && stop(*added)) return ExtendResult::Advanced;
+  }
+  return ExtendResult::Advanced;
+}
+
 void MultiLevelPlannerBase::randState(GlobalState& out) {
   const ob::RealVectorBounds& b = context_->space->getBounds();
   out.resize(context_->dimension());
@@ -268,6 +313,34 @@ bool MultiLevelPlannerBase::motionFree(const GlobalState& a, const GlobalState& 
     if (!context_->isFree(s)) return false;
   }
   return true;
+}
+
+bool MultiLevelPlannerBase::stepFree(const GlobalState& a, const GlobalState& b) {
+  const collision::PlacedShapes shapes = context_->checker->worldShapes(context_->toBodyState(b));
+  // Largest horizontal distance of any shape point from the base axis bounds the arc of a turn.
+  double r2 = 0.0;
+  for (const auto& sh : shapes) {
+    Eigen::Vector3d lo, hi;
+    collision::shapeAabb(sh, &lo, &hi);
+    for (double x : {lo.x(), hi.x()})
+      for (double y : {lo.y(), hi.y()})
+        r2 = std::max(r2, (x - b[kDofX]) * (x - b[kDofX]) + (y - b[kDofY]) * (y - b[kDofY]));
+  }
+  double joints = 0.0;
+  for (std::size_t i = kNumBaseDofs; i < a.size(); ++i) joints += std::fabs(b[i] - a[i]);
+  const double sweep = std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]) +
+                       std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta])) * std::sqrt(r2) +
+                       std::fabs(b[kDofZ] - a[kDofZ]) + joints * kMaxLeverArm;
+  ++stats_.sweep_checks;
+  if (!context_->checker->anyOccupiedNear(shapes, sweep)) return true;
+  return motionFree(a, b);
+}
+
+double MultiLevelPlannerBase::poseDistance(const GlobalState& a, const GlobalState& b) const {
+  const Metric& m = context_->space->metric();
+  const double dx = a[kDofX] - b[kDofX], dy = a[kDofY] - b[kDofY];
+  const double dq2 = 2.0 - 2.0 * std::fabs(std::cos(0.5 * (a[kDofTheta] - b[kDofTheta])));
+  return std::sqrt(dx * dx + dy * dy + m.w_q * dq2);
 }
 
 bool MultiLevelPlannerBase::readProblem(GlobalState& start, GlobalState& goal, std::string& error) {
@@ -380,39 +453,86 @@ ob::PlannerStatus MultiLevelRRT::solve(const ob::PlannerTerminationCondition& pt
   root.level = levelAt(start);
   const TreeNode* last = start_tree_->add(std::move(root));
   GlobalState target(context_->dimension());
-  bool solved = nearEnough(last->state, goal);
+  bool solved = poseDistance(last->state, goal) <= context_->config.near_enough;
   while (!solved && !ptc) {
-    // RAND_STATE, with the goal itself at the goal bias.
-    if (rng_.uniform01() < context_->config.goal_bias)
-      target = goal;
-    else
-      randState(target);
+    // RAND_STATE; at the goal bias the goal pose, its waist height (and joints) random: the goal
+    // is a pose, and a tree that went under a beam may only reach it crouched.
+    randState(target);
+    const bool goal_biased = rng_.uniform01() < context_->config.goal_bias;
+    if (goal_biased) {
+      target[kDofX] = goal[kDofX];
+      target[kDofY] = goal[kDofY];
+      target[kDofTheta] = goal[kDofTheta];
+      if (rng_.uniform01() < 0.5) target[kDofZ] = goal[kDofZ];
+    }
+    if (goal_biased && rng_.uniform01() < 0.5) {
+      // Half of the goal-biased samples zoom in: a random state near the goal pose, extended
+      // normally. Greedy descent alone can stall in a local minimum of the metric (e.g. the goal
+      // just behind a node that faces it away: there is no backward input).
+      target[kDofX] += rng_.uniformReal(-kGoalZoom, kGoalZoom);
+      target[kDofY] += rng_.uniformReal(-kGoalZoom, kGoalZoom);
+      target[kDofTheta] = rng_.uniformReal(-M_PI, M_PI);  // the way out may face elsewhere
+    } else if (goal_biased) {
+      // Toward the goal, greedily: CONNECT while it gets closer.
+      const TreeNode* reached = nullptr;
+      connect(*start_tree_, target, &reached, ptc, [&](const TreeNode& n) {
+        return poseDistance(n.state, goal) <= context_->config.near_enough;
+      });
+      if (reached && poseDistance(reached->state, goal) <= context_->config.near_enough) {
+        last = reached;
+        solved = true;
+      }
+      continue;
+    }
     TreeNode* added = nullptr;
     extendStateMultiDof(*start_tree_, target, &added);
-    if (added && nearEnough(added->state, goal)) {
+    if (added && poseDistance(added->state, goal) <= context_->config.near_enough) {
       last = added;
       solved = true;
     }
   }
   if (!solved) {
     endStats();
+    double closest = std::numeric_limits<double>::infinity();
+    const TreeNode* best = nullptr;
+    for (const auto& n : start_tree_->nodes()) {
+      const double d = poseDistance(n->state, goal);
+      if (d < closest) closest = d, best = n.get();
+    }
     last_error_ = "no path found within the time limit (tree of " +
-                  std::to_string(start_tree_->size()) + " states)";
+                  std::to_string(start_tree_->size()) + " states; closest to the goal pose: " +
+                  std::to_string(std::hypot(best->state[kDofX] - goal[kDofX],
+                                            best->state[kDofY] - goal[kDofY])) +
+                  " m, " +
+                  std::to_string(std::fabs(wrapAngle(best->state[kDofTheta] - goal[kDofTheta])) *
+                                 180.0 / M_PI) +
+                  " deg off)";
     return ob::PlannerStatus::TIMEOUT;
   }
   for (const TreeNode* n = last; n; n = n->parent) solution_.push_back(n);
   std::reverse(solution_.begin(), solution_.end());
-  // End exactly at the goal when the remaining NEAR_ENOUGH gap is a free motion.
-  if (context_->space->metric().distance(last->state, goal) > 1e-9 &&
-      motionFree(last->state, goal)) {
+  // End exactly at the goal when the remaining NEAR_ENOUGH gap is free: one move at the node's
+  // waist height, then (if the tree arrived crouched) one waist change back to the goal's.
+  GlobalState at_goal = last->state;
+  at_goal[kDofX] = goal[kDofX];
+  at_goal[kDofY] = goal[kDofY];
+  at_goal[kDofTheta] = goal[kDofTheta];
+  const Metric& m = context_->space->metric();
+  auto append = [&](const GlobalState& x) {
     TreeNode g;
-    g.state = goal;
-    g.level = levelAt(goal);
-    g.parent = last;
+    g.state = x;
+    g.level = levelAt(x);
+    g.parent = solution_.back();
     g.input = -1;  // a bridge, not one of the inputs
-    g.input_level = last->level;
+    g.input_level = g.parent->level;
     solution_.push_back(start_tree_->add(std::move(g)));
-  }
+  };
+  if (m.distance(last->state, at_goal) > 1e-12 && context_->isFree(at_goal) &&
+      motionFree(last->state, at_goal))
+    append(at_goal);
+  if (m.distance(solution_.back()->state, at_goal) <= 1e-12 && m.distance(at_goal, goal) > 1e-12 &&
+      motionFree(at_goal, goal))
+    append(goal);
   endStats();
   publishSolution();
   return ob::PlannerStatus::EXACT_SOLUTION;
@@ -424,26 +544,6 @@ MultiLevelRRTConnect::MultiLevelRRTConnect(const ob::SpaceInformationPtr& si,
                                            PlanningContextPtr context, bool full_dof)
     : MultiLevelPlannerBase(si, std::move(context),
                             full_dof ? "full-connect" : "multilevel-connect", full_dof) {}
-
-ExtendResult MultiLevelRRTConnect::connect(SearchTree& tree, const GlobalState& x,
-                                           const TreeNode** last,
-                                           const ob::PlannerTerminationCondition& ptc) {
-  const Metric& m = context_->space->metric();
-  const TreeNode* near = tree.nearestNeighbor(x);
-  *last = near;
-  if (nearEnough(near->state, x)) return ExtendResult::Reached;
-  // Repeat EXTEND while Advanced; each step continues from the node just added (it is the
-  // tree's nearest to x, as every step gets strictly closer) and must get closer, so the
-  // discrete inputs cannot oscillate.
-  for (int step = 0; step < context_->config.max_connect_steps && !ptc; ++step) {
-    TreeNode* added = nullptr;
-    const ExtendResult r = extendFrom(tree, *near, x, &added, m.distance(near->state, x));
-    if (r == ExtendResult::Trapped) return r;
-    *last = near = added;
-    if (r == ExtendResult::Reached) return r;
-  }
-  return ExtendResult::Advanced;
-}
 
 ob::PlannerStatus MultiLevelRRTConnect::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
@@ -506,10 +606,14 @@ ob::PlannerStatus MultiLevelRRTConnect::solve(const ob::PlannerTerminationCondit
     last_error_ = "no path found within the time limit (start tree " +
                   std::to_string(start_tree_->size()) + " states, goal tree " +
                   std::to_string(goal_tree_->size()) + " states";
-    if (goal_tree_->size() < 50 && start_tree_->size() > 20 * goal_tree_->size())
-      last_error_ += "; the goal looks enclosed: its tree could not grow";
-    else if (start_tree_->size() < 50 && goal_tree_->size() > 20 * start_tree_->size())
-      last_error_ += "; the start looks enclosed: its tree could not grow";
+    // An enclosed end: its tree stays in a small region while the other one spreads.
+    const double area_s = xyArea(*start_tree_), area_g = xyArea(*goal_tree_);
+    if (area_g < 0.25 * area_s)
+      last_error_ +=
+          "; the goal looks enclosed: its tree stayed in " + std::to_string(area_g) + " m^2";
+    else if (area_s < 0.25 * area_g)
+      last_error_ +=
+          "; the start looks enclosed: its tree stayed in " + std::to_string(area_s) + " m^2";
     last_error_ += ")";
     return ob::PlannerStatus::TIMEOUT;
   }

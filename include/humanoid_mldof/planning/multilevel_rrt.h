@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -64,6 +65,7 @@ struct PlannerStats {
   std::uint64_t preview_checks = 0;
   std::uint64_t level_switches = 0;  // tree edges whose endpoints have different levels
   std::uint64_t extensions = 0;
+  std::uint64_t sweep_checks = 0;  // stepFree's proximity queries (preview-like, not collisions)
 };
 
 /// Common machinery of Fig. 5. Subclasses implement solve().
@@ -98,7 +100,8 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   void applyInput(const GlobalState& x, int level, int input, bool reversed,
                   GlobalState& out) const;
   /// GEN_STATE: every input of near's level applied; the in-bounds, collision-free result nearest
-  /// to target wins (collision checks in order of distance, so usually one). False = Trapped.
+  /// to target wins (collision checks in order of distance, so usually one). The motion of the
+  /// step is checked too (stepFree). False = Trapped.
   /// max_distance: only candidates strictly nearer than this to target (CONNECT's progress).
   bool genState(const TreeNode& near, const GlobalState& target, bool reversed, TreeNode& out,
                 double max_distance = std::numeric_limits<double>::infinity());
@@ -111,6 +114,12 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   ExtendResult extendFrom(SearchTree& tree, const TreeNode& near, const GlobalState& x,
                           TreeNode** added,
                           double max_distance = std::numeric_limits<double>::infinity());
+  /// CONNECT (RRT-Connect): repeat EXTEND toward x while Advanced, each step from the node just
+  /// added and strictly closer to x. `last` gets the last node (the nearest if none added).
+  /// `stop(node)` may end it early (true = stop).
+  ExtendResult connect(SearchTree& tree, const GlobalState& x, const TreeNode** last,
+                       const ompl::base::PlannerTerminationCondition& ptc,
+                       const std::function<bool(const TreeNode&)>& stop = {});
   /// RAND_STATE: uniform in bounds, θ, waist range, joint limits.
   void randState(GlobalState& out);
 
@@ -128,6 +137,13 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   bool readProblem(GlobalState& start, GlobalState& goal, std::string& error);
   /// Collision-checks the straight motion a→b at the check step (not a and b themselves).
   bool motionFree(const GlobalState& a, const GlobalState& b);
+  /// The motion of one step a→b, b already known free: free without further checks when no
+  /// occupied voxel lies within the largest displacement of any body point of b's shapes (every
+  /// swept point is that close to b's shapes); else checked at the check step (motionFree).
+  bool stepFree(const GlobalState& a, const GlobalState& b);
+  /// (x, y, θ) part of the metric only: the goal of the single-tree RRT is a pose (Table I gives
+  /// no goal waist height).
+  double poseDistance(const GlobalState& a, const GlobalState& b) const;
   /// Turns solution_ into an OMPL path on the problem definition.
   void publishSolution();
   void freePlannerDataStates() const;
@@ -162,11 +178,6 @@ class MultiLevelRRTConnect : public MultiLevelPlannerBase {
   MultiLevelRRTConnect(const ompl::base::SpaceInformationPtr& si, PlanningContextPtr context,
                        bool full_dof = false);
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
-
- private:
-  /// CONNECT: repeat EXTEND toward x while Advanced (and getting closer).
-  ExtendResult connect(SearchTree& tree, const GlobalState& x, const TreeNode** last,
-                       const ompl::base::PlannerTerminationCondition& ptc);
 };
 
 /// The four planner names, in a fixed order.
