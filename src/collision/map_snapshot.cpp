@@ -86,28 +86,28 @@ std::shared_ptr<const MapSnapshot> MapSnapshot::create(
   }
   if (total > kMaxGridVoxels) return snap;  // FCL fallback, see hasGrid()
 
-  const int n0 = snap->n_[0], n1 = snap->n_[1], n2 = snap->n_[2];
-  snap->occ_.assign(total, 0);
+  for (int a = 0; a < 3; ++a) snap->nb_[a] = (snap->n_[a] + kBrick - 1) / kBrick;
+  const int nb0 = snap->nb_[0], nb1 = snap->nb_[1], nb2 = snap->nb_[2];
+  snap->bricks_.assign(static_cast<std::size_t>(nb0) * nb1 * nb2, 0);
   for (const KeyBox& b : boxes) {
-    for (int k = b.lo[2]; k <= b.hi[2]; ++k)
-      for (int j = b.lo[1]; j <= b.hi[1]; ++j) {
-        std::uint8_t* row =
-            &snap->occ_[(static_cast<std::size_t>(k - kmin[2]) * n1 + (j - kmin[1])) * n0];
-        std::fill(row + (b.lo[0] - kmin[0]), row + (b.hi[0] - kmin[0]) + 1, 1);
-      }
+    for (int k = b.lo[2] - kmin[2]; k <= b.hi[2] - kmin[2]; ++k)
+      for (int j = b.lo[1] - kmin[1]; j <= b.hi[1] - kmin[1]; ++j)
+        for (int i = b.lo[0] - kmin[0]; i <= b.hi[0] - kmin[0]; ++i)
+          snap->bricks_[(static_cast<std::size_t>(k >> 2) * nb1 + (j >> 2)) * nb0 + (i >> 2)] |=
+              std::uint64_t{1} << bitIndex(i, j, k);
   }
-  // S(i,j,k) = occupied voxels with indices < (i, j, k).
-  const std::size_t s0 = n0 + 1, s1 = n1 + 1;
-  snap->sum_.assign(s0 * s1 * (n2 + 1), 0);
+  // S(i,j,k) = occupied voxels in the bricks with indices < (i, j, k).
+  const std::size_t s0 = nb0 + 1, s1 = nb1 + 1;
+  snap->bsum_.assign(s0 * s1 * (nb2 + 1), 0);
   auto S = [&](int i, int j, int k) -> std::uint32_t& {
-    return snap->sum_[(static_cast<std::size_t>(k) * s1 + j) * s0 + i];
+    return snap->bsum_[(static_cast<std::size_t>(k) * s1 + j) * s0 + i];
   };
-  for (int k = 1; k <= n2; ++k)
-    for (int j = 1; j <= n1; ++j)
-      for (int i = 1; i <= n0; ++i) {
-        S(i, j, k) = snap->occ_[(static_cast<std::size_t>(k - 1) * n1 + (j - 1)) * n0 + (i - 1)] +
-                     S(i - 1, j, k) + S(i, j - 1, k) + S(i, j, k - 1) - S(i - 1, j - 1, k) -
-                     S(i - 1, j, k - 1) - S(i, j - 1, k - 1) + S(i - 1, j - 1, k - 1);
+  for (int k = 1; k <= nb2; ++k)
+    for (int j = 1; j <= nb1; ++j)
+      for (int i = 1; i <= nb0; ++i) {
+        S(i, j, k) = __builtin_popcountll(snap->brick(i - 1, j - 1, k - 1)) + S(i - 1, j, k) +
+                     S(i, j - 1, k) + S(i, j, k - 1) - S(i - 1, j - 1, k) - S(i - 1, j, k - 1) -
+                     S(i, j - 1, k - 1) + S(i - 1, j - 1, k - 1);
       }
   snap->has_grid_ = true;
   return snap;
@@ -118,27 +118,51 @@ VoxelRange MapSnapshot::voxelRange(const Eigen::Vector3d& lo, const Eigen::Vecto
   for (int a = 0; a < 3; ++a) {
     const double l = std::floor((lo[a] - origin_[a]) / resolution_);
     const double h = std::floor((hi[a] - origin_[a]) / resolution_);
+    if (!(h >= 0.0) || !(l <= n_[a] - 1)) {  // also catches NaN
+      r.lo = {0, 0, 0};
+      r.hi = {-1, -1, -1};
+      return r;
+    }
     r.lo[a] = static_cast<int>(std::max(l, 0.0));
     r.hi[a] = static_cast<int>(std::min(h, static_cast<double>(n_[a] - 1)));
-    if (h < 0.0 || l > n_[a] - 1) {
-      r.hi[a] = -1;
-      r.lo[a] = 0;
-    }
   }
   return r;
 }
 
-std::uint32_t MapSnapshot::countOccupied(const VoxelRange& r) const {
-  if (r.empty()) return 0;
-  const std::size_t s0 = n_[0] + 1, s1 = n_[1] + 1;
+std::uint32_t MapSnapshot::brickCount(const VoxelRange& r) const {
+  const std::size_t s0 = nb_[0] + 1, s1 = nb_[1] + 1;
   auto S = [&](int i, int j, int k) {
-    return static_cast<std::int64_t>(sum_[(static_cast<std::size_t>(k) * s1 + j) * s0 + i]);
+    return static_cast<std::int64_t>(bsum_[(static_cast<std::size_t>(k) * s1 + j) * s0 + i]);
   };
-  const int i0 = r.lo[0], j0 = r.lo[1], k0 = r.lo[2];
-  const int i1 = r.hi[0] + 1, j1 = r.hi[1] + 1, k1 = r.hi[2] + 1;
-  const std::int64_t c = S(i1, j1, k1) - S(i0, j1, k1) - S(i1, j0, k1) - S(i1, j1, k0) +
-                         S(i0, j0, k1) + S(i0, j1, k0) + S(i1, j0, k0) - S(i0, j0, k0);
-  return static_cast<std::uint32_t>(c);
+  const int i0 = r.lo[0] >> 2, j0 = r.lo[1] >> 2, k0 = r.lo[2] >> 2;
+  const int i1 = (r.hi[0] >> 2) + 1, j1 = (r.hi[1] >> 2) + 1, k1 = (r.hi[2] >> 2) + 1;
+  return static_cast<std::uint32_t>(S(i1, j1, k1) - S(i0, j1, k1) - S(i1, j0, k1) - S(i1, j1, k0) +
+                                    S(i0, j0, k1) + S(i0, j1, k0) + S(i1, j0, k0) - S(i0, j0, k0));
+}
+
+std::uint64_t MapSnapshot::rangeMask(const VoxelRange& r, int bi, int bj, int bk) const {
+  auto axis_bits = [&](int a, int b) {
+    const int lo = std::max(r.lo[a] - 4 * b, 0), hi = std::min(r.hi[a] - 4 * b, 3);
+    return hi < lo ? 0u : ((1u << (hi + 1)) - 1u) & ~((1u << lo) - 1u);
+  };
+  const unsigned mx = axis_bits(0, bi), my = axis_bits(1, bj), mz = axis_bits(2, bk);
+  std::uint64_t row = 0;  // the x bits of every selected y row of one z layer
+  for (int j = 0; j < 4; ++j)
+    if (my & (1u << j)) row |= static_cast<std::uint64_t>(mx) << (4 * j);
+  std::uint64_t m = 0;
+  for (int k = 0; k < 4; ++k)
+    if (mz & (1u << k)) m |= row << (16 * k);
+  return m;
+}
+
+std::size_t MapSnapshot::countOccupied(const VoxelRange& r) const {
+  if (r.empty() || !has_grid_ || bricks_.empty()) return 0;
+  std::size_t n = 0;
+  for (int bk = r.lo[2] >> 2; bk <= r.hi[2] >> 2; ++bk)
+    for (int bj = r.lo[1] >> 2; bj <= r.hi[1] >> 2; ++bj)
+      for (int bi = r.lo[0] >> 2; bi <= r.hi[0] >> 2; ++bi)
+        n += __builtin_popcountll(brick(bi, bj, bk) & rangeMask(r, bi, bj, bk));
+  return n;
 }
 
 void MapStore::publish(MapSnapshotConstPtr snapshot) {

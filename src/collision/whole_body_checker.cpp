@@ -185,6 +185,10 @@ WholeBodyChecker::WholeBodyChecker(model::RobotModelConstPtr robot, MapSnapshotC
     link_parts_[r] |= 1u << static_cast<int>(BodyPart::Torso);
   }
 
+  leg_joint_.assign(robot_->numJoints(), false);
+  for (std::size_t j = 0; j < robot_->numJoints(); ++j)
+    leg_joint_[j] = envelope_->legLinks()[robot_->linkIndex(robot_->joints()[j].child_link)];
+
   // The standing upper body is the same at every waist height (only the legs bend).
   nominal_upper_ = std::make_unique<Posture>();
   const model::JointVector q = robot_->halfSitting();
@@ -232,15 +236,16 @@ void WholeBodyChecker::validate(const model::BodyState& s) const {
 
 const WholeBodyChecker::Posture& WholeBodyChecker::posture(const model::BodyState& s,
                                                            bool envelope) {
-  std::vector<double> key;
-  key.reserve(2 + 2 * s.joint_overrides.size());
-  key.push_back(envelope ? 1.0 : 0.0);
   // With the envelope only the upper body is built, and it does not depend on the waist height;
   // leg overrides are then irrelevant (the envelope covers every leg posture of a step).
-  key.push_back(envelope ? 0.0 : s.waist_height);
   const std::vector<bool>& leg = envelope_->legLinks();
+  if (envelope && s.joint_overrides.empty()) return *nominal_upper_;
+  std::vector<double>& key = key_;  // reused: no allocation per query
+  key.clear();
+  key.push_back(envelope ? 1.0 : 0.0);
+  key.push_back(envelope ? 0.0 : s.waist_height);
   for (const auto& o : s.joint_overrides) {
-    if (envelope && leg[robot_->linkIndex(robot_->joints()[o.first].child_link)]) continue;
+    if (envelope && leg_joint_[o.first]) continue;
     key.push_back(o.first);
     key.push_back(o.second);
   }
@@ -260,7 +265,7 @@ const WholeBodyChecker::Posture& WholeBodyChecker::posture(const model::BodyStat
     p->add(ps);
   }
   const Posture& ref = *p;
-  cache_.emplace(std::move(key), std::move(p));
+  cache_.emplace(key, std::move(p));
   return ref;
 }
 
@@ -274,7 +279,7 @@ struct GridSearch {
   const fcl::detail::GJKSolver_libccd<double>& solver;
   Eigen::Matrix3d Rt;
   Eigen::Vector3d t;
-  double res, near_r, far_r;
+  double res, near_r, far_r, brick_half_diag;
 
   GridSearch(const MapSnapshot& m, const PlacedShape& s, double infl,
              const fcl::detail::GJKSolver_libccd<double>& sv)
@@ -284,6 +289,7 @@ struct GridSearch {
     res = m.resolution();
     near_r = infl + 0.5 * res;                  // the voxel's inscribed ball reaches the shape
     far_r = infl + 0.5 * res * std::sqrt(3.0);  // its circumscribed ball does not
+    brick_half_diag = 2.0 * res * std::sqrt(3.0);
   }
 
   double distance(const Eigen::Vector3d& world) const {
@@ -320,24 +326,46 @@ struct GridSearch {
   }
 
   bool search(const VoxelRange& r) const {
-    if (map.countOccupied(r) == 0) return false;
-    const int nx = r.hi[0] - r.lo[0] + 1, ny = r.hi[1] - r.lo[1] + 1, nz = r.hi[2] - r.lo[2] + 1;
-    if (nx * ny * nz <= 64) {
-      for (int k = r.lo[2]; k <= r.hi[2]; ++k)
-        for (int j = r.lo[1]; j <= r.hi[1]; ++j)
-          for (int i = r.lo[0]; i <= r.hi[0]; ++i)
-            if (map.occupied(i, j, k) && voxel(i, j, k)) return true;
+    if (!map.mayBeOccupied(r)) return false;
+    const int b0[3] = {r.lo[0] >> 2, r.lo[1] >> 2, r.lo[2] >> 2};
+    const int b1[3] = {r.hi[0] >> 2, r.hi[1] >> 2, r.hi[2] >> 2};
+    const int nb[3] = {b1[0] - b0[0] + 1, b1[1] - b0[1] + 1, b1[2] - b0[2] + 1};
+    if (nb[0] * nb[1] * nb[2] <= 8) {
+      // A few bricks: visit their occupied voxels inside r bit by bit.
+      for (int bk = b0[2]; bk <= b1[2]; ++bk)
+        for (int bj = b0[1]; bj <= b1[1]; ++bj)
+          for (int bi = b0[0]; bi <= b1[0]; ++bi) {
+            std::uint64_t m = map.brick(bi, bj, bk);
+            if (!m) continue;
+            const double d =
+                distance(map.gridOrigin() +
+                         (Eigen::Vector3d(bi, bj, bk) * 4 + Eigen::Vector3d::Constant(2)) * res);
+            if (d > inflation + brick_half_diag) continue;
+            if (d <= inflation - brick_half_diag) return true;  // the brick is inside the shape
+            m &= map.rangeMask(r, bi, bj, bk);
+            while (m) {
+              const int bit = __builtin_ctzll(m);
+              m &= m - 1;
+              if (voxel(4 * bi + (bit & 3), 4 * bj + ((bit >> 2) & 3), 4 * bk + (bit >> 4)))
+                return true;
+            }
+          }
       return false;
     }
-    // Whole region out of reach of the shape?
-    const Eigen::Vector3d lo = map.gridOrigin() + Eigen::Vector3d(r.lo[0], r.lo[1], r.lo[2]) * res;
-    const Eigen::Vector3d ext = Eigen::Vector3d(nx, ny, nz) * res;
-    if (distance(lo + 0.5 * ext) > inflation + 0.5 * ext.norm()) return false;
-    const int axis = nx >= ny && nx >= nz ? 0 : (ny >= nz ? 1 : 2);
+    // The bricks r touches, as one box: wholly out of the (inflated) shape's reach, or wholly
+    // inside it (then the occupied voxel the brick counts promise is a hit)?
+    const Eigen::Vector3d lo = map.gridOrigin() + Eigen::Vector3d(b0[0], b0[1], b0[2]) * (4 * res);
+    const Eigen::Vector3d ext = Eigen::Vector3d(nb[0], nb[1], nb[2]) * (4 * res);
+    const double half_diag = 0.5 * ext.norm();
+    const double d = distance(lo + 0.5 * ext);
+    if (d > inflation + half_diag) return false;
+    if (d <= inflation - half_diag) return true;
+    // Split at a brick boundary across the axis with the most bricks.
+    const int axis = nb[0] >= nb[1] && nb[0] >= nb[2] ? 0 : (nb[1] >= nb[2] ? 1 : 2);
+    const int mid = (b0[axis] + b1[axis]) / 2;
     VoxelRange a = r, b = r;
-    const int mid = (r.lo[axis] + r.hi[axis]) / 2;
-    a.hi[axis] = mid;
-    b.lo[axis] = mid + 1;
+    a.hi[axis] = 4 * mid + 3;
+    b.lo[axis] = 4 * mid + 4;
     return search(a) || search(b);
   }
 };
@@ -353,7 +381,7 @@ bool WholeBodyChecker::shapeHits(const PlacedShape& s, double inflation) const {
   Eigen::Vector3d lo, hi;
   shapeAabb(s, &lo, &hi);
   const VoxelRange r = map_->voxelRange(lo.array() - inflation, hi.array() + inflation);
-  if (map_->countOccupied(r) == 0) return false;
+  if (!map_->mayBeOccupied(r)) return false;
   return GridSearch(*map_, s, inflation, fcl_->solver).search(r);
 }
 
@@ -387,7 +415,7 @@ bool WholeBodyChecker::isFree(const model::BodyState& s) {
   if (map_->hasGrid()) {
     Eigen::Vector3d wlo, whi;
     transformAabb(T, lo, hi, &wlo, &whi);
-    if (map_->countOccupied(map_->voxelRange(wlo, whi)) == 0) return true;
+    if (!map_->mayBeOccupied(map_->voxelRange(wlo, whi))) return true;
   }
   PlacedShape w;
   if (envelope) {
@@ -417,7 +445,7 @@ bool WholeBodyChecker::previewFires(const model::BodyState& s, BodyPart part) {
   if (map_->hasGrid()) {
     Eigen::Vector3d wlo, whi;
     transformAabb(T, p.part_lo[pi], p.part_hi[pi], &wlo, &whi);
-    if (map_->countOccupied(map_->voxelRange(wlo.array() - D, whi.array() + D)) == 0) return false;
+    if (!map_->mayBeOccupied(map_->voxelRange(wlo.array() - D, whi.array() + D))) return false;
   }
   const std::uint8_t bit = 1u << pi;
   PlacedShape w;
@@ -441,7 +469,7 @@ std::string WholeBodyChecker::firstCollidingLink(const Eigen::Isometry3d& base_i
       lo = lo.cwiseMin(a);
       hi = hi.cwiseMax(b);
     }
-    if (map_->countOccupied(map_->voxelRange(lo, hi)) == 0) return {};
+    if (!map_->mayBeOccupied(map_->voxelRange(lo, hi))) return {};
   }
   for (const PlacedShape& s : shapes)
     if (shapeHits(s, 0.0)) return robot_->links()[s.link].name;

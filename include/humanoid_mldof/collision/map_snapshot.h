@@ -35,7 +35,7 @@ class MapSnapshot {
  public:
   /// Grids larger than this many voxels are not built; the checker then falls back to FCL's
   /// octree for every query (correct, slower). Scenario maps are far below it.
-  static constexpr std::size_t kMaxGridVoxels = std::size_t{48} << 20;
+  static constexpr std::size_t kMaxGridVoxels = std::size_t{512} << 20;
 
   /// Takes ownership of `tree` (it must not change afterwards). Throws CollisionError for a null
   /// tree or a resolution <= 0 / NaN. An empty tree is a valid, obstacle-free map.
@@ -54,20 +54,33 @@ class MapSnapshot {
   const Eigen::Vector3d& occupiedMax() const { return occ_max_; }
 
   // --- dense grid over the occupied bounding box (voxel (i,j,k) is the octomap voxel whose
-  //     lower corner is origin + (i,j,k)·resolution) -------------------------------------------
+  //     lower corner is origin + (i,j,k)·resolution). Stored as 4×4×4 bricks of one bit per
+  //     voxel (a uint64 each) plus 3-D prefix sums of the bricks' voxel counts: 1/8 byte per
+  //     voxel, so the whole structure of a room stays in cache. ----------------------------------
+  static constexpr int kBrick = 4;
   bool hasGrid() const { return has_grid_; }
   const std::array<int, 3>& gridSize() const { return n_; }
   const Eigen::Vector3d& gridOrigin() const { return origin_; }
   /// Grid indices of the voxels that touch the world AABB [lo, hi], clipped to the grid.
   VoxelRange voxelRange(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const;
-  /// Occupied voxels inside r (O(1): 3-D prefix sums). Requires hasGrid().
-  std::uint32_t countOccupied(const VoxelRange& r) const;
+  /// Conservative and O(1): false guarantees that no voxel of r is occupied (it counts the
+  /// bricks r touches). Requires hasGrid().
+  bool mayBeOccupied(const VoxelRange& r) const { return !r.empty() && brickCount(r) > 0; }
+  /// Exact number of occupied voxels in r (visits the bricks of r; for tests and tools).
+  std::size_t countOccupied(const VoxelRange& r) const;
   bool occupied(int i, int j, int k) const {
-    return occ_[(static_cast<std::size_t>(k) * n_[1] + j) * n_[0] + i] != 0;
+    return (brick(i >> 2, j >> 2, k >> 2) >> bitIndex(i, j, k)) & 1u;
   }
   Eigen::Vector3d voxelCenter(int i, int j, int k) const {
     return origin_ + (Eigen::Vector3d(i, j, k) + Eigen::Vector3d::Constant(0.5)) * resolution_;
   }
+  const std::array<int, 3>& brickGridSize() const { return nb_; }
+  std::uint64_t brick(int bi, int bj, int bk) const {
+    return bricks_[(static_cast<std::size_t>(bk) * nb_[1] + bj) * nb_[0] + bi];
+  }
+  static int bitIndex(int i, int j, int k) { return ((k & 3) << 4) | ((j & 3) << 2) | (i & 3); }
+  /// Mask of the bits of brick (bi,bj,bk) that lie inside r.
+  std::uint64_t rangeMask(const VoxelRange& r, int bi, int bj, int bk) const;
 
  private:
   MapSnapshot() = default;
@@ -79,8 +92,10 @@ class MapSnapshot {
   bool has_grid_ = false;
   std::array<int, 3> n_{0, 0, 0};
   Eigen::Vector3d origin_{0, 0, 0};
-  std::vector<std::uint8_t> occ_;   // n0·n1·n2, x fastest
-  std::vector<std::uint32_t> sum_;  // (n0+1)(n1+1)(n2+1) inclusive prefix sums
+  std::uint32_t brickCount(const VoxelRange& r) const;
+  std::array<int, 3> nb_{0, 0, 0};
+  std::vector<std::uint64_t> bricks_;  // nb0·nb1·nb2, x fastest
+  std::vector<std::uint32_t> bsum_;    // (nb0+1)(nb1+1)(nb2+1) prefix sums of voxel counts
 };
 
 using MapSnapshotConstPtr = std::shared_ptr<const MapSnapshot>;

@@ -10,9 +10,10 @@
 // How it is fast. Postures are cached in base_link (the upper body at standingPosture is the
 // same for every z, so without overrides no FK runs at all; other postures are cached by their
 // exact (z, overrides) value). A query first culls with the world AABB of the whole body against
-// the snapshot's 3-D prefix sums (O(1): free if no occupied voxel lies in it), then per shape,
-// then recursively splits the shape's voxel range, and tests single occupied voxels against the
-// shape: a voxel centre within r/2 of the (inflated) shape collides, one farther than r·√3/2 is
+// the snapshot's brick prefix sums (O(1): free if no occupied 4³ brick touches it), then per
+// shape, then recursively splits the shape's voxel range at brick boundaries (dropping parts out
+// of the shape's reach), and tests the occupied voxels of the last few bricks bit by bit against
+// the shape: a voxel centre within r/2 of the (inflated) shape collides, one farther than r·√3/2 is
 // free, and only the few in between go to FCL's exact shape-vs-box narrow phase
 // (GJKSolver_libccd, the same code fcl::OcTree uses for its leaves). The preview is the same
 // query with the part's shapes inflated by D (a voxel "collides" when its distance to the shape is
@@ -125,6 +126,8 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
   std::unique_ptr<Posture> nominal_upper_;  // standing upper body, no overrides, no legs
   std::map<std::vector<double>, std::unique_ptr<Posture>> cache_;
   std::unique_ptr<Posture> scratch_;
+  std::vector<double> key_;
+  std::vector<bool> leg_joint_;  // per joint: moves a leg link
   std::uint64_t collision_checks_ = 0;
   std::uint64_t preview_checks_ = 0;
   double min_waist_ = 0.0, max_waist_ = 0.0;
