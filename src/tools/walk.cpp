@@ -1,7 +1,7 @@
 // walk: replay a plan (or a commands file) through the walking pattern generator, offline.
 //
 //   walk (--plan-json FILE | --commands FILE) [--scenario FILE] [--config walking.yaml]
-//        [--json] [--csv OUT.csv] [--png OUT.png]
+//        [--json] [--csv OUT.csv] [--png OUT.png] [--repeat N]
 //
 // --plan-json reads what `plan --json` prints: "commands" ([{type: move, dx, dy, dtheta[rad]} |
 // {type: waist, dz}]) and "path"[0] (start x, y, theta[rad], z = waist height).
@@ -13,11 +13,13 @@
 //     - {type: waist, dz: -0.1}
 // --scenario: the executed motion is collision-checked frame by frame against its map.
 // Plain C++ (no ROS master needed). Exit code 0 on success, 1 on any error (named on stderr).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -52,11 +54,12 @@ struct UsageError : std::runtime_error {
 
 const char* kUsage =
     "usage: walk (--plan-json FILE | --commands FILE) [--scenario FILE] [--config FILE]\n"
-    "            [--json] [--csv OUT.csv] [--png OUT.png]\n";
+    "            [--json] [--csv OUT.csv] [--png OUT.png] [--repeat N]\n";
 
 struct Options {
   std::string plan_json, commands, scenario, config, csv, png;
   bool json = false;
+  int repeat = 1;
 };
 
 Options parseArgs(int argc, char** argv) {
@@ -79,6 +82,17 @@ Options parseArgs(int argc, char** argv) {
       value(&o.csv);
     } else if (a == "--png") {
       value(&o.png);
+    } else if (a == "--repeat") {
+      std::string v;
+      value(&v);
+      try {
+        std::size_t used = 0;
+        o.repeat = std::stoi(v, &used);
+        if (used != v.size()) throw std::invalid_argument(v);
+      } catch (const std::exception&) {
+        throw UsageError("--repeat: expected a whole number, got '" + v + "'");
+      }
+      if (o.repeat < 1 || o.repeat > 1000) throw UsageError("--repeat: must be in [1, 1000]");
     } else if (a == "--json") {
       o.json = true;
     } else if (a == "-h" || a == "--help") {
@@ -357,10 +371,37 @@ int run(int argc, char** argv) {
   const double waist = in.start_waist ? *in.start_waist : robot->halfSittingWaistHeight();
 
   const hw::PatternGenerator generator(robot, config);
-  const auto t0 = std::chrono::steady_clock::now();
-  const hw::WalkResult r = generator.walk(in.commands, in.start, waist);
-  const double gen_time =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  hw::PreviewGainCache gains(config);
+  // Generation = footsteps + preview-control CoM (incl. the Riccati solutions) + whole-body motion.
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  };
+  // --repeat N: the same generation N times in this process (a node that generates walk after
+  // walk reuses its memory and gain cache); generation_time_s is then the median. The first run
+  // pays for fresh memory pages and the Riccati solutions.
+  hw::WalkResult r;
+  std::vector<double> times;
+  double t_plan = 0, t_com = 0, t_joints = 0, first_time = 0;
+  for (int rep = 0; rep < opt.repeat; ++rep) {
+    r = hw::WalkResult();
+    const auto t0 = Clock::now();
+    r.plan = hw::planFootsteps(in.commands, in.start, waist, *robot, config);
+    const auto t1 = Clock::now();
+    r.com = hw::generateCoM(r.plan, *robot, config, &gains);
+    const auto t2 = Clock::now();
+    r.motion = generator.generate(r.plan, r.com);
+    const auto t3 = Clock::now();
+    times.push_back(seconds(t0, t3));
+    if (rep == 0) {
+      t_plan = seconds(t0, t1);
+      t_com = seconds(t1, t2);
+      t_joints = seconds(t2, t3);
+      first_time = times[0];
+    }
+  }
+  std::sort(times.begin(), times.end());
+  const double gen_time = times[times.size() / 2];
   const hw::WalkMotion& mo = r.motion;
 
   // Multibody ZMP against the support polygon of each tick.
@@ -409,8 +450,13 @@ int run(int argc, char** argv) {
   } else {
     std::printf("frames                    %zu (dt %.3f s)\n", mo.size(), mo.dt);
     std::printf("duration                  %.3f s\n", mo.duration());
-    std::printf("generation time           %.2f ms (%.0fx real time)\n", gen_time * 1e3,
-                gen_time > 0 ? mo.duration() / gen_time : 0.0);
+    std::printf("generation time           %.2f ms (%.0fx real time)%s\n", gen_time * 1e3,
+                gen_time > 0 ? mo.duration() / gen_time : 0.0,
+                opt.repeat > 1 ? ", median of --repeat runs" : "");
+    std::printf(
+        "  first run                 %.2f ms: footsteps %.2f ms, CoM %.2f ms (%zu gain sets), "
+        "joints %.2f ms\n",
+        first_time * 1e3, t_plan * 1e3, t_com * 1e3, gains.size(), t_joints * 1e3);
     std::printf("steps                     %zu\n", r.plan.footsteps.size());
     std::printf("max ZMP tracking error    %.4f m (cart-table vs reference)\n", zmp_err);
     std::printf("min ZMP support margin    %.4f m (multibody, at t = %.3f s)\n", min_margin,

@@ -3,6 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <new>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 #include <kdl/segment.hpp>
 #include <kdl/tree.hpp>
@@ -32,6 +38,22 @@ bool isLegJoint(const model::RobotModel& m, int joint) {
 }
 
 }  // namespace
+
+void* allocateLargeBuffer(std::size_t bytes, std::size_t alignment) {
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  const bool large = bytes >= kHuge / 2;
+  alignment = std::max({alignment, alignof(std::max_align_t), large ? kHuge : std::size_t{1}});
+  const std::size_t size =
+      std::max<std::size_t>(1, (bytes + alignment - 1) / alignment) * alignment;
+  void* p = std::aligned_alloc(alignment, size);
+  if (!p) throw std::bad_alloc();
+#ifdef __linux__
+  if (large) madvise(p, size, MADV_HUGEPAGE);  // advice only: failure just means 4 KiB pages
+#endif
+  return p;
+}
+
+void freeLargeBuffer(void* p) { std::free(p); }
 
 // One leg: its IK and the links whose pose depends on its joints (the hip-yaw link's subtree),
 // parents before children, each with the KDL segment joining it to its parent.
@@ -166,6 +188,10 @@ PatternGenerator::PatternGenerator(model::RobotModelConstPtr model, const Walkin
       l.parent_local = static_cast<int>(i) == hip_link ? -1 : local[links[i].parent];
       l.mass = links[i].mass;
       l.com = links[i].com;
+      // A massless leaf (the sole frame) contributes nothing to the CoM: skip it.
+      bool has_children = false;
+      for (std::size_t c = i + 1; c < links.size(); ++c) has_children |= links[c].parent == int(i);
+      if (l.mass <= 0.0 && !has_children) continue;
       local[i] = static_cast<int>(leg.links.size());
       leg.links.push_back(l);
     }
@@ -209,7 +235,7 @@ WalkMotion PatternGenerator::generate(const FootstepPlan& plan, const CoMTraject
   WalkMotion out;
   out.dt = plan.dt;
   out.joint_names = m.jointNames();
-  out.frames.resize(n);
+  out.frames.reserve(n);
   out.q.resize(m.numJoints(), n);
   out.qdot.resize(m.numJoints(), n);
   if (n < 2) out.qdot.setZero();
@@ -227,7 +253,7 @@ WalkMotion PatternGenerator::generate(const FootstepPlan& plan, const CoMTraject
     const int tick = static_cast<int>(k);
     while (phase_index + 1 < num_phases && tick >= plan.phases[phase_index].tick_end) ++phase_index;
     const Phase& ph = plan.phases[phase_index];
-    WalkFrame& f = out.frames[k];
+    WalkFrame& f = out.frames.emplace_back();
     f.t = tick * plan.dt;
     f.support = com.support[k];
     f.com_ref = com.com[k];

@@ -9,7 +9,7 @@
 //  - base_link x, y: chosen so that the WHOLE-BODY CoM (link masses of the URDF, legs by the IK
 //    below) equals the preview-control CoM: iterations base += J^-1 (com_ref - com(q)), J the
 //    CoM-to-base Jacobian with the soles fixed (computed once at the nominal stance), warm-started
-//    from the previous tick's base-CoM offset (com_iterations, default 2: residual ~1e-8 m);
+//    from the previous tick's base-CoM offset (com_iterations, default 1: residual ~2e-6 m);
 //  - legs: closed-form LegIk for both soles; the upper body holds half-sitting (or the joint
 //    overrides of a planned joint group, constant over the walk).
 // Cost per tick: the upper body's CoM contribution is constant in base_link and computed once;
@@ -18,6 +18,7 @@
 // positions.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <utility>
@@ -34,6 +35,33 @@
 
 namespace humanoid_mldof {
 namespace walking {
+
+/// Storage of bytes for large per-tick buffers (defined in pattern_generator.cpp): blocks of
+/// >= 1 MiB are 2 MiB aligned and advised as transparent huge pages on Linux, so a long walk
+/// costs a few page faults instead of one per 4 KiB page (the first touch of fresh pages is
+/// otherwise the biggest cost of generation). Throws std::bad_alloc.
+void* allocateLargeBuffer(std::size_t bytes, std::size_t alignment);
+void freeLargeBuffer(void* p);
+
+template <typename T>
+struct LargeBufferAllocator {
+  using value_type = T;
+  LargeBufferAllocator() = default;
+  template <typename U>
+  LargeBufferAllocator(const LargeBufferAllocator<U>&) {}  // NOLINT: allocator rebinding
+  T* allocate(std::size_t n) {
+    return static_cast<T*>(allocateLargeBuffer(n * sizeof(T), alignof(T)));
+  }
+  void deallocate(T* p, std::size_t) { freeLargeBuffer(p); }
+  template <typename U>
+  bool operator==(const LargeBufferAllocator<U>&) const {
+    return true;
+  }
+  template <typename U>
+  bool operator!=(const LargeBufferAllocator<U>&) const {
+    return false;
+  }
+};
 
 /// One 5 ms tick of the motion, odom frame.
 struct WalkFrame {
@@ -52,7 +80,7 @@ struct WalkFrame {
 struct WalkMotion {
   double dt = 0.005;
   std::vector<std::string> joint_names;  // RobotModel::jointNames() (URDF names), rows of q
-  std::vector<WalkFrame> frames;
+  std::vector<WalkFrame, LargeBufferAllocator<WalkFrame>> frames;
   Eigen::MatrixXd q;     // joint positions [rad], one column per frame
   Eigen::MatrixXd qdot;  // joint velocities [rad/s], one column per frame
   /// (frame, joint) samples outside the URDF limits (the IK never clips), and the first one.
@@ -73,7 +101,7 @@ struct PatternGeneratorOptions {
   /// Planned joint-group positions (joint index in RobotModel::jointNames() order, [rad]) held
   /// over the walk instead of half-sitting. Leg joints are rejected (the legs walk).
   std::vector<std::pair<int, double>> joint_overrides;
-  int com_iterations = 2;  // base-position corrections per tick (>= 1)
+  int com_iterations = 1;  // base-position corrections per tick (>= 1)
 };
 
 /// Everything one walk produces.
