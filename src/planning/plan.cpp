@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <random>
 #include <sstream>
 
 #include <octomap/OcTree.h>
@@ -22,6 +23,8 @@ using walking::WalkCommand;
 using walking::WalkCommands;
 
 namespace {
+
+constexpr int kShortcutAttempts = 50;
 
 std::string fmt(double v) {
   std::ostringstream os;
@@ -72,6 +75,34 @@ void inputCommands(const PlannerConfig& c, int level, int input, WalkCommands& o
   }
   if (dz != 0.0) out.push_back(WalkCommand::waist(dz));
   if (dx != 0.0 || dy != 0.0 || dth != 0.0) out.push_back(WalkCommand::move(dx, dy, dth));
+}
+
+// Shortcutting that keeps the command form: a stretch of states at one waist height becomes a
+// single relative move when that straight motion is collision-free (checked at the check step).
+// Seeded random pairs, a fixed number of attempts.
+void shortcut(MultiLevelPlannerBase& planner, std::uint32_t seed, std::vector<PathState>& path,
+              std::vector<WalkCommands>& steps) {
+  std::mt19937 rng(seed);
+  auto global = [](const PathState& p) {
+    GlobalState g = {p.x, p.y, p.theta, p.z};
+    g.insert(g.end(), p.joints.begin(), p.joints.end());
+    return g;
+  };
+  for (int attempt = 0; attempt < kShortcutAttempts && path.size() > 2; ++attempt) {
+    std::uniform_int_distribution<std::size_t> pick(0, path.size() - 1);
+    std::size_t i = pick(rng), j = pick(rng);
+    if (i > j) std::swap(i, j);
+    if (j < i + 2) continue;
+    bool same = true;  // one waist height and joint posture throughout: a pure move
+    for (std::size_t k = i + 1; k <= j && same; ++k)
+      same = path[k].z == path[i].z && path[k].joints == path[i].joints;
+    if (!same) continue;
+    if (!planner.motionFreeBetween(global(path[i]), global(path[j]))) continue;
+    WalkCommands move = {relativeCommand(path[i], path[j])};
+    path.erase(path.begin() + i + 1, path.begin() + j);
+    steps.erase(steps.begin() + i + 1, steps.begin() + j);
+    steps[i + 1] = move;
+  }
 }
 
 }  // namespace
@@ -174,23 +205,33 @@ PlanResult plan(const PlanRequest& req) {
       return r;
     }
     const auto& nodes = planner->solutionNodes();
-    WalkCommands commands;
+    // Per path state: the commands that lead to it from the previous one.
+    std::vector<WalkCommands> steps(nodes.size());
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       r.path.push_back(toPathState(*nodes[i], ctx->config));
       if (i == 0) continue;
       const TreeNode* a = nodes[i - 1];
       const TreeNode* b = nodes[i];
       if (!b->goal_tree && b->parent == a && b->input >= 0) {
-        inputCommands(ctx->config, b->input_level, b->input, commands);  // start tree: a → b
+        inputCommands(ctx->config, b->input_level, b->input, steps[i]);  // start tree: a → b
       } else if (a->goal_tree && a->parent == b && a->input >= 0) {
-        inputCommands(ctx->config, a->input_level, a->input, commands);  // goal tree, forward
+        inputCommands(ctx->config, a->input_level, a->input, steps[i]);  // goal tree, forward
       } else {
-        const WalkCommand c = relativeCommand(r.path[i - 1], r.path[i]);  // the bridge
+        const WalkCommand c = relativeCommand(r.path[i - 1], r.path[i]);  // a bridge
         if (c.type == WalkCommand::Type::WaistHeight
                 ? c.dz != 0.0
                 : (c.dx != 0.0 || c.dy != 0.0 || c.dtheta != 0.0))
-          commands.push_back(c);
+          steps[i].push_back(c);
       }
+    }
+    if (ctx->config.shortcut) {
+      const std::uint64_t before = ctx->checker->collisionChecks();
+      shortcut(*planner, req.seed, r.path, steps);
+      r.collision_checks += ctx->checker->collisionChecks() - before;
+    }
+    WalkCommands commands;
+    for (std::size_t i = 1; i < r.path.size(); ++i) {
+      commands.insert(commands.end(), steps[i].begin(), steps[i].end());
       r.path_length_m += std::hypot(r.path[i].x - r.path[i - 1].x, r.path[i].y - r.path[i - 1].y);
     }
     r.commands = mergeCommands(commands);

@@ -546,6 +546,38 @@ TEST(Commands, MergedAndReproduceThePath) {
   EXPECT_NEAR(merged[3].dz, 0.05, 1e-12);
 }
 
+TEST(Commands, ShortcutKeepsTheCommandFormAndIsChecked) {
+  for (const std::string name : {"paper_table1.yaml", "cluttered_room.yaml"}) {
+    const Scene& s = scene(scenarioDir() + "/" + name);
+    PlanRequest req = request(s, "multilevel-connect", 4);
+    const PlanResult plain = plan(req);
+    req.config.shortcut = true;
+    const PlanResult cut = plan(req);
+    ASSERT_TRUE(plain.solved && cut.solved) << plain.error << cut.error;
+    expectValidPath(s, cut);  // every remaining motion re-checked at 1 cm / 2 deg
+    EXPECT_LT(cut.path.size(), plain.path.size()) << name;
+    EXPECT_LE(cut.path_length_m, plain.path_length_m + 1e-9) << name;
+    EXPECT_GT(cut.collision_checks, plain.collision_checks);  // the shortcuts were checked
+    // Still moves and waist changes only, and replaying them reaches the end.
+    double x = cut.path.front().x, y = cut.path.front().y, th = cut.path.front().theta;
+    double z = cut.path.front().z;
+    for (const auto& c : cut.commands) {
+      if (c.type == walking::WalkCommand::Type::WaistHeight) {
+        EXPECT_EQ(c.dx, 0.0);
+        z += c.dz;
+      } else {
+        EXPECT_EQ(c.dz, 0.0);
+        x += std::cos(th) * c.dx - std::sin(th) * c.dy;
+        y += std::sin(th) * c.dx + std::cos(th) * c.dy;
+        th = wrapAngle(th + c.dtheta);
+      }
+    }
+    EXPECT_NEAR(x, cut.path.back().x, 1e-6);
+    EXPECT_NEAR(y, cut.path.back().y, 1e-6);
+    EXPECT_NEAR(z, cut.path.back().z, 1e-6);
+  }
+}
+
 // --- bad input --------------------------------------------------------------------------------
 
 namespace {

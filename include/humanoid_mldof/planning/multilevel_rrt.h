@@ -123,6 +123,9 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   /// RAND_STATE: uniform in bounds, θ, waist range, joint limits.
   void randState(GlobalState& out);
 
+  /// Public motionFree (shortcutting, tests): the straight motion a→b, at the check step.
+  bool motionFreeBetween(const GlobalState& a, const GlobalState& b) { return motionFree(a, b); }
+
   const SearchTree* startTree() const { return start_tree_.get(); }
   const SearchTree* goalTree() const { return goal_tree_.get(); }
   const PlannerStats& stats() const { return stats_; }
