@@ -11,7 +11,6 @@
 #include <vector>
 
 #include <octomap/OcTree.h>
-#include <nlohmann/json.hpp>
 
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/model/robot_model.h"
@@ -28,6 +27,19 @@ void usage(std::ostream& os) {
         "  Random states in the scenario bounds (theta uniform, waist uniform in 0.33-0.67 m)\n"
         "  at 0.02 m and 0.05 m: median us per whole-body check, per head preview, per naive\n"
         "  FCL check (every shape vs fcl::OcTree) and naive preview (FCL distance).\n";
+}
+
+template <typename T>
+bool parseInteger(const std::string& text, T* out) {
+  try {
+    std::size_t used = 0;
+    const long long v = std::stoll(text, &used);
+    if (used != text.size()) return false;
+    *out = static_cast<T>(v);
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
 }
 
 double median(std::vector<double> v) {
@@ -64,15 +76,14 @@ int main(int argc, char** argv) {
         json = true;
       } else if (a == "--states") {
         const std::string v = value();
-        std::size_t used = 0;
-        states = std::stol(v, &used);
-        if (used != v.size() || states < 1)
+        if (!parseInteger(v, &states) || states < 1)
           throw std::runtime_error("--states: '" + v + "' is not a positive integer");
       } else if (a == "--seed") {
         const std::string v = value();
-        std::size_t used = 0;
-        seed = std::stoul(v, &used);
-        if (used != v.size()) throw std::runtime_error("--seed: '" + v + "' is not an integer");
+        long long s = 0;
+        if (!parseInteger(v, &s) || s < 0)
+          throw std::runtime_error("--seed: '" + v + "' is not a non-negative integer");
+        seed = static_cast<unsigned long>(s);
       } else if (a == "-h" || a == "--help") {
         usage(std::cout);
         return 0;
@@ -152,14 +163,12 @@ int main(int argc, char** argv) {
       const double mc = median(t_check), mn = median(t_naive), mp = median(t_prev),
                    mnp = median(t_naive_prev);
       if (json) {
-        nlohmann::ordered_json j;
-        j["resolution"] = res;
-        j["whole_body_check_us"] = mc;
-        j["naive_check_us"] = mn;
-        j["preview_us"] = mp;
-        j["naive_preview_us"] = mnp;
-        j["states"] = states;
-        std::cout << j.dump() << std::endl;
+        // The exact line format (keys in this order, ", " and ": " separators).
+        std::printf(
+            "{\"resolution\": %.2f, \"whole_body_check_us\": %.3f, \"naive_check_us\": %.3f, "
+            "\"preview_us\": %.3f, \"naive_preview_us\": %.3f, \"states\": %ld}\n",
+            res, mc, mn, mp, mnp, states);
+        std::fflush(stdout);
       } else {
         std::printf("%8.2f %10zu %12.2f %12.2f %7.1fx %12.2f %14.2f %7.1fx %4ld/%-4ld\n", res,
                     map->occupiedVoxels(), mc, mn, mn / mc, mp, mnp, mnp / mp, disagree_check,
