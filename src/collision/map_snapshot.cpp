@@ -113,6 +113,10 @@ std::shared_ptr<const MapSnapshot> MapSnapshot::create(
   return snap;
 }
 
+std::shared_ptr<const MapSnapshot> MapSnapshot::copyOf(const octomap::OcTree& tree) {
+  return create(std::make_shared<const octomap::OcTree>(tree));
+}
+
 VoxelRange MapSnapshot::voxelRange(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const {
   VoxelRange r;
   for (int a = 0; a < 3; ++a) {

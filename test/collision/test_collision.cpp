@@ -487,6 +487,21 @@ TEST(MapStore, ReplacementWhileReading) {
   EXPECT_TRUE(first.expired());  // nobody holds the first snapshot any more
 }
 
+TEST(MapSnapshot, CopyIsIsolatedFromLaterChanges) {
+  auto tree = std::make_shared<octomap::OcTree>(0.05);
+  tree->updateNode(1.0, 0.0, 1.2, true);
+  auto snap = hc::MapSnapshot::copyOf(*tree);
+  const hm::BodyState s{1.0, 0.0, 0.0, robot()->halfSittingWaistHeight(), {}};
+  hc::WholeBodyChecker c(robot(), snap);
+  EXPECT_FALSE(c.isFree(s));
+  tree->clear();  // the mapper moves on; the snapshot does not
+  EXPECT_FALSE(c.isFree(s));
+  EXPECT_EQ(snap->occupiedVoxels(), 1u);
+  EXPECT_EQ(snap->octree().getNumLeafNodes(), 1u);
+  c.setMap(hc::MapSnapshot::copyOf(*tree));
+  EXPECT_TRUE(c.isFree(s));
+}
+
 TEST(BadInput, ErrorsNameTheProblem) {
   auto expect_error = [](auto&& f, const std::string& needle) {
     try {

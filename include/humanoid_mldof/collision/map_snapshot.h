@@ -41,6 +41,10 @@ class MapSnapshot {
   /// tree or a resolution <= 0 / NaN. An empty tree is a valid, obstacle-free map.
   static std::shared_ptr<const MapSnapshot> create(std::shared_ptr<const octomap::OcTree> tree);
 
+  /// Deep-copies `tree` first: for a caller that keeps changing its own tree (e.g. a mapping
+  /// node integrating scans), the snapshot stays as it was.
+  static std::shared_ptr<const MapSnapshot> copyOf(const octomap::OcTree& tree);
+
   const octomap::OcTree& octree() const { return *tree_; }
   std::shared_ptr<const octomap::OcTree> octreePtr() const { return tree_; }
   /// FCL's view of the same tree (unknown space = free, as everywhere in this package).
