@@ -39,6 +39,10 @@ joint_groups:
 # level is the LAST level whose trigger part previews an obstacle within D, else levels[0].
 # dofs: x, y, theta, z or a joint-group name; each input gives one value per dof (robot frame,
 # over one step). A z input stops walking and changes the waist height.
+# When a level drops (the preview clears), the DOFs it added keep their values: the node keeps
+# its waist height and the robot walks on at it until a preview lets it change z again. The
+# single-tree planners' goal is the pose (x, y, theta) (Table I gives no goal waist height); a
+# tree that arrives crouched ends with one collision-checked waist command back to nominal.
 levels:
   - name: xytheta
     trigger: none

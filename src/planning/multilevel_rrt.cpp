@@ -434,6 +434,8 @@ MultiLevelRRT::MultiLevelRRT(const ob::SpaceInformationPtr& si, PlanningContextP
     : MultiLevelPlannerBase(si, std::move(context), full_dof ? "full-rrt" : "multilevel-rrt",
                             full_dof) {}
 
+// BUILD_RRT_STATE (Fig. 5): one tree from x_init, EXTEND_STATE_MULTIDOF toward RAND_STATE
+// samples, the goal pose at the goal bias.
 ob::PlannerStatus MultiLevelRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
   start_tree_ = std::make_unique<SearchTree>(context_->space->metric(), seed_, false);
@@ -545,6 +547,9 @@ MultiLevelRRTConnect::MultiLevelRRTConnect(const ob::SpaceInformationPtr& si,
     : MultiLevelPlannerBase(si, std::move(context),
                             full_dof ? "full-connect" : "multilevel-connect", full_dof) {}
 
+// BUILD_RRT_STATE in RRT-Connect form (the paper's Fig. 8 planner, Kuffner & LaValle 2000): the
+// trees swap roles each iteration; one EXTENDs toward a RAND_STATE sample, the other CONNECTs to
+// the new node; the goal tree grows with reversed inputs.
 ob::PlannerStatus MultiLevelRRTConnect::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
   const Metric& metric = context_->space->metric();

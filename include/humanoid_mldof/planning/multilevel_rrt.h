@@ -75,6 +75,8 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
                         const std::string& name, bool full_dof);
   ~MultiLevelPlannerBase() override;
 
+  /// Every solve() restarts its RNG from this seed (same seed, same trees): ompl::tools::Benchmark
+  /// users set a new seed per run (e.g. in the pre-run event).
   void setSeed(std::uint_fast32_t seed) { seed_ = seed; }
   std::uint_fast32_t seed() const { return seed_; }
   bool fullDof() const { return full_dof_; }
