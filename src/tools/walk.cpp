@@ -161,8 +161,10 @@ Input readPlanJson(const std::string& path) {
       throw std::runtime_error(where + ": expected an object with a string 'type'");
     const std::string type = c["type"];
     if (type == "move") {
-      in.commands.push_back(hw::WalkCommand::move(
-          jsonNumber(c, "dx", where), jsonNumber(c, "dy", where), jsonNumber(c, "dtheta", where)));
+      const double dx = jsonNumber(c, "dx", where);  // in order: errors name the first bad key
+      const double dy = jsonNumber(c, "dy", where);
+      const double dtheta = jsonNumber(c, "dtheta", where);
+      in.commands.push_back(hw::WalkCommand::move(dx, dy, dtheta));
     } else if (type == "waist") {
       in.commands.push_back(hw::WalkCommand::waist(jsonNumber(c, "dz", where)));
     } else {
@@ -288,7 +290,9 @@ void writeCsv(const std::string& path, const hw::WalkMotion& mo) {
 }
 
 void writePng(const std::string& path, const hw::WalkResult& r,
-              const std::vector<Eigen::Vector2d>& mb_zmp, const hm::model::RobotModel& m) {
+              const std::vector<Eigen::Vector2d>& mb_zmp, const hm::model::RobotModel& m,
+              const std::optional<hm::world::Scenario>& scenario,
+              const std::optional<hw::MotionCollision>& hit) {
   namespace viz = hm::viz;
   const hw::WalkMotion& mo = r.motion;
   viz::Canvas canvas(1400, 1000);
@@ -302,6 +306,12 @@ void writePng(const std::string& path, const hw::WalkResult& r,
   top.setEqualAspect();
   const auto& g = m.legGeometry(hm::model::Side::Left);
   const viz::Point2 sole(g.sole_length, g.sole_width);
+  if (scenario) {
+    for (const auto& b : scenario->obstacles)
+      top.rotatedRect({b.center.x(), b.center.y()}, {b.size.x(), b.size.y()}, b.yaw,
+                      viz::Color::gray().withAlpha(0.3), viz::Color::gray(), 1.0);
+    if (!scenario->obstacles.empty()) top.legend("obstacle (footprint)", viz::Color::gray());
+  }
   // Every sole placement: the start feet and each landing.
   auto drawSole = [&](const hw::SolePose& p, viz::Color c) {
     top.rotatedRect({p.x, p.y}, sole, p.yaw, c.withAlpha(0.15), c, 1.0);
@@ -323,6 +333,11 @@ void writePng(const std::string& path, const hw::WalkResult& r,
   top.polyline(zmp_mb, c_mb, 1.0);
   top.polyline(zmp_cart, c_cart, 1.0);
   top.polyline(com, c_com, 2.0);
+  if (hit) {
+    const Eigen::Vector3d b = mo.frames[hit->frame].base.translation();
+    top.points({viz::Point2(b.x(), b.y())}, viz::Color::red(), 6.0);
+    top.text(b.x(), b.y(), "  collision: " + hit->link, viz::Color::red(), 12.0);
+  }
   top.legend("CoM", c_com, viz::Marker::Line);
   top.legend("ZMP reference", c_ref, viz::Marker::Line);
   top.legend("ZMP cart-table", c_cart, viz::Marker::Line);
@@ -386,7 +401,12 @@ int run(int argc, char** argv) {
   for (int rep = 0; rep < opt.repeat; ++rep) {
     r = hw::WalkResult();
     const auto t0 = Clock::now();
-    r.plan = hw::planFootsteps(in.commands, in.start, waist, *robot, config);
+    try {
+      r.plan = hw::planFootsteps(in.commands, in.start, waist, *robot, config);
+    } catch (const hw::WalkingError& e) {
+      throw std::runtime_error((opt.plan_json.empty() ? opt.commands : opt.plan_json) + ": " +
+                               e.what());
+    }
     const auto t1 = Clock::now();
     r.com = hw::generateCoM(r.plan, *robot, config, &gains);
     const auto t2 = Clock::now();
@@ -429,7 +449,7 @@ int run(int argc, char** argv) {
   }
 
   if (!opt.csv.empty()) writeCsv(opt.csv, mo);
-  if (!opt.png.empty()) writePng(opt.png, r, mb, *robot);
+  if (!opt.png.empty()) writePng(opt.png, r, mb, *robot, scenario, hit);
 
   const double vel_ratio = mo.maxJointVelocityRatio(*robot);
   const double zmp_err = r.com.maxZmpTrackingError();
