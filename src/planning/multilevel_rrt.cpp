@@ -471,9 +471,17 @@ ob::PlannerStatus MultiLevelRRT::solve(const ob::PlannerTerminationCondition& pt
       // Half of the goal-biased samples zoom in: a random state near the goal pose, extended
       // normally. Greedy descent alone can stall in a local minimum of the metric (e.g. the goal
       // just behind a node that faces it away: there is no backward input).
-      target[kDofX] += rng_.uniformReal(-kGoalZoom, kGoalZoom);
-      target[kDofY] += rng_.uniformReal(-kGoalZoom, kGoalZoom);
-      target[kDofTheta] = rng_.uniformReal(-M_PI, M_PI);  // the way out may face elsewhere
+      if (rng_.uniform01() < 0.5) {
+        target[kDofX] += rng_.uniformReal(-kGoalZoom, kGoalZoom);
+        target[kDofY] += rng_.uniformReal(-kGoalZoom, kGoalZoom);
+        target[kDofTheta] = rng_.uniformReal(-M_PI, M_PI);  // the way out may face elsewhere
+      } else {
+        // On the goal's approach line, facing the goal: the inputs walk forward (and sideways)
+        // only, so a pose is reached from behind.
+        const double back = rng_.uniformReal(0.0, 2.0 * kGoalZoom);
+        target[kDofX] -= back * std::cos(goal[kDofTheta]);
+        target[kDofY] -= back * std::sin(goal[kDofTheta]);
+      }
     } else if (goal_biased) {
       // Toward the goal, greedily: CONNECT while it gets closer.
       const TreeNode* reached = nullptr;
