@@ -6,11 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include "humanoid_mldof/collision/map_snapshot.h"
+#include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/walking/motion_check.h"
 #include "humanoid_mldof/walking/multibody_zmp.h"
 #include "humanoid_mldof/walking/pattern_generator.h"
 #include "humanoid_mldof/walking/swing_trajectory.h"
 #include "humanoid_mldof/walking/walking_error.h"
+#include "humanoid_mldof/world/scenario.h"
 
 namespace hw = humanoid_mldof::walking;
 using humanoid_mldof::model::JointVector;
@@ -403,4 +407,61 @@ TEST(PatternGeneratorBadInput, NanInfWaistRangeAndReach) {
   expectRejected({WalkCommand::move(0.1, 0, 0), WalkCommand::waist(+0.5)}, z, 1, "outside");
   // At the highest waist the legs are almost straight: a forward step exceeds their reach.
   expectRejected({WalkCommand::move(0.3, 0, 0)}, robot()->maxWaistHeight(), 0, "reach");
+}
+
+// --- the executed motion against a map ----------------------------------------------------------
+
+namespace {
+humanoid_mldof::collision::MapSnapshotConstPtr mapWith(const humanoid_mldof::world::Box& box) {
+  humanoid_mldof::world::Scenario s;
+  s.name = "test";
+  s.bounds = {-3, 3, -3, 3};
+  s.resolution = 0.02;
+  s.goal = {2, 0, 0};
+  s.obstacles = {box};
+  return humanoid_mldof::collision::MapSnapshot::create(humanoid_mldof::world::buildOctree(s));
+}
+}  // namespace
+
+TEST(MotionCheck, BeamHitsTheHeadAtHalfSittingNotWithTheWaistLowered) {
+  // A beam across the path, underside at 1.40 m: the head top is at ~1.54 m at half-sitting and
+  // ~1.34 m at a 0.45 m waist.
+  humanoid_mldof::world::Box beam;
+  beam.size = {0.2, 3.0, 0.2};
+  beam.center = {1.0, 0.0, 1.5};
+  humanoid_mldof::collision::WholeBodyChecker checker(robot(), mapWith(beam));
+  const WalkCommands cmds = {WalkCommand::move(1.6, 0.0, 0.0)};
+
+  const hw::WalkResult high = generator().walk(cmds, kOrigin, robot()->halfSittingWaistHeight());
+  const auto hit = hw::checkMotion(checker, high.motion);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_EQ(hit->link, "head");
+  ASSERT_GT(hit->frame, 0u);
+  EXPECT_DOUBLE_EQ(hit->time_s, high.motion.frames[hit->frame].t);
+  // It is the FIRST colliding frame: the one before is free, and the head is near the beam.
+  const auto& before = high.motion.frames[hit->frame - 1];
+  EXPECT_TRUE(
+      checker.firstCollidingLink(before.base, high.motion.jointPositions(hit->frame - 1)).empty());
+  EXPECT_GT(high.motion.frames[hit->frame].base.translation().x(), 0.6);
+  EXPECT_LT(high.motion.frames[hit->frame].base.translation().x(), 1.0);
+
+  const hw::WalkResult low = generator().walk(cmds, kOrigin, 0.45);
+  EXPECT_FALSE(hw::checkMotion(checker, low.motion).has_value());
+}
+
+TEST(MotionCheck, AKneeHighBlockHitsALeg) {
+  humanoid_mldof::world::Box block;
+  block.size = {0.2, 3.0, 0.3};
+  block.center = {0.8, 0.0, 0.15};
+  humanoid_mldof::collision::WholeBodyChecker checker(robot(), mapWith(block));
+  const hw::WalkResult r = generator().walk({WalkCommand::move(1.2, 0.0, 0.0)}, kOrigin,
+                                            robot()->halfSittingWaistHeight());
+  const auto hit = hw::checkMotion(checker, r.motion);
+  ASSERT_TRUE(hit.has_value());
+  const std::string& l = hit->link;
+  EXPECT_TRUE(l.rfind("l_", 0) == 0 || l.rfind("r_", 0) == 0) << l;  // a leg (or foot) link
+  // Walking away from the block is free.
+  const hw::WalkResult away = generator().walk({WalkCommand::move(-0.3, 0.0, 0.0)}, kOrigin,
+                                               robot()->halfSittingWaistHeight());
+  EXPECT_FALSE(hw::checkMotion(checker, away.motion).has_value());
 }
