@@ -194,7 +194,7 @@ PlanResult plan(const PlanRequest& req) {
     r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const PlannerStats& st = planner->stats();
     r.collision_checks = st.collision_checks;
-    r.preview_checks = st.preview_checks;
+    r.preview_checks = st.preview_checks + st.sweep_checks;
     r.level_switches = st.level_switches;
     r.nodes = (planner->startTree() ? planner->startTree()->size() : 0) +
               (planner->goalTree() ? planner->goalTree()->size() : 0);

@@ -403,17 +403,22 @@ TEST_P(Scenarios, EveryVariantFindsAValidPath) {
   ASSERT_FALSE(scenarioFiles().empty());
   for (const std::string& file : scenarioFiles()) {
     const Scene& s = scene(file);
-    const PlanResult r = plan(request(s, GetParam(), 7, 20.0));
+    PlanRequest req = request(s, GetParam(), 7, 20.0);
+    req.keep_trees = true;
+    const PlanResult r = plan(req);
     SCOPED_TRACE(s.scenario.name + " " + GetParam());
     expectValidPath(s, r);
     EXPECT_GT(r.collision_checks, 0u);
     EXPECT_FALSE(r.commands.empty());
+    ASSERT_TRUE(r.planner_object);
+    const PlannerStats& st = r.planner_object->stats();
+    EXPECT_EQ(r.preview_checks, st.preview_checks + st.sweep_checks);
     if (GetParam().rfind("full", 0) == 0) {
-      for (const auto& st : r.path) EXPECT_EQ(st.level, 1);
+      for (const auto& p : r.path) EXPECT_EQ(p.level, 1);
       EXPECT_EQ(r.level_switches, 0u);
-      EXPECT_EQ(r.preview_checks, 0u);
+      EXPECT_EQ(st.preview_checks, 0u);  // no level rule, no previews
     } else {
-      EXPECT_GT(r.preview_checks, 0u);
+      EXPECT_GE(st.preview_checks, r.nodes - 1);  // every new node's level was previewed
     }
   }
 }

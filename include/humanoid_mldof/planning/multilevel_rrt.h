@@ -61,9 +61,9 @@ class SearchTree {
 
 /// Counters of one solve().
 struct PlannerStats {
-  std::uint64_t collision_checks = 0;
-  std::uint64_t preview_checks = 0;
-  std::uint64_t level_switches = 0;  // tree edges whose endpoints have different levels
+  std::uint64_t collision_checks = 0;  // WholeBodyChecker::isFree calls (incl. motion sub-steps)
+  std::uint64_t preview_checks = 0;    // the level rule's previews (previewFires)
+  std::uint64_t level_switches = 0;    // tree edges whose endpoints have different levels
   std::uint64_t extensions = 0;
   std::uint64_t sweep_checks = 0;  // stepFree's proximity queries (preview-like, not collisions)
 };

@@ -48,11 +48,12 @@ struct PlanResult {
   std::string planner;
   std::uint32_t seed = 0;
   double time_s = 0.0;
-  std::uint64_t nodes = 0;  // all trees
-  std::uint64_t collision_checks = 0;
+  std::uint64_t nodes = 0;             // all trees
+  std::uint64_t collision_checks = 0;  // whole-body checks, motion sub-steps and shortcuts included
+  /// Proximity queries: the level rule's head previews plus the step-sweep queries of GEN_STATE.
   std::uint64_t preview_checks = 0;
-  std::uint64_t level_switches = 0;
-  double path_length_m = 0.0;  // xy length of the state path
+  std::uint64_t level_switches = 0;  // tree edges joining states of different levels
+  double path_length_m = 0.0;        // xy length of the state path
   std::vector<PathState> path;
   walking::WalkCommands commands;  // equal consecutive inputs merged
   std::string error;               // empty when solved
