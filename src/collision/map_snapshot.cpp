@@ -46,6 +46,7 @@ std::shared_ptr<const MapSnapshot> MapSnapshot::create(
                           std::numeric_limits<int>::max()};
   std::array<int, 3> kmax{std::numeric_limits<int>::min(), std::numeric_limits<int>::min(),
                           std::numeric_limits<int>::min()};
+  const int floor_key = static_cast<int>(std::floor(kFloorTop / res)) + kKeyOffset;
   for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
     if (!tree->isNodeOccupied(*it)) continue;
     const double half = 0.5 * it.getSize();
@@ -55,14 +56,12 @@ std::shared_ptr<const MapSnapshot> MapSnapshot::create(
     for (int a = 0; a < 3; ++a) {
       b.lo[a] = static_cast<int>(std::floor((c(a) - half) / res + 0.5)) + kKeyOffset;
       b.hi[a] = static_cast<int>(std::floor((c(a) + half) / res + 0.5)) + kKeyOffset - 1;
-      kmin[a] = std::min(kmin[a], b.lo[a]);
-      kmax[a] = std::max(kmax[a], b.hi[a]);
     }
     // Floor voxels under a pruned leaf that reaches below z = 0 stay out as well.
-    const int floor_key = static_cast<int>(std::floor(kFloorTop / res)) + kKeyOffset;
-    if (b.lo[2] < floor_key) {
-      b.lo[2] = floor_key;
-      kmin[2] = std::min(kmin[2], floor_key);
+    b.lo[2] = std::max(b.lo[2], floor_key);
+    for (int a = 0; a < 3; ++a) {
+      kmin[a] = std::min(kmin[a], b.lo[a]);
+      kmax[a] = std::max(kmax[a], b.hi[a]);
     }
     boxes.push_back(b);
   }

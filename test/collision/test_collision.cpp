@@ -349,6 +349,17 @@ TEST(WholeBodyChecker, FloorIsNotAnObstacle) {
   auto floor = std::make_shared<octomap::OcTree>(res);
   for (double x = -1; x < 1; x += res)
     for (double y = -1; y < 1; y += res) floor->updateNode(x + 0.01, y + 0.01, -0.01, true);
+  EXPECT_EQ(hc::MapSnapshot::create(floor)->occupiedVoxels(), 0u);
+  // A block from z = -0.16 to +0.16 (pruned into 8 cm leaves): only its part above 0 counts.
+  auto block = std::make_shared<octomap::OcTree>(res);
+  for (double x = 2.0; x < 2.16; x += res)
+    for (double y = 0.0; y < 0.16; y += res)
+      for (double z = -0.16; z < 0.16; z += res)
+        block->updateNode(x + 0.01, y + 0.01, z + 0.01, true);
+  block->prune();
+  auto block_map = hc::MapSnapshot::create(block);
+  EXPECT_EQ(block_map->occupiedVoxels(), 8u * 8u * 8u);
+  EXPECT_NEAR(block_map->occupiedMin().z(), 0.0, 1e-9);
   hc::CheckerOptions exact;
   exact.step_envelope = false;
   for (bool envelope : {false, true}) {
