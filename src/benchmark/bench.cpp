@@ -357,7 +357,6 @@ ScenarioResult benchmarkScenario(const std::string& scenario_yaml, const BenchOp
   for (int gi = 0; gi < 3; ++gi) {
     if (group_size[gi] == 0) continue;
     SceneBenchmark& b = *groups[gi];
-    b.addExperimentParameter("scenario", "STRING", scenario.name);
     b.addExperimentParameter("base seed", "INTEGER", std::to_string(options.base_seed));
     b.setPreRunEvent([&b, &options, &progress, &scenario](const ob::PlannerPtr& planner) {
       auto* bp = static_cast<BenchPlanner*>(planner.get());
@@ -517,7 +516,10 @@ void writeScenarioPlot(const ScenarioResult& result, double time_limit_s, const 
 void writeSummaryPlot(const std::vector<ScenarioResult>& results, const std::string& path) {
   viz::Canvas canvas(1400, 560);
   canvas.setTitle("benchmark summary: success rate and median time per scenario");
-  auto panels = canvas.grid(1, 2);
+  viz::Panel& ps = canvas.addPanel(0.0, 0.0, 0.42, 1.0);
+  viz::Panel& pt = canvas.addPanel(0.42, 0.0, 0.42, 1.0);
+  viz::Panel& pl = canvas.addPanel(0.84, 0.0, 0.16, 1.0);  // the legend, beside the data
+  pl.setAxesVisible(false);
   std::vector<std::string> scen;
   std::vector<std::string> planners;
   for (const auto& sc : results) {
@@ -528,12 +530,10 @@ void writeSummaryPlot(const std::vector<ScenarioResult>& results, const std::str
       }
     }
   }
-  viz::Panel& ps = *panels[0];
-  viz::Panel& pt = *panels[1];
   ps.setTitle("success rate");
   ps.setYLabel("solved [%]");
   ps.setXCategories(scen);
-  ps.setLimits(-0.6, std::max(1.0, static_cast<double>(scen.size())) - 0.4, 0, 135);
+  ps.setLimits(-0.6, std::max(1.0, static_cast<double>(scen.size())) - 0.4, 0, 105);
   pt.setTitle("median planning time");
   pt.setYLabel("time [s]");
   pt.setXCategories(scen);
@@ -552,7 +552,7 @@ void writeSummaryPlot(const std::vector<ScenarioResult>& results, const std::str
       }
     }
     pt.points(pts, c, 4.0);
-    ps.legend(planners[k], c);
+    pl.legend(planners[k], c);
   }
   double t_lo = 1e300, t_hi = 0;
   for (const auto& sc : results) {

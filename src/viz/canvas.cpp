@@ -89,8 +89,8 @@ void Panel::include(double x, double y) {
 
 double Panel::ty(double y) const {
   if (!log_y_) return y;
-  const double floor_y = min_positive_y_ < 1e300 ? min_positive_y_ : 1e-12;
-  return std::log10(std::max(y, floor_y));
+  if (y > 0) return std::log10(y);
+  return std::log10(min_positive_y_ < 1e300 ? min_positive_y_ : 1e-12);
 }
 
 Point2 Panel::toPixel(const Point2& d) const {
@@ -406,7 +406,11 @@ void Panel::render(void* context, int canvas_w, int canvas_h) {
     for (double t : niceTicks(y0, y1)) yt.push_back({Yt(t), fmt(t)});
   }
   cairo_set_line_width(cr, 1.0);
-  if (grid_) {
+  if (!axes_visible_) {
+    xt.clear();
+    yt.clear();
+  }
+  if (grid_ && axes_visible_) {
     setColor(cr, Color{0.9, 0.9, 0.9, 1});
     for (const auto& t : xt) {
       if (!categories_.empty()) break;
@@ -477,8 +481,10 @@ void Panel::render(void* context, int canvas_w, int canvas_h) {
   // Frame, tick labels, axis labels, title.
   setColor(cr, Color::black());
   cairo_set_line_width(cr, 1.0);
-  cairo_rectangle(cr, bx + 0.5, by + 0.5, bw - 1, bh - 1);
-  cairo_stroke(cr);
+  if (axes_visible_) {
+    cairo_rectangle(cr, bx + 0.5, by + 0.5, bw - 1, bh - 1);
+    cairo_stroke(cr);
+  }
   const double tick_size = 10;
   for (const auto& t : xt) {
     if (t.first < bx - 0.5 || t.first > bx + bw + 0.5) continue;
@@ -498,8 +504,9 @@ void Panel::render(void* context, int canvas_w, int canvas_h) {
     cairo_stroke(cr);
     showText(cr, bx - 6, t.first + 3.5, t.second, tick_size, 1.0);
   }
-  if (!xlabel_.empty()) showText(cr, bx + bw / 2, py0 + ph - 8, xlabel_, 11, 0.5);
-  if (!ylabel_.empty()) showText(cr, px0 + 14, by + bh / 2, ylabel_, 11, 0.5, -M_PI / 2);
+  if (!xlabel_.empty() && axes_visible_) showText(cr, bx + bw / 2, py0 + ph - 8, xlabel_, 11, 0.5);
+  if (!ylabel_.empty() && axes_visible_)
+    showText(cr, px0 + 14, by + bh / 2, ylabel_, 11, 0.5, -M_PI / 2);
   if (!title_.empty()) {
     cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
     showText(cr, bx + bw / 2, py0 + 18, title_, 12, 0.5);

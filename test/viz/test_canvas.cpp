@@ -144,12 +144,15 @@ TEST(Canvas, LogAxisMapsDecadesEvenly) {
   Panel& p = canvas.addPanel(0, 0, 1, 1);
   p.setLogY();
   p.setLimits(0, 1, 1e-3, 1e1);
+  p.points({Point2(0.5, 0.5)}, Color::red());  // limits below the data must not be clamped
   const std::string path = tmpPath("log.png");
   canvas.save(path);
   const double a = p.toPixel(Point2(0, 1e-3)).y(), b = p.toPixel(Point2(0, 1e-2)).y(),
                c = p.toPixel(Point2(0, 1e-1)).y();
   EXPECT_NEAR(a - b, b - c, 1e-6);
   EXPECT_GT(a, b);
+  const double d = p.toPixel(Point2(0, 1e1)).y();
+  EXPECT_NEAR(a - d, 4 * (a - b), 1e-6);
   std::remove(path.c_str());
 }
 

@@ -78,6 +78,8 @@ class Panel {
   /// Categorical x axis: tick label i at x = i (box plots and bar charts set this themselves).
   void setXCategories(const std::vector<std::string>& labels) { categories_ = labels; }
   void setGrid(bool grid = true) { grid_ = grid; }
+  /// Hide the frame, ticks, grid and axis labels (e.g. a panel that only holds a legend).
+  void setAxesVisible(bool visible) { axes_visible_ = visible; }
 
   // --- primitives (data coordinates) ------------------------------------------------------------
   void polyline(const Points2& pts, Color color, double width_px = 1.5);
@@ -128,6 +130,7 @@ class Panel {
   std::string title_, xlabel_, ylabel_;
   std::vector<std::string> categories_;
   bool has_limits_ = false, equal_aspect_ = false, log_y_ = false, grid_ = true;
+  bool axes_visible_ = true;
   double lim_[4] = {0, 1, 0, 1};                     // x_min, x_max, y_min, y_max (explicit)
   double data_[4] = {1e300, -1e300, 1e300, -1e300};  // bounding box of what was drawn
   double min_positive_y_ = 1e300;
