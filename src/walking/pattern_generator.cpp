@@ -41,7 +41,7 @@ bool isLegJoint(const model::RobotModel& m, int joint) {
 
 void* allocateLargeBuffer(std::size_t bytes, std::size_t alignment) {
   constexpr std::size_t kHuge = std::size_t{2} << 20;
-  const bool large = bytes >= kHuge / 2;
+  const bool large = bytes >= kHuge / 8;
   alignment = std::max({alignment, alignof(std::max_align_t), large ? kHuge : std::size_t{1}});
   const std::size_t size =
       std::max<std::size_t>(1, (bytes + alignment - 1) / alignment) * alignment;
@@ -238,7 +238,6 @@ WalkMotion PatternGenerator::generate(const FootstepPlan& plan, const CoMTraject
   out.frames.reserve(n);
   out.q.resize(m.numJoints(), n);
   out.qdot.resize(m.numJoints(), n);
-  if (n < 2) out.qdot.setZero();
 
   model::JointVector q = nominal_;
   const auto& joints = m.joints();
@@ -319,6 +318,7 @@ WalkMotion PatternGenerator::generate(const FootstepPlan& plan, const CoMTraject
     }
   }
   // Joint velocities: central differences (one-sided at the ends).
+  if (n == 1) out.qdot.col(0).setZero();
   if (n >= 2) {
     const double dt = plan.dt;
     out.qdot.col(0) = (out.q.col(1) - out.q.col(0)) / dt;
@@ -344,7 +344,7 @@ double WalkMotion::maxJointVelocityRatio(const model::RobotModel& model) const {
   const auto& joints = model.joints();
   for (Eigen::Index j = 0; j < qdot.rows(); ++j) {
     if (!(joints[j].velocity > 0.0)) continue;
-    worst = std::max(worst, qdot.row(j).cwiseAbs().maxCoeff() / joints[j].velocity);
+    worst = std::max(worst, qdot.matrix().row(j).cwiseAbs().maxCoeff() / joints[j].velocity);
   }
   return worst;
 }

@@ -37,7 +37,7 @@ namespace humanoid_mldof {
 namespace walking {
 
 /// Storage of bytes for large per-tick buffers (defined in pattern_generator.cpp): blocks of
-/// >= 1 MiB are 2 MiB aligned and advised as transparent huge pages on Linux, so a long walk
+/// >= 256 KiB are 2 MiB aligned and advised as transparent huge pages on Linux, so a long walk
 /// costs a few page faults instead of one per 4 KiB page (the first touch of fresh pages is
 /// otherwise the biggest cost of generation). Throws std::bad_alloc.
 void* allocateLargeBuffer(std::size_t bytes, std::size_t alignment);
@@ -63,6 +63,37 @@ struct LargeBufferAllocator {
   }
 };
 
+/// Joint values over a motion: rows = joints (RobotModel::jointNames() order), one column per
+/// frame, in a LargeBufferAllocator buffer (Eigen matrices cannot take an allocator). col(k),
+/// operator()(j, k) and matrix() view it as Eigen.
+class JointTrajectory {
+ public:
+  using Column = Eigen::Map<Eigen::VectorXd>;
+  using ConstColumn = Eigen::Map<const Eigen::VectorXd>;
+  void resize(Eigen::Index rows, Eigen::Index cols) {
+    rows_ = rows;
+    cols_ = cols;
+    data_.resize(static_cast<std::size_t>(rows * cols));
+  }
+  Eigen::Index rows() const { return rows_; }
+  Eigen::Index cols() const { return cols_; }
+  Column col(Eigen::Index k) { return Column(data_.data() + k * rows_, rows_); }
+  ConstColumn col(Eigen::Index k) const { return ConstColumn(data_.data() + k * rows_, rows_); }
+  double& operator()(Eigen::Index j, Eigen::Index k) { return data_[k * rows_ + j]; }
+  double operator()(Eigen::Index j, Eigen::Index k) const { return data_[k * rows_ + j]; }
+  Eigen::Map<const Eigen::MatrixXd> matrix() const {
+    return Eigen::Map<const Eigen::MatrixXd>(data_.data(), rows_, cols_);
+  }
+  bool operator==(const JointTrajectory& o) const {
+    return rows_ == o.rows_ && cols_ == o.cols_ && data_ == o.data_;
+  }
+  bool operator!=(const JointTrajectory& o) const { return !(*this == o); }
+
+ private:
+  Eigen::Index rows_ = 0, cols_ = 0;
+  std::vector<double, LargeBufferAllocator<double>> data_;
+};
+
 /// One 5 ms tick of the motion, odom frame.
 struct WalkFrame {
   double t = 0.0;  // [s]
@@ -81,8 +112,8 @@ struct WalkMotion {
   double dt = 0.005;
   std::vector<std::string> joint_names;  // RobotModel::jointNames() (URDF names), rows of q
   std::vector<WalkFrame, LargeBufferAllocator<WalkFrame>> frames;
-  Eigen::MatrixXd q;     // joint positions [rad], one column per frame
-  Eigen::MatrixXd qdot;  // joint velocities [rad/s], one column per frame
+  JointTrajectory q;     // joint positions [rad], one column per frame
+  JointTrajectory qdot;  // joint velocities [rad/s], one column per frame
   /// (frame, joint) samples outside the URDF limits (the IK never clips), and the first one.
   int joint_limit_violations = 0;
   std::string first_limit_violation;
