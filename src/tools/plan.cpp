@@ -1,7 +1,9 @@
 // plan: offline multi-level DOF planning on a scenario file (no ROS master needed).
 //   plan --scenario FILE [--planner multilevel-connect|multilevel-rrt|full-connect|full-rrt]
-//        [--seed N] [--time-limit S] [--config planner.yaml] [--json] [--png FILE]
+//        [--seed N] [--time-limit S] [--config planner.yaml] [--json] [--png FILE] [--runs N]
+// --runs N plans N seeds (seed, seed+1, ...) in one process and prints a summary line.
 // Exit code 0 when solved, 1 otherwise (bad input included: the error is printed).
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -9,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/planning/multilevel_rrt.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/viz/canvas.h"
@@ -22,7 +25,8 @@ namespace {
 void usage(std::ostream& os) {
   os << "usage: plan --scenario FILE [--planner "
         "multilevel-connect|multilevel-rrt|full-connect|full-rrt]\n"
-        "            [--seed N] [--time-limit S] [--config PLANNER.yaml] [--json] [--png FILE]\n";
+        "            [--seed N] [--time-limit S] [--config PLANNER.yaml] [--json] [--png FILE]\n"
+        "            [--runs N]   (N seeds from --seed on, one process, summary line)\n";
 }
 
 json toJson(const planning::PlanResult& r) {
@@ -128,12 +132,44 @@ void drawPng(const world::Scenario& sc, const planning::PlanResult& r, const std
   canvas.save(path);
 }
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+// --runs N: seeds seed .. seed+N-1 on one map in one process (the map is built once, outside the
+// timing); prints each run's JSON line with --json, then a summary line.
+int summarize(planning::PlanRequest req, int runs, bool as_json) {
+  req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
+  req.robot = model::RobotModel::loadDefault();
+  req.keep_trees = false;
+  std::vector<double> times, checks, nodes;
+  int solved = 0;
+  const std::uint32_t first = req.seed;
+  for (int i = 0; i < runs; ++i) {
+    req.seed = first + static_cast<std::uint32_t>(i);
+    const planning::PlanResult r = planning::plan(req);
+    if (as_json) std::cout << toJson(r).dump() << "\n";
+    solved += r.solved ? 1 : 0;
+    times.push_back(r.time_s);
+    checks.push_back(static_cast<double>(r.collision_checks));
+    nodes.push_back(static_cast<double>(r.nodes));
+  }
+  const double tmax = *std::max_element(times.begin(), times.end());
+  std::cout << req.scenario.name << " " << req.planner << " seeds " << first << ".."
+            << first + runs - 1 << ": solved " << solved << "/" << runs << ", time median "
+            << median(times) * 1e3 << " ms (max " << tmax * 1e3 << " ms), collision checks median "
+            << median(checks) << ", nodes median " << median(nodes) << std::endl;
+  return solved == runs ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string scenario_path, png, config_path = planning::defaultPlannerConfigPath();
   planning::PlanRequest req;
   bool as_json = false;
+  int runs = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* what) -> std::string {
@@ -173,7 +209,15 @@ int main(int argc, char** argv) {
       as_json = true;
     else if (a == "--png")
       png = value("FILE");
-    else if (a == "-h" || a == "--help") {
+    else if (a == "--runs") {
+      const std::string v = value("N");
+      const double d = number(v, a);
+      if (d < 1 || d > 1e6 || d != std::floor(d)) {
+        std::cerr << "plan: --runs: expected a positive integer, got '" << v << "'\n";
+        return 1;
+      }
+      runs = static_cast<int>(d);
+    } else if (a == "-h" || a == "--help") {
       usage(std::cout);
       return 0;
     } else {
@@ -194,6 +238,7 @@ int main(int argc, char** argv) {
     req.scenario = world::loadScenario(scenario_path);
     req.config = planning::loadPlannerConfig(config_path);
     req.keep_trees = !png.empty();
+    if (runs > 1) return summarize(req, runs, as_json);
     r = planning::plan(req);
   } catch (const std::exception& e) {  // scenario / config files
     r.error = e.what();
