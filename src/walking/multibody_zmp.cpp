@@ -1,6 +1,7 @@
 #include "humanoid_mldof/walking/multibody_zmp.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -96,57 +97,64 @@ SupportPolygon supportPolygon(Support support, const Eigen::Isometry3d& l_sole,
   return SupportPolygon{convexHull(std::move(pts))};
 }
 
-std::vector<Eigen::Vector2d> multibodyZmp(const model::RobotModel& model,
-                                          const std::vector<model::LinkPoses>& poses, double dt,
-                                          bool angular_momentum) {
-  if (!(dt > 0.0)) throw WalkingError("multibodyZmp: dt must be positive");
-  const std::size_t n = poses.size();
+namespace {
+
+// One pass over the ticks with a window of link poses k-1 .. k+2 (poses(j) is called for j in
+// that window only, so a caller can compute them on the fly) and of link angular momenta.
+template <typename PoseFn>
+std::vector<Eigen::Vector2d> zmpPass(const model::RobotModel& model, std::size_t n, double dt,
+                                     bool angular_momentum, PoseFn&& poses) {
   const auto& links = model.links();
+  const std::size_t nl = links.size();
   std::vector<Eigen::Vector2d> zmp(n, Eigen::Vector2d::Zero());
   if (n == 0) return zmp;
-  for (const auto& p : poses)
-    if (p.size() != links.size())
-      throw WalkingError("multibodyZmp: every tick needs " + std::to_string(links.size()) +
-                         " link poses");
-  // Neighbouring tick indices, one-sided at the ends.
   auto prev = [](std::size_t k) { return k == 0 ? 0 : k - 1; };
   auto next = [n](std::size_t k) { return k + 1 >= n ? n - 1 : k + 1; };
-  auto com = [&](std::size_t k, std::size_t i) -> Eigen::Vector3d {
-    return poses[k][i] * links[i].com;
-  };
-  // Angular momentum of each link about its own CoM, per tick (odom axes).
-  std::vector<Eigen::Vector3d> h;
-  if (angular_momentum) {
-    h.assign(n * links.size(), Eigen::Vector3d::Zero());
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t a = prev(k), b = next(k);
-      if (a == b) continue;
-      const double span = dt * static_cast<double>(b - a);
-      for (std::size_t i = 0; i < links.size(); ++i) {
-        if (links[i].mass <= 0.0) continue;
-        const Eigen::Matrix3d dr = poses[b][i].linear() * poses[a][i].linear().transpose();
-        const Eigen::AngleAxisd aa(dr);
-        const Eigen::Vector3d w = aa.angle() * aa.axis() / span;
-        const Eigen::Matrix3d& r = poses[k][i].linear();
-        h[k * links.size() + i] = r * links[i].inertia * r.transpose() * w;
-      }
+  // Angular momentum of each link about its own CoM at tick j (odom axes), ring of 3 ticks.
+  std::vector<Eigen::Vector3d> h(3 * nl, Eigen::Vector3d::Zero());
+  std::array<long, 3> h_tick{-1, -1, -1};
+  auto momentum = [&](std::size_t j) -> const Eigen::Vector3d* {
+    Eigen::Vector3d* slot = &h[(j % 3) * nl];
+    if (h_tick[j % 3] == static_cast<long>(j)) return slot;
+    h_tick[j % 3] = static_cast<long>(j);
+    const std::size_t a = prev(j), b = next(j);
+    const model::LinkPoses& pa = poses(a);
+    const model::LinkPoses& pb = poses(b);
+    const model::LinkPoses& pj = poses(j);
+    for (std::size_t i = 0; i < nl; ++i) {
+      slot[i].setZero();
+      if (a == b || links[i].mass <= 0.0) continue;
+      const Eigen::AngleAxisd aa(pb[i].linear() * pa[i].linear().transpose());
+      const Eigen::Vector3d w = aa.angle() * aa.axis() / (dt * static_cast<double>(b - a));
+      const Eigen::Matrix3d& r = pj[i].linear();
+      slot[i] = r * links[i].inertia * r.transpose() * w;
     }
-  }
+    return slot;
+  };
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t a = prev(k), b = next(k);
+    const Eigen::Vector3d* ha = nullptr;
+    const Eigen::Vector3d* hb = nullptr;
+    if (angular_momentum && a != b) {
+      ha = momentum(a);
+      hb = momentum(b);
+    }
+    const model::LinkPoses& p0 = poses(a);
+    const model::LinkPoses& p1 = poses(k);
+    const model::LinkPoses& p2 = poses(b);
     double den = 0.0, num_x = 0.0, num_y = 0.0;
-    for (std::size_t i = 0; i < links.size(); ++i) {
+    for (std::size_t i = 0; i < nl; ++i) {
       const double m = links[i].mass;
       if (m <= 0.0) continue;
-      const Eigen::Vector3d c = com(k, i);
+      const Eigen::Vector3d c = p1[i] * links[i].com;
       Eigen::Vector3d acc = Eigen::Vector3d::Zero();
-      if (k > 0 && k + 1 < n) acc = (com(k + 1, i) - 2.0 * c + com(k - 1, i)) / (dt * dt);
+      if (k > 0 && k + 1 < n)
+        acc = (p2[i] * links[i].com - 2.0 * c + p0[i] * links[i].com) / (dt * dt);
       den += m * (acc.z() + kGravity);
       num_x += m * ((acc.z() + kGravity) * c.x() - acc.x() * c.z());
       num_y += m * ((acc.z() + kGravity) * c.y() - acc.y() * c.z());
-      if (angular_momentum && a != b) {
-        const Eigen::Vector3d hd =
-            (h[b * links.size() + i] - h[a * links.size() + i]) / (dt * static_cast<double>(b - a));
+      if (ha) {
+        const Eigen::Vector3d hd = (hb[i] - ha[i]) / (dt * static_cast<double>(b - a));
         num_x -= hd.y();
         num_y += hd.x();
       }
@@ -156,14 +164,37 @@ std::vector<Eigen::Vector2d> multibodyZmp(const model::RobotModel& model,
   return zmp;
 }
 
+}  // namespace
+
+std::vector<Eigen::Vector2d> multibodyZmp(const model::RobotModel& model,
+                                          const std::vector<model::LinkPoses>& poses, double dt,
+                                          bool angular_momentum) {
+  if (!(dt > 0.0)) throw WalkingError("multibodyZmp: dt must be positive");
+  for (const auto& p : poses)
+    if (p.size() != model.links().size())
+      throw WalkingError("multibodyZmp: every tick needs " + std::to_string(model.links().size()) +
+                         " link poses");
+  return zmpPass(model, poses.size(), dt, angular_momentum,
+                 [&](std::size_t j) -> const model::LinkPoses& { return poses[j]; });
+}
+
 std::vector<Eigen::Vector2d> multibodyZmp(const model::RobotModel& model, const WalkMotion& motion,
                                           bool angular_momentum) {
-  std::vector<model::LinkPoses> poses(motion.frames.size());
-  for (std::size_t k = 0; k < motion.frames.size(); ++k) {
-    poses[k] = model.forwardKinematics(motion.jointPositions(k));
-    for (auto& p : poses[k]) p = motion.frames[k].base * p;
-  }
-  return multibodyZmp(model, poses, motion.dt, angular_momentum);
+  if (!(motion.dt > 0.0)) throw WalkingError("multibodyZmp: dt must be positive");
+  // Forward kinematics on demand into a ring of 4 ticks (the pass's window), not the whole
+  // motion's link poses (tens of MB for a long walk).
+  std::array<model::LinkPoses, 4> ring;
+  std::array<long, 4> ring_tick{-1, -1, -1, -1};
+  return zmpPass(model, motion.frames.size(), motion.dt, angular_momentum,
+                 [&](std::size_t j) -> const model::LinkPoses& {
+                   model::LinkPoses& slot = ring[j % 4];
+                   if (ring_tick[j % 4] != static_cast<long>(j)) {
+                     ring_tick[j % 4] = static_cast<long>(j);
+                     slot = model.forwardKinematics(motion.jointPositions(j));
+                     for (auto& p : slot) p = motion.frames[j].base * p;
+                   }
+                   return slot;
+                 });
 }
 
 }  // namespace walking
