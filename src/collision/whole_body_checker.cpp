@@ -382,6 +382,9 @@ bool WholeBodyChecker::shapeHits(const PlacedShape& s, double inflation) const {
   shapeAabb(s, &lo, &hi);
   const VoxelRange r = map_->voxelRange(lo.array() - inflation, hi.array() + inflation);
   if (!map_->mayBeOccupied(r)) return false;
+  // Shortcut for a shape deep in an obstacle: the voxel holding its centre (a point of the shape).
+  const VoxelRange c = map_->voxelRange(s.pose.translation(), s.pose.translation());
+  if (!c.empty() && map_->occupied(c.lo[0], c.lo[1], c.lo[2])) return true;
   return GridSearch(*map_, s, inflation, fcl_->solver).search(r);
 }
 
