@@ -151,9 +151,8 @@ hc::MapSnapshotConstPtr scenarioMap(const std::string& file, double res) {
 
 }  // namespace
 
-// Exactness on 10,000 random states of every shipped scenario. 0.05 m maps: at 0.02 m the
-// brute-force reference (FCL per occupied leaf) over 5 × 10,000 states would exceed the 60 s
-// budget of this binary; the 0.02 m grid is exercised by the Table I test below.
+// Exactness on 10,000 random states of every shipped scenario (half uniform in the bounds, half
+// near an obstacle), 0.05 m maps; the 0.02 m maps follow below.
 TEST(WholeBodyChecker, ExactPostureAgreesWithBruteForceOnAllScenarios) {
   const double res = 0.05;
   for (const std::string& file : scenarioFiles()) {
@@ -191,74 +190,79 @@ TEST(WholeBodyChecker, ExactPostureAgreesWithBruteForceOnAllScenarios) {
   }
 }
 
-TEST(WholeBodyChecker, TableOneAtTwoCentimetres) {
+// The same at the scenarios' own 0.02 m: 10,000 states each, verdicts only (the band distance
+// is computed for disagreements).
+TEST(WholeBodyChecker, ExactPostureAgreesAtTwoCentimetres) {
   const double res = 0.02;
-  const std::string file = "config/scenarios/paper_table1.yaml";
-  const hw::Scenario sc = hw::loadScenario(file);
-  auto map = hc::MapSnapshot::create(hw::buildOctree(sc, res));
-  hc::CheckerOptions exact;
-  exact.step_envelope = false;
-  hc::WholeBodyChecker checker(robot(), map, exact);
-  int colliding = 0;
-  for (const hm::BodyState& s : randomStates(sc, 3000, 11)) {
-    const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
-    const bool ref = referenceCollides(map->octree(), shapes);
-    const bool fast_free = checker.isFree(s);
-    colliding += ref;
-    if (ref) {
-      ASSERT_FALSE(fast_free);
-    }
-    if (!ref && !fast_free) {
-      ASSERT_LT(referenceBodyDistance(map->octree(), shapes, res), res);
-    }
-  }
-  EXPECT_GT(colliding, 100);
-}
-
-// The preview fires exactly when an occupied voxel lies within D of the part (modulo one voxel).
-TEST(WholeBodyChecker, PreviewAgreesWithBruteForceDistance) {
-  const double res = 0.05;
   for (const std::string& file : scenarioFiles()) {
     SCOPED_TRACE(file);
     const hw::Scenario sc = hw::loadScenario(file);
     auto map = hc::MapSnapshot::create(hw::buildOctree(sc, res));
-    hc::WholeBodyChecker checker(robot(), map);
-    const double D = checker.options().preview_distance;
-    int fired = 0, n = 0;
-    const auto states = randomStates(sc, 10000, 3);
-    for (std::size_t i = 0; i < states.size(); ++i) {
-      const hm::BodyState& s = states[i];
+    hc::CheckerOptions exact;
+    exact.step_envelope = false;
+    hc::WholeBodyChecker checker(robot(), map, exact);
+    int colliding = 0;
+    for (const hm::BodyState& s : randomStates(sc, 10000, 11)) {
       const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
-      // The head on every state, torso and hands on every 5th.
-      for (int p = 0; p < hc::kNumBodyParts; ++p) {
-        if (p > 0 && i % 5 != 0) continue;
-        const hc::BodyPart part = static_cast<hc::BodyPart>(p);
-        std::vector<RefShape> part_shapes;
-        for (const RefShape& r : shapes) {
-          const std::string& name = robot()->links()[r.link].name;
-          const bool in = part == hc::BodyPart::Head    ? name == "head"
-                          : part == hc::BodyPart::Torso ? name == "torso" || name == "base_link"
-                          : part == hc::BodyPart::LeftHand
-                              ? name.rfind("l_wrist", 0) == 0 || name.rfind("l_gripper", 0) == 0
-                              : name.rfind("r_wrist", 0) == 0 || name.rfind("r_gripper", 0) == 0;
-          if (in) part_shapes.push_back(r);
-        }
-        ASSERT_FALSE(part_shapes.empty());
-        const double d = referenceBodyDistance(map->octree(), part_shapes, D + res);
-        const bool fires = checker.previewFires(s, part);
-        ++n;
-        fired += fires;
-        if (std::abs(d - D) >= res) {
-          ASSERT_EQ(fires, d <= D) << hc::toString(part) << " at distance " << d;
-        }
-        if (d <= D) {
-          ASSERT_TRUE(fires) << hc::toString(part) << " at distance " << d;
-        }
+      const bool ref = referenceCollides(map->octree(), shapes);
+      const bool fast_free = checker.isFree(s);
+      colliding += ref;
+      if (ref) {
+        ASSERT_FALSE(fast_free);
+      }
+      if (!ref && !fast_free) {
+        ASSERT_LT(referenceBodyDistance(map->octree(), shapes, res), res);
       }
     }
-    EXPECT_GT(fired, 100);
-    EXPECT_LT(fired, n - 100);
+    EXPECT_GT(colliding, 200);
   }
+}
+
+// The preview fires exactly when an occupied voxel lies within D of the part (modulo one voxel).
+TEST(WholeBodyChecker, PreviewAgreesWithBruteForceDistance) {
+  for (const double res : {0.05, 0.02})
+    for (const std::string& file : scenarioFiles()) {
+      SCOPED_TRACE(file + " at " + std::to_string(res));
+      const hw::Scenario sc = hw::loadScenario(file);
+      auto map = hc::MapSnapshot::create(hw::buildOctree(sc, res));
+      hc::WholeBodyChecker checker(robot(), map);
+      const double D = checker.options().preview_distance;
+      int fired = 0, n = 0;
+      // 10,000 states at 0.05 m; 2,000 at 0.02 m, where the brute-force distance reference is slow.
+      const auto states = randomStates(sc, res < 0.03 ? 2000 : 10000, 3);
+      for (std::size_t i = 0; i < states.size(); ++i) {
+        const hm::BodyState& s = states[i];
+        const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
+        // The head on every state, torso and hands on every 5th.
+        for (int p = 0; p < hc::kNumBodyParts; ++p) {
+          if (p > 0 && i % 5 != 0) continue;
+          const hc::BodyPart part = static_cast<hc::BodyPart>(p);
+          std::vector<RefShape> part_shapes;
+          for (const RefShape& r : shapes) {
+            const std::string& name = robot()->links()[r.link].name;
+            const bool in = part == hc::BodyPart::Head    ? name == "head"
+                            : part == hc::BodyPart::Torso ? name == "torso" || name == "base_link"
+                            : part == hc::BodyPart::LeftHand
+                                ? name.rfind("l_wrist", 0) == 0 || name.rfind("l_gripper", 0) == 0
+                                : name.rfind("r_wrist", 0) == 0 || name.rfind("r_gripper", 0) == 0;
+            if (in) part_shapes.push_back(r);
+          }
+          ASSERT_FALSE(part_shapes.empty());
+          const double d = referenceBodyDistance(map->octree(), part_shapes, D + res);
+          const bool fires = checker.previewFires(s, part);
+          ++n;
+          fired += fires;
+          if (std::abs(d - D) >= res) {
+            ASSERT_EQ(fires, d <= D) << hc::toString(part) << " at distance " << d;
+          }
+          if (d <= D) {
+            ASSERT_TRUE(fires) << hc::toString(part) << " at distance " << d;
+          }
+        }
+      }
+      EXPECT_GT(fired, n / 100);
+      EXPECT_LT(fired, n - n / 100);
+    }
 }
 
 TEST(WholeBodyChecker, PreviewDistanceIsD) {
