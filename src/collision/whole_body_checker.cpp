@@ -394,13 +394,32 @@ bool WholeBodyChecker::anyOccupiedNear(const PlacedShapes& world_shapes, double 
   return false;
 }
 
+namespace {
+// The upper body sways with the CoM while walking (base_link strays up to StepLimits::sway from
+// the feet's midpoint, sideways and fore-aft, at a constant waist height): grow each shape by the
+// sway horizontally, so that what isFree() accepts the executed walk also clears.
+PlacedShape swayed(PlacedShape s, double sway) {
+  if (s.type == CollisionShape::Type::Box) {
+    s.half.x() += sway;
+    s.half.y() += sway;
+  } else {  // cylinders (arms, nearly upright) and spheres: the radius
+    s.half.x() += sway;
+    s.half.y() += sway;
+    if (s.type == CollisionShape::Type::Sphere) s.half.z() += sway;
+  }
+  return s;
+}
+}  // namespace
+
 bool WholeBodyChecker::isFree(const model::BodyState& s) {
   ++collision_checks_;
   validate(s);
   const bool envelope = options_.step_envelope;
+  const double sway = envelope ? options_.step_limits.sway : 0.0;
   const Posture& p = posture(s, envelope);
   const Eigen::Isometry3d T = stateTransform(s);
-  Eigen::Vector3d lo = p.lo, hi = p.hi;
+  const Eigen::Vector3d grow(sway, sway, 0.0);
+  Eigen::Vector3d lo = p.lo - grow, hi = p.hi + grow;
   std::array<PlacedShape, 2> env;
   if (envelope) {
     const std::array<EnvelopeBox, 2> boxes = envelope_->boxes(s.waist_height);
@@ -429,7 +448,7 @@ bool WholeBodyChecker::isFree(const model::BodyState& s) {
     }
   }
   for (const PlacedShape& b : p.shapes) {
-    w = b;
+    w = swayed(b, sway);
     w.pose = T * b.pose;
     if (shapeHits(w, 0.0)) return false;
   }
@@ -498,9 +517,11 @@ PlacedShapes WholeBodyChecker::worldShapes(const model::BodyState& s) {
       out.push_back(e);
     }
   }
-  for (PlacedShape b : p.shapes) {
-    b.pose = T * b.pose;
-    out.push_back(b);
+  const double sway = envelope ? options_.step_limits.sway : 0.0;
+  for (const PlacedShape& b : p.shapes) {
+    PlacedShape w = swayed(b, sway);
+    w.pose = T * b.pose;
+    out.push_back(w);
   }
   return out;
 }

@@ -38,7 +38,9 @@ struct StepLimits {
   double max_lateral = 0.08;             // [m] outward, beyond the nominal stance
   double max_turn = 0.2617993877991494;  // [rad] (15°)
   double swing_height = 0.05;            // [m]
-  double sway = 0.06;                    // [m] base_link's deviation from the feet midpoint
+  // [m] how far base_link strays from the planned path while walking (the upper body follows the
+  // CoM over each support foot): measured up to 8.4 cm on the paper plan (walk --csv).
+  double sway = 0.09;
   double margin = 0.01;                  // [m] grown on every side of each box
   double z_step = 0.01;                  // [m] waist-height grid of the precomputation
 };

@@ -77,7 +77,9 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
                    CheckerOptions options = {});
   ~WholeBodyChecker();
 
-  /// Whole body (legs = step envelope unless disabled) free of every occupied voxel. Counts one
+  /// Whole body free of every occupied voxel, as walking will really use it: unless
+  /// step_envelope is false, the legs are the step envelope and the upper-body shapes are grown
+  /// horizontally by step_limits.sway (the body sways with the CoM while walking). Counts one
   /// collision check. Throws CollisionError for a non-finite state, a waist height outside the
   /// robot's range or an override index out of range.
   bool isFree(const model::BodyState& s);
@@ -89,7 +91,7 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
   std::string firstCollidingLink(const Eigen::Isometry3d& base_in_world,
                                  const model::JointVector& q);
 
-  /// The shapes isFree() tests (envelope boxes included when enabled), in the world.
+  /// The shapes isFree() tests (envelope boxes and sway included when enabled), in the world.
   PlacedShapes worldShapes(const model::BodyState& s);
   /// The exact-posture shapes of the state (no envelope), in the world.
   PlacedShapes exactWorldShapes(const model::BodyState& s);
