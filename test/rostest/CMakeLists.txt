@@ -5,3 +5,8 @@ add_rostest_gtest(test_tf_soles tf_soles.test tf_soles_tester.cpp)
 target_link_libraries(test_tf_soles humanoid_mldof_model ${catkin_LIBRARIES})
 target_include_directories(test_tf_soles SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_compile_options(test_tf_soles PRIVATE ${HUMANOID_MLDOF_WARNINGS})
+
+add_rostest_gtest(test_pipeline pipeline.test pipeline_tester.cpp)
+add_dependencies(test_pipeline planner_node walking_node)
+target_link_libraries(test_pipeline humanoid_mldof_ros ${catkin_LIBRARIES})
+target_compile_options(test_pipeline PRIVATE ${HUMANOID_MLDOF_WARNINGS})
