@@ -39,8 +39,8 @@ struct StepLimits {
   double max_turn = 0.2617993877991494;  // [rad] (15°)
   double swing_height = 0.05;            // [m]
   // [m] how far base_link strays from the planned path while walking (the upper body follows the
-  // CoM over each support foot): measured up to 8.4 cm on the paper plan (walk --csv).
-  double sway = 0.09;
+  // CoM over each support foot): measured up to 9.2 cm over test_plan_and_walk's plans.
+  double sway = 0.10;
   double margin = 0.01;                  // [m] grown on every side of each box
   double z_step = 0.01;                  // [m] waist-height grid of the precomputation
 };
