@@ -22,6 +22,9 @@ max_turn_inward_deg: 0         # toe-in yaw per step [deg]; 0: turns always lead
 min_foot_separation: 0.16      # minimum lateral distance of the sole centres [m]
 sole_clearance: 0.01           # minimum gap between the two sole rectangles [m]
 reach_margin: 0.02             # hip-ankle distance <= thigh + shank - margin (double support) [m]
+joint_limit_margin_deg: 2      # leg joints this far inside their limits at every step's sampled
+                               # configurations (swing samples, estimated base), else more and
+                               # shorter steps; a command no split can execute is rejected [deg]
 
 # --- swing foot, waist ------------------------------------------------------------------------
 swing_height: 0.05             # swing-foot apex [m]

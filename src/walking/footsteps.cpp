@@ -3,7 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
+#include <memory>
 #include <sstream>
+
+#include "humanoid_mldof/walking/leg_ik.h"
+#include "humanoid_mldof/walking/swing_trajectory.h"
 
 namespace humanoid_mldof {
 namespace walking {
@@ -197,6 +202,11 @@ struct Item {  // a walking segment's step, or a waist change (ends the segment)
   WaistItem waist;
 };
 
+// A step of a trial split leaves the joint limits (caught by the split search, never escapes).
+struct LimitFailure {
+  std::string reason;
+};
+
 class Planner {
  public:
   Planner(const WalkCommands& commands, const model::RobotModel& model, const WalkingConfig& cfg)
@@ -207,6 +217,11 @@ class Planner {
     sole_length_ = g.sole_length;
     sole_width_ = g.sole_width;
     nominal_separation_ = offset_[1].y - offset_[0].y;
+    mid_offset_inverse_ = midPose(offset_[1], offset_[0]).inverse();
+    for (Side s : {Side::Right, Side::Left})
+      ik_[static_cast<int>(s)] = std::make_unique<LegIk>(model, s);
+    t_ds_ = cfg.doubleSupportTime();
+    t_ss_ = cfg.singleSupportTime();
   }
 
   const SolePose& offset(Side s) const { return offset_[static_cast<int>(s)]; }
@@ -265,6 +280,136 @@ class Planner {
     return g.thigh + g.shank - cfg_.reach_margin;
   }
 
+  // CoM of the standing posture at this waist in base_link (x, y): the pattern generator puts
+  // the whole-body CoM on the ZMP path, so base_link sits this far behind the CoM.
+  Eigen::Vector2d comOffset(double waist) const {
+    auto it = com_offset_.find(waist);
+    if (it == com_offset_.end())
+      it = com_offset_
+               .emplace(waist, model_
+                                   .centerOfMass(model_.standingPosture(std::clamp(
+                                       waist, model_.minWaistHeight(), model_.maxWaistHeight())))
+                                   .head<2>())
+               .first;
+    return it->second;
+  }
+
+  // Estimated base_link (x, y, yaw) on the ground when the soles stand at l and r and the CoM is
+  // midway between them (double support).
+  SolePose stanceBase(const SolePose& l, const SolePose& r, double waist) const {
+    const Eigen::Vector2d c = comOffset(waist);
+    return midPose(l, r).compose(mid_offset_inverse_).compose({-c.x(), -c.y(), 0.0});
+  }
+
+  // Both legs by LegIk with the base at `base` (ground pose, height waist): every joint at least
+  // joint_limit_margin inside its limits. Else false and *why names the joint.
+  bool legsWithinLimits(const SolePose& base, double yaw, double waist,
+                        const Eigen::Isometry3d& l_sole, const Eigen::Isometry3d& r_sole,
+                        std::string* why) const {
+    Eigen::Isometry3d b = Eigen::Isometry3d::Identity();
+    b.translation() = Eigen::Vector3d(base.x, base.y, waist);
+    b.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
+    const double m = cfg_.joint_limit_margin;
+    for (Side s : {Side::Left, Side::Right}) {
+      const LegIk& ik = *ik_[static_cast<int>(s)];
+      const LegIkResult r = ik.solveSole(b, s == Side::Left ? l_sole : r_sole);
+      if (r.status == LegIkResult::Status::OutOfReach) {
+        *why = r.reason;
+        return false;
+      }
+      for (int j = 0; j < 6; ++j) {
+        const double lo = ik.lowerLimits()[j], hi = ik.upperLimits()[j];
+        if (r.q[j] < lo + m || r.q[j] > hi - m) {
+          std::ostringstream os;
+          os.precision(4);
+          os << ik.jointNames()[j] << " = " << r.q[j] << " rad, not within its limits [" << lo
+             << ", " << hi << "] rad with joint_limit_margin " << m << " rad";
+          *why = os.str();
+          return false;
+        }
+      }
+    }
+    return true;
+  }
+
+  // The leg IK along one step: the double-support stances before and after (base at the
+  // stance's CoM-centred pose) and samples of the swing (the swing trajectory's pose, lifted),
+  // with the base interpolated between the stances in time. The CoM advances roughly uniformly
+  // and passes mid-stance in the middle of each double support; a segment's first step starts
+  // from rest. The lateral sway towards the support foot is left out: it only lengthens the
+  // legs' hip-ankle lines (less knee and ankle-pitch bend), which joint_limit_margin covers for
+  // the rolls.
+  bool stepWithinLimits(Side swing, const SolePose& from, const SolePose& to,
+                        const SolePose& support, double waist, bool first, bool squaring,
+                        std::string* why) const {
+    const bool left = swing == Side::Left;
+    const SolePose b0 = stanceBase(left ? from : support, left ? support : from, waist);
+    const SolePose b1 = stanceBase(left ? to : support, left ? support : to, waist);
+    const Eigen::Isometry3d sup = solePoseOnGround(support);
+    const double t_pass0 = first ? 0.0 : 0.5 * t_ds_;  // base at b0 this long before lift-off
+    const double span = t_pass0 + t_ss_ + 0.5 * t_ds_;
+    // Lateral sway: the CoM leans towards the support sole by this share of the way (measured
+    // on the generator's walks: 0.6-0.71 in steady walking, 0.88-0.94 in a segment's first and
+    // last steps, whose ZMP transfers are long). Checked with and without it (it bends the hip
+    // and ankle rolls, its absence the knee and ankle pitch).
+    const double sway = first || squaring ? 0.95 : 0.75;
+    const Eigen::Vector2d c = comOffset(waist);
+    auto check = [&](const SolePose& base, const Eigen::Isometry3d& sw, double yaw) {
+      const Eigen::Vector2d ey(-std::sin(yaw), std::cos(yaw));
+      const Eigen::Vector2d com = base.position() + Eigen::Rotation2Dd(yaw) * c;
+      const Eigen::Vector2d lean = sway * ey.dot(support.position() - com) * ey;
+      const SolePose leaning{base.x + lean.x(), base.y + lean.y(), 0.0};
+      return legsWithinLimits(base, yaw, waist, left ? sw : sup, left ? sup : sw, why) &&
+             legsWithinLimits(leaning, yaw, waist, left ? sw : sup, left ? sup : sw, why);
+    };
+    if (!check(b0, solePoseOnGround(from), midPose(from, support).yaw)) return false;
+    if (!check(b1, solePoseOnGround(to), midPose(to, support).yaw)) return false;
+    const int samples = 10;
+    for (int k = 0; k <= samples; ++k) {
+      const double tau = static_cast<double>(k) / samples;
+      const SwingSample sw = swingFoot(from, to, 0.0, 1.0, cfg_.swing_height, tau);
+      const double s = (t_pass0 + tau * t_ss_) / span;
+      const SolePose base{b0.x + s * (b1.x - b0.x), b0.y + s * (b1.y - b0.y), 0.0};
+      const SolePose ground{sw.pose.translation().x(), sw.pose.translation().y(), sw.yaw};
+      if (!check(base, sw.pose, midPose(ground, support).yaw)) {
+        *why = "at " + fmt(tau * 100) + "% of the swing: " + *why;
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // Whether the legs can take a step in place (lift a foot and set it down) from a square
+  // stance at base_ at this waist height; no split of a move can do better.
+  bool stepInPlaceOk(double waist, std::string* why) const {
+    for (Side s : {Side::Left, Side::Right}) {
+      const SolePose foot = base_.compose(offset(s)), sup = base_.compose(offset(other(s)));
+      if (!stepWithinLimits(s, foot, foot, sup, waist, true, true, why)) return false;
+    }
+    return true;
+  }
+
+  struct Saved {
+    SolePose base, left, right;
+    bool square, has_swung;
+    Side last_swing;
+    int steps;
+    std::size_t items;
+  };
+  Saved save() const {
+    return {base_, left_, right_, square_, has_swung_, last_swing_, steps_, items_.size()};
+  }
+  void restore(const Saved& s) {
+    base_ = s.base;
+    left_ = s.left;
+    right_ = s.right;
+    square_ = s.square;
+    has_swung_ = s.has_swung;
+    last_swing_ = s.last_swing;
+    steps_ = s.steps;
+    items_.resize(s.items);
+  }
+
   void addStep(Side swing, const SolePose& to, int command, bool squaring, double waist) {
     SolePose& foot = swing == Side::Left ? left_ : right_;
     const SolePose& support = swing == Side::Left ? right_ : left_;
@@ -280,6 +425,12 @@ class Planner {
                              " m: hip-ankle distance " + fmt(need) +
                              " m > thigh + shank - reach_margin = " + fmt(reachLimit()) + " m",
                          command);
+    if (checking_) {
+      const bool first = items_.empty() || !items_.back().is_step;
+      std::string why;
+      if (!stepWithinLimits(swing, foot, to, support, waist, first, squaring, &why))
+        throw LimitFailure{"footstep " + std::to_string(steps_) + ": " + why};
+    }
     Item it{true, {swing, foot, to, command, squaring}, {}};
     items_.push_back(it);
     ++steps_;
@@ -292,6 +443,50 @@ class Planner {
     addStep(s, base_.compose(offset(s)), command, true, waist);
     last_swing_ = s;
     square_ = true;
+  }
+
+  // The steps of Move command i split into n sub-moves delta (the last one lands exactly on
+  // start * command).
+  void walkMove(int i, const WalkCommand& c, int n, const SolePose& delta, double waist) {
+    const SolePose cmd_start = base_;
+    for (int k = 1; k <= n; ++k) {
+      const SolePose next =
+          k == n ? cmd_start.compose({c.dx, c.dy, c.dtheta}) : base_.compose(delta);
+      // The foot that would step next in the alternating gait, if its landing is allowed;
+      // otherwise (inner foot of a lateral move or turn) it first steps beside the support.
+      bool done = false;
+      if (!square_) {
+        const Side s = other(last_swing_);
+        const SolePose to = next.compose(offset(s));
+        if (landingOk(s == Side::Left ? right_ : left_, to, s)) {
+          addStep(s, to, i, false, waist);
+          last_swing_ = s;
+          done = true;
+        } else {
+          squareUp(i, waist);
+        }
+      }
+      if (!done) {
+        const Side alternate = has_swung_ ? other(last_swing_) : Side::Left;
+        bool placed = false;
+        for (Side s : preferredOrder(delta, alternate)) {
+          const SolePose to = next.compose(offset(s));
+          if (landingOk(s == Side::Left ? right_ : left_, to, s)) {
+            addStep(s, to, i, false, waist);
+            last_swing_ = s;
+            placed = true;
+            break;
+          }
+        }
+        if (!placed)
+          throw WalkingError(
+              describe(commands_, i) + ": no foot can take the step within " + "the step limits",
+              i);
+        square_ = false;
+      }
+      has_swung_ = true;
+      base_ = next;
+    }
   }
 
   void build(const SolePose& start_base, double start_waist) {
@@ -352,45 +547,40 @@ class Planner {
           ok = ok || landingOk(offset(other(s)), delta.compose(offset(s)), s);
         if (ok) break;
       }
-      const SolePose cmd_start = base_;
-      for (int k = 1; k <= n; ++k) {
-        const SolePose next =
-            k == n ? cmd_start.compose({c.dx, c.dy, c.dtheta}) : base_.compose(delta);
-        // The foot that would step next in the alternating gait, if its landing is allowed;
-        // otherwise (inner foot of a lateral move or turn) it first steps beside the support.
-        bool done = false;
-        if (!square_) {
-          const Side s = other(last_swing_);
-          const SolePose to = next.compose(offset(s));
-          if (landingOk(s == Side::Left ? right_ : left_, to, s)) {
-            addStep(s, to, i, false, waist);
-            last_swing_ = s;
-            done = true;
-          } else {
-            squareUp(i, waist);
-          }
+      // Joint limits: split further until every step of the command (and the stop after it)
+      // keeps the legs inside their limits at this waist height (a trial run, rolled back).
+      std::string why;
+      const int n_min = n;
+      for (;; ++n) {
+        delta = rootOf(c.dx, c.dy, c.dtheta, n);
+        const Saved saved = save();
+        checking_ = true;
+        bool ok = true;
+        try {
+          walkMove(i, c, n, delta, waist);
+          if (!square_) squareUp(i, waist);
+        } catch (const LimitFailure& f) {
+          ok = false;
+          why = f.reason;
         }
-        if (!done) {
-          const Side alternate = has_swung_ ? other(last_swing_) : Side::Left;
-          bool placed = false;
-          for (Side s : preferredOrder(delta, alternate)) {
-            const SolePose to = next.compose(offset(s));
-            if (landingOk(s == Side::Left ? right_ : left_, to, s)) {
-              addStep(s, to, i, false, waist);
-              last_swing_ = s;
-              placed = true;
-              break;
-            }
-          }
-          if (!placed)
-            throw WalkingError(
-                describe(commands_, i) + ": no foot can take the step within " + "the step limits",
-                i);
-          square_ = false;
-        }
-        has_swung_ = true;
-        base_ = next;
+        checking_ = false;
+        restore(saved);
+        if (ok) break;
+        // No split does better than stepping in place.
+        if (n == n_min && !stepInPlaceOk(waist, &why))
+          throw WalkingError(describe(commands_, i) + ": cannot be walked within the joint " +
+                                 "limits at waist height " + fmt(waist) +
+                                 " m, not even a step in place: " + why,
+                             i);
+        // Shorter steps stop helping once they are this small (the leg cannot go lower).
+        if (n >= max_split || (n > n_min && std::hypot(delta.x, delta.y) < 0.002 &&
+                               std::abs(delta.yaw) < 0.2 * M_PI / 180.0))
+          throw WalkingError(describe(commands_, i) + ": cannot be divided into steps within " +
+                                 "the joint limits at waist height " + fmt(waist) + " m (" +
+                                 std::to_string(n) + " steps tried): " + why,
+                             i);
       }
+      walkMove(i, c, n, delta, waist);
       last_command_ = i;
     }
     if (!square_) squareUp(last_command_, waist);
@@ -409,6 +599,11 @@ class Planner {
   int steps_ = 0;  // footsteps so far (error messages count them from 0)
   double final_waist_ = 0.0;
   std::vector<Item> items_;
+  SolePose mid_offset_inverse_;
+  std::array<std::unique_ptr<LegIk>, 2> ik_;  // by model::Side
+  double t_ds_ = 0.0, t_ss_ = 0.0;
+  bool checking_ = false;  // addStep checks the joint limits (trial run of a split)
+  mutable std::map<double, Eigen::Vector2d> com_offset_;
 };
 
 class Timeline {
@@ -456,6 +651,24 @@ class Timeline {
 };
 
 }  // namespace
+
+double lowestWalkingWaistHeight(const model::RobotModel& model, const WalkingConfig& config) {
+  config.validate("walking config");
+  const WalkCommands none;
+  Planner planner(none, model, config);
+  std::string why;
+  double lo = model.minWaistHeight(), hi = model.halfSittingWaistHeight();
+  if (planner.stepInPlaceOk(lo, &why)) return lo;
+  if (!planner.stepInPlaceOk(hi, &why))
+    throw WalkingError("the legs cannot step in place within their joint limits at the " +
+                       std::string("half-sitting waist height: ") + why);
+  // Lower waists bend the knees and ankles further: bisect the feasibility boundary.
+  while (hi - lo > 1e-5) {
+    const double mid = 0.5 * (lo + hi);
+    (planner.stepInPlaceOk(mid, &why) ? hi : lo) = mid;
+  }
+  return hi;
+}
 
 FootstepPlan planFootsteps(const WalkCommands& commands, const SolePose& start_base,
                            double start_waist, const model::RobotModel& model,

@@ -78,6 +78,9 @@ void WalkingConfig::validate(const std::string& source) const {
   positive("min_foot_separation", min_foot_separation);
   nonneg("sole_clearance", sole_clearance);
   nonneg("reach_margin", reach_margin);
+  nonneg("joint_limit_margin (YAML joint_limit_margin_deg)", joint_limit_margin);
+  if (joint_limit_margin >= 0.5)
+    fail("joint_limit_margin (YAML joint_limit_margin_deg)", "must be below 0.5 rad");
   nonneg("swing_height", swing_height);
   positive("waist_change_speed", waist_change_speed);
   positive("min_waist_change_time", min_waist_change_time);
@@ -128,6 +131,7 @@ WalkingConfig WalkingConfig::loadString(const std::string& yaml_text, const std:
       {"min_foot_separation", {&c.min_foot_separation, 1.0}},
       {"sole_clearance", {&c.sole_clearance, 1.0}},
       {"reach_margin", {&c.reach_margin, 1.0}},
+      {"joint_limit_margin_deg", {&c.joint_limit_margin, kDegToRad}},
       {"swing_height", {&c.swing_height, 1.0}},
       {"waist_change_speed", {&c.waist_change_speed, 1.0}},
       {"min_waist_change_time", {&c.min_waist_change_time, 1.0}},

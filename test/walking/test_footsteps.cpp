@@ -266,7 +266,8 @@ TEST_F(FootstepsTest, WaistChangeStopsChangesSmoothlyAndContinues) {
 }
 
 TEST_F(FootstepsTest, LoweredWaistWalk) {
-  const double low = model_->minWaistHeight() + 0.02;
+  // Near the lowest waist the legs can still step at (the model's minWaistHeight() only stands).
+  const double low = lowestWalkingWaistHeight(*model_, cfg_) + 0.02;
   const FootstepPlan p = plan({WalkCommand::move(0.6, 0.0, 0.3)}, {}, low);
   checkInvariants(p);
   EXPECT_NEAR(p.waistHeightAtTick(p.num_ticks / 2), low, 1e-12);
@@ -351,9 +352,61 @@ TEST_F(FootstepsTest, RejectsAStepBeyondTheLegsReach) {
   EXPECT_NE(msg.find("footstep 2 exceeds the leg's reach"), std::string::npos) << msg;
   // The same stride with a lower waist is within reach (reach grows as the waist drops).
   EXPECT_NO_THROW(plan({WalkCommand::move(0.15, 0, 0)}));
-  EXPECT_NO_THROW(plan({WalkCommand::move(0.15, 0, 0)}, {}, model_->minWaistHeight()));
+  // (2 mm above the lowest waist the legs can step at; at it only millimetre strides.)
+  EXPECT_NO_THROW(
+      plan({WalkCommand::move(0.15, 0, 0)}, {}, lowestWalkingWaistHeight(*model_, cfg_) + 0.002));
   // Standing up there is fine: only steps need reach.
   EXPECT_NO_THROW(plan({WalkCommand::waist(dz)}));
+}
+
+TEST_F(FootstepsTest, LowWaistTakesMoreShorterStepsWithinTheJointLimits) {
+  // The same 1 m walk: at 0.40 m the rear leg's ankle pitch would leave its limit with the
+  // step-limit split, so the planner takes more, shorter steps; at the half-sitting waist not.
+  const WalkCommands cmds = {WalkCommand::move(1.0, 0, 0)};
+  const FootstepPlan high = plan(cmds);
+  const FootstepPlan low = plan(cmds, {}, 0.40);
+  checkInvariants(low);
+  expectPoseNear(low.final_base, {1.0, 0.0, 0.0}, 1e-12);
+  EXPECT_EQ(high.footsteps.size(), 8u);  // ceil(1.0 / max_forward) = 7 sub-moves + the stop
+  EXPECT_GT(low.footsteps.size(), high.footsteps.size());
+  // The margin is a config value: without it the split is coarser (or equal), never finer.
+  WalkingConfig loose = cfg_;
+  loose.joint_limit_margin = 0.0;
+  EXPECT_LE(planFootsteps(cmds, {}, 0.40, *model_, loose).footsteps.size(), low.footsteps.size());
+}
+
+TEST_F(FootstepsTest, LowestWalkingWaistHeight) {
+  const double h = lowestWalkingWaistHeight(*model_, cfg_);
+  EXPECT_GT(h, model_->minWaistHeight());
+  EXPECT_LT(h, 0.40);
+  EXPECT_NO_THROW(plan({WalkCommand::move(0.3, 0.1, 0.2)}, {}, h + 1e-4));
+  int index = -2;
+  const std::string msg = error({WalkCommand::move(0.05, 0, 0)}, &index, h - 1e-3);
+  EXPECT_EQ(index, 0);
+  EXPECT_NE(msg.find("step in place"), std::string::npos) << msg;
+}
+
+TEST_F(FootstepsTest, RejectsAMoveNoSplitCanWalkWithinTheJointLimits) {
+  // At the model's lowest (standing) waist the knees and ankles are at their limits: lifting a
+  // foot at all leaves them. The message names the command, the waist and the joint.
+  const double z = model_->halfSittingWaistHeight();
+  const double dz = model_->minWaistHeight() - z;
+  int index = -2;
+  const std::string msg =
+      error({WalkCommand::move(0.1, 0, 0), WalkCommand::waist(dz), WalkCommand::move(0.05, 0, 0)},
+            &index);
+  EXPECT_EQ(index, 2);
+  EXPECT_NE(msg.find("command 2 (move"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("joint limits at waist height"), std::string::npos) << msg;
+  bool names_a_leg_joint = false;
+  for (Side side : {Side::Left, Side::Right})
+    for (int j : model_->legJoints(side))
+      names_a_leg_joint |= msg.find(model_->joints()[j].name + " = ") != std::string::npos;
+  EXPECT_TRUE(names_a_leg_joint) << msg;
+  // Standing there is fine, and so is changing the waist back up and walking.
+  EXPECT_NO_THROW(plan({WalkCommand::waist(dz)}));
+  EXPECT_NO_THROW(
+      plan({WalkCommand::waist(dz), WalkCommand::waist(-dz), WalkCommand::move(0.1, 0, 0)}));
 }
 
 TEST_F(FootstepsTest, RejectsMalformedCommands) {
@@ -390,6 +443,7 @@ TEST_F(FootstepsTest, ConfigLoadsAndRejectsBadValues) {
                                            &WalkingConfig::min_foot_separation,
                                            &WalkingConfig::sole_clearance,
                                            &WalkingConfig::reach_margin,
+                                           &WalkingConfig::joint_limit_margin,
                                            &WalkingConfig::swing_height,
                                            &WalkingConfig::waist_change_speed,
                                            &WalkingConfig::min_waist_change_time,

@@ -308,6 +308,25 @@ TEST(PatternGenerator, LoweredWaistWalk) {
   checkWalk({WalkCommand::move(0.6, 0.1, 10 * kDeg)}, kOrigin, 0.45);
 }
 
+// The planner's largest inputs (its merged runs of the 0.05 m / 10 deg Table I inputs, and a
+// shortcut's mixed move) at low waists: every tick within the joint limits (checkWalk checks
+// each tick's joints and the physical targets).
+const WalkCommands kLargestPlannerInputs = {
+    WalkCommand::move(1.0, 0.0, 0.0),        WalkCommand::move(0.0, 0.5, 0.0),
+    WalkCommand::move(0.0, -0.5, 0.0),       WalkCommand::move(0.0, 0.0, 90 * kDeg),
+    WalkCommand::move(0.0, 0.0, -90 * kDeg), WalkCommand::move(0.6, 0.3, 20 * kDeg)};
+
+TEST(PatternGenerator, WaistPoint4WalkWithinJointLimits) {
+  checkWalk(kLargestPlannerInputs, kOrigin, 0.40);
+}
+
+TEST(PatternGenerator, LowestWalkingWaistWithinJointLimits) {
+  const double h = hw::lowestWalkingWaistHeight(*robot(), generator().config());
+  ASSERT_LE(h, 0.40);
+  // 2 mm above it (at the boundary itself only very short strides pass the margin).
+  checkWalk(kLargestPlannerInputs, kOrigin, h + 0.002);
+}
+
 TEST(PatternGenerator, StopChangeHeightContinue) {
   checkWalk({WalkCommand::move(0.4, 0.0, 0.0), WalkCommand::waist(-0.15),
              WalkCommand::move(0.4, 0.0, 0.0), WalkCommand::waist(0.1),
@@ -407,6 +426,8 @@ TEST(PatternGeneratorBadInput, NanInfWaistRangeAndReach) {
   expectRejected({WalkCommand::move(0.1, 0, 0), WalkCommand::waist(+0.5)}, z, 1, "outside");
   // At the highest waist the legs are almost straight: a forward step exceeds their reach.
   expectRejected({WalkCommand::move(0.3, 0, 0)}, robot()->maxWaistHeight(), 0, "reach");
+  // At the model's lowest (standing) waist no step stays within the joint limits.
+  expectRejected({WalkCommand::move(0.1, 0, 0)}, robot()->minWaistHeight(), 0, "_joint = ");
 }
 
 // --- the executed motion against a map ----------------------------------------------------------

@@ -172,7 +172,8 @@ TEST_F(PreviewTest, TurnInPlace) {
 }
 
 TEST_F(PreviewTest, LoweredWaistWalk) {
-  const double low = model_->minWaistHeight() + 0.03;
+  // Just above the lowest waist the legs can step at within their joint limits (footsteps.h).
+  const double low = lowestWalkingWaistHeight(*model_, WalkingConfig::defaults()) + 0.005;
   const WalkRun r = run({WalkCommand::move(0.6, 0.1, 0.2)}, low);
   checkWalk(r, "lowered-waist walk");
   EXPECT_LT(r.com.com[0].z(), comHeight(*model_, model_->halfSittingWaistHeight()) - 0.2);

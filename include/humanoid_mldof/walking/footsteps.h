@@ -115,11 +115,22 @@ SolePose nominalFootOffset(const model::RobotModel& model, model::Side side);
 /// Checks every command, then builds the plan. Throws WalkingError naming the command index and
 /// the reason for: NaN/inf values, a waist height leaving [model.minWaistHeight(),
 /// model.maxWaistHeight()], a step whose hip-ankle distance in double support exceeds
-/// thigh + shank - reach_margin at that waist height; also for a bad start state or config.
+/// thigh + shank - reach_margin at that waist height, a move no split can walk within the leg
+/// joints' limits at that waist height (names the joint); also for a bad start state or config.
+///
+/// Joint limits: a Move is split into the smallest n whose steps all meet the step limits AND
+/// keep every leg joint joint_limit_margin inside its URDF limits (LegIk) at each step's
+/// double-support stances and at samples of its swing (swingFoot(), lifted), with base_link
+/// estimated from the stances (the standing posture's CoM offset, CoM midway between the soles
+/// in double support, advancing uniformly in time). Low waists thus take more, shorter steps.
 /// start_base: base_link on the ground (x, y, yaw) in odom; start_waist: its height [m].
 FootstepPlan planFootsteps(const WalkCommands& commands, const SolePose& start_base,
                            double start_waist, const model::RobotModel& model,
                            const WalkingConfig& config);
+
+/// Lowest waist height [m] at which the legs can step in place within their limits (the joint
+/// margin of planFootsteps): below it every Move is rejected. >= model.minWaistHeight().
+double lowestWalkingWaistHeight(const model::RobotModel& model, const WalkingConfig& config);
 
 /// Landing of the swing foot relative to the support sole, mirrored for a right swing foot so
 /// that +y / +yaw point away from the support foot. Checked against the step limits.

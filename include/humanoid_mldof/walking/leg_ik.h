@@ -46,6 +46,10 @@ class LegIk {
   const model::LegGeometry& geometry() const { return geometry_; }
   /// Joint indices (RobotModel::jointNames() order) the six angles belong to.
   const std::array<int, 6>& jointIndices() const { return joints_; }
+  /// URDF limits [rad] and names of the six joints, in the order of LegIkResult::q.
+  const std::array<double, 6>& lowerLimits() const { return lower_; }
+  const std::array<double, 6>& upperLimits() const { return upper_; }
+  const std::array<std::string, 6>& jointNames() const { return names_; }
 
  private:
   model::Side side_;

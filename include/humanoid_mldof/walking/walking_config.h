@@ -33,6 +33,10 @@ struct WalkingConfig {
   double min_foot_separation = 0.16;     // lateral distance of the sole centres, minimum [m]
   double sole_clearance = 0.01;          // minimum gap between the two sole rectangles [m]
   double reach_margin = 0.02;            // hip-ankle distance <= thigh + shank - margin [m]
+  // Every leg joint stays this far inside its URDF limits at the sampled configurations of each
+  // step (planFootsteps); covers the difference between the planner's base estimate and the
+  // executed CoM-matched base [rad] (YAML joint_limit_margin_deg).
+  double joint_limit_margin = 0.03490658503988659;  // 2 deg
 
   // --- swing foot, waist -----------------------------------------------------------------
   double swing_height = 0.05;          // swing-foot apex above the ground [m]
