@@ -368,12 +368,16 @@ class Planner {
     for (int k = 0; k <= samples; ++k) {
       const double tau = static_cast<double>(k) / samples;
       const SwingSample sw = swingFoot(from, to, 0.0, 1.0, cfg_.swing_height, tau);
-      const double s = (t_pass0 + tau * t_ss_) / span;
-      const SolePose base{b0.x + s * (b1.x - b0.x), b0.y + s * (b1.y - b0.y), 0.0};
       const SolePose ground{sw.pose.translation().x(), sw.pose.translation().y(), sw.yaw};
-      if (!check(base, sw.pose, midPose(ground, support).yaw)) {
-        *why = "at " + fmt(tau * 100) + "% of the swing: " + *why;
-        return false;
+      // The CoM leads or lags the uniform estimate (e.g. walking backwards): also a tenth of
+      // the span earlier and later.
+      for (double lead : {0.0, -0.1, 0.1}) {
+        const double s = std::clamp((t_pass0 + tau * t_ss_) / span + lead, 0.0, 1.0);
+        const SolePose base{b0.x + s * (b1.x - b0.x), b0.y + s * (b1.y - b0.y), 0.0};
+        if (!check(base, sw.pose, midPose(ground, support).yaw)) {
+          *why = "at " + fmt(tau * 100) + "% of the swing: " + *why;
+          return false;
+        }
       }
     }
     return true;
