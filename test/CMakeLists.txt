@@ -10,16 +10,20 @@ endfunction()
 
 humanoid_mldof_gtest(test_robot_model model/test_robot_model.cpp LINK humanoid_mldof_model)
 humanoid_mldof_gtest(test_world world/test_world.cpp LINK humanoid_mldof_world)
-humanoid_mldof_gtest(test_canvas viz/test_canvas.cpp LINK humanoid_mldof_viz)
-humanoid_mldof_gtest(test_ompl_peers benchmark/test_ompl_peers.cpp LINK humanoid_mldof_benchmark)
-humanoid_mldof_gtest(test_bench benchmark/test_bench.cpp LINK humanoid_mldof_benchmark)
-
-# rostests: test nodes are built here, launched by the .test files.
-add_subdirectory(rostest)
+humanoid_mldof_gtest(test_collision collision/test_collision.cpp LINK humanoid_mldof_collision humanoid_mldof_world)
+humanoid_mldof_gtest(test_step_envelope collision/test_step_envelope.cpp LINK humanoid_mldof_collision humanoid_mldof_walking)
+humanoid_mldof_gtest(test_planning planning/test_planning.cpp LINK humanoid_mldof_planning)
 humanoid_mldof_gtest(test_footsteps walking/test_footsteps.cpp LINK humanoid_mldof_walking)
 humanoid_mldof_gtest(test_leg_ik walking/test_leg_ik.cpp LINK humanoid_mldof_walking)
 humanoid_mldof_gtest(test_pattern_generator walking/test_pattern_generator.cpp LINK humanoid_mldof_walking humanoid_mldof_world)
 humanoid_mldof_gtest(test_preview_control walking/test_preview_control.cpp LINK humanoid_mldof_walking)
-humanoid_mldof_gtest(test_planning planning/test_planning.cpp LINK humanoid_mldof_planning)
-humanoid_mldof_gtest(test_collision collision/test_collision.cpp LINK humanoid_mldof_collision humanoid_mldof_world)
-humanoid_mldof_gtest(test_step_envelope collision/test_step_envelope.cpp LINK humanoid_mldof_collision humanoid_mldof_walking)
+humanoid_mldof_gtest(test_canvas viz/test_canvas.cpp LINK humanoid_mldof_viz)
+humanoid_mldof_gtest(test_bench benchmark/test_bench.cpp LINK humanoid_mldof_benchmark)
+humanoid_mldof_gtest(test_ompl_peers benchmark/test_ompl_peers.cpp LINK humanoid_mldof_benchmark)
+
+# The whole chain: plan -> walk -> the executed motion checked against the map.
+humanoid_mldof_gtest(test_plan_and_walk integration/test_plan_and_walk.cpp
+                     LINK humanoid_mldof_planning humanoid_mldof_walking)
+
+# rostests: test nodes are built here, launched by the .test files.
+add_subdirectory(rostest)

@@ -380,6 +380,27 @@ void MultiLevelPlannerBase::beginStats() {
   previews_at_begin_ = context_->checker->previewChecks();
 }
 
+bool MultiLevelPlannerBase::beginSolve(GlobalState& start, GlobalState& goal,
+                                       ob::PlannerStatus& status) {
+  solution_.clear();
+  last_error_.clear();
+  beginStats();
+  rng_.setLocalSeed(seed_);
+  if (readProblem(start, goal, last_error_)) return true;
+  endStats();
+  status = last_error_.rfind("goal", 0) == 0 ? ob::PlannerStatus::INVALID_GOAL
+                                             : ob::PlannerStatus::INVALID_START;
+  return false;
+}
+
+TreeNode MultiLevelPlannerBase::rootAt(const GlobalState& x, bool goal_tree) {
+  TreeNode root;
+  root.state = x;
+  root.level = levelAt(x);
+  root.goal_tree = goal_tree;
+  return root;
+}
+
 void MultiLevelPlannerBase::endStats() {
   stats_.collision_checks = context_->checker->collisionChecks() - checks_at_begin_;
   stats_.preview_checks = context_->checker->previewChecks() - previews_at_begin_;
@@ -440,20 +461,10 @@ ob::PlannerStatus MultiLevelRRT::solve(const ob::PlannerTerminationCondition& pt
   checkValidity();
   start_tree_ = std::make_unique<SearchTree>(context_->space->metric(), seed_, false);
   goal_tree_.reset();
-  solution_.clear();
-  last_error_.clear();
-  beginStats();
-  rng_.setLocalSeed(seed_);
   GlobalState start, goal;
-  if (!readProblem(start, goal, last_error_)) {
-    endStats();
-    return last_error_.rfind("goal", 0) == 0 ? ob::PlannerStatus::INVALID_GOAL
-                                             : ob::PlannerStatus::INVALID_START;
-  }
-  TreeNode root;
-  root.state = start;
-  root.level = levelAt(start);
-  const TreeNode* last = start_tree_->add(std::move(root));
+  ob::PlannerStatus status;
+  if (!beginSolve(start, goal, status)) return status;
+  const TreeNode* last = start_tree_->add(rootAt(start, false));
   GlobalState target(context_->dimension());
   bool solved = poseDistance(last->state, goal) <= context_->config.near_enough;
   while (!solved && !ptc) {
@@ -563,24 +574,11 @@ ob::PlannerStatus MultiLevelRRTConnect::solve(const ob::PlannerTerminationCondit
   const Metric& metric = context_->space->metric();
   start_tree_ = std::make_unique<SearchTree>(metric, seed_, false);
   goal_tree_ = std::make_unique<SearchTree>(metric, seed_ + 1, true);
-  solution_.clear();
-  last_error_.clear();
-  beginStats();
-  rng_.setLocalSeed(seed_);
   GlobalState start, goal;
-  if (!readProblem(start, goal, last_error_)) {
-    endStats();
-    return last_error_.rfind("goal", 0) == 0 ? ob::PlannerStatus::INVALID_GOAL
-                                             : ob::PlannerStatus::INVALID_START;
-  }
-  TreeNode root;
-  root.state = start;
-  root.level = levelAt(start);
-  start_tree_->add(root);
-  root.state = goal;
-  root.level = levelAt(goal);
-  root.goal_tree = true;
-  goal_tree_->add(root);
+  ob::PlannerStatus status;
+  if (!beginSolve(start, goal, status)) return status;
+  start_tree_->add(rootAt(start, false));
+  goal_tree_->add(rootAt(goal, true));
 
   SearchTree* ta = start_tree_.get();
   SearchTree* tb = goal_tree_.get();

@@ -154,6 +154,12 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   void freePlannerDataStates() const;
   void beginStats();
   void endStats();
+  /// The common start of solve() (after the trees are made): solution, error, counters and RNG
+  /// reset, the problem read. False, with `status` set and lastError() saying why, when the
+  /// start or the goal is unusable.
+  bool beginSolve(GlobalState& start, GlobalState& goal, ompl::base::PlannerStatus& status);
+  /// A tree root at x, at the level its preview gives.
+  TreeNode rootAt(const GlobalState& x, bool goal_tree);
 
   PlanningContextPtr context_;
   bool full_dof_;
