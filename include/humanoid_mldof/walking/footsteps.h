@@ -2,7 +2,8 @@
 //
 // A run of Move commands becomes one walking segment. Each command g = (dx, dy, dtheta) (robot
 // frame at the start of the command) is split into n equal sub-moves delta with delta^n = g in
-// SE(2) (constant-curvature arc); n is the smallest count whose steps respect the step limits.
+// SE(2) (constant-curvature arc); n is the smallest count whose steps respect the step limits
+// and keep the leg joints inside their limits at the waist height (see planFootsteps).
 // The base pose after the last sub-move is set to start * g exactly, so the walked motion equals
 // the composition of the commands. Foot k of the segment lands at B_k * F(side), F = the foot's
 // nominal offset under its hip. Feet alternate; when the next foot would be the INNER foot of a
