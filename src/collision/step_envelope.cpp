@@ -8,6 +8,7 @@
 
 #include "humanoid_mldof/collision/collision_error.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/model/leg_ik.h"
 
 namespace humanoid_mldof {
 namespace collision {
@@ -41,57 +42,29 @@ void grow(EnvelopeBox* b, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) 
 
 }  // namespace
 
-// Closed-form 6-DOF leg IK (Kajita's textbook: knee by the law of cosines, ankle pitch/roll,
-// then hip yaw/roll/pitch from the rotation matrix) for this URDF's leg (hip axes z-x-y meeting
-// at LegGeometry::hip, knee and ankle pitch y, ankle roll x). The walking module has its own
-// solver but depends on this library, so the envelope carries this small copy; every solution
-// is verified against the model's KDL forward kinematics before it is used.
+// Leg postures by the model's closed-form leg IK; every solution is verified against the model's
+// KDL forward kinematics before it is used.
 struct StepEnvelope::Ik {
   std::array<int, 2> sole_link{-1, -1};
+  std::vector<model::LegIk> legs;  // by model::Side
 };
-
-namespace {
-Eigen::Matrix3d rotX(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).matrix(); }
-Eigen::Matrix3d rotY(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).matrix(); }
-Eigen::Matrix3d rotZ(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).matrix(); }
-}  // namespace
 
 bool StepEnvelope::solveLeg(model::Side side, const model::JointVector& standing,
                             double waist_height, double x, double y, double yaw, double lift,
                             model::JointVector* q, model::LinkPoses* poses) const {
-  const model::LegGeometry& g = robot_->legGeometry(side);
-  const double a = g.thigh, b = g.shank;
-  const Eigen::Matrix3d R = rotZ(yaw);
-  const Eigen::Vector3d sole(x, y, lift - waist_height);
-  const Eigen::Vector3d ankle = sole + R * Eigen::Vector3d(0, 0, g.ankle_height);
-  const Eigen::Vector3d r = R.transpose() * (g.hip - ankle);
-  const double c = r.norm();
-  const double c_knee = (c * c - a * a - b * b) / (2.0 * a * b);
-  if (!(c_knee > -1.0 && c_knee < 1.0)) return false;
-  const double knee = std::acos(c_knee);
-  const double ankle_sub = std::asin(std::min(1.0, (a / c) * std::sin(M_PI - knee)));
-  double ankle_roll = std::atan2(r.y(), r.z());
-  if (ankle_roll > M_PI / 2) ankle_roll -= M_PI;
-  if (ankle_roll < -M_PI / 2) ankle_roll += M_PI;
-  const double sign_z = r.z() >= 0.0 ? 1.0 : -1.0;
-  const double ankle_pitch = -std::atan2(r.x(), sign_z * std::hypot(r.y(), r.z())) - ankle_sub;
-  const Eigen::Matrix3d rot = R * rotX(-ankle_roll) * rotY(-ankle_pitch - knee);
-  const double hip_yaw = std::atan2(-rot(0, 1), rot(1, 1));
-  const double cz = std::cos(hip_yaw), sz = std::sin(hip_yaw);
-  const double hip_roll = std::atan2(rot(2, 1), -rot(0, 1) * sz + rot(1, 1) * cz);
-  const double hip_pitch = std::atan2(-rot(2, 0), rot(2, 2));
-  const std::array<double, 6> v{hip_yaw, hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll};
-  const std::array<int, 6> j = robot_->legJoints(side);
+  Eigen::Isometry3d sole = Eigen::Isometry3d::Identity();
+  sole.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
+  sole.translation() = Eigen::Vector3d(x, y, lift - waist_height);
+  const model::LegIk& ik = ik_->legs[static_cast<int>(side)];
+  // Postures beyond the joint limits never occur in a generated step.
+  const model::LegIkResult r = ik.solveSole(Eigen::Isometry3d::Identity(), sole);
+  if (!r.ok) return false;
   *q = standing;
-  for (int i = 0; i < 6; ++i) {
-    const model::JointInfo& info = robot_->joints()[j[i]];
-    // Postures beyond the joint limits never occur in a generated step.
-    if (v[i] < info.lower - 1e-9 || v[i] > info.upper + 1e-9) return false;
-    (*q)[j[i]] = v[i];
-  }
+  for (int i = 0; i < 6; ++i) (*q)[ik.jointIndices()[i]] = r.q[i];
   *poses = robot_->forwardKinematics(*q);
   const Eigen::Isometry3d& got = (*poses)[ik_->sole_link[static_cast<int>(side)]];
-  return (got.translation() - sole).norm() < 1e-6 && (got.linear() - R).norm() < 1e-6;
+  return (got.translation() - sole.translation()).norm() < 1e-6 &&
+         (got.linear() - sole.linear()).norm() < 1e-6;
 }
 
 bool StepEnvelope::legPosture(model::Side side, double waist_height, double x, double y, double yaw,
@@ -115,6 +88,7 @@ StepEnvelope::StepEnvelope(model::RobotModelConstPtr robot, const StepLimits& li
     leg_side[root] = static_cast<int>(side);
     const char* sole = side == model::Side::Left ? "l_sole" : "r_sole";
     ik_->sole_link[static_cast<int>(side)] = robot_->linkIndex(sole);
+    ik_->legs.emplace_back(*robot_, side);
     if (ik_->sole_link[static_cast<int>(side)] < 0)
       throw CollisionError(std::string("StepEnvelope: the model has no link ") + sole);
   }

@@ -6,7 +6,6 @@ humanoid_mldof_core_library(walking
     footsteps.cpp
     preview_control.cpp
     com_trajectory.cpp
-    leg_ik.cpp
     swing_trajectory.cpp
     pattern_generator.cpp
     multibody_zmp.cpp

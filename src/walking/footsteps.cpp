@@ -7,7 +7,7 @@
 #include <memory>
 #include <sstream>
 
-#include "humanoid_mldof/walking/leg_ik.h"
+#include "humanoid_mldof/model/leg_ik.h"
 #include "humanoid_mldof/walking/swing_trajectory.h"
 
 namespace humanoid_mldof {
@@ -219,7 +219,7 @@ class Planner {
     nominal_separation_ = offset_[1].y - offset_[0].y;
     mid_offset_inverse_ = midPose(offset_[1], offset_[0]).inverse();
     for (Side s : {Side::Right, Side::Left})
-      ik_[static_cast<int>(s)] = std::make_unique<LegIk>(model, s);
+      ik_[static_cast<int>(s)] = std::make_unique<model::LegIk>(model, s);
     t_ds_ = cfg.doubleSupportTime();
     t_ss_ = cfg.singleSupportTime();
   }
@@ -301,7 +301,7 @@ class Planner {
     return midPose(l, r).compose(mid_offset_inverse_).compose({-c.x(), -c.y(), 0.0});
   }
 
-  // Both legs by LegIk with the base at `base` (ground pose, height waist): every joint at least
+  // Both legs by model::LegIk with the base at `base` (ground pose, height waist): every joint at least
   // joint_limit_margin inside its limits. Else false and *why names the joint.
   bool legsWithinLimits(const SolePose& base, double yaw, double waist,
                         const Eigen::Isometry3d& l_sole, const Eigen::Isometry3d& r_sole,
@@ -311,9 +311,9 @@ class Planner {
     b.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
     const double m = cfg_.joint_limit_margin;
     for (Side s : {Side::Left, Side::Right}) {
-      const LegIk& ik = *ik_[static_cast<int>(s)];
-      const LegIkResult r = ik.solveSole(b, s == Side::Left ? l_sole : r_sole);
-      if (r.status == LegIkResult::Status::OutOfReach) {
+      const model::LegIk& ik = *ik_[static_cast<int>(s)];
+      const model::LegIkResult r = ik.solveSole(b, s == Side::Left ? l_sole : r_sole);
+      if (r.status == model::LegIkResult::Status::OutOfReach) {
         *why = r.reason;
         return false;
       }
@@ -604,7 +604,7 @@ class Planner {
   double final_waist_ = 0.0;
   std::vector<Item> items_;
   SolePose mid_offset_inverse_;
-  std::array<std::unique_ptr<LegIk>, 2> ik_;  // by model::Side
+  std::array<std::unique_ptr<model::LegIk>, 2> ik_;  // by model::Side
   double t_ds_ = 0.0, t_ss_ = 0.0;
   bool checking_ = false;  // addStep checks the joint limits (trial run of a split)
   mutable std::map<double, Eigen::Vector2d> com_offset_;

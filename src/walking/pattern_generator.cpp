@@ -13,7 +13,7 @@
 #include <kdl/segment.hpp>
 #include <kdl/tree.hpp>
 
-#include "humanoid_mldof/walking/leg_ik.h"
+#include "humanoid_mldof/model/leg_ik.h"
 #include "humanoid_mldof/walking/swing_trajectory.h"
 #include "humanoid_mldof/walking/walking_error.h"
 
@@ -69,7 +69,7 @@ struct PatternGenerator::Legs {
     Eigen::Vector3d com{0, 0, 0};
   };
   struct Leg {
-    std::unique_ptr<LegIk> ik;
+    std::unique_ptr<model::LegIk> ik;
     std::vector<Link> links;
     mutable std::vector<Eigen::Isometry3d> poses;  // scratch, in base_link
   };
@@ -105,8 +105,8 @@ struct PatternGenerator::Legs {
                       double t) const {
     Eigen::Vector3d moment = upper_moment;
     for (int s = 0; s < 2; ++s) {
-      const LegIkResult r = leg[s].ik->solveSole(base, s == 1 ? l_sole : r_sole);
-      if (r.status == LegIkResult::Status::OutOfReach) {
+      const model::LegIkResult r = leg[s].ik->solveSole(base, s == 1 ? l_sole : r_sole);
+      if (r.status == model::LegIkResult::Status::OutOfReach) {
         char buf[64];
         std::snprintf(buf, sizeof(buf), "tick %d (t = %.3f s): ", tick, t);
         throw WalkingError(std::string("PatternGenerator: ") + buf + r.reason);
@@ -150,7 +150,7 @@ PatternGenerator::PatternGenerator(model::RobotModelConstPtr model, const Walkin
   for (model::Side side : {model::Side::Left, model::Side::Right}) {
     const int s = static_cast<int>(side);
     auto& leg = legs_->leg[s];
-    leg.ik = std::make_unique<LegIk>(m, side);
+    leg.ik = std::make_unique<model::LegIk>(m, side);
     const int hip_link = m.linkIndex(m.joints()[m.legJoints(side)[0]].child_link);
     if (hip_link < 0) throw WalkingError("PatternGenerator: hip yaw link not found in the model");
     for (std::size_t i = 1; i < links.size(); ++i) {  // parents precede children

@@ -16,7 +16,7 @@
 #include "humanoid_mldof/model/robot_model.h"
 
 namespace humanoid_mldof {
-namespace walking {
+namespace model {
 
 struct LegIkResult {
   enum class Status {
@@ -35,15 +35,15 @@ struct LegIkResult {
 class LegIk {
  public:
   /// Reads the leg's geometry and joint limits from the model (kept by value; the model may go).
-  LegIk(const model::RobotModel& model, model::Side side);
+  LegIk(const RobotModel& model, Side side);
 
   /// base_link pose and sole pose, both in the same frame (e.g. odom).
   LegIkResult solveSole(const Eigen::Isometry3d& base, const Eigen::Isometry3d& sole) const;
   /// Same with the ankle centre pose (ankle pitch/roll axes' intersection) instead of the sole.
   LegIkResult solveAnkle(const Eigen::Isometry3d& base, const Eigen::Isometry3d& ankle) const;
 
-  model::Side side() const { return side_; }
-  const model::LegGeometry& geometry() const { return geometry_; }
+  Side side() const { return side_; }
+  const LegGeometry& geometry() const { return geometry_; }
   /// Joint indices (RobotModel::jointNames() order) the six angles belong to.
   const std::array<int, 6>& jointIndices() const { return joints_; }
   /// URDF limits [rad] and names of the six joints, in the order of LegIkResult::q.
@@ -52,12 +52,12 @@ class LegIk {
   const std::array<std::string, 6>& jointNames() const { return names_; }
 
  private:
-  model::Side side_;
-  model::LegGeometry geometry_;
+  Side side_;
+  LegGeometry geometry_;
   std::array<int, 6> joints_{};
   std::array<double, 6> lower_{}, upper_{};
   std::array<std::string, 6> names_;
 };
 
-}  // namespace walking
+}  // namespace model
 }  // namespace humanoid_mldof

@@ -5,13 +5,13 @@
 #include <gtest/gtest.h>
 
 #include "humanoid_mldof/model/robot_model.h"
-#include "humanoid_mldof/walking/leg_ik.h"
+#include "humanoid_mldof/model/leg_ik.h"
 
 using humanoid_mldof::model::JointVector;
 using humanoid_mldof::model::RobotModel;
 using humanoid_mldof::model::Side;
-using humanoid_mldof::walking::LegIk;
-using humanoid_mldof::walking::LegIkResult;
+using humanoid_mldof::model::LegIk;
+using humanoid_mldof::model::LegIkResult;
 
 namespace {
 

@@ -1,10 +1,10 @@
-#include "humanoid_mldof/walking/leg_ik.h"
+#include "humanoid_mldof/model/leg_ik.h"
 
 #include <cmath>
 #include <cstdio>
 
 namespace humanoid_mldof {
-namespace walking {
+namespace model {
 namespace {
 
 Eigen::Matrix3d rotX(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).matrix(); }
@@ -12,10 +12,10 @@ Eigen::Matrix3d rotY(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::Un
 
 }  // namespace
 
-LegIk::LegIk(const model::RobotModel& model, model::Side side)
+LegIk::LegIk(const RobotModel& model, Side side)
     : side_(side), geometry_(model.legGeometry(side)), joints_(model.legJoints(side)) {
   for (int i = 0; i < 6; ++i) {
-    const model::JointInfo& j = model.joints().at(joints_[i]);
+    const JointInfo& j = model.joints().at(joints_[i]);
     lower_[i] = j.lower;
     upper_[i] = j.upper;
     names_[i] = j.name;
@@ -48,7 +48,7 @@ LegIkResult LegIk::solveAnkle(const Eigen::Isometry3d& base, const Eigen::Isomet
     char buf[160];
     std::snprintf(buf, sizeof(buf),
                   "%s leg: hip-ankle distance %.4f m outside the reachable [%.4f, %.4f] m",
-                  side_ == model::Side::Left ? "left" : "right", c, std::fabs(a - b), a + b);
+                  side_ == Side::Left ? "left" : "right", c, std::fabs(a - b), a + b);
     res.reason = buf;
   } else {
     knee = std::acos(c_knee);
@@ -90,5 +90,5 @@ LegIkResult LegIk::solveAnkle(const Eigen::Isometry3d& base, const Eigen::Isomet
   return res;
 }
 
-}  // namespace walking
+}  // namespace model
 }  // namespace humanoid_mldof
