@@ -15,9 +15,12 @@ preview_distance: 0.2
 
 # Waist height = base_link above the sole plane (Table I "0.33 - 0.67"; the paper does not say
 # relative to what, this reading makes Obstacle 2 passable: head top 1.54 m at 0.649 m waist,
-# beam underside 1.40 m). nominal: start and goal waist height, 0 = the model's half-sitting.
+# beam underside 1.40 m). Table I's lower end 0.33 m is raised to 0.39 m: below 0.383 m this
+# model's legs cannot walk within their joint limits (walking::lowestWalkingWaistHeight();
+# test_plan_and_walk checks the range against it). nominal: start and goal waist height,
+# 0 = the model's half-sitting.
 waist_height:
-  min: 0.33
+  min: 0.39
   max: 0.67
   nominal: 0.0
 
@@ -25,9 +28,9 @@ near_enough: 0.1          # NEAR_ENOUGH tolerance, metric units (10 deg ~ 0.123,
 goal_bias: 0.05           # probability of sampling the goal (multilevel-rrt / full-rrt)
 step_scale: 1.0           # Delta t: every input is scaled by this
 max_connect_steps: 1000   # CONNECT gives up after this many Advanced steps
-check_step:               # motion checks near obstacles, bridges, shortcuts (1 cm / 2 deg)
+check_step:               # motion checks near obstacles, bridges, shortcuts (1 cm / 1 deg)
   translation: 0.01
-  rotation_deg: 2.0
+  rotation_deg: 1.0
 shortcut: false           # post-process (keeps the command form, re-checks collisions)
 
 # Joint groups a level may control, {name: [joint names]}: e.g. the torso for a later level.

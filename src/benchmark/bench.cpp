@@ -186,28 +186,14 @@ PeerProblem peerProblem(const planning::PlanningContextPtr& ctx, const world::Sc
     g[planning::kDofZ] = v[3];
     return ctx->isFree(g);
   };
-  // The multi-level planners' step test: the end posture's shapes grown by the largest
-  // displacement of any body point (translation + turn × the farthest shape corner from the
-  // base axis + waist change) meet no occupied voxel ⇒ the whole step is free.
-  p.motion_clear = [ctx](const Xytz& a, const Xytz& b) {
-    thread_local planning::GlobalState g;
-    g = ctx->nominalState(b[0], b[1], b[2]);
-    g[planning::kDofZ] = b[3];
-    const collision::PlacedShapes shapes = ctx->checker->worldShapes(ctx->toBodyState(g));
-    double r2 = 0.0;
-    for (const auto& sh : shapes) {
-      Eigen::Vector3d lo, hi;
-      collision::shapeAabb(sh, &lo, &hi);
-      for (double x : {lo.x(), hi.x()}) {
-        for (double y : {lo.y(), hi.y()}) {
-          r2 = std::max(r2, (x - b[0]) * (x - b[0]) + (y - b[1]) * (y - b[1]));
-        }
-      }
-    }
-    const double sweep = std::hypot(b[0] - a[0], b[1] - a[1]) +
-                         std::abs(planning::wrapAngle(b[2] - a[2])) * std::sqrt(r2) +
-                         std::abs(b[3] - a[3]);
-    return !ctx->checker->anyOccupiedNear(shapes, sweep);
+  // The multi-level planners' own motion test (PlanningContext::stepFree: a sweep bound, else
+  // sub-steps with the clearance that covers the gaps between them).
+  p.motion_free = [ctx](const Xytz& a, const Xytz& b) {
+    planning::GlobalState ga = ctx->nominalState(a[0], a[1], a[2]);
+    planning::GlobalState gb = ctx->nominalState(b[0], b[1], b[2]);
+    ga[planning::kDofZ] = a[3];
+    gb[planning::kDofZ] = b[3];
+    return ctx->stepFree(ga, gb);
   };
   p.check_step_m = cfg.check_step_m;
   p.check_step_rad = cfg.check_step_rad;

@@ -264,7 +264,7 @@ void PeerSetup::fromXytz(const Xytz& v, ob::State* s) const {
 bool PeerSetup::motionValid(const Xytz& a, const Xytz& b) const {
   const PeerProblem& p = problem_;
   if (!p.is_free(b)) return false;
-  if (p.motion_clear && p.motion_clear(a, b)) return true;
+  if (p.motion_free) return p.motion_free(a, b);
   const double dth = std::remainder(b[2] - a[2], 2.0 * M_PI);
   const int n = std::max(
       1, static_cast<int>(std::ceil(std::max({std::hypot(b[0] - a[0], b[1] - a[1]) / p.check_step_m,

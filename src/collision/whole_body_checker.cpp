@@ -411,7 +411,7 @@ PlacedShape swayed(PlacedShape s, double sway) {
 }
 }  // namespace
 
-bool WholeBodyChecker::isFree(const model::BodyState& s) {
+bool WholeBodyChecker::isFree(const model::BodyState& s, double clearance) {
   ++collision_checks_;
   validate(s);
   const bool envelope = options_.step_envelope;
@@ -420,6 +420,7 @@ bool WholeBodyChecker::isFree(const model::BodyState& s) {
   const Eigen::Isometry3d T = stateTransform(s);
   const Eigen::Vector3d grow(sway, sway, 0.0);
   Eigen::Vector3d lo = p.lo - grow, hi = p.hi + grow;
+  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(clearance);
   std::array<PlacedShape, 2> env;
   if (envelope) {
     const std::array<EnvelopeBox, 2> boxes = envelope_->boxes(s.waist_height);
@@ -436,7 +437,7 @@ bool WholeBodyChecker::isFree(const model::BodyState& s) {
   }
   if (map_->hasGrid()) {
     Eigen::Vector3d wlo, whi;
-    transformAabb(T, lo, hi, &wlo, &whi);
+    transformAabb(T, lo - margin, hi + margin, &wlo, &whi);
     if (!map_->mayBeOccupied(map_->voxelRange(wlo, whi))) return true;
   }
   PlacedShape w;
@@ -444,13 +445,13 @@ bool WholeBodyChecker::isFree(const model::BodyState& s) {
     for (const PlacedShape& e : env) {
       w = e;
       w.pose = T * e.pose;
-      if (shapeHits(w, 0.0)) return false;
+      if (shapeHits(w, clearance)) return false;
     }
   }
   for (const PlacedShape& b : p.shapes) {
     w = swayed(b, sway);
     w.pose = T * b.pose;
-    if (shapeHits(w, 0.0)) return false;
+    if (shapeHits(w, clearance)) return false;
   }
   return true;
 }

@@ -23,9 +23,6 @@ namespace {
 // Half-width of the square around the goal that goal-zoom samples are drawn from [m].
 constexpr double kGoalZoom = 0.5;
 
-// Upper bound on the distance from a planned joint to any body point it moves (arm reach) [m].
-constexpr double kMaxLeverArm = 1.0;
-
 // GNAT picks its first pivot with an RNG seeded from OMPL's global seed sequence, so two solves
 // in one process would build different GNATs and break ties differently. Seed it from ours.
 class SeededKCenters : public ompl::GreedyKCenters<TreeNode*> {
@@ -298,42 +295,12 @@ void MultiLevelPlannerBase::randState(GlobalState& out) {
 }
 
 bool MultiLevelPlannerBase::motionFree(const GlobalState& a, const GlobalState& b) {
-  const double trans = std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]);
-  const double rot = std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta]));
-  double other = 0.0;  // z and joints, at the translation step
-  for (std::size_t i = kDofZ; i < a.size(); ++i) other = std::max(other, std::fabs(b[i] - a[i]));
-  const int steps = static_cast<int>(std::ceil(
-      std::max({trans / context_->config.check_step_m, rot / context_->config.check_step_rad,
-                other / context_->config.check_step_m, 1.0})));
-  GlobalState s(a.size());
-  for (int k = 1; k < steps; ++k) {
-    const double t = static_cast<double>(k) / steps;
-    for (std::size_t i = 0; i < a.size(); ++i) s[i] = a[i] + (b[i] - a[i]) * t;
-    s[kDofTheta] = wrapAngle(a[kDofTheta] + wrapAngle(b[kDofTheta] - a[kDofTheta]) * t);
-    if (!context_->isFree(s)) return false;
-  }
-  return true;
+  return context_->motionFree(a, b);
 }
 
 bool MultiLevelPlannerBase::stepFree(const GlobalState& a, const GlobalState& b) {
-  const collision::PlacedShapes shapes = context_->checker->worldShapes(context_->toBodyState(b));
-  // Largest horizontal distance of any shape point from the base axis bounds the arc of a turn.
-  double r2 = 0.0;
-  for (const auto& sh : shapes) {
-    Eigen::Vector3d lo, hi;
-    collision::shapeAabb(sh, &lo, &hi);
-    for (double x : {lo.x(), hi.x()})
-      for (double y : {lo.y(), hi.y()})
-        r2 = std::max(r2, (x - b[kDofX]) * (x - b[kDofX]) + (y - b[kDofY]) * (y - b[kDofY]));
-  }
-  double joints = 0.0;
-  for (std::size_t i = kNumBaseDofs; i < a.size(); ++i) joints += std::fabs(b[i] - a[i]);
-  const double sweep = std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]) +
-                       std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta])) * std::sqrt(r2) +
-                       std::fabs(b[kDofZ] - a[kDofZ]) + joints * kMaxLeverArm;
   ++stats_.sweep_checks;
-  if (!context_->checker->anyOccupiedNear(shapes, sweep)) return true;
-  return motionFree(a, b);
+  return context_->stepFree(a, b);
 }
 
 double MultiLevelPlannerBase::poseDistance(const GlobalState& a, const GlobalState& b) const {

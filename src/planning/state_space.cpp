@@ -122,9 +122,63 @@ bool PlanningContext::inBounds(const GlobalState& g) const {
   return true;
 }
 
-bool PlanningContext::isFree(const GlobalState& g) const {
+bool PlanningContext::isFree(const GlobalState& g, double clearance) const {
   if (!inBounds(g)) return false;
-  return checker->isFree(toBodyState(g));
+  return checker->isFree(toBodyState(g), clearance);
+}
+
+namespace {
+// Upper bound on the distance from a planned joint to any body point it moves (arm reach) [m].
+constexpr double kMaxLeverArm = 1.0;
+
+// Largest horizontal distance of a shape point from the vertical axis through (x, y).
+double horizontalReach(const collision::PlacedShapes& shapes, double x, double y) {
+  double r2 = 0.0;
+  for (const auto& sh : shapes) {
+    Eigen::Vector3d lo, hi;
+    collision::shapeAabb(sh, &lo, &hi);
+    for (double cx : {lo.x(), hi.x()})
+      for (double cy : {lo.y(), hi.y()}) r2 = std::max(r2, (cx - x) * (cx - x) + (cy - y) * (cy - y));
+  }
+  return std::sqrt(r2);
+}
+}  // namespace
+
+double PlanningContext::sweepBound(const GlobalState& a, const GlobalState& b, double reach) {
+  double joints = 0.0;
+  for (std::size_t i = kNumBaseDofs; i < a.size(); ++i) joints += std::fabs(b[i] - a[i]);
+  return std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]) +
+         std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta])) * reach +
+         std::fabs(b[kDofZ] - a[kDofZ]) + joints * kMaxLeverArm;
+}
+
+bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b) const {
+  const double trans = std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]);
+  const double rot = std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta]));
+  double other = 0.0;  // z and joints, at the translation step
+  for (std::size_t i = kDofZ; i < a.size(); ++i) other = std::max(other, std::fabs(b[i] - a[i]));
+  const int steps = static_cast<int>(std::ceil(std::max(
+      {trans / config.check_step_m, rot / config.check_step_rad, other / config.check_step_m,
+       1.0})));
+  const double reach = horizontalReach(checker->worldShapes(toBodyState(b)), b[kDofX], b[kDofY]);
+  // Every point swept between two neighbouring sub-steps is within half their displacement of
+  // one of them.
+  const double clearance = 0.5 * sweepBound(a, b, reach) / steps;
+  GlobalState s(a.size());
+  for (int k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) / steps;
+    for (std::size_t i = 0; i < a.size(); ++i) s[i] = a[i] + (b[i] - a[i]) * t;
+    s[kDofTheta] = wrapAngle(a[kDofTheta] + wrapAngle(b[kDofTheta] - a[kDofTheta]) * t);
+    if (!isFree(s, clearance)) return false;
+  }
+  return true;
+}
+
+bool PlanningContext::stepFree(const GlobalState& a, const GlobalState& b) const {
+  const collision::PlacedShapes shapes = checker->worldShapes(toBodyState(b));
+  const double sweep = sweepBound(a, b, horizontalReach(shapes, b[kDofX], b[kDofY]));
+  if (!checker->anyOccupiedNear(shapes, sweep)) return true;
+  return motionFree(a, b);
 }
 
 PlanningContextPtr makePlanningContext(model::RobotModelConstPtr robot,

@@ -24,7 +24,7 @@ namespace {
 
 void usage(std::ostream& os) {
   os << "usage: bench_collision --scenario FILE [--json] [--states N] [--seed S]\n"
-        "  Random states in the scenario bounds (theta uniform, waist uniform in 0.33-0.67 m)\n"
+        "  Random states in the scenario bounds (theta uniform, waist uniform in 0.33-0.67 m, Table I)\n"
         "  at 0.02 m and 0.05 m: median us per whole-body check, per head preview, per naive\n"
         "  FCL check (every shape vs fcl::OcTree) and naive preview (FCL distance).\n";
 }

@@ -81,6 +81,15 @@ TEST_P(PlanAndWalk, ExecutedMotionIsCollisionFreeAndWithinLimits) {
   EXPECT_NEAR(walk.plan.final_waist, goal.z, 1e-6);
 }
 
+// The planner must not plan waist heights the walking generator cannot walk at.
+TEST(PlanAndWalkRanges, PlannerWaistRangeIsWalkable) {
+  const auto robot = model::RobotModel::loadDefault();
+  const auto config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
+  const auto walking_config = walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  EXPECT_GE(config.waist_min, walking::lowestWalkingWaistHeight(*robot, walking_config));
+  EXPECT_LE(config.waist_max, robot->maxWaistHeight());
+}
+
 INSTANTIATE_TEST_SUITE_P(Scenarios, PlanAndWalk, ::testing::ValuesIn(cases()), caseName);
 
 }  // namespace

@@ -18,10 +18,10 @@
 // Validity. Every peer calls the same function as the multi-level planners (PeerProblem::is_free
 // — in the bench, the PlanningContext's WholeBodyChecker::isFree), so collision checks are
 // counted by the same counter. Motions are validated like the multi-level planners validate an
-// input's step: the end state is checked, then the optional motion_clear (in the bench: the
-// checker's swept proximity query, the end posture's shapes grown by the largest displacement
-// of any body point) may prove the whole motion free; otherwise it is interpolated at
-// check_step_m / check_step_rad and every intermediate state is checked. The same motion test
+// input's step: the end state is checked, then the optional motion_free decides (in the bench:
+// PlanningContext::stepFree, the multi-level planners' own step test); without it the motion is
+// interpolated at check_step_m / check_step_rad and every intermediate state is checked. The
+// same motion test
 // guards ompl-control-rrt's propagated steps.
 //
 // QRRT's first level (x, y, θ) needs a relaxation of the full problem: a base pose is valid when
@@ -67,8 +67,8 @@ struct PeerProblem {
   double step_rad = 0.17453292519943295;
   /// Whole-body validity of (x, y, θ, z); counts its own checks.
   std::function<bool(const Xytz&)> is_free;
-  /// Optional: true only if the whole motion a→b is certainly free (a cheap conservative test).
-  std::function<bool(const Xytz&, const Xytz&)> motion_clear;
+  /// Optional: whether the whole motion a→b is free (b already checked); decides when set.
+  std::function<bool(const Xytz&, const Xytz&)> motion_free;
   /// Interpolation steps of the motion check [m] (x, y, z) and [rad] (θ).
   double check_step_m = 0.02;
   double check_step_rad = 0.08726646259971647;
@@ -123,7 +123,7 @@ class PeerSetup {
   void fromXytz(const Xytz& v, ompl::base::State* s) const;
   /// Applies input `index` once from `from` (robot frame: dx, dy rotate by θ; θ wraps).
   Xytz applyInput(const Xytz& from, int index) const;
-  /// The motion a→b excluding a (see "Validity" above): b valid, then motion_clear or the
+  /// The motion a→b excluding a (see "Validity" above): b valid, then motion_free or the
   /// interpolated states valid.
   bool motionValid(const Xytz& a, const Xytz& b) const;
 

@@ -82,7 +82,9 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
   /// horizontally by step_limits.sway (the body sways with the CoM while walking). Counts one
   /// collision check. Throws CollisionError for a non-finite state, a waist height outside the
   /// robot's range or an override index out of range.
-  bool isFree(const model::BodyState& s);
+  /// With clearance > 0: no occupied voxel within `clearance` of those shapes either (motion
+  /// checks use it to cover the gap between their sub-steps).
+  bool isFree(const model::BodyState& s, double clearance = 0.0);
   /// Is an occupied voxel within D of body part p (at the exact posture)? Counts one preview.
   bool previewFires(const model::BodyState& s, BodyPart p);
   /// The exact posture at one instant (walking generator's frames): world pose of base_link and

@@ -140,11 +140,8 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   /// Start and goal x^G from the problem definition; validates (bounds, collisions). Returns
   /// false with a message in error when unusable.
   bool readProblem(GlobalState& start, GlobalState& goal, std::string& error);
-  /// Collision-checks the straight motion a→b at the check step (not a and b themselves).
+  /// PlanningContext::motionFree / stepFree (the latter counted in stats_.sweep_checks).
   bool motionFree(const GlobalState& a, const GlobalState& b);
-  /// The motion of one step a→b, b already known free: free without further checks when no
-  /// occupied voxel lies within the largest displacement of any body point of b's shapes (every
-  /// swept point is that close to b's shapes); else checked at the check step (motionFree).
   bool stepFree(const GlobalState& a, const GlobalState& b);
   /// (x, y, θ) part of the metric only: the goal of the single-tree RRT is a pose (Table I gives
   /// no goal waist height).

@@ -48,7 +48,7 @@ struct PlannerConfig {
   double w_joint = 1.0;
 
   double preview_distance = 0.2;  // D [m]
-  double waist_min = 0.33;        // [m] base_link above the soles
+  double waist_min = 0.39;        // [m] base_link above the soles
   double waist_max = 0.67;
   /// Start and goal waist height [m]; <= 0 means the model's half-sitting height.
   double nominal_waist_height = 0.0;

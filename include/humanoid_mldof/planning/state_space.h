@@ -83,7 +83,20 @@ struct PlanningContext {
   /// Bounds (x, y), waist range and joint limits; θ is wrapped, not bounded.
   bool inBounds(const GlobalState& g) const;
   /// Whole-body check (counts one collision check). Out of bounds ⇒ false (no check counted).
-  bool isFree(const GlobalState& g) const;
+  /// clearance > 0: nothing occupied within that distance of the body either.
+  bool isFree(const GlobalState& g, double clearance = 0.0) const;
+  /// The motion a→b (straight in x, y, z, joints; the short way round in θ) is free, a and b
+  /// included: sub-steps at the config's check step, each checked with a clearance of half the
+  /// largest body displacement between two sub-steps, so the checks cover the whole swept volume
+  /// (not only samples of it).
+  bool motionFree(const GlobalState& a, const GlobalState& b) const;
+  /// One planner step a→b, b known free: free at once when nothing occupied lies within the
+  /// largest displacement of any body point of b's shapes (every swept point is that close to
+  /// them); otherwise motionFree(a, b).
+  bool stepFree(const GlobalState& a, const GlobalState& b) const;
+  /// Largest displacement of any body point between a and b, given b's world shapes' reach r
+  /// from the base axis (translation + turn × r + waist change + joints × arm length).
+  static double sweepBound(const GlobalState& a, const GlobalState& b, double reach);
 };
 using PlanningContextPtr = std::shared_ptr<PlanningContext>;
 
