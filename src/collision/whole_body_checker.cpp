@@ -500,11 +500,17 @@ std::string WholeBodyChecker::firstCollidingLink(const Eigen::Isometry3d& base_i
 }
 
 PlacedShapes WholeBodyChecker::worldShapes(const model::BodyState& s) {
+  PlacedShapes out;
+  worldShapes(s, &out);
+  return out;
+}
+
+void WholeBodyChecker::worldShapes(const model::BodyState& s, PlacedShapes* out) {
   validate(s);
   const bool envelope = options_.step_envelope;
   const Posture& p = posture(s, envelope);
   const Eigen::Isometry3d T = stateTransform(s);
-  PlacedShapes out;
+  out->clear();
   if (envelope) {
     const std::array<EnvelopeBox, 2> boxes = envelope_->boxes(s.waist_height);
     for (int i = 0; i < 2; ++i) {
@@ -515,16 +521,15 @@ PlacedShapes WholeBodyChecker::worldShapes(const model::BodyState& s) {
       e.pose.translation() =
           T * (0.5 * (boxes[i].max + boxes[i].min) - Eigen::Vector3d(0, 0, s.waist_height));
       e.side = i;
-      out.push_back(e);
+      out->push_back(e);
     }
   }
   const double sway = envelope ? options_.step_limits.sway : 0.0;
   for (const PlacedShape& b : p.shapes) {
     PlacedShape w = swayed(b, sway);
     w.pose = T * b.pose;
-    out.push_back(w);
+    out->push_back(w);
   }
-  return out;
 }
 
 PlacedShapes WholeBodyChecker::exactWorldShapes(const model::BodyState& s) {

@@ -160,7 +160,9 @@ bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b) con
   const int steps = static_cast<int>(std::ceil(std::max(
       {trans / config.check_step_m, rot / config.check_step_rad, other / config.check_step_m,
        1.0})));
-  const double reach = horizontalReach(checker->worldShapes(toBodyState(b)), b[kDofX], b[kDofY]);
+  thread_local collision::PlacedShapes shapes;  // GEN_STATE's hot path: no allocation per step
+  checker->worldShapes(toBodyState(b), &shapes);
+  const double reach = horizontalReach(shapes, b[kDofX], b[kDofY]);
   // Every point swept between two neighbouring sub-steps is within half their displacement of
   // one of them.
   const double clearance = 0.5 * sweepBound(a, b, reach) / steps;
@@ -175,7 +177,8 @@ bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b) con
 }
 
 bool PlanningContext::stepFree(const GlobalState& a, const GlobalState& b) const {
-  const collision::PlacedShapes shapes = checker->worldShapes(toBodyState(b));
+  thread_local collision::PlacedShapes shapes;  // GEN_STATE's hot path: no allocation per step
+  checker->worldShapes(toBodyState(b), &shapes);
   const double sweep = sweepBound(a, b, horizontalReach(shapes, b[kDofX], b[kDofY]));
   if (!checker->anyOccupiedNear(shapes, sweep)) return true;
   return motionFree(a, b);

@@ -95,6 +95,8 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
 
   /// The shapes isFree() tests (envelope boxes and sway included when enabled), in the world.
   PlacedShapes worldShapes(const model::BodyState& s);
+  /// Same into `out` (cleared first), so hot loops reuse one buffer.
+  void worldShapes(const model::BodyState& s, PlacedShapes* out);
   /// The exact-posture shapes of the state (no envelope), in the world.
   PlacedShapes exactWorldShapes(const model::BodyState& s);
   /// Same for an arbitrary base pose and posture.
