@@ -24,7 +24,7 @@
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/model/robot_model.h"
-#include "humanoid_mldof/planning/multilevel_rrt.h"
+#include "humanoid_mldof/planning/planner_factory.h"
 #include "humanoid_mldof/planning/planner_config.h"
 #include "humanoid_mldof/planning/state_space.h"
 #include "humanoid_mldof/viz/canvas.h"

@@ -12,7 +12,7 @@
 
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
-#include "humanoid_mldof/planning/multilevel_rrt.h"
+#include "humanoid_mldof/planning/planner_factory.h"
 #include "humanoid_mldof/planning/state_space.h"
 
 namespace humanoid_mldof {
@@ -80,7 +80,7 @@ void inputCommands(const PlannerConfig& c, int level, int input, WalkCommands& o
 // Shortcutting that keeps the command form: a stretch of states at one waist height becomes a
 // single relative move when that straight motion is collision-free (checked at the check step).
 // Seeded random pairs, a fixed number of attempts.
-void shortcut(MultiLevelPlannerBase& planner, std::uint32_t seed, std::vector<PathState>& path,
+void shortcut(const PlanningContext& context, std::uint32_t seed, std::vector<PathState>& path,
               std::vector<WalkCommands>& steps) {
   std::mt19937 rng(seed);
   auto global = [](const PathState& p) {
@@ -97,7 +97,7 @@ void shortcut(MultiLevelPlannerBase& planner, std::uint32_t seed, std::vector<Pa
     for (std::size_t k = i + 1; k <= j && same; ++k)
       same = path[k].z == path[i].z && path[k].joints == path[i].joints;
     if (!same) continue;
-    if (!planner.motionFreeBetween(global(path[i]), global(path[j]))) continue;
+    if (!context.motionFree(global(path[i]), global(path[j]))) continue;
     WalkCommands move = {relativeCommand(path[i], path[j])};
     path.erase(path.begin() + i + 1, path.begin() + j);
     steps.erase(steps.begin() + i + 1, steps.begin() + j);
@@ -226,7 +226,7 @@ PlanResult plan(const PlanRequest& req) {
     }
     if (ctx->config.shortcut) {
       const std::uint64_t before = ctx->checker->collisionChecks();
-      shortcut(*planner, req.seed, r.path, steps);
+      shortcut(*ctx, req.seed, r.path, steps);
       r.collision_checks += ctx->checker->collisionChecks() - before;
     }
     WalkCommands commands;

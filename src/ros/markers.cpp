@@ -6,7 +6,7 @@
 #include <octomap/OcTree.h>
 #include <ompl/base/PlannerData.h>
 
-#include "humanoid_mldof/planning/multilevel_rrt.h"
+#include "humanoid_mldof/planning/multilevel_planner.h"
 #include "humanoid_mldof/planning/state_space.h"
 
 namespace humanoid_mldof {

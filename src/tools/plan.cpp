@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "humanoid_mldof/collision/map_snapshot.h"
-#include "humanoid_mldof/planning/multilevel_rrt.h"
+#include "humanoid_mldof/planning/multilevel_planner.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/viz/canvas.h"
 #include "humanoid_mldof/world/scenario.h"

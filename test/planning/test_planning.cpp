@@ -13,11 +13,14 @@
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
+#include <ompl/base/goals/GoalSpace.h>
 
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/planning/multilevel_rrt.h"
+#include "humanoid_mldof/planning/multilevel_rrt_connect.h"
 #include "humanoid_mldof/planning/plan.h"
+#include "humanoid_mldof/planning/planner_factory.h"
 #include "humanoid_mldof/world/scenario.h"
 
 using namespace humanoid_mldof;
@@ -26,6 +29,28 @@ using namespace humanoid_mldof::planning;
 namespace {
 
 const double kDeg = M_PI / 180.0;
+
+// A planner with the paper's functions (protected, as in OMPL's planners) opened for the tests.
+template <class P>
+class Testable : public P {
+ public:
+  using P::applyInput;
+  using P::connect;
+  using P::convertState;
+  using P::genState;
+  using P::getInputs;
+  using P::globalState;
+  using P::nearEnough;
+  using P::P;
+  using typename P::ExtendResult;
+};
+
+template <class P>
+std::shared_ptr<Testable<P>> testable(const PlanningContextPtr& ctx) {
+  auto p = std::make_shared<Testable<P>>(ctx->si, ctx);
+  p->setSeed(1);
+  return p;
+}
 
 model::RobotModelConstPtr robot() {
   static model::RobotModelConstPtr r = model::RobotModel::loadDefault();
@@ -136,8 +161,8 @@ void expectValidPath(const Scene& s, const PlanResult& r) {
     const double rot = std::fabs(wrapAngle(a[2] - b[2]));
     const double dz = std::fabs(a[3] - b[3]);
     // Finer than the planners' own motion checks (1 cm / 1 deg, config/planner.yaml).
-    const int n = static_cast<int>(
-        std::ceil(std::max({trans / 0.004, rot / (0.4 * kDeg), dz / 0.004, 1.0})));
+    const int n =
+        static_cast<int>(std::ceil(std::max({trans / 0.004, rot / (0.4 * kDeg), dz / 0.004, 1.0})));
     for (int k = 1; k < n; ++k) {
       const double t = static_cast<double>(k) / n;
       GlobalState x = b;
@@ -287,7 +312,7 @@ TEST(Config, JointGroupLevelIsConfiguration) {
   const model::BodyState b = ctx->toBodyState(ctx->nominalState(0, 0, 0));
   ASSERT_EQ(b.joint_overrides.size(), 2u);
   EXPECT_EQ(b.joint_overrides[0].first, robot()->jointIndex("chest_yaw_joint"));
-  auto planner = makePlanner("multilevel-rrt", ctx, 1);
+  auto planner = testable<MultiLevelRRT>(ctx);
   GlobalState out;
   planner->applyInput(ctx->nominalState(0, 0, 0), 2, 0, false, out);
   EXPECT_NEAR(out[5] - ctx->nominalState(0, 0, 0)[5], 5 * kDeg, 1e-12);
@@ -298,7 +323,7 @@ TEST(Config, JointGroupLevelIsConfiguration) {
 TEST(Functions, InputsMoveInTheRobotFrame) {
   const Scene s = makeScene({}, {0, 0, 0}, {1, 0, 0});
   PlanningContextPtr ctx = contextFor(s);
-  auto p = makePlanner("multilevel-connect", ctx, 1);
+  auto p = testable<MultiLevelRRTConnect>(ctx);
   const GlobalState x = ctx->nominalState(1.0, 0.5, 90 * kDeg);
   GlobalState out, back;
   p->applyInput(x, 0, 0, false, out);  // (0.05, 0, 0) facing +y
@@ -327,7 +352,7 @@ TEST(Functions, InputsMoveInTheRobotFrame) {
 TEST(Functions, ConvertAndGlobalStateRoundTrip) {
   const Scene s = makeScene({}, {0, 0, 0}, {1, 0, 0});
   PlanningContextPtr ctx = contextFor(s);
-  auto p = makePlanner("multilevel-connect", ctx, 1);
+  auto p = testable<MultiLevelRRTConnect>(ctx);
   const GlobalState x = {0.3, -0.2, 0.7, 0.45};
   const std::vector<double> xc0 = p->convertState(x, 0);
   EXPECT_EQ(xc0, (std::vector<double>{0.3, -0.2, 0.7}));
@@ -345,7 +370,7 @@ TEST(Functions, ConvertAndGlobalStateRoundTrip) {
 TEST(Functions, NearEnough) {
   const Scene s = makeScene({}, {0, 0, 0}, {1, 0, 0});
   PlanningContextPtr ctx = contextFor(s);
-  auto p = makePlanner("multilevel-connect", ctx, 1);
+  auto p = testable<MultiLevelRRTConnect>(ctx);
   const GlobalState a = {0, 0, 0, 0.6};
   EXPECT_TRUE(p->nearEnough(a, a));
   EXPECT_TRUE(p->nearEnough(a, {0.09, 0, 0, 0.6}));
@@ -359,7 +384,7 @@ TEST(Functions, GenStateKeepsTheFreeInputNearestToTheTarget) {
   // A wall right in front: forward is blocked, so GEN_STATE must pick a free input.
   const Scene s = makeScene({box(0.2, 3.0, 2.0, 0.45, 0.0, 1.0)}, {0, 0, 0}, {-1, 0, 0});
   PlanningContextPtr ctx = contextFor(s);
-  auto p = makePlanner("multilevel-rrt", ctx, 1);
+  auto p = testable<MultiLevelRRT>(ctx);
   TreeNode near;
   near.state = ctx->nominalState(0.0, 0.0, 0.0);
   near.level = 0;
@@ -384,7 +409,7 @@ TEST(Functions, GenStateKeepsTheFreeInputNearestToTheTarget) {
                  box(1.0, 0.1, 2.0, 0, 0.36, 1), box(1.0, 0.1, 2.0, 0, -0.36, 1)},
                 {0, 0, 0}, {1, 0, 0});
   PlanningContextPtr ctx2 = contextFor(box_scene);
-  auto p2 = makePlanner("multilevel-rrt", ctx2, 1);
+  auto p2 = testable<MultiLevelRRT>(ctx2);
   near.state = ctx2->nominalState(0.0, 0.0, 0.0);
   if (ctx2->isFree(near.state)) {
     GlobalState step;
@@ -394,6 +419,72 @@ TEST(Functions, GenStateKeepsTheFreeInputNearestToTheTarget) {
       any_free = any_free || ctx2->isFree(step);
     }
     EXPECT_EQ(p2->genState(near, ctx2->nominalState(2, 0, 0), false, out), any_free);
+  }
+}
+
+TEST(Functions, ConnectOnAnEmptyTreeIsTrapped) {
+  const Scene s = makeScene({}, {0, 0, 0}, {1, 0, 0});
+  PlanningContextPtr ctx = contextFor(s);
+  auto p = testable<MultiLevelRRTConnect>(ctx);
+  SearchTree empty(ctx->space->metric(), 1, false);
+  const TreeNode placeholder;
+  const TreeNode* last = &placeholder;  // connect() must overwrite it
+  EXPECT_EQ(p->connect(empty, ctx->nominalState(1, 0, 0), &last,
+                       ompl::base::plannerNonTerminatingCondition()),
+            Testable<MultiLevelRRTConnect>::ExtendResult::Trapped);
+  EXPECT_EQ(last, nullptr);
+}
+
+// --- OMPL conventions -------------------------------------------------------------------------
+
+TEST(Ompl, ParametersAreDeclaredWithTheConfigValues) {
+  const Scene s = makeScene({}, {0, 0, 0}, {1, 0, 0});
+  PlanningContextPtr ctx = contextFor(s);
+  for (const std::string& name : plannerNames()) {
+    auto p = makePlanner(name, ctx, 1);
+    ompl::base::ParamSet& params = p->params();
+    ASSERT_TRUE(params.hasParam("near_enough")) << name;
+    ASSERT_TRUE(params.hasParam("max_connect_steps")) << name;
+    EXPECT_EQ(params.hasParam("goal_bias"), name.find("rrt") != std::string::npos) << name;
+    EXPECT_DOUBLE_EQ(std::stod(params["near_enough"].getValue()), ctx->config.near_enough);
+    EXPECT_EQ(std::stoi(params["max_connect_steps"].getValue()), ctx->config.max_connect_steps);
+    EXPECT_TRUE(params.setParam("near_enough", "0.25"));
+    EXPECT_DOUBLE_EQ(p->getNearEnough(), 0.25);
+    EXPECT_TRUE(params.setParam("max_connect_steps", "7"));
+    EXPECT_EQ(p->getMaxConnectSteps(), 7);
+  }
+  auto rrt = std::make_shared<MultiLevelRRT>(ctx->si, ctx);
+  EXPECT_DOUBLE_EQ(rrt->getGoalBias(), ctx->config.goal_bias);
+  EXPECT_TRUE(rrt->params().setParam("goal_bias", "0.5"));
+  EXPECT_DOUBLE_EQ(rrt->getGoalBias(), 0.5);
+}
+
+TEST(Ompl, ProblemErrorsAreClassifiedByType) {
+  const Scene s = makeScene({box(0.2, 0.2, 2.0, 1.0, 1.0, 1.0)}, {0, 0, 0}, {2, 0, 0});
+  PlanningContextPtr ctx = contextFor(s);
+  namespace ob = ompl::base;
+  ob::ScopedState<> free_state(ctx->si->getStateSpace()), blocked(ctx->si->getStateSpace());
+  ctx->space->fromGlobal(ctx->nominalState(0, 0, 0), free_state.get());
+  ctx->space->fromGlobal(ctx->nominalState(1, 1, 0), blocked.get());
+  auto solve = [&](const ob::ProblemDefinitionPtr& pdef, const std::string& name) {
+    auto p = makePlanner(name, ctx, 1);
+    p->setProblemDefinition(pdef);
+    const ob::PlannerStatus st = p->solve(ob::timedPlannerTerminationCondition(1.0));
+    EXPECT_FALSE(p->lastError().empty()) << name;
+    return ob::PlannerStatus::StatusType(st);
+  };
+  for (const std::string& name : plannerNames()) {
+    // A goal region that is not a single state: the planners need an ompl::base::GoalState.
+    auto region = std::make_shared<ob::ProblemDefinition>(ctx->si);
+    region->addStartState(free_state);
+    region->setGoal(std::make_shared<ob::GoalSpace>(ctx->si));
+    EXPECT_EQ(solve(region, name), ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE) << name;
+    auto bad_goal = std::make_shared<ob::ProblemDefinition>(ctx->si);
+    bad_goal->setStartAndGoalStates(free_state, blocked);
+    EXPECT_EQ(solve(bad_goal, name), ob::PlannerStatus::INVALID_GOAL) << name;
+    auto bad_start = std::make_shared<ob::ProblemDefinition>(ctx->si);
+    bad_start->setStartAndGoalStates(blocked, free_state);
+    EXPECT_EQ(solve(bad_start, name), ob::PlannerStatus::INVALID_START) << name;
   }
 }
 

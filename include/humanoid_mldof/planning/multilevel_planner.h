@@ -1,0 +1,154 @@
+// The common machinery of the multi-level DOF RRT of Yoshida 2005 (Fig. 5) as an OMPL planner
+// base: the paper's functions (GET_INPUTS, CONVERT_STATE, GEN_STATE, GLOBAL_STATE, NEAR_ENOUGH,
+// EXTEND_STATE_MULTIDOF, CONNECT, RAND_STATE) and the level rule. The planners derived from it
+// (multilevel_rrt.h, multilevel_rrt_connect.h) implement solve().
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <ompl/base/Planner.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/planning/search_tree.h"
+#include "humanoid_mldof/planning/state_space.h"
+
+namespace humanoid_mldof {
+namespace planning {
+
+/// Counters of one solve().
+struct PlannerStats {
+  std::uint64_t collision_checks = 0;  // WholeBodyChecker::isFree calls (incl. motion sub-steps)
+  std::uint64_t preview_checks = 0;    // the level rule's previews (previewFires)
+  std::uint64_t level_switches = 0;    // tree edges whose endpoints have different levels
+  std::uint64_t extensions = 0;
+  std::uint64_t sweep_checks = 0;  // stepFree's proximity queries (preview-like, not collisions)
+};
+
+/// Common machinery of Fig. 5. Subclasses implement solve().
+///
+/// Parameters (ompl::base::ParamSet, so ompl::tools::Benchmark records and varies them):
+/// "near_enough" (NEAR_ENOUGH tolerance, metric units) and "max_connect_steps" (CONNECT gives up
+/// after this many Advanced steps); both start at the context's PlannerConfig values.
+class MultiLevelPlannerBase : public ompl::base::Planner {
+ public:
+  MultiLevelPlannerBase(const ompl::base::SpaceInformationPtr& si, PlanningContextPtr context,
+                        const std::string& name, bool full_dof);
+  ~MultiLevelPlannerBase() override;
+
+  /// Every solve() restarts its RNG from this seed (same seed, same trees): ompl::tools::Benchmark
+  /// users set a new seed per run (e.g. in the pre-run event).
+  void setSeed(std::uint_fast32_t seed) { seed_ = seed; }
+  std::uint_fast32_t seed() const { return seed_; }
+  bool fullDof() const { return full_dof_; }
+  const PlanningContext& context() const { return *context_; }
+
+  void setNearEnough(double tolerance) { near_enough_ = tolerance; }
+  double getNearEnough() const { return near_enough_; }
+  void setMaxConnectSteps(int steps) { max_connect_steps_ = steps; }
+  int getMaxConnectSteps() const { return max_connect_steps_; }
+
+  void clear() override;
+  /// Vertices tagged with their level; edges parent→child (goal tree: child→parent).
+  void getPlannerData(ompl::base::PlannerData& data) const override;
+
+  const SearchTree* startTree() const { return start_tree_.get(); }
+  const SearchTree* goalTree() const { return goal_tree_.get(); }
+  const PlannerStats& stats() const { return stats_; }
+  /// The solution as tree nodes from start root to goal (root of the goal tree for Connect).
+  const std::vector<const TreeNode*>& solutionNodes() const { return solution_; }
+  /// Why the last solve() failed (empty after a success).
+  const std::string& lastError() const { return last_error_; }
+
+ protected:
+  enum class ExtendResult { Trapped, Advanced, Reached };
+
+  /// Why a problem definition cannot be planned on (mapped to a PlannerStatus by beginSolve).
+  enum class ProblemError { None, NoStart, GoalNotAState, BadStart, BadGoal };
+
+  // --- the paper's functions (Fig. 5) -------------------------------------------------------
+  /// Level active at x^G: the last level whose trigger preview fires, else 0 (full_dof: last).
+  int levelAt(const GlobalState& x);
+  /// GET_INPUTS(x_near): the inputs of the node's level.
+  const std::vector<std::vector<double>>& getInputs(int level) const;
+  /// CONVERT_STATE: the controlled components x^c of x^G at `level`.
+  std::vector<double> convertState(const GlobalState& x, int level) const;
+  /// GLOBAL_STATE: x^G from x^c at `level`, the uncontrolled components taken from `base`
+  /// (they keep their value: when the z level drops the node keeps its waist height).
+  GlobalState globalState(const std::vector<double>& xc, int level, const GlobalState& base) const;
+  /// Applies one input to x through the walking model (robot-frame move, z step, joint step);
+  /// reversed = the goal tree's inverse input. Writes the result to out.
+  void applyInput(const GlobalState& x, int level, int input, bool reversed,
+                  GlobalState& out) const;
+  /// GEN_STATE: every input of near's level applied; the in-bounds, collision-free result nearest
+  /// to target wins (collision checks in order of distance, so usually one). The motion of the
+  /// step is checked too (stepFree). False = Trapped.
+  /// max_distance: only candidates strictly nearer than this to target (CONNECT's progress).
+  bool genState(const TreeNode& near, const GlobalState& target, bool reversed, TreeNode& out,
+                double max_distance = std::numeric_limits<double>::infinity());
+  /// NEAR_ENOUGH: metric distance within the near_enough tolerance.
+  bool nearEnough(const GlobalState& a, const GlobalState& b) const;
+  /// EXTEND_STATE_MULTIDOF(T, x): NEAREST_NEIGHBOR, GET_INPUTS, GEN_STATE, add. `added` gets
+  /// the new node (or nullptr).
+  ExtendResult extendStateMultiDof(SearchTree& tree, const GlobalState& x, TreeNode** added);
+  /// Extends from a given node instead of the nearest (CONNECT's repetition).
+  ExtendResult extendFrom(SearchTree& tree, const TreeNode& near, const GlobalState& x,
+                          TreeNode** added,
+                          double max_distance = std::numeric_limits<double>::infinity());
+  /// CONNECT (RRT-Connect): repeat EXTEND toward x while Advanced, each step from the node just
+  /// added and strictly closer to x. `last` gets the last node (the nearest if none added;
+  /// nullptr for an empty tree, which is Trapped). `stop(node)` may end it early (true = stop).
+  ExtendResult connect(SearchTree& tree, const GlobalState& x, const TreeNode** last,
+                       const ompl::base::PlannerTerminationCondition& ptc,
+                       const std::function<bool(const TreeNode&)>& stop = {});
+  /// RAND_STATE: uniform in bounds, θ, waist range, joint limits.
+  void randState(GlobalState& out);
+
+  // --- helpers of solve() -------------------------------------------------------------------
+  /// Start and goal x^G from the problem definition; validates (bounds, collisions). Returns
+  /// why they are unusable (None when usable), with a message in error.
+  ProblemError readProblem(GlobalState& start, GlobalState& goal, std::string& error);
+  /// PlanningContext::motionFree / stepFree (the latter counted in stats_.sweep_checks).
+  bool motionFree(const GlobalState& a, const GlobalState& b);
+  bool stepFree(const GlobalState& a, const GlobalState& b);
+  /// (x, y, θ) part of the metric only: the goal of the single-tree RRT is a pose (Table I gives
+  /// no goal waist height).
+  double poseDistance(const GlobalState& a, const GlobalState& b) const;
+  /// Turns solution_ into an OMPL path on the problem definition.
+  void publishSolution();
+  void freePlannerDataStates() const;
+  void beginStats();
+  void endStats();
+  /// The common start of solve() (after the trees are made): solution, error, counters and RNG
+  /// reset, the problem read. False, with `status` set and lastError() saying why, when the
+  /// start or the goal is unusable.
+  bool beginSolve(GlobalState& start, GlobalState& goal, ompl::base::PlannerStatus& status);
+  /// A tree root at x, at the level its preview gives.
+  TreeNode rootAt(const GlobalState& x, bool goal_tree);
+
+  PlanningContextPtr context_;
+  bool full_dof_;
+  std::uint_fast32_t seed_ = 1;
+  double near_enough_;
+  int max_connect_steps_;
+  ompl::RNG rng_;
+  std::unique_ptr<SearchTree> start_tree_, goal_tree_;
+  std::vector<const TreeNode*> solution_;
+  PlannerStats stats_;
+  std::uint64_t checks_at_begin_ = 0, previews_at_begin_ = 0;
+  // Scratch buffers of GEN_STATE (no allocation in the hot loop).
+  std::vector<GlobalState> candidates_;
+  std::vector<std::pair<double, int>> order_;
+  std::vector<collision::BodyPart> parts_;  // trigger of each level
+  std::string last_error_;
+  mutable std::vector<ompl::base::State*> pd_states_;  // states handed out by getPlannerData
+};
+
+}  // namespace planning
+}  // namespace humanoid_mldof

@@ -1,0 +1,53 @@
+// The search tree of the multi-level planners: tree nodes (x^G plus the DOF level that expands
+// them) and OMPL's nearest-neighbour structure over them (NEAREST_NEIGHBOR of Fig. 5).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <ompl/datastructures/NearestNeighbors.h>
+
+#include "humanoid_mldof/planning/state_space.h"
+
+namespace humanoid_mldof {
+namespace planning {
+
+/// A tree node: the global state x^G and the DOF level active at it (the level whose inputs
+/// expand it: GET_INPUTS(x_near)).
+struct TreeNode {
+  GlobalState state;
+  int level = 0;
+  const TreeNode* parent = nullptr;
+  /// Index of the input (in levels[input_level].inputs) that links parent and this node; -1 for
+  /// a root. Start tree: this = f(parent, input). Goal tree: parent = f(this, input).
+  int input = -1;
+  int input_level = 0;
+  bool goal_tree = false;
+};
+
+/// The search tree of one RRT: nodes (owned) plus OMPL nearest-neighbour structure (GNAT,
+/// pivots seeded for determinism).
+class SearchTree {
+ public:
+  SearchTree(const Metric& metric, std::uint_fast32_t seed, bool goal_tree);
+  ~SearchTree();
+  TreeNode* add(TreeNode node);
+  /// NEAREST_NEIGHBOR; nullptr for an empty tree.
+  const TreeNode* nearestNeighbor(const GlobalState& x) const;
+  const std::vector<std::unique_ptr<TreeNode>>& nodes() const { return nodes_; }
+  std::size_t size() const { return nodes_.size(); }
+  bool goalTree() const { return goal_tree_; }
+  void clear();
+
+ private:
+  Metric metric_;
+  std::uint_fast32_t seed_;
+  bool goal_tree_;
+  std::vector<std::unique_ptr<TreeNode>> nodes_;
+  std::unique_ptr<ompl::NearestNeighbors<TreeNode*>> nn_;
+  mutable TreeNode query_;
+};
+
+}  // namespace planning
+}  // namespace humanoid_mldof

@@ -1,0 +1,372 @@
+#include "humanoid_mldof/planning/multilevel_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/geometric/PathGeometric.h>
+
+namespace humanoid_mldof {
+namespace planning {
+
+namespace ob = ompl::base;
+
+namespace {
+
+collision::BodyPart partOf(const std::string& trigger) {
+  if (trigger == "head") return collision::BodyPart::Head;
+  if (trigger == "torso") return collision::BodyPart::Torso;
+  if (trigger == "left_hand") return collision::BodyPart::LeftHand;
+  if (trigger == "right_hand") return collision::BodyPart::RightHand;
+  throw PlanningError("unknown trigger body part '" + trigger + "'");
+}
+
+}  // namespace
+
+MultiLevelPlannerBase::MultiLevelPlannerBase(const ob::SpaceInformationPtr& si,
+                                             PlanningContextPtr context, const std::string& name,
+                                             bool full_dof)
+    : ob::Planner(si, name), context_(std::move(context)), full_dof_(full_dof) {
+  if (!context_) throw PlanningError(name + ": no planning context");
+  const PlannerConfig& c = context_->config;
+  near_enough_ = c.near_enough;
+  max_connect_steps_ = c.max_connect_steps;
+  if (c.levels.empty()) throw PlanningError(c.source + ": levels: no DOF level");
+  std::size_t max_inputs = 0;
+  for (std::size_t i = 0; i < c.levels.size(); ++i) {
+    if (c.levels[i].inputs.empty())
+      throw PlanningError(c.source + ": levels[" + std::to_string(i) + "].inputs: empty input set");
+    if (!c.levels[i].trigger.empty())
+      parts_.push_back(partOf(c.levels[i].trigger));
+    else
+      parts_.push_back(collision::BodyPart::Head);  // unused: the base level has no trigger
+    max_inputs = std::max(max_inputs, c.levels[i].inputs.size());
+  }
+  candidates_.assign(max_inputs, GlobalState(context_->dimension(), 0.0));
+  order_.reserve(max_inputs);
+  specs_.approximateSolutions = false;
+  specs_.directed = true;
+  declareParam<double>("near_enough", this, &MultiLevelPlannerBase::setNearEnough,
+                       &MultiLevelPlannerBase::getNearEnough, "0.:.01:1.");
+  declareParam<int>("max_connect_steps", this, &MultiLevelPlannerBase::setMaxConnectSteps,
+                    &MultiLevelPlannerBase::getMaxConnectSteps, "1:1:10000");
+}
+
+MultiLevelPlannerBase::~MultiLevelPlannerBase() { freePlannerDataStates(); }
+
+void MultiLevelPlannerBase::freePlannerDataStates() const {
+  for (ob::State* s : pd_states_) si_->freeState(s);
+  pd_states_.clear();
+}
+
+void MultiLevelPlannerBase::clear() {
+  ob::Planner::clear();
+  start_tree_.reset();
+  goal_tree_.reset();
+  solution_.clear();
+  stats_ = PlannerStats{};
+  last_error_.clear();
+  freePlannerDataStates();
+}
+
+int MultiLevelPlannerBase::levelAt(const GlobalState& x) {
+  const auto& levels = context_->config.levels;
+  const int last = static_cast<int>(levels.size()) - 1;
+  if (full_dof_) return last;
+  if (last == 0) return 0;
+  const model::BodyState body = context_->toBodyState(x);
+  for (int li = last; li >= 1; --li)
+    if (context_->checker->previewFires(body, parts_[li])) return li;
+  return 0;
+}
+
+const std::vector<std::vector<double>>& MultiLevelPlannerBase::getInputs(int level) const {
+  return context_->config.levels.at(level).inputs;
+}
+
+std::vector<double> MultiLevelPlannerBase::convertState(const GlobalState& x, int level) const {
+  const DofLevel& lv = context_->config.levels.at(level);
+  std::vector<double> xc(lv.dof_indices.size());
+  for (std::size_t k = 0; k < xc.size(); ++k) xc[k] = x[lv.dof_indices[k]];
+  return xc;
+}
+
+GlobalState MultiLevelPlannerBase::globalState(const std::vector<double>& xc, int level,
+                                               const GlobalState& base) const {
+  const DofLevel& lv = context_->config.levels.at(level);
+  if (xc.size() != lv.dof_indices.size())
+    throw PlanningError("globalState: x^c has " + std::to_string(xc.size()) + " values, level '" +
+                        lv.name + "' controls " + std::to_string(lv.dof_indices.size()));
+  GlobalState g = base;
+  for (std::size_t k = 0; k < xc.size(); ++k) g[lv.dof_indices[k]] = xc[k];
+  g[kDofTheta] = wrapAngle(g[kDofTheta]);
+  return g;
+}
+
+void MultiLevelPlannerBase::applyInput(const GlobalState& x, int level, int input, bool reversed,
+                                       GlobalState& out) const {
+  // Works on the controlled components x^c of the level, in place on a copy of x^G: the
+  // uncontrolled ones keep their values (GLOBAL_STATE).
+  const DofLevel& lv = context_->config.levels[level];
+  const std::vector<double>& u = lv.inputs[input];
+  const double scale = context_->config.step_scale;
+  out = x;
+  double dx = 0.0, dy = 0.0, dth = 0.0;
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    const int idx = lv.dof_indices[k];
+    const double v = u[k] * scale;
+    if (idx == kDofX)
+      dx = v;
+    else if (idx == kDofY)
+      dy = v;
+    else if (idx == kDofTheta)
+      dth = v;
+    else
+      out[idx] += reversed ? -v : v;  // z stops walking and moves the waist; joints step
+  }
+  if (dx == 0.0 && dy == 0.0 && dth == 0.0) return;
+  // The walking model: a relative move (dx, dy) in the robot frame, then the turn dθ.
+  // Goal tree: the parent P = C ⊕ u, so the child is C = P ⊕ u⁻¹.
+  if (!reversed) {
+    const double c = std::cos(x[kDofTheta]), s = std::sin(x[kDofTheta]);
+    out[kDofX] = x[kDofX] + c * dx - s * dy;
+    out[kDofY] = x[kDofY] + s * dx + c * dy;
+    out[kDofTheta] = wrapAngle(x[kDofTheta] + dth);
+  } else {
+    const double th = wrapAngle(x[kDofTheta] - dth);
+    const double c = std::cos(th), s = std::sin(th);
+    out[kDofX] = x[kDofX] - (c * dx - s * dy);
+    out[kDofY] = x[kDofY] - (s * dx + c * dy);
+    out[kDofTheta] = th;
+  }
+}
+
+bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& target, bool reversed,
+                                     TreeNode& out, double max_distance) {
+  const Metric& m = context_->space->metric();
+  const int n_inputs = static_cast<int>(getInputs(near.level).size());
+  order_.clear();
+  for (int i = 0; i < n_inputs; ++i) {
+    GlobalState& cand = candidates_[i];
+    applyInput(near.state, near.level, i, reversed, cand);
+    if (!context_->inBounds(cand)) continue;
+    // Stepping straight back onto the parent adds nothing to the tree.
+    if (near.parent && m.distance(cand, near.parent->state) < 1e-9) continue;
+    const double d = m.distance(cand, target);
+    if (d >= max_distance) continue;
+    order_.emplace_back(d, i);
+  }
+  // Nearest first; collision-check in that order, so the first free one is the answer.
+  std::sort(order_.begin(), order_.end());
+  for (const auto& di : order_) {
+    if (!context_->checker->isFree(context_->toBodyState(candidates_[di.second]))) continue;
+    if (!stepFree(near.state, candidates_[di.second])) continue;
+    out.state = candidates_[di.second];
+    out.parent = &near;
+    out.input = di.second;
+    out.input_level = near.level;
+    return true;
+  }
+  return false;  // Trapped
+}
+
+bool MultiLevelPlannerBase::nearEnough(const GlobalState& a, const GlobalState& b) const {
+  return context_->space->metric().distance(a, b) <= near_enough_;
+}
+
+MultiLevelPlannerBase::ExtendResult MultiLevelPlannerBase::extendStateMultiDof(SearchTree& tree,
+                                                                               const GlobalState& x,
+                                                                               TreeNode** added) {
+  const TreeNode* near = tree.nearestNeighbor(x);  // NEAREST_NEIGHBOR
+  if (added) *added = nullptr;
+  if (!near) return ExtendResult::Trapped;
+  return extendFrom(tree, *near, x, added);
+}
+
+MultiLevelPlannerBase::ExtendResult MultiLevelPlannerBase::extendFrom(SearchTree& tree,
+                                                                      const TreeNode& near,
+                                                                      const GlobalState& x,
+                                                                      TreeNode** added,
+                                                                      double max_distance) {
+  if (added) *added = nullptr;
+  ++stats_.extensions;
+  TreeNode node;
+  node.goal_tree = tree.goalTree();
+  // GET_INPUTS(x_near) and CONVERT_STATE happen inside GEN_STATE via near.level.
+  if (!genState(near, x, tree.goalTree(), node, max_distance)) return ExtendResult::Trapped;
+  node.level = levelAt(node.state);  // the level rule, evaluated at the new state
+  if (node.level != near.level) ++stats_.level_switches;
+  TreeNode* n = tree.add(std::move(node));
+  if (added) *added = n;
+  return nearEnough(n->state, x) ? ExtendResult::Reached : ExtendResult::Advanced;
+}
+
+MultiLevelPlannerBase::ExtendResult MultiLevelPlannerBase::connect(
+    SearchTree& tree, const GlobalState& x, const TreeNode** last,
+    const ob::PlannerTerminationCondition& ptc, const std::function<bool(const TreeNode&)>& stop) {
+  const Metric& m = context_->space->metric();
+  const TreeNode* near = tree.nearestNeighbor(x);  // NEAREST_NEIGHBOR
+  *last = near;
+  if (!near) return ExtendResult::Trapped;
+  if (nearEnough(near->state, x)) return ExtendResult::Reached;
+  // Repeat EXTEND while Advanced; each step continues from the node just added (it is the
+  // tree's nearest to x, as every step gets strictly closer) and must get closer, so the
+  // discrete inputs cannot oscillate.
+  for (int step = 0; step < max_connect_steps_ && !ptc; ++step) {
+    TreeNode* added = nullptr;
+    const ExtendResult r = extendFrom(tree, *near, x, &added, m.distance(near->state, x));
+    if (r == ExtendResult::Trapped) return r;
+    *last = near = added;
+    if (r == ExtendResult::Reached) return r;
+    if (stop && stop(*added)) return ExtendResult::Advanced;
+  }
+  return ExtendResult::Advanced;
+}
+
+void MultiLevelPlannerBase::randState(GlobalState& out) {
+  const ob::RealVectorBounds& b = context_->space->getBounds();
+  out.resize(context_->dimension());
+  for (int i = 0; i < context_->dimension(); ++i) out[i] = rng_.uniformReal(b.low[i], b.high[i]);
+  out[kDofTheta] = wrapAngle(out[kDofTheta]);
+}
+
+bool MultiLevelPlannerBase::motionFree(const GlobalState& a, const GlobalState& b) {
+  return context_->motionFree(a, b);
+}
+
+bool MultiLevelPlannerBase::stepFree(const GlobalState& a, const GlobalState& b) {
+  ++stats_.sweep_checks;
+  return context_->stepFree(a, b);
+}
+
+double MultiLevelPlannerBase::poseDistance(const GlobalState& a, const GlobalState& b) const {
+  const Metric& m = context_->space->metric();
+  const double dx = a[kDofX] - b[kDofX], dy = a[kDofY] - b[kDofY];
+  const double dq2 = 2.0 - 2.0 * std::fabs(std::cos(0.5 * (a[kDofTheta] - b[kDofTheta])));
+  return std::sqrt(dx * dx + dy * dy + m.w_q * dq2);
+}
+
+MultiLevelPlannerBase::ProblemError MultiLevelPlannerBase::readProblem(GlobalState& start,
+                                                                       GlobalState& goal,
+                                                                       std::string& error) {
+  if (!pdef_ || pdef_->getStartStateCount() == 0) {
+    error = "no start state";
+    return ProblemError::NoStart;
+  }
+  const auto* goal_state = dynamic_cast<const ob::GoalState*>(pdef_->getGoal().get());
+  if (!goal_state || !goal_state->getState()) {
+    error = "the goal must be an ompl::base::GoalState";
+    return ProblemError::GoalNotAState;
+  }
+  start = context_->space->toGlobal(pdef_->getStartState(0));
+  goal = context_->space->toGlobal(goal_state->getState());
+  auto check = [&](const GlobalState& g, const char* what) {
+    for (double v : g)
+      if (!std::isfinite(v)) {
+        error = std::string(what) + " state is not finite (NaN or infinity)";
+        return false;
+      }
+    if (!context_->inBounds(g)) {
+      error = std::string(what) + " state is outside the bounds or the waist-height range";
+      return false;
+    }
+    if (!context_->isFree(g)) {
+      error = std::string(what) + " state is in collision";
+      return false;
+    }
+    return true;
+  };
+  if (!check(start, "start")) return ProblemError::BadStart;
+  if (!check(goal, "goal")) return ProblemError::BadGoal;
+  return ProblemError::None;
+}
+
+void MultiLevelPlannerBase::beginStats() {
+  stats_ = PlannerStats{};
+  checks_at_begin_ = context_->checker->collisionChecks();
+  previews_at_begin_ = context_->checker->previewChecks();
+}
+
+bool MultiLevelPlannerBase::beginSolve(GlobalState& start, GlobalState& goal,
+                                       ob::PlannerStatus& status) {
+  solution_.clear();
+  last_error_.clear();
+  beginStats();
+  rng_.setLocalSeed(seed_);
+  switch (readProblem(start, goal, last_error_)) {
+    case ProblemError::None:
+      return true;
+    case ProblemError::NoStart:
+    case ProblemError::BadStart:
+      status = ob::PlannerStatus::INVALID_START;
+      break;
+    case ProblemError::GoalNotAState:
+      status = ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+      break;
+    case ProblemError::BadGoal:
+      status = ob::PlannerStatus::INVALID_GOAL;
+      break;
+  }
+  endStats();
+  return false;
+}
+
+TreeNode MultiLevelPlannerBase::rootAt(const GlobalState& x, bool goal_tree) {
+  TreeNode root;
+  root.state = x;
+  root.level = levelAt(x);
+  root.goal_tree = goal_tree;
+  return root;
+}
+
+void MultiLevelPlannerBase::endStats() {
+  stats_.collision_checks = context_->checker->collisionChecks() - checks_at_begin_;
+  stats_.preview_checks = context_->checker->previewChecks() - previews_at_begin_;
+}
+
+void MultiLevelPlannerBase::publishSolution() {
+  auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
+  ob::State* s = si_->allocState();
+  for (const TreeNode* n : solution_) {
+    context_->space->fromGlobal(n->state, s);
+    path->append(s);
+  }
+  si_->freeState(s);
+  pdef_->addSolutionPath(path, false, 0.0, getName());
+}
+
+void MultiLevelPlannerBase::getPlannerData(ob::PlannerData& data) const {
+  ob::Planner::getPlannerData(data);
+  auto vertex = [&](const TreeNode* n) {
+    ob::State* s = si_->allocState();
+    context_->space->fromGlobal(n->state, s);
+    pd_states_.push_back(s);
+    return ob::PlannerDataVertex(s, n->level);
+  };
+  for (const SearchTree* tree : {start_tree_.get(), goal_tree_.get()}) {
+    if (!tree) continue;
+    std::unordered_map<const TreeNode*, unsigned int> index;
+    for (const auto& node : tree->nodes()) {
+      const ob::PlannerDataVertex v = vertex(node.get());
+      unsigned int i;
+      if (!node->parent)
+        i = tree->goalTree() ? data.addGoalVertex(v) : data.addStartVertex(v);
+      else
+        i = data.addVertex(v);
+      index[node.get()] = i;
+    }
+    for (const auto& node : tree->nodes()) {
+      if (!node->parent) continue;
+      const unsigned int a = index[node->parent], b = index[node.get()];
+      if (tree->goalTree())
+        data.addEdge(b, a);
+      else
+        data.addEdge(a, b);
+    }
+  }
+}
+
+}  // namespace planning
+}  // namespace humanoid_mldof
