@@ -1,10 +1,11 @@
 // Commands -> footsteps: exact sums, step limits, outer foot first, timing, waist changes, and
-// every bad-input case of issue 5 rejected with a message naming the command.
+// every bad input rejected with a message naming the command.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
+#include "humanoid_mldof/walking/footstep_sequencer.h"
 #include "humanoid_mldof/walking/footsteps.h"
 #include "humanoid_mldof/walking/walking_config.h"
 
@@ -509,4 +510,62 @@ TEST_F(FootstepsTest, PaperInputSetSequence) {
   int changes = 0;
   for (const Phase& ph : p.phases) changes += ph.waistChange();
   EXPECT_EQ(changes, 3);
+}
+
+// --- the sequencer behind planFootsteps -------------------------------------------------------
+
+TEST_F(FootstepsTest, SequencerGivesPlanFootstepsSteps) {
+  const WalkCommands cmds = {WalkCommand::move(0.4, 0.1, 0.3), WalkCommand::waist(-0.1),
+                             WalkCommand::move(0.2, 0, 0)};
+  const FootstepSequencer sequencer(*model_, cfg_);
+  const FootstepSequence seq = sequencer.sequence(cmds, {}, model_->halfSittingWaistHeight());
+  ASSERT_TRUE(seq.ok()) << seq.failure->message;
+  const FootstepPlan p = plan(cmds);
+  std::vector<SequencedStep> steps;
+  int waist_changes = 0;
+  for (const SequenceItem& it : seq.items) {
+    if (it.is_step)
+      steps.push_back(it.step);
+    else
+      ++waist_changes;
+  }
+  EXPECT_EQ(waist_changes, 1);
+  ASSERT_EQ(steps.size(), p.footsteps.size());
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    EXPECT_EQ(steps[k].swing, p.footsteps[k].swing);
+    EXPECT_EQ(steps[k].command, p.footsteps[k].command);
+    EXPECT_EQ(steps[k].squaring, p.footsteps[k].squaring);
+    expectPoseNear(steps[k].to, p.footsteps[k].to, 0.0);
+  }
+  expectPoseNear(seq.final_base, p.final_base, 0.0);
+  EXPECT_EQ(seq.final_waist, p.final_waist);
+  // The sequencer keeps no state between calls: the same input, the same sequence.
+  const FootstepSequence again = sequencer.sequence(cmds, {}, model_->halfSittingWaistHeight());
+  ASSERT_EQ(again.items.size(), seq.items.size());
+  expectPoseNear(again.final_left, seq.final_left, 0.0);
+  expectPoseNear(again.final_right, seq.final_right, 0.0);
+}
+
+TEST_F(FootstepsTest, SequencerFailureNamesTheCommandAndTheJoint) {
+  const double z = model_->halfSittingWaistHeight();
+  const double dz = model_->minWaistHeight() - z;
+  const FootstepSequencer sequencer(*model_, cfg_);
+  const FootstepSequence seq = sequencer.sequence(
+      {WalkCommand::move(0.1, 0, 0), WalkCommand::waist(dz), WalkCommand::move(0.05, 0, 0)}, {}, z);
+  ASSERT_FALSE(seq.ok());
+  EXPECT_EQ(seq.failure->reason, SequenceFailure::Reason::JointLimits);
+  EXPECT_EQ(seq.failure->command, 2);
+  bool leg_joint = false;
+  for (Side side : {Side::Left, Side::Right})
+    for (int j : model_->legJoints(side))
+      leg_joint |= seq.failure->joint == model_->joints()[j].name;
+  EXPECT_TRUE(leg_joint) << "'" << seq.failure->joint << "'";
+  EXPECT_NE(seq.failure->message.find(seq.failure->joint + " = "), std::string::npos)
+      << seq.failure->message;
+  // Bad input fails the same way, without a joint.
+  const FootstepSequence nan = sequencer.sequence({WalkCommand::move(std::nan(""), 0, 0)}, {}, z);
+  ASSERT_FALSE(nan.ok());
+  EXPECT_EQ(nan.failure->reason, SequenceFailure::Reason::Input);
+  EXPECT_EQ(nan.failure->command, 0);
+  EXPECT_TRUE(nan.failure->joint.empty());
 }

@@ -1,0 +1,141 @@
+// The footstep sequencer of planFootsteps: walking commands -> the ordered, untimed footsteps
+// and waist changes (footsteps.h describes the gait: constant-curvature splits, the outer foot
+// leading, segments ending square). planFootsteps times the sequence into phases.
+#pragma once
+
+#include <array>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "humanoid_mldof/model/leg_ik.h"
+#include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/walking/footsteps.h"
+#include "humanoid_mldof/walking/walk_command.h"
+#include "humanoid_mldof/walking/walking_config.h"
+
+namespace humanoid_mldof {
+namespace walking {
+
+/// One swing of the sequence, not yet timed.
+struct SequencedStep {
+  model::Side swing = model::Side::Left;
+  SolePose from, to;  // sole pose at lift-off and at touch-down (world)
+  int command = -1;   // the Move command it belongs to
+  bool squaring = false;
+};
+
+/// A waist-height change (walking stopped, feet side by side).
+struct WaistChange {
+  double from = 0.0, to = 0.0;  // [m]
+  int command = -1;
+};
+
+/// A walking segment's step, or a waist change (which ends the segment).
+struct SequenceItem {
+  bool is_step = true;
+  SequencedStep step;  // when is_step
+  WaistChange waist;   // otherwise
+};
+
+/// Why the commands cannot be sequenced.
+struct SequenceFailure {
+  enum class Reason {
+    Input,        // a bad value in the start state, the configuration or a command
+    StepLimits,   // no split of a move meets the step limits
+    Reach,        // a step exceeds the leg's reach at the waist height
+    JointLimits,  // no split of a move keeps the leg joints inside their limits
+  };
+  Reason reason = Reason::Input;
+  int command = -1;     // index into the commands; -1: the start state or the configuration
+  std::string joint;    // the leg joint that leaves its limits (JointLimits), if one does
+  std::string message;  // the whole reason (what planFootsteps' WalkingError says)
+};
+
+/// The sequence, or why there is none.
+struct FootstepSequence {
+  std::vector<SequenceItem> items;
+  SolePose final_base, final_left, final_right;
+  double final_waist = 0.0;
+  std::optional<SequenceFailure> failure;  // set: the other fields are incomplete
+
+  bool ok() const { return !failure; }
+};
+
+/// Splits every Move into the smallest number of sub-moves whose footsteps meet the step limits
+/// and keep the leg joints inside their limits (LegIk, joint_limit_margin) at the waist height;
+/// see planFootsteps for the checks. Holds only the robot's geometry and the configuration:
+/// sequence() may be called any number of times.
+class FootstepSequencer {
+ public:
+  FootstepSequencer(const model::RobotModel& model, const WalkingConfig& config);
+  ~FootstepSequencer();
+
+  /// The steps of the commands from a square stance at start_base (ground pose of base_link)
+  /// with the waist at start_waist [m].
+  FootstepSequence sequence(const WalkCommands& commands, const SolePose& start_base,
+                            double start_waist) const;
+
+  /// Whether the legs can take a step in place (lift a foot and set it down) from a square
+  /// stance at `base` at this waist height; no split of a move can do better. Else false and
+  /// *why names the joint.
+  bool stepInPlaceOk(const SolePose& base, double waist, std::string* why) const;
+
+  /// The nominal offset of a sole from base_link (nominalFootOffset).
+  const SolePose& footOffset(model::Side side) const { return offset_[static_cast<int>(side)]; }
+
+ private:
+  struct Walk;
+  using Failure = std::optional<SequenceFailure>;
+  /// A configuration where a leg joint leaves its limits (or the leg cannot reach).
+  struct LimitViolation {
+    std::string joint;  // empty when out of reach
+    std::string why;
+  };
+
+  Failure checkStance() const;
+  Failure checkStart(const SolePose& start_base, double start_waist) const;
+  /// Validates one command at the waist height before it.
+  Failure checkCommand(const Walk& walk, int i, double waist) const;
+  bool landingOk(const SolePose& support, const SolePose& to, model::Side swing) const;
+  std::array<model::Side, 2> preferredOrder(const SolePose& delta, model::Side alternate) const;
+  double reachNeeded(const SolePose& left, const SolePose& right, double waist) const;
+  double reachLimit() const;
+  Eigen::Vector2d comOffset(double waist) const;
+  SolePose stanceBase(const SolePose& l, const SolePose& r, double waist) const;
+  std::optional<LimitViolation> legsOutsideLimits(const SolePose& base, double yaw, double waist,
+                                                  const Eigen::Isometry3d& l_sole,
+                                                  const Eigen::Isometry3d& r_sole) const;
+  std::optional<LimitViolation> stepOutsideLimits(model::Side swing, const SolePose& from,
+                                                  const SolePose& to, const SolePose& support,
+                                                  double waist, bool first, bool squaring) const;
+  std::optional<LimitViolation> stepInPlaceOutsideLimits(const SolePose& base, double waist) const;
+
+  // Sequencing, on the walk's state.
+  Failure addStep(Walk& walk, model::Side swing, const SolePose& to, int command, bool squaring,
+                  double waist) const;
+  Failure squareUp(Walk& walk, int command, double waist) const;
+  Failure walkMove(Walk& walk, int i, int n, const SolePose& delta, double waist) const;
+  /// The smallest split of Move i that meets the step limits.
+  Failure stepLimitSplit(const Walk& walk, int i, int* n, SolePose* delta) const;
+  /// Walks Move i with the smallest split (from n on) that keeps the legs inside their limits,
+  /// the stop after it included.
+  Failure walkWithinJointLimits(Walk& walk, int i, int n, double waist) const;
+
+  const model::RobotModel& model_;
+  const WalkingConfig& cfg_;
+  std::array<SolePose, 2> offset_;  // by model::Side
+  double sole_length_ = 0, sole_width_ = 0, nominal_separation_ = 0;
+  SolePose mid_offset_inverse_;
+  std::array<std::unique_ptr<model::LegIk>, 2> ik_;  // by model::Side
+  double t_ds_ = 0.0, t_ss_ = 0.0;
+  mutable std::map<double, Eigen::Vector2d> com_offset_;  // comOffset's cache, by waist height
+};
+
+}  // namespace walking
+}  // namespace humanoid_mldof

@@ -1,0 +1,530 @@
+#include "humanoid_mldof/walking/footstep_sequencer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "humanoid_mldof/walking/swing_trajectory.h"
+
+namespace humanoid_mldof {
+namespace walking {
+
+using model::Side;
+
+namespace {
+
+// Upper bound of a move's split (a step of a few millimetres: the move is unwalkable).
+constexpr int kMaxSplit = 10000;
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+std::string describe(const WalkCommands& commands, int i) {
+  const WalkCommand& c = commands[i];
+  std::ostringstream os;
+  os.precision(4);
+  os << "command " << i;
+  if (c.type == WalkCommand::Type::Move)
+    os << " (move dx=" << c.dx << " dy=" << c.dy << " dtheta=" << c.dtheta << ")";
+  else
+    os << " (waist dz=" << c.dz << ")";
+  return os.str();
+}
+
+Side other(Side s) { return s == Side::Left ? Side::Right : Side::Left; }
+
+// SE(2) exponential coordinates: g = exp([v, theta]), a constant-curvature arc.
+Eigen::Matrix2d arcMatrix(double theta) {
+  double a = 1.0, b = 0.0;
+  if (std::abs(theta) > 1e-9) {
+    a = std::sin(theta) / theta;
+    b = (1.0 - std::cos(theta)) / theta;
+  } else {
+    b = 0.5 * theta;
+  }
+  Eigen::Matrix2d V;
+  V << a, -b, b, a;
+  return V;
+}
+
+// The n-th root of g in SE(2): delta with delta^n = g along the arc.
+SolePose rootOf(double dx, double dy, double dtheta, int n) {
+  const Eigen::Vector2d v = arcMatrix(dtheta).inverse() * Eigen::Vector2d(dx, dy);
+  const double th = dtheta / n;
+  const Eigen::Vector2d t = arcMatrix(th) * (v / n);
+  return {t.x(), t.y(), th};
+}
+
+SequenceFailure failure(SequenceFailure::Reason reason, int command, std::string message,
+                        std::string joint = {}) {
+  SequenceFailure f;
+  f.reason = reason;
+  f.command = command;
+  f.joint = std::move(joint);
+  f.message = std::move(message);
+  return f;
+}
+
+}  // namespace
+
+// The state of one sequence() call: where the feet stand and what was sequenced so far.
+struct FootstepSequencer::Walk {
+  struct Stance {
+    SolePose base, left, right;
+    bool square = true, has_swung = false;
+    Side last_swing = Side::Right;
+    int steps = 0;            // footsteps so far (error messages count them from 0)
+    bool after_step = false;  // the last item is a step (else a segment starts)
+  };
+  const WalkCommands* commands = nullptr;
+  Stance stance;
+  std::vector<SequenceItem> items;
+  bool check_joints = false;  // addStep checks the joint limits (a trial split)
+  int last_command = -1;      // the last Move walked
+
+  // A trial continuation of this walk: same stance, its own items, joint limits checked.
+  Walk trial() const {
+    Walk t;
+    t.commands = commands;
+    t.stance = stance;
+    t.check_joints = true;
+    t.last_command = last_command;
+    return t;
+  }
+};
+
+FootstepSequencer::FootstepSequencer(const model::RobotModel& model, const WalkingConfig& cfg)
+    : model_(model), cfg_(cfg) {
+  offset_[0] = nominalFootOffset(model, Side::Right);
+  offset_[1] = nominalFootOffset(model, Side::Left);
+  const model::LegGeometry& g = model.legGeometry(Side::Left);
+  sole_length_ = g.sole_length;
+  sole_width_ = g.sole_width;
+  nominal_separation_ = offset_[1].y - offset_[0].y;
+  mid_offset_inverse_ = midPose(offset_[1], offset_[0]).inverse();
+  for (Side s : {Side::Right, Side::Left})
+    ik_[static_cast<int>(s)] = std::make_unique<model::LegIk>(model, s);
+  t_ds_ = cfg.doubleSupportTime();
+  t_ss_ = cfg.singleSupportTime();
+}
+
+FootstepSequencer::~FootstepSequencer() = default;
+
+// --- checks -------------------------------------------------------------------------------------
+
+FootstepSequencer::Failure FootstepSequencer::checkStance() const {
+  using R = SequenceFailure::Reason;
+  if (nominal_separation_ < cfg_.min_foot_separation)
+    return failure(R::Input, -1,
+                   "walking config: min_foot_separation " + fmt(cfg_.min_foot_separation) +
+                       " m exceeds the model's nominal stance " + fmt(nominal_separation_) + " m");
+  if (!solesClear(footOffset(Side::Left), footOffset(Side::Right), sole_length_, sole_width_,
+                  cfg_.sole_clearance))
+    return failure(R::Input, -1,
+                   "walking config: sole_clearance " + fmt(cfg_.sole_clearance) +
+                       " m is not met even by the nominal stance");
+  return std::nullopt;
+}
+
+FootstepSequencer::Failure FootstepSequencer::checkStart(const SolePose& start_base,
+                                                         double start_waist) const {
+  using R = SequenceFailure::Reason;
+  const double hmin = model_.minWaistHeight(), hmax = model_.maxWaistHeight();
+  if (!std::isfinite(start_base.x) || !std::isfinite(start_base.y) ||
+      !std::isfinite(start_base.yaw))
+    return failure(R::Input, -1, "start pose: x, y, yaw must be finite");
+  if (!std::isfinite(start_waist) || start_waist < hmin - 1e-9 || start_waist > hmax + 1e-9)
+    return failure(R::Input, -1,
+                   "start waist height " + fmt(start_waist) + " m is outside the model's range [" +
+                       fmt(hmin) + ", " + fmt(hmax) + "] m");
+  return checkStance();
+}
+
+FootstepSequencer::Failure FootstepSequencer::checkCommand(const Walk& walk, int i,
+                                                           double waist) const {
+  using R = SequenceFailure::Reason;
+  const WalkCommands& commands = *walk.commands;
+  const WalkCommand& c = commands[i];
+  if (!std::isfinite(c.dx) || !std::isfinite(c.dy) || !std::isfinite(c.dtheta) ||
+      !std::isfinite(c.dz))
+    return failure(R::Input, i,
+                   describe(commands, i) + ": values must be finite (NaN or inf given)");
+  if (c.type == WalkCommand::Type::WaistHeight) {
+    const double hmin = model_.minWaistHeight(), hmax = model_.maxWaistHeight();
+    if (c.dx != 0.0 || c.dy != 0.0 || c.dtheta != 0.0)
+      return failure(
+          R::Input, i,
+          describe(commands, i) + ": a waist command must have dx = dy = " + "dtheta = 0");
+    const double h = waist + c.dz;
+    if (h < hmin - 1e-9 || h > hmax + 1e-9)
+      return failure(R::Input, i,
+                     describe(commands, i) + ": waist height " + fmt(h) +
+                         " m is outside the model's range [" + fmt(hmin) + ", " + fmt(hmax) +
+                         "] m");
+    return std::nullopt;
+  }
+  if (c.dz != 0.0)
+    return failure(R::Input, i,
+                   describe(commands, i) + ": a move must have dz = 0 (use a waist " + "command)");
+  if (std::abs(c.dtheta) >= 2.0 * M_PI)
+    return failure(R::Input, i, describe(commands, i) + ": |dtheta| must be below 360 deg");
+  return std::nullopt;
+}
+
+// Whether the swing foot may land at `to` given the support sole (step limits, no crossing).
+bool FootstepSequencer::landingOk(const SolePose& support, const SolePose& to, Side swing) const {
+  const SolePose r = landingRelativeToSupport(support, to, swing);
+  const double eps = 1e-9;
+  return r.x <= cfg_.max_forward + eps && r.x >= -cfg_.max_backward - eps &&
+         r.y >= cfg_.min_foot_separation - eps &&
+         r.y <= nominal_separation_ + cfg_.max_lateral + eps && r.yaw <= cfg_.max_turn + eps &&
+         r.yaw >= -cfg_.max_turn_inward - eps &&
+         solesClear(support, to, sole_length_, sole_width_, cfg_.sole_clearance - eps);
+}
+
+// Feet order for a sub-move from a side-by-side stance: the outer foot of a lateral move or a
+// turn first, else alternate.
+std::array<Side, 2> FootstepSequencer::preferredOrder(const SolePose& delta, Side alternate) const {
+  Side first = alternate;
+  if (std::abs(delta.y) > 1e-9)
+    first = delta.y > 0 ? Side::Left : Side::Right;
+  else if (std::abs(delta.yaw) > 1e-9)
+    first = delta.yaw > 0 ? Side::Left : Side::Right;
+  return {first, other(first)};
+}
+
+// Maximal hip-ankle distance of both legs in double support, base midway between the soles.
+double FootstepSequencer::reachNeeded(const SolePose& left, const SolePose& right,
+                                      double waist) const {
+  const SolePose base =
+      midPose(left, right)
+          .compose(midPose(footOffset(Side::Left), footOffset(Side::Right)).inverse());
+  double worst = 0.0;
+  for (Side s : {Side::Left, Side::Right}) {
+    const model::LegGeometry& g = model_.legGeometry(s);
+    const SolePose hip_xy = base.compose({g.hip.x(), g.hip.y(), 0.0});
+    const SolePose& sole = s == Side::Left ? left : right;
+    const Eigen::Vector3d hip(hip_xy.x, hip_xy.y, waist + g.hip.z());
+    const Eigen::Vector3d ankle(sole.x, sole.y, g.ankle_height);
+    worst = std::max(worst, (hip - ankle).norm());
+  }
+  return worst;
+}
+
+double FootstepSequencer::reachLimit() const {
+  const model::LegGeometry& g = model_.legGeometry(Side::Left);
+  return g.thigh + g.shank - cfg_.reach_margin;
+}
+
+// CoM of the standing posture at this waist in base_link (x, y): the pattern generator puts
+// the whole-body CoM on the ZMP path, so base_link sits this far behind the CoM.
+Eigen::Vector2d FootstepSequencer::comOffset(double waist) const {
+  auto it = com_offset_.find(waist);
+  if (it == com_offset_.end()) {
+    const double w = std::clamp(waist, model_.minWaistHeight(), model_.maxWaistHeight());
+    it = com_offset_.emplace(waist, model_.centerOfMass(model_.standingPosture(w)).head<2>()).first;
+  }
+  return it->second;
+}
+
+// Estimated base_link (x, y, yaw) on the ground when the soles stand at l and r and the CoM is
+// midway between them (double support).
+SolePose FootstepSequencer::stanceBase(const SolePose& l, const SolePose& r, double waist) const {
+  const Eigen::Vector2d c = comOffset(waist);
+  return midPose(l, r).compose(mid_offset_inverse_).compose({-c.x(), -c.y(), 0.0});
+}
+
+// Both legs by model::LegIk with the base at `base` (ground pose, height waist): every joint at
+// least joint_limit_margin inside its limits, else the joint that is not.
+std::optional<FootstepSequencer::LimitViolation> FootstepSequencer::legsOutsideLimits(
+    const SolePose& base, double yaw, double waist, const Eigen::Isometry3d& l_sole,
+    const Eigen::Isometry3d& r_sole) const {
+  Eigen::Isometry3d b = Eigen::Isometry3d::Identity();
+  b.translation() = Eigen::Vector3d(base.x, base.y, waist);
+  b.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
+  const double m = cfg_.joint_limit_margin;
+  for (Side s : {Side::Left, Side::Right}) {
+    const model::LegIk& ik = *ik_[static_cast<int>(s)];
+    const model::LegIkResult r = ik.solveSole(b, s == Side::Left ? l_sole : r_sole);
+    if (r.status == model::LegIkResult::Status::OutOfReach) return LimitViolation{{}, r.reason};
+    for (int j = 0; j < 6; ++j) {
+      const double lo = ik.lowerLimits()[j], hi = ik.upperLimits()[j];
+      if (r.q[j] < lo + m || r.q[j] > hi - m) {
+        std::ostringstream os;
+        os.precision(4);
+        os << ik.jointNames()[j] << " = " << r.q[j] << " rad, not within its limits [" << lo << ", "
+           << hi << "] rad with joint_limit_margin " << m << " rad";
+        return LimitViolation{ik.jointNames()[j], os.str()};
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+// The leg IK along one step: the double-support stances before and after (base at the
+// stance's CoM-centred pose) and samples of the swing (the swing trajectory's pose, lifted),
+// with the base interpolated between the stances in time. The CoM advances roughly uniformly
+// and passes mid-stance in the middle of each double support; a segment's first step starts
+// from rest.
+std::optional<FootstepSequencer::LimitViolation> FootstepSequencer::stepOutsideLimits(
+    Side swing, const SolePose& from, const SolePose& to, const SolePose& support, double waist,
+    bool first, bool squaring) const {
+  const bool left = swing == Side::Left;
+  const SolePose b0 = stanceBase(left ? from : support, left ? support : from, waist);
+  const SolePose b1 = stanceBase(left ? to : support, left ? support : to, waist);
+  const Eigen::Isometry3d sup = solePoseOnGround(support);
+  const double t_pass0 = first ? 0.0 : 0.5 * t_ds_;  // base at b0 this long before lift-off
+  const double span = t_pass0 + t_ss_ + 0.5 * t_ds_;
+  // Lateral sway: the CoM leans towards the support sole by this share of the way (measured
+  // on the generator's walks: 0.6-0.71 in steady walking, 0.88-0.94 in a segment's first and
+  // last steps, whose ZMP transfers are long). Checked with and without it (it bends the hip
+  // and ankle rolls, its absence the knee and ankle pitch).
+  const double sway = first || squaring ? 0.95 : 0.75;
+  const Eigen::Vector2d c = comOffset(waist);
+  auto check = [&](const SolePose& base, const Eigen::Isometry3d& sw,
+                   double yaw) -> std::optional<LimitViolation> {
+    const Eigen::Vector2d ey(-std::sin(yaw), std::cos(yaw));
+    const Eigen::Vector2d com = base.position() + Eigen::Rotation2Dd(yaw) * c;
+    const Eigen::Vector2d lean = sway * ey.dot(support.position() - com) * ey;
+    const SolePose leaning{base.x + lean.x(), base.y + lean.y(), 0.0};
+    if (auto v = legsOutsideLimits(base, yaw, waist, left ? sw : sup, left ? sup : sw)) return v;
+    return legsOutsideLimits(leaning, yaw, waist, left ? sw : sup, left ? sup : sw);
+  };
+  if (auto v = check(b0, solePoseOnGround(from), midPose(from, support).yaw)) return v;
+  if (auto v = check(b1, solePoseOnGround(to), midPose(to, support).yaw)) return v;
+  const int samples = 10;
+  for (int k = 0; k <= samples; ++k) {
+    const double tau = static_cast<double>(k) / samples;
+    const SwingSample sw = swingFoot(from, to, 0.0, 1.0, cfg_.swing_height, tau);
+    const SolePose ground{sw.pose.translation().x(), sw.pose.translation().y(), sw.yaw};
+    // The CoM leads or lags the uniform estimate (e.g. walking backwards): also a tenth of
+    // the span earlier and later.
+    for (double lead : {0.0, -0.1, 0.1}) {
+      const double s = std::clamp((t_pass0 + tau * t_ss_) / span + lead, 0.0, 1.0);
+      const SolePose base{b0.x + s * (b1.x - b0.x), b0.y + s * (b1.y - b0.y), 0.0};
+      if (auto v = check(base, sw.pose, midPose(ground, support).yaw)) {
+        v->why = "at " + fmt(tau * 100) + "% of the swing: " + v->why;
+        return v;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<FootstepSequencer::LimitViolation> FootstepSequencer::stepInPlaceOutsideLimits(
+    const SolePose& base, double waist) const {
+  for (Side s : {Side::Left, Side::Right}) {
+    const SolePose foot = base.compose(footOffset(s)), sup = base.compose(footOffset(other(s)));
+    if (auto v = stepOutsideLimits(s, foot, foot, sup, waist, true, true)) return v;
+  }
+  return std::nullopt;
+}
+
+bool FootstepSequencer::stepInPlaceOk(const SolePose& base, double waist, std::string* why) const {
+  const auto v = stepInPlaceOutsideLimits(base, waist);
+  if (v) *why = v->why;
+  return !v;
+}
+
+// --- sequencing ---------------------------------------------------------------------------------
+
+FootstepSequencer::Failure FootstepSequencer::addStep(Walk& walk, Side swing, const SolePose& to,
+                                                      int command, bool squaring,
+                                                      double waist) const {
+  using R = SequenceFailure::Reason;
+  Walk::Stance& st = walk.stance;
+  SolePose& foot = swing == Side::Left ? st.left : st.right;
+  const SolePose& support = swing == Side::Left ? st.right : st.left;
+  const WalkCommands& commands = *walk.commands;
+  if (!squaring && !landingOk(support, to, swing))
+    return failure(R::StepLimits, command,
+                   describe(commands, command) + ": internal error, step outside limits");
+  const SolePose l = swing == Side::Left ? to : st.left;
+  const SolePose r = swing == Side::Right ? to : st.right;
+  const double need = reachNeeded(l, r, waist);
+  if (need > reachLimit())
+    return failure(R::Reach, command,
+                   describe(commands, command) + ": footstep " + std::to_string(st.steps) +
+                       " exceeds the leg's reach at waist height " + fmt(waist) +
+                       " m: hip-ankle distance " + fmt(need) +
+                       " m > thigh + shank - reach_margin = " + fmt(reachLimit()) + " m");
+  if (walk.check_joints) {
+    if (auto v = stepOutsideLimits(swing, foot, to, support, waist, !st.after_step, squaring))
+      return failure(R::JointLimits, command,
+                     "footstep " + std::to_string(st.steps) + ": " + v->why, v->joint);
+  }
+  SequenceItem it;
+  it.is_step = true;
+  it.step = {swing, foot, to, command, squaring};
+  walk.items.push_back(it);
+  st.after_step = true;
+  ++st.steps;
+  foot = to;
+  return std::nullopt;
+}
+
+FootstepSequencer::Failure FootstepSequencer::squareUp(Walk& walk, int command,
+                                                       double waist) const {
+  Walk::Stance& st = walk.stance;
+  if (st.square) return std::nullopt;
+  const Side s = other(st.last_swing);
+  if (auto f = addStep(walk, s, st.base.compose(footOffset(s)), command, true, waist)) return f;
+  st.last_swing = s;
+  st.square = true;
+  return std::nullopt;
+}
+
+// The steps of Move command i split into n sub-moves delta (the last one lands exactly on
+// start * command).
+FootstepSequencer::Failure FootstepSequencer::walkMove(Walk& walk, int i, int n,
+                                                       const SolePose& delta, double waist) const {
+  const WalkCommand& c = (*walk.commands)[i];
+  Walk::Stance& st = walk.stance;
+  const SolePose cmd_start = st.base;
+  for (int k = 1; k <= n; ++k) {
+    const SolePose next =
+        k == n ? cmd_start.compose({c.dx, c.dy, c.dtheta}) : st.base.compose(delta);
+    // The foot that would step next in the alternating gait, if its landing is allowed;
+    // otherwise (inner foot of a lateral move or turn) it first steps beside the support.
+    bool done = false;
+    if (!st.square) {
+      const Side s = other(st.last_swing);
+      const SolePose to = next.compose(footOffset(s));
+      if (landingOk(s == Side::Left ? st.right : st.left, to, s)) {
+        if (auto f = addStep(walk, s, to, i, false, waist)) return f;
+        st.last_swing = s;
+        done = true;
+      } else if (auto f = squareUp(walk, i, waist)) {
+        return f;
+      }
+    }
+    if (!done) {
+      const Side alternate = st.has_swung ? other(st.last_swing) : Side::Left;
+      bool placed = false;
+      for (Side s : preferredOrder(delta, alternate)) {
+        const SolePose to = next.compose(footOffset(s));
+        if (landingOk(s == Side::Left ? st.right : st.left, to, s)) {
+          if (auto f = addStep(walk, s, to, i, false, waist)) return f;
+          st.last_swing = s;
+          placed = true;
+          break;
+        }
+      }
+      if (!placed)
+        return failure(SequenceFailure::Reason::StepLimits, i,
+                       describe(*walk.commands, i) + ": no foot can take the step within " +
+                           "the step limits");
+      st.square = false;
+    }
+    st.has_swung = true;
+    st.base = next;
+  }
+  return std::nullopt;
+}
+
+FootstepSequencer::Failure FootstepSequencer::stepLimitSplit(const Walk& walk, int i, int* n,
+                                                             SolePose* delta) const {
+  const WalkCommand& c = (*walk.commands)[i];
+  for (*n = 1;; ++*n) {
+    if (*n > kMaxSplit)
+      return failure(SequenceFailure::Reason::StepLimits, i,
+                     describe(*walk.commands, i) + ": cannot be divided into steps within " +
+                         "the step limits");
+    *delta = rootOf(c.dx, c.dy, c.dtheta, *n);
+    for (Side s : {Side::Left, Side::Right})
+      if (landingOk(footOffset(other(s)), delta->compose(footOffset(s)), s)) return std::nullopt;
+  }
+}
+
+FootstepSequencer::Failure FootstepSequencer::walkWithinJointLimits(Walk& walk, int i, int n,
+                                                                    double waist) const {
+  using R = SequenceFailure::Reason;
+  const WalkCommand& c = (*walk.commands)[i];
+  const WalkCommands& commands = *walk.commands;
+  const int n_min = n;
+  for (;; ++n) {
+    const SolePose delta = rootOf(c.dx, c.dy, c.dtheta, n);
+    // A trial on a copy of the walk: the move, then the stop after it (on a further copy, as
+    // the next command may continue walking).
+    Walk moved = walk.trial();
+    Failure f = walkMove(moved, i, n, delta, waist);
+    if (!f) {
+      Walk stopped = moved.trial();
+      f = squareUp(stopped, i, waist);
+    }
+    if (!f) {
+      walk.stance = moved.stance;
+      walk.items.insert(walk.items.end(), moved.items.begin(), moved.items.end());
+      walk.last_command = i;
+      return std::nullopt;
+    }
+    if (f->reason != R::JointLimits) return f;
+    // No split does better than stepping in place.
+    if (n == n_min) {
+      if (auto v = stepInPlaceOutsideLimits(walk.stance.base, waist))
+        return failure(R::JointLimits, i,
+                       describe(commands, i) + ": cannot be walked within the joint " +
+                           "limits at waist height " + fmt(waist) +
+                           " m, not even a step in place: " + v->why,
+                       v->joint);
+    }
+    // Shorter steps stop helping once they are this small (the leg cannot go lower).
+    if (n >= kMaxSplit || (n > n_min && std::hypot(delta.x, delta.y) < 0.002 &&
+                           std::abs(delta.yaw) < 0.2 * M_PI / 180.0))
+      return failure(R::JointLimits, i,
+                     describe(commands, i) + ": cannot be divided into steps within " +
+                         "the joint limits at waist height " + fmt(waist) + " m (" +
+                         std::to_string(n) + " steps tried): " + f->message,
+                     f->joint);
+  }
+}
+
+FootstepSequence FootstepSequencer::sequence(const WalkCommands& commands,
+                                             const SolePose& start_base, double start_waist) const {
+  FootstepSequence out;
+  auto fail = [&out](SequenceFailure f) {
+    out.failure = std::move(f);
+    return out;
+  };
+  if (auto f = checkStart(start_base, start_waist)) return fail(*f);
+  Walk walk;
+  walk.commands = &commands;
+  walk.stance.base = start_base;
+  walk.stance.left = start_base.compose(footOffset(Side::Left));
+  walk.stance.right = start_base.compose(footOffset(Side::Right));
+  double waist = start_waist;
+  for (int i = 0; i < static_cast<int>(commands.size()); ++i) {
+    if (auto f = checkCommand(walk, i, waist)) return fail(*f);
+    const WalkCommand& c = commands[i];
+    if (c.type == WalkCommand::Type::WaistHeight) {
+      if (c.dz == 0.0) continue;
+      if (auto f = squareUp(walk, walk.last_command, waist)) return fail(*f);
+      SequenceItem it;
+      it.is_step = false;
+      it.waist = {waist, waist + c.dz, i};
+      walk.items.push_back(it);
+      walk.stance.after_step = false;
+      waist += c.dz;
+      continue;
+    }
+    if (c.dx == 0.0 && c.dy == 0.0 && c.dtheta == 0.0) continue;
+    int n = 1;
+    SolePose delta;
+    if (auto f = stepLimitSplit(walk, i, &n, &delta)) return fail(*f);
+    if (auto f = walkWithinJointLimits(walk, i, n, waist)) return fail(*f);
+  }
+  if (auto f = squareUp(walk, walk.last_command, waist)) return fail(*f);
+  out.items = std::move(walk.items);
+  out.final_base = walk.stance.base;
+  out.final_left = walk.stance.left;
+  out.final_right = walk.stance.right;
+  out.final_waist = waist;
+  return out;
+}
+
+}  // namespace walking
+}  // namespace humanoid_mldof
