@@ -1,4 +1,5 @@
-// Tests of the multi-level DOF planner (issue 4): metric, config, Fig. 5 functions, the four
+// Tests of the multi-level DOF planner: metric, config, Fig. 5 functions (through a subclass, as
+// they are protected), OMPL conventions (declared parameters, problem errors by type), the four
 // variants on every shipped scenario, the level rule on the trees, determinism, bad input.
 #include <gtest/gtest.h>
 
