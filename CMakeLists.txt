@@ -32,7 +32,7 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES humanoid_mldof_model humanoid_mldof_world humanoid_mldof_collision
+  LIBRARIES humanoid_mldof_common humanoid_mldof_model humanoid_mldof_world humanoid_mldof_collision
             humanoid_mldof_planning humanoid_mldof_walking humanoid_mldof_viz
             humanoid_mldof_benchmark
   CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs tf2_ros message_runtime
@@ -54,6 +54,7 @@ function(humanoid_mldof_core_library name)
 endfunction()
 
 # Core modules, in dependency order (each directory is one module).
+add_subdirectory(src/common)
 add_subdirectory(src/model)
 add_subdirectory(src/world)
 add_subdirectory(src/collision)

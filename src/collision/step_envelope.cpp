@@ -16,7 +16,7 @@ namespace {
 
 constexpr double kSoleClearance = 1e-6;  // envelope bottom: just above the floor plane
 
-void checkLimits(const StepLimits& l) {
+void checkLimits(const EnvelopeLimits& l) {
   const std::pair<const char*, double> fields[] = {{"max_forward", l.max_forward},
                                                    {"max_backward", l.max_backward},
                                                    {"max_lateral", l.max_lateral},
@@ -27,12 +27,12 @@ void checkLimits(const StepLimits& l) {
   for (const auto& f : fields) {
     if (!std::isfinite(f.second) || f.second < 0.0) {
       std::ostringstream os;
-      os << "StepLimits." << f.first << " = " << f.second << ": must be finite and >= 0";
+      os << "EnvelopeLimits." << f.first << " = " << f.second << ": must be finite and >= 0";
       throw CollisionError(os.str());
     }
   }
   if (!(l.z_step > 0.0) || !std::isfinite(l.z_step))
-    throw CollisionError("StepLimits.z_step must be a positive number");
+    throw CollisionError("EnvelopeLimits.z_step must be a positive number");
 }
 
 void grow(EnvelopeBox* b, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
@@ -74,7 +74,7 @@ bool StepEnvelope::legPosture(model::Side side, double waist_height, double x, d
                   &poses);
 }
 
-StepEnvelope::StepEnvelope(model::RobotModelConstPtr robot, const StepLimits& limits)
+StepEnvelope::StepEnvelope(model::RobotModelConstPtr robot, const EnvelopeLimits& limits)
     : robot_(std::move(robot)), limits_(limits), ik_(std::make_shared<Ik>()) {
   if (!robot_) throw CollisionError("StepEnvelope: the robot model is null");
   checkLimits(limits_);
@@ -199,12 +199,12 @@ std::array<EnvelopeBox, 2> StepEnvelope::boxes(double z) const {
 }
 
 std::shared_ptr<const StepEnvelope> StepEnvelope::get(model::RobotModelConstPtr robot,
-                                                      const StepLimits& limits) {
+                                                      const EnvelopeLimits& limits) {
   static std::mutex mutex;
   static std::vector<std::shared_ptr<const StepEnvelope>> cache;
   std::lock_guard<std::mutex> lock(mutex);
   for (const auto& e : cache) {
-    const StepLimits& l = e->limits();
+    const EnvelopeLimits& l = e->limits();
     if (e->robot_ == robot && l.max_forward == limits.max_forward &&
         l.max_backward == limits.max_backward && l.max_lateral == limits.max_lateral &&
         l.max_turn == limits.max_turn && l.swing_height == limits.swing_height &&

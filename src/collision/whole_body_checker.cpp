@@ -17,26 +17,11 @@ namespace collision {
 using model::CollisionShape;
 
 BodyPart bodyPartFromName(const std::string& name) {
-  if (name == "head") return BodyPart::Head;
-  if (name == "torso") return BodyPart::Torso;
-  if (name == "left_hand") return BodyPart::LeftHand;
-  if (name == "right_hand") return BodyPart::RightHand;
-  throw CollisionError("unknown body part '" + name +
-                       "' (expected head, torso, left_hand or right_hand)");
-}
-
-std::string toString(BodyPart part) {
-  switch (part) {
-    case BodyPart::Head:
-      return "head";
-    case BodyPart::Torso:
-      return "torso";
-    case BodyPart::LeftHand:
-      return "left_hand";
-    case BodyPart::RightHand:
-      return "right_hand";
-  }
-  return "?";
+  BodyPart part;
+  if (!common::bodyPartFromName(name, &part))
+    throw CollisionError("unknown body part '" + name + "' (expected " + common::bodyPartNames() +
+                         ")");
+  return part;
 }
 
 void shapeAabb(const PlacedShape& s, Eigen::Vector3d* lo, Eigen::Vector3d* hi) {

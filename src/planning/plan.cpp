@@ -12,6 +12,7 @@
 
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/common/planar_pose.h"
 #include "humanoid_mldof/planning/multilevel_rrt.h"
 #include "humanoid_mldof/planning/state_space.h"
 
@@ -19,8 +20,8 @@ namespace humanoid_mldof {
 namespace planning {
 
 namespace ob = ompl::base;
-using walking::WalkCommand;
-using walking::WalkCommands;
+using common::WalkCommand;
+using common::WalkCommands;
 
 namespace {
 
@@ -109,15 +110,13 @@ void shortcut(MultiLevelPlannerBase& planner, std::uint32_t seed, std::vector<Pa
 
 WalkCommand relativeCommand(const PathState& a, const PathState& b) {
   const double dz = b.z - a.z;
-  const double ex = b.x - a.x, ey = b.y - a.y;
-  const double dth = wrapAngle(b.theta - a.theta);
+  const common::PlanarPose d = common::relative({a.x, a.y, a.theta}, {b.x, b.y, b.theta});
   if (std::fabs(dz) > 1e-9) {
-    if (std::hypot(ex, ey) > 1e-9 || std::fabs(dth) > 1e-9)
+    if (std::hypot(d.x, d.y) > 1e-9 || std::fabs(d.theta) > 1e-9)
       throw PlanningError("relativeCommand: a move and a waist change at once");
     return WalkCommand::waist(dz);
   }
-  const double c = std::cos(a.theta), s = std::sin(a.theta);
-  return WalkCommand::move(c * ex + s * ey, -s * ex + c * ey, dth);
+  return WalkCommand::move(d.x, d.y, d.theta);
 }
 
 WalkCommands mergeCommands(const WalkCommands& out) {

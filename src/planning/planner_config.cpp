@@ -1,280 +1,247 @@
 #include "humanoid_mldof/planning/planner_config.h"
 
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 
-#include <yaml-cpp/yaml.h>
+#include "humanoid_mldof/common/angles.h"
+#include "humanoid_mldof/common/body_part.h"
+#include "humanoid_mldof/common/yaml_reader.h"
 
 namespace humanoid_mldof {
 namespace planning {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
+using common::kDegToRad;
+using common::YamlReader;
+using JointGroups = std::vector<std::pair<std::string, std::vector<std::string>>>;
 
-class Parser {
- public:
-  explicit Parser(std::string source) : source_(std::move(source)) {}
+bool isBaseDof(const std::string& d) { return d == "x" || d == "y" || d == "theta" || d == "z"; }
 
-  [[noreturn]] void fail(const std::string& key, const std::string& why) const {
-    throw PlanningError(source_ + ": " + key + ": " + why);
-  }
+void readMetric(const YamlReader& r, const YAML::Node& root, PlannerConfig* c) {
+  const YAML::Node metric = r.required(root, "", "metric");
+  r.checkKeys(metric, "metric", {"w_z", "w_q", "w_joint"});
+  c->w_z = r.positive(r.required(metric, "metric", "w_z"), "metric.w_z");
+  c->w_q = r.positive(r.required(metric, "metric", "w_q"), "metric.w_q");
+  c->w_joint = r.positive(r.required(metric, "metric", "w_joint"), "metric.w_joint");
+}
 
-  void checkKeys(const YAML::Node& node, const std::string& key,
-                 const std::set<std::string>& allowed) const {
-    if (!node.IsMap()) fail(key.empty() ? "(top level)" : key, "expected a mapping");
-    for (const auto& kv : node) {
-      const std::string name = kv.first.as<std::string>();
-      if (!allowed.count(name)) fail(join(key, name), "unknown key");
+void readWaist(const YamlReader& r, const YAML::Node& root, PlannerConfig* c) {
+  const YAML::Node waist = r.required(root, "", "waist_height");
+  r.checkKeys(waist, "waist_height", {"min", "max", "nominal"});
+  c->waist_min = r.positive(r.required(waist, "waist_height", "min"), "waist_height.min");
+  c->waist_max = r.positive(r.required(waist, "waist_height", "max"), "waist_height.max");
+  if (c->waist_max <= c->waist_min) r.fail("waist_height", "max must be greater than min", waist);
+  const YAML::Node nominal = r.required(waist, "waist_height", "nominal");
+  c->nominal_waist_height = r.number(nominal, "waist_height.nominal");
+  if (c->nominal_waist_height > 0.0 &&
+      (c->nominal_waist_height < c->waist_min || c->nominal_waist_height > c->waist_max))
+    r.fail("waist_height.nominal", "outside [min, max] (use 0 for the half-sitting height)",
+           nominal);
+}
+
+void readSearch(const YamlReader& r, const YAML::Node& root, PlannerConfig* c) {
+  c->preview_distance = r.positive(r.required(root, "", "preview_distance"), "preview_distance");
+  c->near_enough = r.positive(r.required(root, "", "near_enough"), "near_enough");
+  const YAML::Node bias = r.required(root, "", "goal_bias");
+  c->goal_bias = r.number(bias, "goal_bias");
+  if (c->goal_bias < 0.0 || c->goal_bias >= 1.0) r.fail("goal_bias", "must be in [0, 1)", bias);
+  c->step_scale = r.positive(r.required(root, "", "step_scale"), "step_scale");
+  const YAML::Node steps_node = r.required(root, "", "max_connect_steps");
+  const double steps = r.positive(steps_node, "max_connect_steps");
+  if (steps != std::floor(steps) || steps > 1e9)
+    r.fail("max_connect_steps", "expected an integer", steps_node);
+  c->max_connect_steps = static_cast<int>(steps);
+  const YAML::Node check = r.required(root, "", "check_step");
+  r.checkKeys(check, "check_step", {"translation", "rotation_deg"});
+  c->check_step_m =
+      r.positive(r.required(check, "check_step", "translation"), "check_step.translation");
+  c->check_step_rad = kDegToRad * r.positive(r.required(check, "check_step", "rotation_deg"),
+                                             "check_step.rotation_deg");
+  c->shortcut = r.boolean(r.required(root, "", "shortcut"), "shortcut");
+}
+
+// joint_groups (optional, default none): every group the config declares, in file order.
+JointGroups readJointGroups(const YamlReader& r, const YAML::Node& root) {
+  JointGroups groups;
+  const YAML::Node jg = root["joint_groups"];
+  if (!jg || jg.IsNull()) return groups;
+  if (!jg.IsMap()) r.fail("joint_groups", "expected a mapping", jg);
+  std::set<std::string> seen_joints, seen_groups;
+  for (const auto& kv : jg) {
+    const std::string name = kv.first.as<std::string>();
+    const std::string key = "joint_groups." + name;
+    if (!seen_groups.insert(name).second) r.fail(key, "duplicate key", kv.first);
+    if (isBaseDof(name)) r.fail(key, "a joint group cannot be named like a base DOF", kv.first);
+    if (!kv.second.IsSequence() || kv.second.size() == 0)
+      r.fail(key, "expected a non-empty list of joint names", kv.second);
+    std::vector<std::string> joints;
+    for (std::size_t i = 0; i < kv.second.size(); ++i) {
+      const std::string j = r.string(kv.second[i], YamlReader::index(key, i));
+      if (!seen_joints.insert(j).second)
+        r.fail(key, "joint '" + j + "' listed twice", kv.second[i]);
+      joints.push_back(j);
     }
+    groups.emplace_back(name, joints);
   }
+  return groups;
+}
 
-  YAML::Node require(const YAML::Node& node, const std::string& key,
-                     const std::string& name) const {
-    const YAML::Node child = node[name];
-    if (!child) fail(join(key, name), "missing");
-    return child;
+// One entry of `levels`, inputs as written (expanded and converted by expandLevels).
+DofLevel readLevel(const YamlReader& r, const YAML::Node& ln, std::size_t li,
+                   const JointGroups& groups, std::set<std::string>* used_groups) {
+  const std::string key = YamlReader::index("levels", li);
+  r.checkKeys(ln, key, {"name", "trigger", "dofs", "inputs"});
+  DofLevel level;
+  level.name = r.string(r.required(ln, key, "name"), key + ".name");
+  const YAML::Node trigger_node = r.required(ln, key, "trigger");
+  std::string trigger = r.string(trigger_node, key + ".trigger");
+  if (trigger == "none") trigger.clear();
+  if (li == 0 && !trigger.empty())
+    r.fail(key + ".trigger", "the base level (first) must have trigger: none", trigger_node);
+  if (li > 0 && trigger.empty())
+    r.fail(key + ".trigger", "only the first level may have trigger: none", trigger_node);
+  common::BodyPart part;
+  if (!trigger.empty() && !common::bodyPartFromName(trigger, &part))
+    r.fail(key + ".trigger",
+           "unknown body part '" + trigger + "' (" + common::bodyPartNames() + ", none)",
+           trigger_node);
+  level.trigger = trigger;
+
+  const YAML::Node dofs = r.required(ln, key, "dofs");
+  if (!dofs.IsSequence() || dofs.size() == 0)
+    r.fail(key + ".dofs", "expected a non-empty list", dofs);
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < dofs.size(); ++i) {
+    const std::string dkey = YamlReader::index(key + ".dofs", i);
+    const std::string d = r.string(dofs[i], dkey);
+    if (!seen.insert(d).second) r.fail(key + ".dofs", "DOF '" + d + "' listed twice", dofs[i]);
+    bool group = false;
+    for (const auto& g : groups) group = group || g.first == d;
+    if (!isBaseDof(d) && !group)
+      r.fail(dkey, "unknown DOF '" + d + "' (x, y, theta, z or a joint_groups name)", dofs[i]);
+    if (group) used_groups->insert(d);
+    level.dofs.push_back(d);
   }
-
-  double number(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) fail(key, "expected a number");
-    double v = 0.0;
-    try {
-      v = node.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(key, "expected a number, got '" + node.Scalar() + "'");
-    }
-    if (!std::isfinite(v)) fail(key, "must be finite");
-    return v;
+  const YAML::Node inputs = r.required(ln, key, "inputs");
+  if (!inputs.IsSequence()) r.fail(key + ".inputs", "expected a list of inputs", inputs);
+  if (inputs.size() == 0) r.fail(key + ".inputs", "empty input set", inputs);
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const std::string ikey = YamlReader::index(key + ".inputs", i);
+    if (!inputs[i].IsSequence()) r.fail(ikey, "expected a list of numbers", inputs[i]);
+    std::vector<double> raw;
+    for (std::size_t k = 0; k < inputs[i].size(); ++k)
+      raw.push_back(r.number(inputs[i][k], YamlReader::index(ikey, k)));
+    level.inputs.push_back(raw);
   }
+  return level;
+}
 
-  double positive(const YAML::Node& node, const std::string& key) const {
-    const double v = number(node, key);
-    if (v <= 0.0) fail(key, "must be > 0");
-    return v;
-  }
-
-  std::string string(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) fail(key, "expected a string");
-    return node.Scalar();
-  }
-
-  bool boolean(const YAML::Node& node, const std::string& key) const {
-    try {
-      return node.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(key, "expected true or false");
-    }
-  }
-
-  static std::string join(const std::string& a, const std::string& b) {
-    return a.empty() ? b : a + "." + b;
-  }
-
- private:
-  std::string source_;
-};
-
-const std::set<std::string> kTriggers = {"head", "torso", "left_hand", "right_hand"};
-
-}  // namespace
-
-PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string& source_name) {
-  Parser p(source_name);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw PlanningError(source_name + ": not valid YAML: " + e.what());
-  }
-  if (!root || root.IsNull()) throw PlanningError(source_name + ": empty configuration");
-  p.checkKeys(
-      root, "",
-      {"metric", "preview_distance", "waist_height", "near_enough", "goal_bias", "step_scale",
-       "max_connect_steps", "check_step", "shortcut", "joint_groups", "levels"});
-  PlannerConfig c;
-  c.source = source_name;
-
-  const YAML::Node metric = p.require(root, "", "metric");
-  p.checkKeys(metric, "metric", {"w_z", "w_q", "w_joint"});
-  c.w_z = p.positive(p.require(metric, "metric", "w_z"), "metric.w_z");
-  c.w_q = p.positive(p.require(metric, "metric", "w_q"), "metric.w_q");
-  c.w_joint = p.positive(p.require(metric, "metric", "w_joint"), "metric.w_joint");
-
-  c.preview_distance = p.positive(p.require(root, "", "preview_distance"), "preview_distance");
-
-  const YAML::Node waist = p.require(root, "", "waist_height");
-  p.checkKeys(waist, "waist_height", {"min", "max", "nominal"});
-  c.waist_min = p.positive(p.require(waist, "waist_height", "min"), "waist_height.min");
-  c.waist_max = p.positive(p.require(waist, "waist_height", "max"), "waist_height.max");
-  if (c.waist_max <= c.waist_min) p.fail("waist_height", "max must be greater than min");
-  c.nominal_waist_height =
-      p.number(p.require(waist, "waist_height", "nominal"), "waist_height.nominal");
-  if (c.nominal_waist_height > 0.0 &&
-      (c.nominal_waist_height < c.waist_min || c.nominal_waist_height > c.waist_max))
-    p.fail("waist_height.nominal", "outside [min, max] (use 0 for the half-sitting height)");
-
-  c.near_enough = p.positive(p.require(root, "", "near_enough"), "near_enough");
-  c.goal_bias = p.number(p.require(root, "", "goal_bias"), "goal_bias");
-  if (c.goal_bias < 0.0 || c.goal_bias >= 1.0) p.fail("goal_bias", "must be in [0, 1)");
-  c.step_scale = p.positive(p.require(root, "", "step_scale"), "step_scale");
-  const double steps = p.positive(p.require(root, "", "max_connect_steps"), "max_connect_steps");
-  if (steps != std::floor(steps) || steps > 1e9) p.fail("max_connect_steps", "expected an integer");
-  c.max_connect_steps = static_cast<int>(steps);
-  const YAML::Node check = p.require(root, "", "check_step");
-  p.checkKeys(check, "check_step", {"translation", "rotation_deg"});
-  c.check_step_m =
-      p.positive(p.require(check, "check_step", "translation"), "check_step.translation");
-  c.check_step_rad = kDegToRad * p.positive(p.require(check, "check_step", "rotation_deg"),
-                                            "check_step.rotation_deg");
-  c.shortcut = p.boolean(p.require(root, "", "shortcut"), "shortcut");
-
-  // Joint groups (optional).
-  std::vector<std::pair<std::string, std::vector<std::string>>> groups;
-  if (const YAML::Node jg = root["joint_groups"]) {
-    if (!jg.IsMap() && !jg.IsNull()) p.fail("joint_groups", "expected a mapping");
-    std::set<std::string> seen_joints;
-    for (const auto& kv : jg) {
-      const std::string name = kv.first.as<std::string>();
-      const std::string key = "joint_groups." + name;
-      if (name == "x" || name == "y" || name == "theta" || name == "z")
-        p.fail(key, "a joint group cannot be named like a base DOF");
-      if (!kv.second.IsSequence() || kv.second.size() == 0)
-        p.fail(key, "expected a non-empty list of joint names");
-      std::vector<std::string> joints;
-      for (std::size_t i = 0; i < kv.second.size(); ++i) {
-        const std::string j = p.string(kv.second[i], key + "[" + std::to_string(i) + "]");
-        if (!seen_joints.insert(j).second) p.fail(key, "joint '" + j + "' listed twice");
-        joints.push_back(j);
-      }
-      groups.emplace_back(name, joints);
-    }
-  }
-
-  const YAML::Node levels = p.require(root, "", "levels");
-  if (!levels.IsSequence() || levels.size() == 0) p.fail("levels", "expected a non-empty list");
-  std::set<std::string> used_groups, level_names;
-  for (std::size_t li = 0; li < levels.size(); ++li) {
-    const std::string key = "levels[" + std::to_string(li) + "]";
-    const YAML::Node ln = levels[li];
-    p.checkKeys(ln, key, {"name", "trigger", "dofs", "inputs"});
-    DofLevel level;
-    level.name = p.string(p.require(ln, key, "name"), key + ".name");
-    if (!level_names.insert(level.name).second) p.fail(key + ".name", "duplicate level name");
-    std::string trigger = p.string(p.require(ln, key, "trigger"), key + ".trigger");
-    if (trigger == "none") trigger.clear();
-    if (li == 0 && !trigger.empty())
-      p.fail(key + ".trigger", "the base level (first) must have trigger: none");
-    if (li > 0 && trigger.empty())
-      p.fail(key + ".trigger", "only the first level may have trigger: none");
-    if (!trigger.empty() && !kTriggers.count(trigger))
-      p.fail(key + ".trigger",
-             "unknown body part '" + trigger + "' (head, torso, left_hand, right_hand, none)");
-    level.trigger = trigger;
-
-    const YAML::Node dofs = p.require(ln, key, "dofs");
-    if (!dofs.IsSequence() || dofs.size() == 0) p.fail(key + ".dofs", "expected a non-empty list");
-    std::set<std::string> seen;
-    for (std::size_t i = 0; i < dofs.size(); ++i) {
-      const std::string d = p.string(dofs[i], key + ".dofs[" + std::to_string(i) + "]");
-      if (!seen.insert(d).second) p.fail(key + ".dofs", "DOF '" + d + "' listed twice");
-      const bool base = d == "x" || d == "y" || d == "theta" || d == "z";
-      bool group = false;
-      for (const auto& g : groups) group = group || g.first == d;
-      if (!base && !group)
-        p.fail(key + ".dofs[" + std::to_string(i) + "]",
-               "unknown DOF '" + d + "' (x, y, theta, z or a joint_groups name)");
-      if (group) used_groups.insert(d);
-      level.dofs.push_back(d);
-    }
-    const YAML::Node inputs = p.require(ln, key, "inputs");
-    if (!inputs.IsSequence()) p.fail(key + ".inputs", "expected a list of inputs");
-    if (inputs.size() == 0) p.fail(key + ".inputs", "empty input set");
-    for (std::size_t i = 0; i < inputs.size(); ++i) {
-      const std::string ikey = key + ".inputs[" + std::to_string(i) + "]";
-      if (!inputs[i].IsSequence()) p.fail(ikey, "expected a list of numbers");
-      std::vector<double> raw;
-      for (std::size_t k = 0; k < inputs[i].size(); ++k)
-        raw.push_back(p.number(inputs[i][k], ikey + "[" + std::to_string(k) + "]"));
-      level.inputs.push_back(raw);  // expanded to dof_indices below
-    }
-    c.levels.push_back(level);
-  }
-
-  // Planned joint groups (used ones, config order) fix the global-state layout.
+// Fixes the global-state layout (the used joint groups, config order) and turns each level's
+// DOF names into global indices and its inputs into SI units.
+void expandLevels(const YamlReader& r, const YAML::Node& levels_node, const JointGroups& groups,
+                  const std::set<std::string>& used_groups, PlannerConfig* c) {
   int next = kNumBaseDofs;
-  std::vector<std::pair<std::string, int>> group_offset;
+  std::vector<int> group_offset;
   for (const auto& g : groups) {
     if (!used_groups.count(g.first)) continue;
-    group_offset.emplace_back(g.first, next);
+    group_offset.push_back(next);
     next += static_cast<int>(g.second.size());
-    c.joint_groups.push_back(g);
+    c->joint_groups.push_back(g);
   }
-  for (std::size_t li = 0; li < c.levels.size(); ++li) {
-    DofLevel& level = c.levels[li];
-    const std::string key = "levels[" + std::to_string(li) + "]";
-    // Per written DOF: global indices and whether values are angles (degrees in the YAML).
-    std::vector<std::vector<int>> expanded;
+  for (std::size_t li = 0; li < c->levels.size(); ++li) {
+    DofLevel& level = c->levels[li];
+    const std::string key = YamlReader::index("levels", li);
+    // Per global index of the level: whether its values are angles (degrees in the YAML).
     std::vector<bool> angular;
+    level.dof_indices.clear();
     for (const std::string& d : level.dofs) {
-      if (d == "x")
-        expanded.push_back({kDofX}), angular.push_back(false);
-      else if (d == "y")
-        expanded.push_back({kDofY}), angular.push_back(false);
-      else if (d == "theta")
-        expanded.push_back({kDofTheta}), angular.push_back(true);
-      else if (d == "z")
-        expanded.push_back({kDofZ}), angular.push_back(false);
-      else {
-        for (std::size_t gi = 0; gi < c.joint_groups.size(); ++gi) {
-          if (c.joint_groups[gi].first != d) continue;
-          std::vector<int> idx;
-          for (std::size_t j = 0; j < c.joint_groups[gi].second.size(); ++j)
-            idx.push_back(group_offset[gi].second + static_cast<int>(j));
-          for (std::size_t j = 0; j < idx.size(); ++j) angular.push_back(true);
-          expanded.push_back(idx);
+      const int base = d == "x"       ? kDofX
+                       : d == "y"     ? kDofY
+                       : d == "theta" ? kDofTheta
+                       : d == "z"     ? kDofZ
+                                      : -1;
+      if (base >= 0) {
+        level.dof_indices.push_back(base);
+        angular.push_back(base == kDofTheta);
+        continue;
+      }
+      for (std::size_t gi = 0; gi < c->joint_groups.size(); ++gi) {
+        if (c->joint_groups[gi].first != d) continue;
+        for (std::size_t j = 0; j < c->joint_groups[gi].second.size(); ++j) {
+          level.dof_indices.push_back(group_offset[gi] + static_cast<int>(j));
+          angular.push_back(true);
         }
       }
     }
-    level.dof_indices.clear();
-    for (const auto& e : expanded)
-      level.dof_indices.insert(level.dof_indices.end(), e.begin(), e.end());
+    const YAML::Node inputs_node = levels_node[li]["inputs"];
     for (std::size_t i = 0; i < level.inputs.size(); ++i) {
       std::vector<double>& in = level.inputs[i];
+      const std::string ikey = YamlReader::index(key + ".inputs", i);
       if (in.size() != level.dof_indices.size())
-        p.fail(key + ".inputs[" + std::to_string(i) + "]",
+        r.fail(ikey,
                "expected " + std::to_string(level.dof_indices.size()) +
                    " numbers (one per DOF of " + key + ".dofs, joint groups expanded), got " +
-                   std::to_string(in.size()));
+                   std::to_string(in.size()),
+               inputs_node[i]);
       bool nonzero = false;
       for (std::size_t k = 0; k < in.size(); ++k) {
         if (angular[k]) in[k] *= kDegToRad;
         nonzero = nonzero || in[k] != 0.0;
       }
-      if (!nonzero) p.fail(key + ".inputs[" + std::to_string(i) + "]", "all-zero input");
+      if (!nonzero) r.fail(ikey, "all-zero input", inputs_node[i]);
     }
   }
   // Levels are nested: a later level controls (at least) the DOFs of the base level, so a
   // preview never takes away walking.
-  for (std::size_t li = 1; li < c.levels.size(); ++li) {
-    for (int d : c.levels[0].dof_indices) {
+  for (std::size_t li = 1; li < c->levels.size(); ++li) {
+    for (int d : c->levels[0].dof_indices) {
       bool found = false;
-      for (int e : c.levels[li].dof_indices) found = found || e == d;
+      for (int e : c->levels[li].dof_indices) found = found || e == d;
       if (!found)
-        p.fail("levels[" + std::to_string(li) + "].dofs",
-               "must contain every DOF of the base level levels[0]");
+        r.fail(YamlReader::index("levels", li) + ".dofs",
+               "must contain every DOF of the base level levels[0]", levels_node[li]["dofs"]);
     }
   }
+}
+
+PlannerConfig parse(const std::string& yaml_text, const std::string& source_name) {
+  const YamlReader r(source_name);
+  const YAML::Node root = r.load(yaml_text, "planner configuration");
+  r.checkKeys(
+      root, "",
+      {"metric", "preview_distance", "waist_height", "near_enough", "goal_bias", "step_scale",
+       "max_connect_steps", "check_step", "shortcut", "joint_groups", "levels"});
+  PlannerConfig c;
+  c.source = source_name;
+  readMetric(r, root, &c);
+  readWaist(r, root, &c);
+  readSearch(r, root, &c);
+  const JointGroups groups = readJointGroups(r, root);
+
+  const YAML::Node levels = r.required(root, "", "levels");
+  if (!levels.IsSequence() || levels.size() == 0)
+    r.fail("levels", "expected a non-empty list", levels);
+  std::set<std::string> used_groups, level_names;
+  for (std::size_t li = 0; li < levels.size(); ++li) {
+    c.levels.push_back(readLevel(r, levels[li], li, groups, &used_groups));
+    if (!level_names.insert(c.levels.back().name).second)
+      r.fail(YamlReader::index("levels", li) + ".name", "duplicate level name", levels[li]["name"]);
+  }
+  expandLevels(r, levels, groups, used_groups, &c);
+  c.step_limits = common::loadStepLimits();
   return c;
 }
 
+}  // namespace
+
+PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string& source_name) {
+  return common::rethrowAs<PlanningError>([&] { return parse(yaml_text, source_name); });
+}
+
 PlannerConfig loadPlannerConfig(const std::string& yaml_path) {
-  std::ifstream in(yaml_path);
-  if (!in) throw PlanningError(yaml_path + ": cannot open planner configuration");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parsePlannerConfig(ss.str(), yaml_path);
+  const std::string text = common::rethrowAs<PlanningError>(
+      [&] { return common::readTextFile(yaml_path, "planner configuration"); });
+  return parsePlannerConfig(text, yaml_path);
 }
 
 std::string defaultPlannerConfigPath() {

@@ -11,11 +11,6 @@ namespace planning {
 
 namespace ob = ompl::base;
 
-double wrapAngle(double a) {
-  a = std::remainder(a, 2.0 * M_PI);  // [-π, π]
-  return a <= -M_PI ? a + 2.0 * M_PI : a;
-}
-
 double Metric::distance(const double* a, const double* b, int n) const {
   const double dx = a[kDofX] - b[kDofX];
   const double dy = a[kDofY] - b[kDofY];
@@ -241,6 +236,7 @@ PlanningContextPtr makePlanningContext(model::RobotModelConstPtr robot,
   ctx->space->setBounds(b);
   collision::CheckerOptions options;
   options.preview_distance = config.preview_distance;
+  static_cast<common::StepLimits&>(options.step_limits) = config.step_limits;
   ctx->checker = std::make_shared<collision::WholeBodyChecker>(robot, map, options);
   ctx->si = std::make_shared<ob::SpaceInformation>(ctx->space);
   ctx->si->setStateValidityChecker(

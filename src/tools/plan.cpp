@@ -15,6 +15,7 @@
 #include "humanoid_mldof/planning/multilevel_rrt.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/viz/canvas.h"
+#include "humanoid_mldof/walking/walk_command.h"
 #include "humanoid_mldof/world/scenario.h"
 
 using namespace humanoid_mldof;

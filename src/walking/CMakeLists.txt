@@ -10,4 +10,4 @@ humanoid_mldof_core_library(walking
     pattern_generator.cpp
     multibody_zmp.cpp
     motion_check.cpp
-  LINK humanoid_mldof_model humanoid_mldof_collision Eigen3::Eigen yaml-cpp)
+  LINK humanoid_mldof_common humanoid_mldof_model humanoid_mldof_collision Eigen3::Eigen yaml-cpp)

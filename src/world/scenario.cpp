@@ -2,20 +2,21 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <set>
 #include <sstream>
 
 #include <octomap/OcTree.h>
 #include <yaml-cpp/yaml.h>
 
+#include "humanoid_mldof/common/angles.h"
+#include "humanoid_mldof/common/yaml_reader.h"
 #include "humanoid_mldof/world/octomap_io.h"
 
 namespace humanoid_mldof {
 namespace world {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
+using common::kDegToRad;
+using Reader = common::YamlReader;
 // Above this many voxels one box is almost certainly a unit mistake (mm for m, say).
 constexpr double kMaxVoxelsPerBox = 5e7;
 
@@ -24,81 +25,6 @@ std::string fmt(double v) {
   os << v;
   return os.str();
 }
-
-// Reads one YAML document with errors of the form "<file>: <key>: <reason> (line N)".
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& why,
-                         const YAML::Node& at = YAML::Node()) const {
-    std::string msg = source_ + ": " + (key.empty() ? "" : key + ": ") + why;
-    if (at.IsDefined() && !at.Mark().is_null()) {
-      msg += " (line " + std::to_string(at.Mark().line + 1) + ")";
-    }
-    throw WorldError(msg);
-  }
-
-  // Checks `node` is a mapping with only `allowed` keys, each at most once.
-  void checkKeys(const YAML::Node& node, const std::string& key,
-                 const std::set<std::string>& allowed) const {
-    if (!node.IsMap()) fail(key, "expected a mapping", node);
-    std::set<std::string> seen;
-    for (const auto& kv : node) {
-      const std::string k = kv.first.Scalar();
-      const std::string where = key.empty() ? k : key + "." + k;
-      if (!allowed.count(k)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(where, "unknown key (allowed: " + list + ")", kv.first);
-      }
-      if (!seen.insert(k).second) fail(where, "duplicate key", kv.first);
-    }
-  }
-
-  YAML::Node required(const YAML::Node& map, const std::string& map_key,
-                      const std::string& k) const {
-    const YAML::Node n = map[k];
-    if (!n.IsDefined()) fail(join(map_key, k), "missing required key", map);
-    if (n.IsNull()) fail(join(map_key, k), "has no value", n);
-    return n;
-  }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(key, "expected a number", n);
-    double v = 0.0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(key, "expected a number, got '" + n.Scalar() + "'", n);
-    }
-    if (!std::isfinite(v)) fail(key, "expected a finite number, got '" + n.Scalar() + "'", n);
-    return v;
-  }
-
-  std::vector<double> numbers(const YAML::Node& n, const std::string& key,
-                              std::size_t count) const {
-    const std::string expect = "expected " + std::to_string(count) + " numbers";
-    if (!n.IsSequence() || n.size() != count) fail(key, expect, n);
-    std::vector<double> out;
-    for (std::size_t i = 0; i < count; ++i) {
-      out.push_back(number(n[i], key + "[" + std::to_string(i) + "]"));
-    }
-    return out;
-  }
-
-  std::string string(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar() || n.Scalar().empty()) fail(key, "expected a non-empty string", n);
-    return n.Scalar();
-  }
-
-  static std::string join(const std::string& a, const std::string& b) {
-    return a.empty() ? b : a + "." + b;
-  }
-
- private:
-  std::string source_;
-};
 
 Pose2D readPose(const Reader& r, const YAML::Node& root, const std::string& key) {
   const YAML::Node n = r.required(root, "", key);
@@ -116,16 +42,12 @@ bool Bounds::contains(double x, double y) const {
   return x >= x_min && x <= x_max && y >= y_min && y <= y_max;
 }
 
-Scenario parseScenario(const std::string& yaml_text, const std::string& source_name,
-                       const std::string& base_dir) {
+namespace {
+
+Scenario parse(const std::string& yaml_text, const std::string& source_name,
+               const std::string& base_dir) {
   const Reader r(source_name);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    r.fail("", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
-  if (!root.IsDefined() || root.IsNull()) r.fail("", "empty scenario file");
+  const YAML::Node root = r.load(yaml_text, "scenario file");
   r.checkKeys(root, "", {"name", "bounds", "resolution", "start", "goal", "obstacles", "map"});
 
   Scenario s;
@@ -182,15 +104,15 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source_n
     }
     b.size = Eigen::Vector3d(size[0], size[1], size[2]);
     b.center = Eigen::Vector3d(center[0], center[1], center[2]);
-    if (o["yaw_deg"].IsDefined()) b.yaw = r.number(o["yaw_deg"], key + ".yaw_deg") * kDegToRad;
+    b.yaw = r.number(o, key, "yaw_deg", 0.0) * kDegToRad;
     if (b.center.z() + 0.5 * b.size.z() <= 0.0) {
       r.fail(key, "lies entirely below the floor (z = 0)", o);
     }
     s.obstacles.push_back(b);
   }
 
-  if (root["map"].IsDefined()) {
-    const std::string map = r.string(root["map"], "map");
+  if (const YAML::Node map_node = r.optional(root, "", "map"); map_node.IsDefined()) {
+    const std::string map = r.string(map_node, "map");
     std::filesystem::path p(map);
     if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
     p = std::filesystem::absolute(p).lexically_normal();
@@ -203,17 +125,22 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source_n
   return s;
 }
 
+}  // namespace
+
+Scenario parseScenario(const std::string& yaml_text, const std::string& source_name,
+                       const std::string& base_dir) {
+  return common::rethrowAs<WorldError>([&] { return parse(yaml_text, source_name, base_dir); });
+}
+
 Scenario loadScenario(const std::string& yaml_path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(yaml_path, ec)) {
     throw WorldError(yaml_path + ": scenario file not found");
   }
-  std::ifstream in(yaml_path);
-  if (!in) throw WorldError(yaml_path + ": cannot open scenario file");
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = common::rethrowAs<WorldError>(
+      [&] { return common::readTextFile(yaml_path, "scenario file"); });
   const std::filesystem::path abs = std::filesystem::absolute(yaml_path).lexically_normal();
-  Scenario s = parseScenario(text.str(), yaml_path, abs.parent_path().string());
+  Scenario s = parseScenario(text, yaml_path, abs.parent_path().string());
   s.source_path = abs.string();
   return s;
 }

@@ -8,6 +8,7 @@
 #include "humanoid_mldof/collision/collision_error.h"
 #include "humanoid_mldof/collision/step_envelope.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/common/step_limits.h"
 #include "humanoid_mldof/model/robot_model.h"
 #include "humanoid_mldof/walking/pattern_generator.h"
 #include "humanoid_mldof/walking/walking_config.h"
@@ -63,7 +64,7 @@ double worstExcess(const hc::StepEnvelope& env, const Eigen::Isometry3d& base,
 
 // Fallback check independent of the walking module: random sole poses anywhere in the step set.
 TEST(StepEnvelope, ContainsLegPosturesSampledInTheStepSet) {
-  const hc::StepLimits limits;
+  const hc::EnvelopeLimits limits;
   const hc::StepEnvelope env(robot(), limits);
   const double half_stance = 0.5 * std::abs(robot()->legGeometry(hm::Side::Left).hip.y() -
                                             robot()->legGeometry(hm::Side::Right).hip.y());
@@ -95,13 +96,13 @@ TEST(StepEnvelope, ContainsLegPosturesSampledInTheStepSet) {
 
 TEST(StepEnvelope, ContainsEveryFrameOfGeneratedSteps) {
   const hwk::WalkingConfig config = hwk::WalkingConfig::load(hwk::WalkingConfig::defaultPath());
-  // The checker's default limits are at least the walking generator's.
-  const hc::StepLimits limits;
-  EXPECT_GE(limits.max_forward, config.max_forward);
-  EXPECT_GE(limits.max_backward, config.max_backward);
-  EXPECT_GE(limits.max_lateral, config.max_lateral);
-  EXPECT_GE(limits.max_turn, config.max_turn);
-  EXPECT_GE(limits.swing_height, config.swing_height);
+  // The planner's envelope reads its limits from the same walking.yaml as the generator.
+  const hc::EnvelopeLimits limits(humanoid_mldof::common::loadStepLimits());
+  EXPECT_EQ(limits.max_forward, config.max_forward);
+  EXPECT_EQ(limits.max_backward, config.max_backward);
+  EXPECT_EQ(limits.max_lateral, config.max_lateral);
+  EXPECT_EQ(limits.max_turn, config.max_turn);
+  EXPECT_EQ(limits.swing_height, config.swing_height);
   const auto env = hc::StepEnvelope::get(robot(), limits);
   const hwk::PatternGenerator gen(robot(), config);
   using hwk::WalkCommand;
@@ -140,7 +141,7 @@ TEST(StepEnvelope, ContainsEveryFrameOfGeneratedSteps) {
 }
 
 TEST(StepEnvelope, BadInput) {
-  hc::StepLimits l;
+  hc::EnvelopeLimits l;
   l.swing_height = std::nan("");
   try {
     hc::StepEnvelope(robot(), l);
@@ -148,12 +149,12 @@ TEST(StepEnvelope, BadInput) {
   } catch (const hc::CollisionError& e) {
     EXPECT_NE(std::string(e.what()).find("swing_height"), std::string::npos) << e.what();
   }
-  const auto env = hc::StepEnvelope::get(robot(), hc::StepLimits());
+  const auto env = hc::StepEnvelope::get(robot(), hc::EnvelopeLimits());
   try {
     env->boxes(0.01);
     FAIL() << "no error";
   } catch (const hc::CollisionError& e) {
     EXPECT_NE(std::string(e.what()).find("waist height 0.01"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(env.get(), hc::StepEnvelope::get(robot(), hc::StepLimits()).get());  // shared
+  EXPECT_EQ(env.get(), hc::StepEnvelope::get(robot(), hc::EnvelopeLimits()).get());  // shared
 }

@@ -468,17 +468,17 @@ TEST_F(FootstepsTest, ConfigLoadsAndRejectsBadValues) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(msg("stepp_period: 0.8").find("cfg.yaml: unknown key 'stepp_period'"),
+  EXPECT_NE(msg("stepp_period: 0.8").find("cfg.yaml: stepp_period: unknown key"),
             std::string::npos);
   EXPECT_NE(msg("step_period: -1").find("step_period must be > 0"), std::string::npos);
   EXPECT_NE(msg("step_period: 0.8123").find("whole number of dt"), std::string::npos);
   EXPECT_NE(msg("double_support_ratio: 1.5").find("double_support_ratio"), std::string::npos);
-  EXPECT_NE(msg("R: fast").find("R must be a number"), std::string::npos);
+  EXPECT_NE(msg("R: fast").find("R: expected a number, got 'fast'"), std::string::npos);
   EXPECT_NE(msg("max_turn_deg: -5").find("max_turn_deg"), std::string::npos);
-  EXPECT_NE(msg("preview_time: .nan").find("preview_time must be a finite number"),
+  EXPECT_NE(msg("preview_time: .nan").find("preview_time: expected a finite number"),
             std::string::npos);
   EXPECT_NE(msg("[1, 2]").find("mapping"), std::string::npos);
-  EXPECT_NE(msg("a: [").find("not valid YAML"), std::string::npos);
+  EXPECT_NE(msg("a: [").find("cfg.yaml: YAML syntax error"), std::string::npos);
   try {
     WalkingConfig::load("/nonexistent/walking.yaml");
     ADD_FAILURE();

@@ -26,23 +26,24 @@
 
 #include <Eigen/Core>
 
+#include "humanoid_mldof/common/step_limits.h"
 #include "humanoid_mldof/model/robot_model.h"
 
 namespace humanoid_mldof {
 namespace collision {
 
-/// Per-step limits of the walking generator (defaults: config/walking.yaml).
-struct StepLimits {
-  double max_forward = 0.15;             // [m] swing-foot landing ahead of the support sole
-  double max_backward = 0.05;            // [m]
-  double max_lateral = 0.08;             // [m] outward, beyond the nominal stance
-  double max_turn = 0.2617993877991494;  // [rad] (15°)
-  double swing_height = 0.05;            // [m]
+/// What the envelope covers: the walking generator's step limits (loaded from walking.yaml with
+/// common::loadStepLimits; the envelope uses max_forward, max_backward, max_lateral, max_turn and
+/// swing_height) plus the envelope's own allowances.
+struct EnvelopeLimits : common::StepLimits {
   // [m] how far base_link strays from the planned path while walking (the upper body follows the
   // CoM over each support foot): measured up to 9.2 cm over test_plan_and_walk's plans.
   double sway = 0.10;
-  double margin = 0.01;                  // [m] grown on every side of each box
-  double z_step = 0.01;                  // [m] waist-height grid of the precomputation
+  double margin = 0.01;  // [m] grown on every side of each box
+  double z_step = 0.01;  // [m] waist-height grid of the precomputation
+
+  EnvelopeLimits() = default;
+  explicit EnvelopeLimits(const common::StepLimits& step) : common::StepLimits(step) {}
 };
 
 /// An axis-aligned box in frame B.
@@ -58,15 +59,15 @@ class StepEnvelope {
  public:
   /// Precomputes the boxes on the waist grid [robot.minWaistHeight(), robot.maxWaistHeight()].
   /// Throws CollisionError for non-finite or negative limits.
-  StepEnvelope(model::RobotModelConstPtr robot, const StepLimits& limits);
+  StepEnvelope(model::RobotModelConstPtr robot, const EnvelopeLimits& limits);
   /// Shared per (robot, limits) in the process: the precomputation takes ~0.1 s.
   static std::shared_ptr<const StepEnvelope> get(model::RobotModelConstPtr robot,
-                                                 const StepLimits& limits);
+                                                 const EnvelopeLimits& limits);
 
   /// The two boxes (index model::Side) at waist height z. Throws CollisionError outside the
   /// waist range.
   std::array<EnvelopeBox, 2> boxes(double waist_height) const;
-  const StepLimits& limits() const { return limits_; }
+  const EnvelopeLimits& limits() const { return limits_; }
   /// True for links from a hip yaw link down to a sole (the links the envelope replaces).
   const std::vector<bool>& legLinks() const { return leg_link_; }
   double minWaist() const { return z0_; }
@@ -80,7 +81,7 @@ class StepEnvelope {
 
  private:
   model::RobotModelConstPtr robot_;
-  StepLimits limits_;
+  EnvelopeLimits limits_;
   std::vector<bool> leg_link_;
   double z0_ = 0.0, dz_ = 0.0;
   std::vector<std::array<EnvelopeBox, 2>> grid_;

@@ -30,6 +30,7 @@
 #include <Eigen/Geometry>
 
 #include "humanoid_mldof/collision/map_snapshot.h"
+#include "humanoid_mldof/common/body_part.h"
 #include "humanoid_mldof/collision/step_envelope.h"
 #include "humanoid_mldof/model/body_state.h"
 #include "humanoid_mldof/model/robot_model.h"
@@ -37,22 +38,17 @@
 namespace humanoid_mldof {
 namespace collision {
 
-/// The body parts that can trigger a DOF level (paper: the head first; torso and hands for the
-/// levels that move the chest and the arms).
-///   Head      = link "head" and its descendants
-///   Torso     = links "torso" and "base_link" (the chest and the waist)
-///   LeftHand  = link "l_wrist" and its descendants (hand, gripper)
-///   RightHand = link "r_wrist" and its descendants
-enum class BodyPart { Head = 0, Torso = 1, LeftHand = 2, RightHand = 3 };
-constexpr int kNumBodyParts = 4;
+/// The body parts that can trigger a DOF level (see common/body_part.h).
+using common::BodyPart;
+using common::kNumBodyParts;
+using common::toString;
 /// "head", "torso", "left_hand", "right_hand". Throws CollisionError naming an unknown name.
 BodyPart bodyPartFromName(const std::string& name);
-std::string toString(BodyPart part);
 
 struct CheckerOptions {
   double preview_distance = 0.2;          // D [m] (paper Table I: 0.2 m around the head)
   bool step_envelope = true;              // isFree: legs replaced by the step envelope
-  StepLimits step_limits;                 // the walking generator's per-step limits
+  EnvelopeLimits step_limits;             // the walking generator's per-step limits
   std::size_t posture_cache_size = 1024;  // postures kept per checker (cleared when full)
 };
 

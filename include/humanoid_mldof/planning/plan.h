@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "humanoid_mldof/common/walk_command.h"
 #include "humanoid_mldof/model/robot_model.h"
 #include "humanoid_mldof/planning/planner_config.h"
-#include "humanoid_mldof/walking/walk_command.h"
 #include "humanoid_mldof/world/scenario.h"
 
 namespace octomap {
@@ -55,8 +55,8 @@ struct PlanResult {
   std::uint64_t level_switches = 0;  // tree edges joining states of different levels
   double path_length_m = 0.0;        // xy length of the state path
   std::vector<PathState> path;
-  walking::WalkCommands commands;  // equal consecutive inputs merged
-  std::string error;               // empty when solved
+  common::WalkCommands commands;  // equal consecutive inputs merged
+  std::string error;              // empty when solved
   /// The planner after solve (trees, context), when keep_trees.
   std::shared_ptr<MultiLevelPlannerBase> planner_object;
 };
@@ -68,9 +68,9 @@ PlanResult plan(const PlanRequest& request);
 
 /// The relative command taking the robot from state a to state b (robot frame of a): a waist
 /// command when only z differs, else a move (z must be equal).
-walking::WalkCommand relativeCommand(const PathState& a, const PathState& b);
+common::WalkCommand relativeCommand(const PathState& a, const PathState& b);
 /// Merges equal consecutive commands (pure translations and pure turns sum exactly).
-walking::WalkCommands mergeCommands(const walking::WalkCommands& commands);
+common::WalkCommands mergeCommands(const common::WalkCommands& commands);
 
 }  // namespace planning
 }  // namespace humanoid_mldof

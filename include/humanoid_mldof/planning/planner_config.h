@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "humanoid_mldof/common/step_limits.h"
+
 namespace humanoid_mldof {
 namespace planning {
 
@@ -62,9 +64,14 @@ struct PlannerConfig {
   double check_step_m = 0.02;
   double check_step_rad = 0.0873;
   bool shortcut = false;  // post-process the path (keeps the command form, re-checks)
+  /// The walking generator's step limits the collision step envelope covers (not a planner.yaml
+  /// key): parsePlannerConfig/loadPlannerConfig read them from the packaged config/walking.yaml
+  /// (common::loadStepLimits()); whoever walks with another walking.yaml sets them from it.
+  common::StepLimits step_limits;
 };
 
-/// Loads and validates the YAML. Throws PlanningError naming the file and key.
+/// Loads and validates the YAML (common/yaml_reader.h's policy; every key is required except
+/// joint_groups, default none). Throws PlanningError naming the file and key.
 PlannerConfig loadPlannerConfig(const std::string& yaml_path);
 PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string& source_name);
 /// config/planner.yaml of this package.

@@ -10,6 +10,7 @@
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
+#include "humanoid_mldof/common/angles.h"
 #include "humanoid_mldof/model/body_state.h"
 #include "humanoid_mldof/model/robot_model.h"
 #include "humanoid_mldof/planning/planner_config.h"
@@ -39,8 +40,7 @@ struct Metric {
   }
 };
 
-/// Wraps an angle to (-π, π].
-double wrapAngle(double a);
+using common::wrapAngle;  // to (-π, π]
 
 /// RealVectorStateSpace over x^G: bounds x, y from the scenario, θ ∈ [-π, π], z in the waist
 /// range, joints in their limits. distance() is the paper's metric; interpolate() takes the
@@ -101,9 +101,9 @@ struct PlanningContext {
 using PlanningContextPtr = std::shared_ptr<PlanningContext>;
 
 /// Builds the context: the state space with the config's metric and the scenario bounds, a
-/// WholeBodyChecker on the map (preview distance D from the config) and an SpaceInformation
-/// whose StateValidityChecker is that checker. Throws PlanningError (unknown joint in a joint
-/// group, bad waist range, ...).
+/// WholeBodyChecker on the map (preview distance D and step limits from the config) and an
+/// SpaceInformation whose StateValidityChecker is that checker. Throws PlanningError (unknown joint
+/// in a joint group, bad waist range, ...).
 PlanningContextPtr makePlanningContext(model::RobotModelConstPtr robot,
                                        std::shared_ptr<const collision::MapSnapshot> map,
                                        const PlannerConfig& config, const world::Bounds& bounds);

@@ -1,30 +1,13 @@
-// The planner's output and the pattern generator's input: the paper's (x, y, θ) relative moves
-// of the omni-directional walking mode, plus waist-height changes.
+// The walking module's names for the shared command vocabulary (common/walk_command.h).
 #pragma once
 
-#include <string>
-#include <vector>
+#include "humanoid_mldof/common/walk_command.h"
 
 namespace humanoid_mldof {
 namespace walking {
 
-struct WalkCommand {
-  enum class Type { Move, WaistHeight };
-  Type type = Type::Move;
-  // Move: RELATIVE motion in the robot frame at the start of this command (x forward, y left).
-  double dx = 0.0;      // [m]
-  double dy = 0.0;      // [m]
-  double dtheta = 0.0;  // [rad], counter-clockwise
-  // WaistHeight: the robot stops walking and changes its waist height by dz [m].
-  double dz = 0.0;
-
-  static WalkCommand move(double dx, double dy, double dtheta) {
-    return {Type::Move, dx, dy, dtheta, 0.0};
-  }
-  static WalkCommand waist(double dz) { return {Type::WaistHeight, 0.0, 0.0, 0.0, dz}; }
-};
-
-using WalkCommands = std::vector<WalkCommand>;
+using common::WalkCommand;
+using common::WalkCommands;
 
 }  // namespace walking
 }  // namespace humanoid_mldof

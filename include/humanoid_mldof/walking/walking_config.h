@@ -3,12 +3,14 @@
 
 #include <string>
 
+#include "humanoid_mldof/common/step_limits.h"
+
 namespace humanoid_mldof {
 namespace walking {
 
 /// All lengths in metres, times in seconds, angles in radians (the YAML gives angles in degrees,
 /// keys ending in _deg, converted at load).
-struct WalkingConfig {
+struct WalkingConfig : common::StepLimits {
   // --- timing -------------------------------------------------------------------------------
   double dt = 0.005;                  // control period T [s]
   double preview_time = 1.6;          // preview horizon [s] (N = preview_time / dt samples)
@@ -23,23 +25,11 @@ struct WalkingConfig {
   // take this long instead of the double-support time: a gentle start and stop.
   double start_stop_transfer_time = 0.8;
 
-  // --- step limits (swing-foot landing relative to the support sole, mirrored per side so
-  //     that positive lateral / yaw values point away from the support foot) -----------------
-  double max_forward = 0.15;             // [m]
-  double max_backward = 0.05;            // [m]
-  double max_lateral = 0.08;             // extra lateral distance beyond the nominal stance [m]
-  double max_turn = 0.2617993877991494;  // outward yaw per step [rad] (15 deg)
-  double max_turn_inward = 0.0;          // inward yaw (toe-in) per step [rad]: 0 = never
-  double min_foot_separation = 0.16;     // lateral distance of the sole centres, minimum [m]
-  double sole_clearance = 0.01;          // minimum gap between the two sole rectangles [m]
-  double reach_margin = 0.02;            // hip-ankle distance <= thigh + shank - margin [m]
-  // Every leg joint stays this far inside its URDF limits at the sampled configurations of each
-  // step (planFootsteps); covers the difference between the planner's base estimate and the
-  // executed CoM-matched base [rad] (YAML joint_limit_margin_deg).
-  double joint_limit_margin = 0.03490658503988659;  // 2 deg
+  // --- step limits and swing_height: the common::StepLimits base (max_forward, max_backward,
+  //     max_lateral, max_turn, max_turn_inward, min_foot_separation, sole_clearance, reach_margin,
+  //     joint_limit_margin, swing_height), shared with the collision step envelope ------------
 
-  // --- swing foot, waist -----------------------------------------------------------------
-  double swing_height = 0.05;          // swing-foot apex above the ground [m]
+  // --- waist ------------------------------------------------------------------------------
   double waist_change_speed = 0.1;     // peak speed of a waist-height change [m/s]
   double min_waist_change_time = 0.5;  // shortest waist-height change [s]
 
@@ -63,8 +53,9 @@ struct WalkingConfig {
 
   /// The built-in defaults (identical to config/walking.yaml).
   static WalkingConfig defaults() { return WalkingConfig(); }
-  /// Loads a YAML file; missing keys keep their defaults, unknown keys and bad values throw
-  /// WalkingError naming the file and the key.
+  /// Loads a YAML file (common/yaml_reader.h's policy): every key is optional, a missing key
+  /// keeps its default (the values above, the same as config/walking.yaml); unknown or duplicate
+  /// keys and bad values throw WalkingError naming the file and the key.
   static WalkingConfig load(const std::string& yaml_path);
   /// Same, from YAML text; `source` names it in error messages.
   static WalkingConfig loadString(const std::string& yaml_text, const std::string& source);

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "humanoid_mldof/common/planar_pose.h"
 #include "humanoid_mldof/world/world_error.h"
 
 namespace octomap {
@@ -23,9 +24,7 @@ struct Box {
 };
 
 // A planar robot pose in the map frame (REP-105 map, z up).
-struct Pose2D {
-  double x = 0, y = 0, theta = 0;  // m, m, rad
-};
+using Pose2D = common::PlanarPose;
 
 // The planning area in the map frame.
 struct Bounds {
@@ -46,7 +45,9 @@ struct Scenario {
   std::string map_path;  // absolute path, empty if none
 };
 
-// Reads and validates a scenario YAML. Throws WorldError naming the file and key.
+// Reads and validates a scenario YAML (common/yaml_reader.h's policy; every key is required
+// except obstacles[i].yaw_deg, default 0, and map, default none). Throws WorldError naming the
+// file and key.
 Scenario loadScenario(const std::string& yaml_path);
 // Same from text: `source_name` appears in error messages, `base_dir` resolves `map`.
 Scenario parseScenario(const std::string& yaml_text, const std::string& source_name,

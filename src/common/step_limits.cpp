@@ -1,0 +1,99 @@
+#include "humanoid_mldof/common/step_limits.h"
+
+#include <cmath>
+
+#include "humanoid_mldof/common/angles.h"
+#include "humanoid_mldof/common/yaml_reader.h"
+
+namespace humanoid_mldof {
+namespace common {
+namespace {
+
+// walking.yaml key -> (field, scale from the YAML's unit).
+struct Field {
+  const char* key;
+  double StepLimits::*field;
+  double scale;
+};
+constexpr Field kFields[] = {
+    {"max_forward", &StepLimits::max_forward, 1.0},
+    {"max_backward", &StepLimits::max_backward, 1.0},
+    {"max_lateral", &StepLimits::max_lateral, 1.0},
+    {"max_turn_deg", &StepLimits::max_turn, kDegToRad},
+    {"max_turn_inward_deg", &StepLimits::max_turn_inward, kDegToRad},
+    {"min_foot_separation", &StepLimits::min_foot_separation, 1.0},
+    {"sole_clearance", &StepLimits::sole_clearance, 1.0},
+    {"reach_margin", &StepLimits::reach_margin, 1.0},
+    {"joint_limit_margin_deg", &StepLimits::joint_limit_margin, kDegToRad},
+    {"swing_height", &StepLimits::swing_height, 1.0},
+};
+
+}  // namespace
+
+std::string defaultWalkingConfigPath() {
+  return std::string(HUMANOID_MLDOF_SHARE_DIR) + "/config/walking.yaml";
+}
+
+const std::set<std::string>& stepLimitKeys() {
+  static const std::set<std::string> keys = [] {
+    std::set<std::string> k;
+    for (const Field& f : kFields) k.insert(f.key);
+    return k;
+  }();
+  return keys;
+}
+
+void readStepLimits(const YamlReader& reader, const YAML::Node& root, StepLimits* limits) {
+  for (const Field& f : kFields) {
+    const YAML::Node n = reader.optional(root, "", f.key);
+    if (n.IsDefined()) limits->*f.field = reader.number(n, f.key) * f.scale;
+  }
+}
+
+void checkStepLimits(const StepLimits& l, const std::string& source) {
+  auto fail = [&](const std::string& field, const std::string& why) {
+    throw ConfigError(source + ": " + field + " " + why);
+  };
+  auto finite = [&](const char* field, double v) {
+    if (!std::isfinite(v)) fail(field, "must be a finite number");
+  };
+  auto positive = [&](const char* field, double v) {
+    finite(field, v);
+    if (v <= 0.0) fail(field, "must be > 0 (got " + std::to_string(v) + ")");
+  };
+  auto nonneg = [&](const char* field, double v) {
+    finite(field, v);
+    if (v < 0.0) fail(field, "must be >= 0 (got " + std::to_string(v) + ")");
+  };
+  positive("max_forward", l.max_forward);
+  nonneg("max_backward", l.max_backward);
+  nonneg("max_lateral", l.max_lateral);
+  positive("max_turn (YAML max_turn_deg)", l.max_turn);
+  if (l.max_turn >= M_PI / 2) fail("max_turn (YAML max_turn_deg)", "must be below 90 deg");
+  nonneg("max_turn_inward (YAML max_turn_inward_deg)", l.max_turn_inward);
+  if (l.max_turn_inward >= M_PI / 2)
+    fail("max_turn_inward (YAML max_turn_inward_deg)", "must be below 90 deg");
+  positive("min_foot_separation", l.min_foot_separation);
+  nonneg("sole_clearance", l.sole_clearance);
+  nonneg("reach_margin", l.reach_margin);
+  nonneg("joint_limit_margin (YAML joint_limit_margin_deg)", l.joint_limit_margin);
+  if (l.joint_limit_margin >= 0.5)
+    fail("joint_limit_margin (YAML joint_limit_margin_deg)", "must be below 0.5 rad");
+  nonneg("swing_height", l.swing_height);
+}
+
+StepLimits loadStepLimits(const std::string& walking_yaml) {
+  const YamlReader reader(walking_yaml);
+  const YAML::Node root = reader.load(readTextFile(walking_yaml, "the walking configuration file"),
+                                      "walking configuration", true);
+  StepLimits limits;
+  if (!root.IsNull()) {
+    if (!root.IsMap()) reader.fail("", "expected a mapping", root);
+    readStepLimits(reader, root, &limits);
+  }
+  checkStepLimits(limits, walking_yaml);
+  return limits;
+}
+
+}  // namespace common
+}  // namespace humanoid_mldof
