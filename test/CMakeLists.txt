@@ -8,6 +8,7 @@ function(humanoid_mldof_gtest name file)
   target_compile_options(${name} PRIVATE ${HUMANOID_MLDOF_WARNINGS})
 endfunction()
 
+humanoid_mldof_gtest(test_common common/test_common.cpp LINK humanoid_mldof_common)
 humanoid_mldof_gtest(test_robot_model model/test_robot_model.cpp LINK humanoid_mldof_model)
 humanoid_mldof_gtest(test_world world/test_world.cpp LINK humanoid_mldof_world)
 humanoid_mldof_gtest(test_collision collision/test_collision.cpp LINK humanoid_mldof_collision humanoid_mldof_world)

@@ -51,35 +51,22 @@ void readStepLimits(const YamlReader& reader, const YAML::Node& root, StepLimits
 }
 
 void checkStepLimits(const StepLimits& l, const std::string& source) {
-  auto fail = [&](const std::string& field, const std::string& why) {
-    throw ConfigError(source + ": " + field + " " + why);
-  };
-  auto finite = [&](const char* field, double v) {
-    if (!std::isfinite(v)) fail(field, "must be a finite number");
-  };
-  auto positive = [&](const char* field, double v) {
-    finite(field, v);
-    if (v <= 0.0) fail(field, "must be > 0 (got " + std::to_string(v) + ")");
-  };
-  auto nonneg = [&](const char* field, double v) {
-    finite(field, v);
-    if (v < 0.0) fail(field, "must be >= 0 (got " + std::to_string(v) + ")");
-  };
-  positive("max_forward", l.max_forward);
-  nonneg("max_backward", l.max_backward);
-  nonneg("max_lateral", l.max_lateral);
-  positive("max_turn (YAML max_turn_deg)", l.max_turn);
-  if (l.max_turn >= M_PI / 2) fail("max_turn (YAML max_turn_deg)", "must be below 90 deg");
-  nonneg("max_turn_inward (YAML max_turn_inward_deg)", l.max_turn_inward);
+  const RangeCheck c(source);
+  c.positive("max_forward", l.max_forward);
+  c.nonNegative("max_backward", l.max_backward);
+  c.nonNegative("max_lateral", l.max_lateral);
+  c.positive("max_turn (YAML max_turn_deg)", l.max_turn);
+  if (l.max_turn >= M_PI / 2) c.fail("max_turn (YAML max_turn_deg)", "must be below 90 deg");
+  c.nonNegative("max_turn_inward (YAML max_turn_inward_deg)", l.max_turn_inward);
   if (l.max_turn_inward >= M_PI / 2)
-    fail("max_turn_inward (YAML max_turn_inward_deg)", "must be below 90 deg");
-  positive("min_foot_separation", l.min_foot_separation);
-  nonneg("sole_clearance", l.sole_clearance);
-  nonneg("reach_margin", l.reach_margin);
-  nonneg("joint_limit_margin (YAML joint_limit_margin_deg)", l.joint_limit_margin);
+    c.fail("max_turn_inward (YAML max_turn_inward_deg)", "must be below 90 deg");
+  c.positive("min_foot_separation", l.min_foot_separation);
+  c.nonNegative("sole_clearance", l.sole_clearance);
+  c.nonNegative("reach_margin", l.reach_margin);
+  c.nonNegative("joint_limit_margin (YAML joint_limit_margin_deg)", l.joint_limit_margin);
   if (l.joint_limit_margin >= 0.5)
-    fail("joint_limit_margin (YAML joint_limit_margin_deg)", "must be below 0.5 rad");
-  nonneg("swing_height", l.swing_height);
+    c.fail("joint_limit_margin (YAML joint_limit_margin_deg)", "must be below 0.5 rad");
+  c.nonNegative("swing_height", l.swing_height);
 }
 
 StepLimits loadStepLimits(const std::string& walking_yaml) {

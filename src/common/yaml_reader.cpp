@@ -15,6 +15,24 @@ std::string readTextFile(const std::string& path, const std::string& what) {
   return ss.str();
 }
 
+void RangeCheck::fail(const std::string& field, const std::string& why) const {
+  throw ConfigError(source_ + ": " + field + " " + why);
+}
+
+void RangeCheck::finite(const std::string& field, double v) const {
+  if (!std::isfinite(v)) fail(field, "must be a finite number");
+}
+
+void RangeCheck::positive(const std::string& field, double v) const {
+  finite(field, v);
+  if (v <= 0.0) fail(field, "must be > 0 (got " + std::to_string(v) + ")");
+}
+
+void RangeCheck::nonNegative(const std::string& field, double v) const {
+  finite(field, v);
+  if (v < 0.0) fail(field, "must be >= 0 (got " + std::to_string(v) + ")");
+}
+
 YAML::Node YamlReader::load(const std::string& text, const std::string& what,
                             bool allow_empty) const {
   YAML::Node root;
@@ -55,18 +73,30 @@ void YamlReader::checkKeys(const YAML::Node& node, const std::string& key,
   }
 }
 
+namespace {
+
+// The key node of map[k] (its line is where the key is written; an empty value has none of its
+// own, yaml-cpp marks it at the next token).
+YAML::Node keyNode(const YAML::Node& map, const std::string& k) {
+  for (const auto& kv : map)
+    if (kv.first.IsScalar() && kv.first.Scalar() == k) return kv.first;
+  return YAML::Node();
+}
+
+}  // namespace
+
 YAML::Node YamlReader::required(const YAML::Node& map, const std::string& map_key,
                                 const std::string& k) const {
   const YAML::Node n = map[k];
   if (!n.IsDefined()) fail(join(map_key, k), "missing required key", map);
-  if (n.IsNull()) fail(join(map_key, k), "has no value", n);
+  if (n.IsNull()) fail(join(map_key, k), "has no value", keyNode(map, k));
   return n;
 }
 
 YAML::Node YamlReader::optional(const YAML::Node& map, const std::string& map_key,
                                 const std::string& k) const {
   const YAML::Node n = map[k];
-  if (n.IsDefined() && n.IsNull()) fail(join(map_key, k), "has no value", n);
+  if (n.IsDefined() && n.IsNull()) fail(join(map_key, k), "has no value", keyNode(map, k));
   return n;
 }
 

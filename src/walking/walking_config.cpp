@@ -25,52 +25,41 @@ int WalkingConfig::previewSamples() const {
 }
 
 void WalkingConfig::validate(const std::string& source) const {
-  auto fail = [&](const std::string& field, const std::string& why) {
-    throw WalkingError(source + ": " + field + " " + why);
-  };
-  auto finite = [&](const char* field, double v) {
-    if (!std::isfinite(v)) fail(field, "must be a finite number");
-  };
-  auto positive = [&](const char* field, double v) {
-    finite(field, v);
-    if (v <= 0.0) fail(field, "must be > 0 (got " + std::to_string(v) + ")");
-  };
-  auto nonneg = [&](const char* field, double v) {
-    finite(field, v);
-    if (v < 0.0) fail(field, "must be >= 0 (got " + std::to_string(v) + ")");
-  };
-  auto ticks = [&](const char* field, double v) {
-    if (!multipleOf(v, dt))
-      fail(field, "must be a whole number of dt = " + std::to_string(dt) + " s (got " +
-                      std::to_string(v) + ")");
-  };
-  positive("dt", dt);
-  positive("preview_time", preview_time);
-  ticks("preview_time", preview_time);
-  positive("step_period", step_period);
-  ticks("step_period", step_period);
-  finite("double_support_ratio", double_support_ratio);
-  if (double_support_ratio <= 0.0 || double_support_ratio >= 1.0)
-    fail("double_support_ratio",
-         "must be in (0, 1) (got " + std::to_string(double_support_ratio) + ")");
-  ticks("double support time (step_period * double_support_ratio)", doubleSupportTime());
-  nonneg("initial_standing_time", initial_standing_time);
-  ticks("initial_standing_time", initial_standing_time);
-  nonneg("final_standing_time", final_standing_time);
-  ticks("final_standing_time", final_standing_time);
-  nonneg("stop_standing_time", stop_standing_time);
-  ticks("stop_standing_time", stop_standing_time);
-  positive("start_stop_transfer_time", start_stop_transfer_time);
-  ticks("start_stop_transfer_time", start_stop_transfer_time);
-  common::rethrowAs<WalkingError>([&] { common::checkStepLimits(*this, source); });
-  positive("waist_change_speed", waist_change_speed);
-  positive("min_waist_change_time", min_waist_change_time);
-  positive("gravity", gravity);
-  nonneg("Qe", Qe);
-  if (Qe == 0.0) fail("Qe", "must be > 0 (the ZMP error must be weighted)");
-  nonneg("Qx", Qx);
-  positive("R", R);
-  positive("gain_height_quantum", gain_height_quantum);
+  common::rethrowAs<WalkingError>([&] {
+    const common::RangeCheck c(source);
+    auto ticks = [&](const char* field, double v) {
+      if (!multipleOf(v, dt))
+        c.fail(field, "must be a whole number of dt = " + std::to_string(dt) + " s (got " +
+                          std::to_string(v) + ")");
+    };
+    c.positive("dt", dt);
+    c.positive("preview_time", preview_time);
+    ticks("preview_time", preview_time);
+    c.positive("step_period", step_period);
+    ticks("step_period", step_period);
+    c.finite("double_support_ratio", double_support_ratio);
+    if (double_support_ratio <= 0.0 || double_support_ratio >= 1.0)
+      c.fail("double_support_ratio",
+             "must be in (0, 1) (got " + std::to_string(double_support_ratio) + ")");
+    ticks("double support time (step_period * double_support_ratio)", doubleSupportTime());
+    c.nonNegative("initial_standing_time", initial_standing_time);
+    ticks("initial_standing_time", initial_standing_time);
+    c.nonNegative("final_standing_time", final_standing_time);
+    ticks("final_standing_time", final_standing_time);
+    c.nonNegative("stop_standing_time", stop_standing_time);
+    ticks("stop_standing_time", stop_standing_time);
+    c.positive("start_stop_transfer_time", start_stop_transfer_time);
+    ticks("start_stop_transfer_time", start_stop_transfer_time);
+    common::checkStepLimits(*this, source);
+    c.positive("waist_change_speed", waist_change_speed);
+    c.positive("min_waist_change_time", min_waist_change_time);
+    c.positive("gravity", gravity);
+    c.nonNegative("Qe", Qe);
+    if (Qe == 0.0) c.fail("Qe", "must be > 0 (the ZMP error must be weighted)");
+    c.nonNegative("Qx", Qx);
+    c.positive("R", R);
+    c.positive("gain_height_quantum", gain_height_quantum);
+  });
 }
 
 WalkingConfig WalkingConfig::load(const std::string& yaml_path) {

@@ -16,6 +16,7 @@
 
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/common/step_limits.h"
 #include "humanoid_mldof/planning/multilevel_rrt.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/world/scenario.h"
@@ -267,6 +268,20 @@ TEST(Config, BadInputNamesTheKey) {
   empty += "    inputs: []\n" + t.substr(t.find("  - name: xyztheta"));
   expectConfigError(empty, "levels[0].inputs: empty input set");
   EXPECT_THROW(loadPlannerConfig("/nonexistent/planner.yaml"), PlanningError);
+}
+
+TEST(Config, StepLimitsComeFromWalkingYaml) {
+  // The leg envelope covers the steps config/walking.yaml allows, and follows an edited value.
+  PlannerConfig c = defaultConfig();
+  const humanoid_mldof::common::StepLimits file = humanoid_mldof::common::loadStepLimits();
+  EXPECT_EQ(c.step_limits.max_forward, file.max_forward);
+  EXPECT_EQ(c.step_limits.max_turn, file.max_turn);
+  EXPECT_EQ(c.step_limits.swing_height, file.swing_height);
+  const Scene s = makeScene({}, {0, 0, 0}, {1, 0, 0});
+  c.step_limits.max_forward = 0.2;
+  const PlanningContextPtr ctx = makePlanningContext(robot(), s.map, c, s.scenario.bounds);
+  EXPECT_EQ(ctx->checker->options().step_limits.max_forward, 0.2);
+  EXPECT_EQ(ctx->checker->options().step_limits.max_backward, file.max_backward);
 }
 
 TEST(Config, JointGroupLevelIsConfiguration) {
@@ -530,7 +545,7 @@ TEST(Commands, MergedAndReproduceThePath) {
           p.type == c.type && p.dx == c.dx && p.dy == c.dy && p.dtheta == c.dtheta && p.dz == c.dz;
       EXPECT_FALSE(same) << "unmerged equal commands at " << i;
     }
-    if (c.type == walking::WalkCommand::Type::WaistHeight) {
+    if (c.type == common::WalkCommand::Type::WaistHeight) {
       z += c.dz;
     } else {
       x += std::cos(th) * c.dx - std::sin(th) * c.dy;
@@ -543,10 +558,10 @@ TEST(Commands, MergedAndReproduceThePath) {
   EXPECT_NEAR(std::fabs(wrapAngle(th - r.path.back().theta)), 0.0, 1e-6);
   EXPECT_NEAR(z, r.path.back().z, 1e-6);
   EXPECT_LT(r.commands.size(), r.path.size());  // merging did something
-  const walking::WalkCommands merged =
-      mergeCommands({walking::WalkCommand::move(0.05, 0, 0), walking::WalkCommand::move(0.05, 0, 0),
-                     walking::WalkCommand::move(0, 0, 0.1), walking::WalkCommand::waist(-0.05),
-                     walking::WalkCommand::waist(-0.05), walking::WalkCommand::waist(0.05)});
+  const common::WalkCommands merged =
+      mergeCommands({common::WalkCommand::move(0.05, 0, 0), common::WalkCommand::move(0.05, 0, 0),
+                     common::WalkCommand::move(0, 0, 0.1), common::WalkCommand::waist(-0.05),
+                     common::WalkCommand::waist(-0.05), common::WalkCommand::waist(0.05)});
   ASSERT_EQ(merged.size(), 4u);
   EXPECT_NEAR(merged[0].dx, 0.1, 1e-12);
   EXPECT_NEAR(merged[2].dz, -0.1, 1e-12);
@@ -569,7 +584,7 @@ TEST(Commands, ShortcutKeepsTheCommandFormAndIsChecked) {
     double x = cut.path.front().x, y = cut.path.front().y, th = cut.path.front().theta;
     double z = cut.path.front().z;
     for (const auto& c : cut.commands) {
-      if (c.type == walking::WalkCommand::Type::WaistHeight) {
+      if (c.type == common::WalkCommand::Type::WaistHeight) {
         EXPECT_EQ(c.dx, 0.0);
         z += c.dz;
       } else {

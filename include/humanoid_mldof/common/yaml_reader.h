@@ -46,6 +46,20 @@ auto rethrowAs(F&& f) -> decltype(f()) {
 /// The whole text of a file; ConfigError "<path>: cannot open <what>" if it cannot be read.
 std::string readTextFile(const std::string& path, const std::string& what);
 
+/// Range checks of loaded (or hand-set) values; errors "<source>: <field> <reason>" as
+/// ConfigError.
+class RangeCheck {
+ public:
+  explicit RangeCheck(std::string source) : source_(std::move(source)) {}
+  [[noreturn]] void fail(const std::string& field, const std::string& why) const;
+  void finite(const std::string& field, double v) const;
+  void positive(const std::string& field, double v) const;     // finite and > 0
+  void nonNegative(const std::string& field, double v) const;  // finite and >= 0
+
+ private:
+  std::string source_;
+};
+
 /// Reads one YAML document; every error names `source` (the file) and the key path.
 class YamlReader {
  public:
