@@ -10,8 +10,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(HUMANOID_MLDOF_WARNINGS -Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs tf2 tf2_ros
-  urdf kdl_parser actionlib message_generation topic_tools rostest)
+  roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs tf2_ros
+  kdl_parser actionlib message_generation topic_tools rostest)
 
 find_package(Eigen3 REQUIRED)
 find_package(orocos_kdl REQUIRED)
@@ -19,7 +19,6 @@ find_package(urdfdom REQUIRED)
 find_package(fcl REQUIRED)
 find_package(ompl REQUIRED)
 find_package(octomap REQUIRED)
-find_package(dynamicEDT3D REQUIRED)
 find_package(kdl_parser REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -38,8 +37,10 @@ catkin_package(
   CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs tf2_ros message_runtime
   DEPENDS EIGEN3 orocos_kdl urdfdom)
 
-# Where the core finds its data (URDF, config) when no path is given.
-set(HUMANOID_MLDOF_SHARE_DIR ${PROJECT_SOURCE_DIR})
+# Where the core finds its data (urdf/, config/) when no path is given: common/share_directory.h
+# picks $HUMANOID_MLDOF_SHARE_DIR, else the installed share directory, else this source tree.
+set(HUMANOID_MLDOF_INSTALL_SHARE_DIR ${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config urdf launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # humanoid_mldof_core_library(NAME SOURCES... LINK libs...)
 # One library per core module; core modules never see ROS include paths.
@@ -50,7 +51,8 @@ function(humanoid_mldof_core_library name)
   target_link_libraries(humanoid_mldof_${name} PUBLIC ${ARG_LINK})
   target_compile_options(humanoid_mldof_${name} PRIVATE ${HUMANOID_MLDOF_WARNINGS})
   target_compile_definitions(humanoid_mldof_${name} PUBLIC
-    HUMANOID_MLDOF_SHARE_DIR="${HUMANOID_MLDOF_SHARE_DIR}")
+    HUMANOID_MLDOF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HUMANOID_MLDOF_INSTALL_SHARE_DIR="${HUMANOID_MLDOF_INSTALL_SHARE_DIR}")
 endfunction()
 
 # Core modules, in dependency order (each directory is one module).

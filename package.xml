@@ -20,9 +20,7 @@
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>visualization_msgs</depend>
-  <depend>tf2</depend>
   <depend>tf2_ros</depend>
-  <depend>urdf</depend>
   <depend>kdl_parser</depend>
   <depend>actionlib</depend>
   <depend>topic_tools</depend>
@@ -32,7 +30,6 @@
   <depend>fcl</depend>
   <depend>ompl</depend>
   <depend>octomap</depend>
-  <depend>dynamic-edt-3d</depend>
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json-dev</depend>
   <depend>libcairo2-dev</depend>

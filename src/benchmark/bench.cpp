@@ -23,6 +23,8 @@
 #include "humanoid_mldof/benchmark/ompl_peers.h"
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/common/share_directory.h"
+#include "humanoid_mldof/common/statistics.h"
 #include "humanoid_mldof/model/robot_model.h"
 #include "humanoid_mldof/planning/multilevel_rrt.h"
 #include "humanoid_mldof/planning/planner_config.h"
@@ -134,11 +136,6 @@ double number(const std::map<std::string, std::string>& run, const std::string& 
   }
 }
 
-double quantileOf(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  return viz::quantile(std::move(v), p);
-}
-
 // Colour of a planner, stable across plots (its index in allPlannerNames()).
 viz::Color plannerColor(const std::string& name) {
   const auto names = allPlannerNames();
@@ -228,7 +225,7 @@ std::vector<std::string> allPlannerNames() {
 }
 
 std::vector<std::string> defaultScenarios() {
-  const fs::path dir = fs::path(HUMANOID_MLDOF_SHARE_DIR) / "config" / "scenarios";
+  const fs::path dir = fs::path(common::shareDirectory()) / "config" / "scenarios";
   std::vector<std::string> out;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
@@ -254,11 +251,11 @@ PlannerSummary summarize(const std::string& name, const std::vector<RunRecord>& 
     checks.push_back(static_cast<double>(r.collision_checks));
   }
   s.success_rate = static_cast<double>(solved) / static_cast<double>(records.size());
-  s.time_median_s = quantileOf(t, 0.5);
-  s.time_q1_s = quantileOf(t, 0.25);
-  s.time_q3_s = quantileOf(t, 0.75);
-  s.nodes_median = quantileOf(nodes, 0.5);
-  s.collision_checks_median = quantileOf(checks, 0.5);
+  s.time_median_s = common::quantile(t, 0.5);
+  s.time_q1_s = common::quantile(t, 0.25);
+  s.time_q3_s = common::quantile(t, 0.75);
+  s.nodes_median = common::quantile(nodes, 0.5);
+  s.collision_checks_median = common::quantile(checks, 0.5);
   return s;
 }
 
@@ -442,7 +439,7 @@ void writeResultsJson(const std::vector<ScenarioResult>& results, const BenchOpt
       pj["collision_checks_median"] = p.collision_checks_median;
       std::vector<double> previews;
       for (const auto& r : p.records) previews.push_back(static_cast<double>(r.preview_checks));
-      pj["preview_checks_median"] = quantileOf(previews, 0.5);
+      pj["preview_checks_median"] = common::quantile(previews, 0.5);
       s["planners"][p.name] = pj;
     }
     j["scenarios"][sc.name] = s;

@@ -6,9 +6,11 @@
 #include <sstream>
 
 #include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
-#include <urdf_parser/urdf_parser.h>
+
+#include "humanoid_mldof/common/share_directory.h"
 
 namespace humanoid_mldof {
 namespace model {
@@ -18,13 +20,12 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 // REP-120 frames (and the head, the paper's preview part) the planner and walker rely on.
-const char* const kRequiredFrames[] = {"base_link", "torso",   "head",    "gaze",
-                                       "l_sole",    "r_sole",  "l_ankle", "r_ankle",
+const char* const kRequiredFrames[] = {"base_link", "torso",   "head",      "gaze",
+                                       "l_sole",    "r_sole",  "l_ankle",   "r_ankle",
                                        "l_wrist",   "r_wrist", "l_gripper", "r_gripper"};
 
-const char* const kLegJointSuffixes[6] = {"hip_yaw_joint",  "hip_roll_joint",
-                                          "hip_pitch_joint", "knee_joint",
-                                          "ankle_pitch_joint", "ankle_roll_joint"};
+const char* const kLegJointSuffixes[6] = {"hip_yaw_joint", "hip_roll_joint",    "hip_pitch_joint",
+                                          "knee_joint",    "ankle_pitch_joint", "ankle_roll_joint"};
 
 Eigen::Isometry3d toEigen(const KDL::Frame& f) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -78,21 +79,21 @@ RobotModel::~RobotModel() = default;
 
 const std::array<const char*, 30>& RobotModel::requiredJoints() {
   static const std::array<const char*, 30> names = {
-      "r_hip_yaw_joint",        "r_hip_roll_joint",       "r_hip_pitch_joint",
-      "r_knee_joint",           "r_ankle_pitch_joint",    "r_ankle_roll_joint",
-      "l_hip_yaw_joint",        "l_hip_roll_joint",       "l_hip_pitch_joint",
-      "l_knee_joint",           "l_ankle_pitch_joint",    "l_ankle_roll_joint",
-      "chest_yaw_joint",        "chest_pitch_joint",      "head_yaw_joint",
-      "head_pitch_joint",       "r_shoulder_pitch_joint", "r_shoulder_roll_joint",
-      "r_shoulder_yaw_joint",   "r_elbow_joint",          "r_wrist_yaw_joint",
-      "r_wrist_pitch_joint",    "r_gripper_joint",        "l_shoulder_pitch_joint",
-      "l_shoulder_roll_joint",  "l_shoulder_yaw_joint",   "l_elbow_joint",
-      "l_wrist_yaw_joint",      "l_wrist_pitch_joint",    "l_gripper_joint"};
+      "r_hip_yaw_joint",       "r_hip_roll_joint",       "r_hip_pitch_joint",
+      "r_knee_joint",          "r_ankle_pitch_joint",    "r_ankle_roll_joint",
+      "l_hip_yaw_joint",       "l_hip_roll_joint",       "l_hip_pitch_joint",
+      "l_knee_joint",          "l_ankle_pitch_joint",    "l_ankle_roll_joint",
+      "chest_yaw_joint",       "chest_pitch_joint",      "head_yaw_joint",
+      "head_pitch_joint",      "r_shoulder_pitch_joint", "r_shoulder_roll_joint",
+      "r_shoulder_yaw_joint",  "r_elbow_joint",          "r_wrist_yaw_joint",
+      "r_wrist_pitch_joint",   "r_gripper_joint",        "l_shoulder_pitch_joint",
+      "l_shoulder_roll_joint", "l_shoulder_yaw_joint",   "l_elbow_joint",
+      "l_wrist_yaw_joint",     "l_wrist_pitch_joint",    "l_gripper_joint"};
   return names;
 }
 
 std::string RobotModel::defaultUrdfPath() {
-  return std::string(HUMANOID_MLDOF_SHARE_DIR) + "/urdf/hrp2_class.urdf";
+  return common::shareDirectory() + "/urdf/hrp2_class.urdf";
 }
 
 std::shared_ptr<const RobotModel> RobotModel::loadDefault() { return loadFile(defaultUrdfPath()); }
@@ -108,11 +109,11 @@ std::shared_ptr<const RobotModel> RobotModel::loadString(const std::string& urdf
   return m;
 }
 
+void RobotModel::fail(const std::string& what) const { throw ModelError(source_ + ": " + what); }
+
 void RobotModel::build(const std::string& urdf_xml, const std::string& source) {
   source_ = source;
   urdf_xml_ = urdf_xml;
-  auto fail = [&](const std::string& what) { throw ModelError(source + ": " + what); };
-
   // urdfdom and kdl_parser report through console_bridge; we report through exceptions.
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
   urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(urdf_xml);
@@ -123,10 +124,16 @@ void RobotModel::build(const std::string& urdf_xml, const std::string& source) {
          (urdf->getRoot() ? urdf->getRoot()->name : std::string()) + "'");
   for (const char* frame : kRequiredFrames)
     if (!urdf->getLink(frame)) fail(std::string("missing link '") + frame + "'");
+  readJoints(*urdf);
+  readLinks(*urdf);
+  buildKinematics(*urdf);
+  measureLegs();
+}
 
-  // Joints: exactly the 30 actuated ones, in HRP-2 order.
+// Joints: exactly the 30 actuated ones, in HRP-2 order.
+void RobotModel::readJoints(const urdf::ModelInterface& urdf) {
   for (const char* name : requiredJoints()) {
-    auto j = urdf->getJoint(name);
+    auto j = urdf.getJoint(name);
     if (!j) fail(std::string("missing joint '") + name + "'");
     if (j->type != urdf::Joint::REVOLUTE)
       fail(std::string("joint '") + name + "' must be revolute (with limits)");
@@ -136,20 +143,22 @@ void RobotModel::build(const std::string& urdf_xml, const std::string& source) {
     joints_.push_back({name, j->child_link_name, j->limits->lower, j->limits->upper,
                        j->limits->velocity, j->limits->effort});
   }
-  for (const auto& [name, j] : urdf->joints_)
+  for (const auto& [name, j] : urdf.joints_)
     if (j->type != urdf::Joint::FIXED && !joint_index_.count(name))
       fail("unexpected actuated joint '" + name + "' (the model has exactly 30)");
+}
 
-  // Links breadth-first from base_link, so parents precede children.
-  std::vector<urdf::LinkConstSharedPtr> queue{urdf->getRoot()};
+// Links breadth-first from base_link, so parents precede children.
+void RobotModel::readLinks(const urdf::ModelInterface& urdf) {
+  std::vector<urdf::LinkConstSharedPtr> queue{urdf.getRoot()};
   for (std::size_t i = 0; i < queue.size(); ++i) {
-    const auto& link = queue[i];
+    const urdf::Link& link = *queue[i];
     LinkInfo info;
-    info.name = link->name;
-    if (auto p = link->getParent()) info.parent = link_index_.at(p->name);
-    if (link->inertial) {
-      const auto& in = *link->inertial;
-      if (!(in.mass >= 0)) fail("link '" + link->name + "' has a negative mass");
+    info.name = link.name;
+    if (auto p = link.getParent()) info.parent = link_index_.at(p->name);
+    if (link.inertial) {
+      const auto& in = *link.inertial;
+      if (!(in.mass >= 0)) fail("link '" + link.name + "' has a negative mass");
       const Eigen::Isometry3d o = toEigen(in.origin);
       info.mass = in.mass;
       info.com = o.translation();
@@ -158,48 +167,53 @@ void RobotModel::build(const std::string& urdf_xml, const std::string& source) {
       info.inertia = o.linear() * I * o.linear().transpose();
     }
     const int index = static_cast<int>(links_.size());
-    link_index_[link->name] = index;
-    for (const auto& c : link->collision_array) {
-      if (!c || !c->geometry) continue;
-      CollisionShape s;
-      s.link = index;
-      s.origin = toEigen(c->origin);
-      switch (c->geometry->type) {
-        case urdf::Geometry::BOX: {
-          const auto& d = static_cast<const urdf::Box&>(*c->geometry).dim;
-          s.type = CollisionShape::Type::Box;
-          s.size = Eigen::Vector3d(d.x, d.y, d.z);
-          break;
-        }
-        case urdf::Geometry::CYLINDER: {
-          const auto& g = static_cast<const urdf::Cylinder&>(*c->geometry);
-          s.type = CollisionShape::Type::Cylinder;
-          s.size = Eigen::Vector3d(g.radius, g.radius, g.length);
-          break;
-        }
-        case urdf::Geometry::SPHERE: {
-          const double r = static_cast<const urdf::Sphere&>(*c->geometry).radius;
-          s.type = CollisionShape::Type::Sphere;
-          s.size = Eigen::Vector3d(r, r, r);
-          break;
-        }
-        default:
-          fail("link '" + link->name + "': only box, cylinder and sphere collision shapes");
-      }
-      if ((s.size.array() <= 0).any())
-        fail("link '" + link->name + "': collision shape with a non-positive size");
-      shapes_.push_back(s);
-    }
+    link_index_[link.name] = index;
+    for (const auto& c : link.collision_array)
+      if (c && c->geometry) shapes_.push_back(collisionShape(*c, index, link.name));
     total_mass_ += info.mass;
     links_.push_back(info);
-    for (const auto& child : link->child_links) queue.push_back(child);
+    for (const auto& child : link.child_links) queue.push_back(child);
   }
+}
 
+CollisionShape RobotModel::collisionShape(const urdf::Collision& c, int link,
+                                          const std::string& link_name) const {
+  CollisionShape s;
+  s.link = link;
+  s.origin = toEigen(c.origin);
+  switch (c.geometry->type) {
+    case urdf::Geometry::BOX: {
+      const auto& d = static_cast<const urdf::Box&>(*c.geometry).dim;
+      s.type = CollisionShape::Type::Box;
+      s.size = Eigen::Vector3d(d.x, d.y, d.z);
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& g = static_cast<const urdf::Cylinder&>(*c.geometry);
+      s.type = CollisionShape::Type::Cylinder;
+      s.size = Eigen::Vector3d(g.radius, g.radius, g.length);
+      break;
+    }
+    case urdf::Geometry::SPHERE: {
+      const double r = static_cast<const urdf::Sphere&>(*c.geometry).radius;
+      s.type = CollisionShape::Type::Sphere;
+      s.size = Eigen::Vector3d(r, r, r);
+      break;
+    }
+    default:
+      fail("link '" + link_name + "': only box, cylinder and sphere collision shapes");
+  }
+  if ((s.size.array() <= 0).any())
+    fail("link '" + link_name + "': collision shape with a non-positive size");
+  return s;
+}
+
+// The KDL tree and, per link, the segment (and joint) that connects it to its parent.
+void RobotModel::buildKinematics(urdf::ModelInterface& urdf) {
   // KDL cannot hold a root inertia and warns about it; the masses are already read above.
-  urdf->root_link_->inertial.reset();
+  urdf.root_link_->inertial.reset();
   tree_ = std::make_unique<KDL::Tree>();
-  if (!kdl_parser::treeFromUrdfModel(*urdf, *tree_)) fail("kdl_parser could not build a tree");
-
+  if (!kdl_parser::treeFromUrdfModel(urdf, *tree_)) fail("kdl_parser could not build a tree");
   segments_.resize(links_.size());
   for (std::size_t i = 1; i < links_.size(); ++i) {
     auto seg = std::make_unique<Segment>();
@@ -211,8 +225,10 @@ void RobotModel::build(const std::string& urdf_xml, const std::string& source) {
     seg->joint = ji == joint_index_.end() ? -1 : ji->second;
     segments_[i] = std::move(seg);
   }
+}
 
-  // Leg geometry at the zero posture; closed-form IK needs the three hip axes to intersect.
+// Leg geometry at the zero posture; closed-form IK needs the three hip axes to intersect.
+void RobotModel::measureLegs() {
   const LinkPoses zero = forwardKinematics(JointVector::Zero(numJoints()));
   for (Side side : {Side::Right, Side::Left}) {
     const std::string s = side == Side::Left ? "l_" : "r_";
@@ -282,7 +298,8 @@ LinkPoses RobotModel::forwardKinematics(const JointVector& q) const {
 
 Eigen::Vector3d RobotModel::centerOfMass(const LinkPoses& poses) const {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < links_.size(); ++i) sum += links_[i].mass * (poses[i] * links_[i].com);
+  for (std::size_t i = 0; i < links_.size(); ++i)
+    sum += links_[i].mass * (poses[i] * links_[i].com);
   return sum / total_mass_;
 }
 
@@ -292,8 +309,8 @@ Eigen::Vector3d RobotModel::centerOfMass(const JointVector& q) const {
 
 JointVector RobotModel::halfSitting() const {
   // HRP-2 half-sitting (deg), reference facts; order as requiredJoints().
-  static const double deg[30] = {0,  0,   -26, 50, -24, 0,  0,  0, -26, 50, -24, 0, 0, 0, 0,
-                                 0,  15,  -10, 0,  -30, 0,  0,  10, 15,  10, 0,   -30, 0, 0, 10};
+  static const double deg[30] = {0, 0,  -26, 50, -24, 0, 0, 0,  -26, 50, -24, 0,   0, 0, 0,
+                                 0, 15, -10, 0,  -30, 0, 0, 10, 15,  10, 0,   -30, 0, 0, 10};
   JointVector q(30);
   for (int i = 0; i < 30; ++i) q[i] = deg[i] * kDeg;
   return q;

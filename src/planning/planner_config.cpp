@@ -7,6 +7,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "humanoid_mldof/common/share_directory.h"
+
 namespace humanoid_mldof {
 namespace planning {
 namespace {
@@ -277,9 +279,7 @@ PlannerConfig loadPlannerConfig(const std::string& yaml_path) {
   return parsePlannerConfig(ss.str(), yaml_path);
 }
 
-std::string defaultPlannerConfigPath() {
-  return std::string(HUMANOID_MLDOF_SHARE_DIR) + "/config/planner.yaml";
-}
+std::string defaultPlannerConfigPath() { return common::shareDirectory() + "/config/planner.yaml"; }
 
 int numGlobalDofs(const PlannerConfig& config) {
   int n = kNumBaseDofs;

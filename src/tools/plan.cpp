@@ -5,55 +5,28 @@
 // Exit code 0 when solved, 1 otherwise (bad input included: the error is printed).
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
+#include "cli_args.h"
 #include "humanoid_mldof/collision/map_snapshot.h"
+#include "humanoid_mldof/common/statistics.h"
 #include "humanoid_mldof/planning/multilevel_rrt.h"
 #include "humanoid_mldof/planning/plan.h"
+#include "humanoid_mldof/planning/plan_json.h"
 #include "humanoid_mldof/viz/canvas.h"
 #include "humanoid_mldof/world/scenario.h"
 
 using namespace humanoid_mldof;
-using nlohmann::json;
 
 namespace {
 
-void usage(std::ostream& os) {
-  os << "usage: plan --scenario FILE [--planner "
-        "multilevel-connect|multilevel-rrt|full-connect|full-rrt]\n"
-        "            [--seed N] [--time-limit S] [--config PLANNER.yaml] [--json] [--png FILE]\n"
-        "            [--runs N]   (N seeds from --seed on, one process, summary line)\n";
-}
-
-json toJson(const planning::PlanResult& r) {
-  json j;
-  j["solved"] = r.solved;
-  j["planner"] = r.planner;
-  j["seed"] = r.seed;
-  j["time_s"] = r.time_s;
-  j["nodes"] = r.nodes;
-  j["collision_checks"] = r.collision_checks;
-  j["preview_checks"] = r.preview_checks;
-  j["level_switches"] = r.level_switches;
-  j["path_length_m"] = r.path_length_m;
-  j["path"] = json::array();
-  for (const auto& s : r.path)
-    j["path"].push_back(
-        {{"x", s.x}, {"y", s.y}, {"theta", s.theta}, {"z", s.z}, {"level", s.level}});
-  j["commands"] = json::array();
-  for (const auto& c : r.commands) {
-    if (c.type == walking::WalkCommand::Type::Move)
-      j["commands"].push_back({{"type", "move"}, {"dx", c.dx}, {"dy", c.dy}, {"dtheta", c.dtheta}});
-    else
-      j["commands"].push_back({{"type", "waist"}, {"dz", c.dz}});
-  }
-  j["error"] = r.error.empty() ? json(nullptr) : json(r.error);
-  return j;
-}
+const char* kUsage =
+    "usage: plan --scenario FILE [--planner "
+    "multilevel-connect|multilevel-rrt|full-connect|full-rrt]\n"
+    "            [--seed N] [--time-limit S] [--config PLANNER.yaml] [--json] [--png FILE]\n"
+    "            [--runs N]   (N seeds from --seed on, one process, summary line)\n";
 
 viz::Color levelColor(int level) {
   static const viz::Color colors[] = {viz::Color::blue(), viz::Color::red(), viz::Color::green(),
@@ -132,11 +105,6 @@ void drawPng(const world::Scenario& sc, const planning::PlanResult& r, const std
   canvas.save(path);
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
 // --runs N: seeds seed .. seed+N-1 on one map in one process (the map is built once, outside the
 // timing); prints each run's JSON line with --json, then a summary line.
 int summarize(planning::PlanRequest req, int runs, bool as_json) {
@@ -149,7 +117,7 @@ int summarize(planning::PlanRequest req, int runs, bool as_json) {
   for (int i = 0; i < runs; ++i) {
     req.seed = first + static_cast<std::uint32_t>(i);
     const planning::PlanResult r = planning::plan(req);
-    if (as_json) std::cout << toJson(r).dump() << "\n";
+    if (as_json) std::cout << planning::writePlanJson(r) << "\n";
     solved += r.solved ? 1 : 0;
     times.push_back(r.time_s);
     checks.push_back(static_cast<double>(r.collision_checks));
@@ -158,118 +126,93 @@ int summarize(planning::PlanRequest req, int runs, bool as_json) {
   const double tmax = *std::max_element(times.begin(), times.end());
   std::cout << req.scenario.name << " " << req.planner << " seeds " << first << ".."
             << first + runs - 1 << ": solved " << solved << "/" << runs << ", time median "
-            << median(times) * 1e3 << " ms (max " << tmax * 1e3 << " ms), collision checks median "
-            << median(checks) << ", nodes median " << median(nodes) << std::endl;
+            << common::median(times) * 1e3 << " ms (max " << tmax * 1e3
+            << " ms), collision checks median " << common::median(checks) << ", nodes median "
+            << common::median(nodes) << std::endl;
   return solved == runs ? 0 : 1;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   std::string scenario_path, png, config_path = planning::defaultPlannerConfigPath();
   planning::PlanRequest req;
   bool as_json = false;
   int runs = 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* what) -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "plan: " << a << ": missing " << what << "\n";
-        usage(std::cerr);
-        std::exit(1);
-      }
-      return argv[++i];
-    };
-    auto number = [&](const std::string& v, const std::string& opt) {
-      char* end = nullptr;
-      const double d = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0') {
-        std::cerr << "plan: " << opt << ": not a number: '" << v << "'\n";
-        std::exit(1);
-      }
-      return d;
-    };
-    if (a == "--scenario")
-      scenario_path = value("FILE");
-    else if (a == "--planner")
-      req.planner = value("NAME");
-    else if (a == "--seed") {
-      const std::string v = value("N");
-      const double d = number(v, a);
-      if (d < 0 || d > 4294967295.0 || d != std::floor(d)) {
-        std::cerr << "plan: --seed: expected a non-negative integer, got '" << v << "'\n";
-        return 1;
-      }
-      req.seed = static_cast<std::uint32_t>(d);
-    } else if (a == "--time-limit")
-      req.time_limit_s = number(value("S"), a);
-    else if (a == "--config")
-      config_path = value("FILE");
-    else if (a == "--json")
-      as_json = true;
-    else if (a == "--png")
-      png = value("FILE");
-    else if (a == "--runs") {
-      const std::string v = value("N");
-      const double d = number(v, a);
-      if (d < 1 || d > 1e6 || d != std::floor(d)) {
-        std::cerr << "plan: --runs: expected a positive integer, got '" << v << "'\n";
-        return 1;
-      }
-      runs = static_cast<int>(d);
-    } else if (a == "-h" || a == "--help") {
-      usage(std::cout);
-      return 0;
-    } else {
-      std::cerr << "plan: unknown option '" << a << "'\n";
-      usage(std::cerr);
-      return 1;
-    }
+};
+
+Options parseArgs(tools::Args& args) {
+  Options o;
+  while (args.next()) {
+    if (args.is("--scenario"))
+      o.scenario_path = args.value("FILE");
+    else if (args.is("--planner"))
+      o.req.planner = args.value("NAME");
+    else if (args.is("--seed"))
+      o.req.seed = static_cast<std::uint32_t>(args.integer(0, 4294967295LL));
+    else if (args.is("--time-limit"))
+      o.req.time_limit_s = args.number("S");
+    else if (args.is("--config"))
+      o.config_path = args.value("FILE");
+    else if (args.is("--json"))
+      o.as_json = true;
+    else if (args.is("--png"))
+      o.png = args.value("FILE");
+    else if (args.is("--runs"))
+      o.runs = static_cast<int>(args.integer(1, 1000000));
+    else
+      args.unknown();
   }
-  if (scenario_path.empty()) {
-    std::cerr << "plan: --scenario FILE is required\n";
-    usage(std::cerr);
-    return 1;
+  if (o.scenario_path.empty()) throw tools::UsageError("--scenario FILE is required");
+  return o;
+}
+
+void printResult(const planning::PlanResult& r) {
+  std::cout << (r.solved ? "solved" : "NOT solved") << "  planner " << r.planner << "  seed "
+            << r.seed << "  time " << r.time_s * 1e3 << " ms  nodes " << r.nodes
+            << "  collision checks " << r.collision_checks << "  preview checks "
+            << r.preview_checks << "  level switches " << r.level_switches << "\n";
+  if (!r.solved) {
+    std::cout << "error: " << r.error << "\n";
+    return;
   }
+  std::cout << "path: " << r.path.size() << " states, " << r.path_length_m << " m\n";
+  for (const auto& c : r.commands) {
+    if (c.type == walking::WalkCommand::Type::Move)
+      std::cout << "  move dx " << c.dx << " dy " << c.dy << " dtheta " << c.dtheta * 180.0 / M_PI
+                << " deg\n";
+    else
+      std::cout << "  waist dz " << c.dz << "\n";
+  }
+}
+
+int run(tools::Args& args) {
+  Options o = parseArgs(args);
+  planning::PlanRequest& req = o.req;
   planning::PlanResult r;
   r.planner = req.planner;
   r.seed = req.seed;
   try {
-    req.scenario = world::loadScenario(scenario_path);
-    req.config = planning::loadPlannerConfig(config_path);
-    req.keep_trees = !png.empty();
-    if (runs > 1) return summarize(req, runs, as_json);
+    req.scenario = world::loadScenario(o.scenario_path);
+    req.config = planning::loadPlannerConfig(o.config_path);
+    req.keep_trees = !o.png.empty();
+    if (o.runs > 1) return summarize(req, o.runs, o.as_json);
     r = planning::plan(req);
   } catch (const std::exception& e) {  // scenario / config files
     r.error = e.what();
   }
-  if (as_json) {
-    std::cout << toJson(r).dump() << std::endl;
-  } else {
-    std::cout << (r.solved ? "solved" : "NOT solved") << "  planner " << r.planner << "  seed "
-              << r.seed << "  time " << r.time_s * 1e3 << " ms  nodes " << r.nodes
-              << "  collision checks " << r.collision_checks << "  preview checks "
-              << r.preview_checks << "  level switches " << r.level_switches << "\n";
-    if (!r.solved)
-      std::cout << "error: " << r.error << "\n";
-    else {
-      std::cout << "path: " << r.path.size() << " states, " << r.path_length_m << " m\n";
-      for (const auto& c : r.commands) {
-        if (c.type == walking::WalkCommand::Type::Move)
-          std::cout << "  move dx " << c.dx << " dy " << c.dy << " dtheta "
-                    << c.dtheta * 180.0 / M_PI << " deg\n";
-        else
-          std::cout << "  waist dz " << c.dz << "\n";
-      }
-    }
-  }
-  if (!png.empty() && !req.scenario.name.empty()) {
+  if (o.as_json)
+    std::cout << planning::writePlanJson(r) << std::endl;
+  else
+    printResult(r);
+  if (!o.png.empty() && !req.scenario.name.empty()) {
     try {
-      drawPng(req.scenario, r, png);
+      drawPng(req.scenario, r, o.png);
     } catch (const std::exception& e) {
-      std::cerr << "plan: --png " << png << ": " << e.what() << "\n";
-      return 1;
+      throw std::runtime_error("--png " + o.png + ": " + e.what());
     }
   }
   return r.solved ? 0 : 1;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return tools::runTool("plan", kUsage, argc, argv, run); }

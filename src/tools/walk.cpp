@@ -29,9 +29,12 @@
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_args.h"
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/common/statistics.h"
 #include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/planning/plan_json.h"
 #include "humanoid_mldof/viz/canvas.h"
 #include "humanoid_mldof/walking/motion_check.h"
 #include "humanoid_mldof/walking/multibody_zmp.h"
@@ -48,10 +51,6 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 const char* kUsage =
     "usage: walk (--plan-json FILE | --commands FILE) [--scenario FILE] [--config FILE]\n"
     "            [--json] [--csv OUT.csv] [--png OUT.png] [--repeat N]\n";
@@ -62,48 +61,30 @@ struct Options {
   int repeat = 1;
 };
 
-Options parseArgs(int argc, char** argv) {
+Options parseArgs(hm::tools::Args& args) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](std::string* dst) {
-      if (i + 1 >= argc) throw UsageError(a + " needs a value");
-      *dst = argv[++i];
-    };
-    if (a == "--plan-json") {
-      value(&o.plan_json);
-    } else if (a == "--commands") {
-      value(&o.commands);
-    } else if (a == "--scenario") {
-      value(&o.scenario);
-    } else if (a == "--config") {
-      value(&o.config);
-    } else if (a == "--csv") {
-      value(&o.csv);
-    } else if (a == "--png") {
-      value(&o.png);
-    } else if (a == "--repeat") {
-      std::string v;
-      value(&v);
-      try {
-        std::size_t used = 0;
-        o.repeat = std::stoi(v, &used);
-        if (used != v.size()) throw std::invalid_argument(v);
-      } catch (const std::exception&) {
-        throw UsageError("--repeat: expected a whole number, got '" + v + "'");
-      }
-      if (o.repeat < 1 || o.repeat > 1000) throw UsageError("--repeat: must be in [1, 1000]");
-    } else if (a == "--json") {
+  while (args.next()) {
+    if (args.is("--plan-json"))
+      o.plan_json = args.value("FILE");
+    else if (args.is("--commands"))
+      o.commands = args.value("FILE");
+    else if (args.is("--scenario"))
+      o.scenario = args.value("FILE");
+    else if (args.is("--config"))
+      o.config = args.value("FILE");
+    else if (args.is("--csv"))
+      o.csv = args.value("FILE");
+    else if (args.is("--png"))
+      o.png = args.value("FILE");
+    else if (args.is("--repeat"))
+      o.repeat = static_cast<int>(args.integer(1, 1000));
+    else if (args.is("--json"))
       o.json = true;
-    } else if (a == "-h" || a == "--help") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else {
-      throw UsageError("unknown argument '" + a + "'");
-    }
+    else
+      args.unknown();
   }
   if (o.plan_json.empty() == o.commands.empty())
-    throw UsageError("give exactly one of --plan-json FILE and --commands FILE");
+    throw hm::tools::UsageError("give exactly one of --plan-json FILE and --commands FILE");
   return o;
 }
 
@@ -122,55 +103,19 @@ std::string readFile(const std::string& path) {
   return ss.str();
 }
 
-double jsonNumber(const json& j, const std::string& key, const std::string& where) {
-  if (!j.contains(key)) throw std::runtime_error(where + ": missing key '" + key + "'");
-  const json& v = j.at(key);
-  if (v.is_null()) return std::nan("");  // NaN is written as null; the generator rejects it
-  if (!v.is_number()) throw std::runtime_error(where + "." + key + ": expected a number");
-  return v.get<double>();
-}
-
 Input readPlanJson(const std::string& path) {
-  json j;
-  try {
-    j = json::parse(readFile(path));
-  } catch (const json::parse_error& e) {
-    throw std::runtime_error(path + ": not valid JSON: " + e.what());
-  }
-  if (!j.is_object())
-    throw std::runtime_error(path + ": expected the JSON object `plan --json` prints");
-  if (j.contains("solved") && j["solved"].is_boolean() && !j["solved"].get<bool>()) {
-    std::string why = j.contains("error") && j["error"].is_string() ? j["error"].get<std::string>()
-                                                                    : "no reason given";
-    throw std::runtime_error(path + ": the plan was not solved (" + why + ")");
-  }
-  Input in;
-  if (!j.contains("commands") || !j["commands"].is_array())
-    throw std::runtime_error(path + ": missing array 'commands'");
-  if (!j.contains("path") || !j["path"].is_array() || j["path"].empty())
+  const hm::planning::PlanResult plan = hm::planning::readPlanJson(readFile(path), path);
+  if (!plan.solved)
+    throw std::runtime_error(path + ": the plan was not solved (" +
+                             (plan.error.empty() ? "no reason given" : plan.error) + ")");
+  if (plan.path.empty())
     throw std::runtime_error(path + ": missing non-empty array 'path' (path[0] is the start)");
-  const json& p0 = j["path"][0];
-  const std::string w0 = path + ": path[0]";
-  in.start = {jsonNumber(p0, "x", w0), jsonNumber(p0, "y", w0), jsonNumber(p0, "theta", w0)};
-  in.start_waist = jsonNumber(p0, "z", w0);
+  Input in;
+  const hm::planning::PathState& p0 = plan.path.front();
+  in.start = {p0.x, p0.y, p0.theta};
+  in.start_waist = p0.z;
   in.has_start = true;
-  for (std::size_t i = 0; i < j["commands"].size(); ++i) {
-    const json& c = j["commands"][i];
-    const std::string where = path + ": commands[" + std::to_string(i) + "]";
-    if (!c.is_object() || !c.contains("type") || !c["type"].is_string())
-      throw std::runtime_error(where + ": expected an object with a string 'type'");
-    const std::string type = c["type"];
-    if (type == "move") {
-      const double dx = jsonNumber(c, "dx", where);  // in order: errors name the first bad key
-      const double dy = jsonNumber(c, "dy", where);
-      const double dtheta = jsonNumber(c, "dtheta", where);
-      in.commands.push_back(hw::WalkCommand::move(dx, dy, dtheta));
-    } else if (type == "waist") {
-      in.commands.push_back(hw::WalkCommand::waist(jsonNumber(c, "dz", where)));
-    } else {
-      throw std::runtime_error(where + ": unknown type '" + type + "' (move or waist)");
-    }
-  }
+  in.commands = plan.commands;
   return in;
 }
 
@@ -370,42 +315,35 @@ void writePng(const std::string& path, const hw::WalkResult& r,
   canvas.save(path);
 }
 
-int run(int argc, char** argv) {
-  const Options opt = parseArgs(argc, argv);
-  const auto robot = hm::model::RobotModel::loadDefault();
-  const hw::WalkingConfig config = opt.config.empty()
-                                       ? hw::WalkingConfig::load(hw::WalkingConfig::defaultPath())
-                                       : hw::WalkingConfig::load(opt.config);
-  Input in = opt.plan_json.empty() ? readCommandsFile(opt.commands) : readPlanJson(opt.plan_json);
+// --repeat N: the same generation N times in this process (a node that generates walk after
+// walk reuses its memory and gain cache); the reported generation time is then the median. The
+// first run pays for fresh memory pages and the Riccati solutions.
+struct Generation {
+  hw::WalkResult result;
+  double time_s = 0;  // median over the repeats
+  double first_s = 0, first_plan_s = 0, first_com_s = 0, first_joints_s = 0;
+  std::size_t gain_sets = 0;
+};
 
-  std::optional<hm::world::Scenario> scenario;
-  if (!opt.scenario.empty()) scenario = hm::world::loadScenario(opt.scenario);
-  if (!in.has_start && scenario) {
-    in.start = {scenario->start.x, scenario->start.y, scenario->start.theta};
-  }
-  const double waist = in.start_waist ? *in.start_waist : robot->halfSittingWaistHeight();
-
+// Generation = footsteps + preview-control CoM (incl. the Riccati solutions) + whole-body motion.
+Generation generate(const Input& in, double waist, const hm::model::RobotModelConstPtr& robot,
+                    const hw::WalkingConfig& config, int repeat, const std::string& source) {
   const hw::PatternGenerator generator(robot, config);
   hw::PreviewGainCache gains(config);
-  // Generation = footsteps + preview-control CoM (incl. the Riccati solutions) + whole-body motion.
   using Clock = std::chrono::steady_clock;
   auto seconds = [](Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double>(b - a).count();
   };
-  // --repeat N: the same generation N times in this process (a node that generates walk after
-  // walk reuses its memory and gain cache); generation_time_s is then the median. The first run
-  // pays for fresh memory pages and the Riccati solutions.
-  hw::WalkResult r;
+  Generation g;
   std::vector<double> times;
-  double t_plan = 0, t_com = 0, t_joints = 0, first_time = 0;
-  for (int rep = 0; rep < opt.repeat; ++rep) {
+  for (int rep = 0; rep < repeat; ++rep) {
+    hw::WalkResult& r = g.result;
     r = hw::WalkResult();
     const auto t0 = Clock::now();
     try {
       r.plan = hw::planFootsteps(in.commands, in.start, waist, *robot, config);
     } catch (const hw::WalkingError& e) {
-      throw std::runtime_error((opt.plan_json.empty() ? opt.commands : opt.plan_json) + ": " +
-                               e.what());
+      throw std::runtime_error(source + ": " + e.what());
     }
     const auto t1 = Clock::now();
     r.com = hw::generateCoM(r.plan, *robot, config, &gains);
@@ -414,98 +352,130 @@ int run(int argc, char** argv) {
     const auto t3 = Clock::now();
     times.push_back(seconds(t0, t3));
     if (rep == 0) {
-      t_plan = seconds(t0, t1);
-      t_com = seconds(t1, t2);
-      t_joints = seconds(t2, t3);
-      first_time = times[0];
+      g.first_plan_s = seconds(t0, t1);
+      g.first_com_s = seconds(t1, t2);
+      g.first_joints_s = seconds(t2, t3);
+      g.first_s = times[0];
     }
   }
-  std::sort(times.begin(), times.end());
-  const double gen_time = times[times.size() / 2];
-  const hw::WalkMotion& mo = r.motion;
+  g.time_s = hm::common::median(times);
+  g.gain_sets = gains.size();
+  return g;
+}
 
-  // Multibody ZMP against the support polygon of each tick.
-  const std::vector<Eigen::Vector2d> mb = hw::multibodyZmp(*robot, mo);
-  double min_margin = std::numeric_limits<double>::infinity();
-  double min_margin_t = 0.0;
+// What the executed motion is checked for: balance, arrival, limits and the map.
+struct Report {
+  std::vector<Eigen::Vector2d> multibody_zmp;
+  double min_margin = std::numeric_limits<double>::infinity(), min_margin_t = 0.0;
+  double pose_err = 0, yaw_err = 0, vel_ratio = 0, zmp_err = 0;
+  std::optional<hw::MotionCollision> hit;
+};
+
+// Multibody ZMP against the support polygon of each tick.
+void supportMargin(const hw::WalkMotion& mo, const hm::model::RobotModel& robot, Report* rep) {
+  rep->multibody_zmp = hw::multibodyZmp(robot, mo);
   for (std::size_t k = 0; k < mo.size(); ++k) {
     const auto& f = mo.frames[k];
-    const double d = hw::supportPolygon(f.support, f.l_sole, f.r_sole, *robot).signedMargin(mb[k]);
-    if (d < min_margin) {
-      min_margin = d;
-      min_margin_t = f.t;
+    const double d = hw::supportPolygon(f.support, f.l_sole, f.r_sole, robot)
+                         .signedMargin(rep->multibody_zmp[k]);
+    if (d < rep->min_margin) {
+      rep->min_margin = d;
+      rep->min_margin_t = f.t;
     }
   }
+}
+
+Report evaluate(const Input& in, const hw::WalkResult& r,
+                const hm::model::RobotModelConstPtr& robot,
+                const std::optional<hm::world::Scenario>& scenario) {
+  const hw::WalkMotion& mo = r.motion;
+  Report rep;
+  supportMargin(mo, *robot, &rep);
   const hw::SolePose goal = composeCommands(in.start, in.commands);
   const hw::SolePose fin = hw::midPose(mo.frames.back().left, mo.frames.back().right);
-  const double pose_err = std::hypot(fin.x - goal.x, fin.y - goal.y);
-  const double yaw_err = std::fabs(hw::wrapAngle(fin.yaw - goal.yaw));
-
-  std::optional<hw::MotionCollision> hit;
+  rep.pose_err = std::hypot(fin.x - goal.x, fin.y - goal.y);
+  rep.yaw_err = std::fabs(hw::wrapAngle(fin.yaw - goal.yaw));
   if (scenario) {
     auto tree = hm::world::buildOctree(*scenario);
     hm::collision::WholeBodyChecker checker(robot, hm::collision::MapSnapshot::create(tree));
-    hit = hw::checkMotion(checker, mo);
+    rep.hit = hw::checkMotion(checker, mo);
   }
+  rep.vel_ratio = mo.maxJointVelocityRatio(*robot);
+  rep.zmp_err = r.com.maxZmpTrackingError();
+  return rep;
+}
 
-  if (!opt.csv.empty()) writeCsv(opt.csv, mo);
-  if (!opt.png.empty()) writePng(opt.png, r, mb, *robot, scenario, hit);
+void printJson(const Generation& g, const Report& rep) {
+  const hw::WalkMotion& mo = g.result.motion;
+  json j;
+  j["frames"] = mo.size();
+  j["duration_s"] = mo.duration();
+  j["generation_time_s"] = g.time_s;
+  j["steps"] = g.result.plan.footsteps.size();
+  j["max_zmp_tracking_error_m"] = rep.zmp_err;
+  j["min_zmp_support_margin_m"] = rep.min_margin;
+  j["joint_limit_violations"] = mo.joint_limit_violations;
+  j["max_joint_velocity_ratio"] = rep.vel_ratio;
+  j["final_pose_error_m"] = rep.pose_err;
+  j["final_yaw_error_rad"] = rep.yaw_err;
+  j["collision"] =
+      rep.hit ? json{{"time_s", rep.hit->time_s}, {"link", rep.hit->link}} : json(nullptr);
+  std::cout << j.dump() << std::endl;
+}
 
-  const double vel_ratio = mo.maxJointVelocityRatio(*robot);
-  const double zmp_err = r.com.maxZmpTrackingError();
-  if (opt.json) {
-    json j;
-    j["frames"] = mo.size();
-    j["duration_s"] = mo.duration();
-    j["generation_time_s"] = gen_time;
-    j["steps"] = r.plan.footsteps.size();
-    j["max_zmp_tracking_error_m"] = zmp_err;
-    j["min_zmp_support_margin_m"] = min_margin;
-    j["joint_limit_violations"] = mo.joint_limit_violations;
-    j["max_joint_velocity_ratio"] = vel_ratio;
-    j["final_pose_error_m"] = pose_err;
-    j["final_yaw_error_rad"] = yaw_err;
-    j["collision"] = hit ? json{{"time_s", hit->time_s}, {"link", hit->link}} : json(nullptr);
-    std::cout << j.dump() << std::endl;
-  } else {
-    std::printf("frames                    %zu (dt %.3f s)\n", mo.size(), mo.dt);
-    std::printf("duration                  %.3f s\n", mo.duration());
-    std::printf("generation time           %.2f ms (%.0fx real time)%s\n", gen_time * 1e3,
-                gen_time > 0 ? mo.duration() / gen_time : 0.0,
-                opt.repeat > 1 ? ", median of --repeat runs" : "");
-    std::printf(
-        "  first run                 %.2f ms: footsteps %.2f ms, CoM %.2f ms (%zu gain sets), "
-        "joints %.2f ms\n",
-        first_time * 1e3, t_plan * 1e3, t_com * 1e3, gains.size(), t_joints * 1e3);
-    std::printf("steps                     %zu\n", r.plan.footsteps.size());
-    std::printf("max ZMP tracking error    %.4f m (cart-table vs reference)\n", zmp_err);
-    std::printf("min ZMP support margin    %.4f m (multibody, at t = %.3f s)\n", min_margin,
-                min_margin_t);
-    std::printf("joint limit violations    %d%s%s\n", mo.joint_limit_violations,
-                mo.joint_limit_violations ? ", first: " : "", mo.first_limit_violation.c_str());
-    std::printf("max joint velocity ratio  %.3f (of the URDF limit)\n", vel_ratio);
-    std::printf("final pose error          %.4f m, %.4f rad\n", pose_err, yaw_err);
-    if (!scenario)
-      std::printf("collision                 not checked (no --scenario)\n");
-    else if (hit)
-      std::printf("collision                 at t = %.3f s, link %s\n", hit->time_s,
-                  hit->link.c_str());
-    else
-      std::printf("collision                 none\n");
-  }
+void printText(const Generation& g, const Report& rep, int repeat, bool checked) {
+  const hw::WalkMotion& mo = g.result.motion;
+  std::printf("frames                    %zu (dt %.3f s)\n", mo.size(), mo.dt);
+  std::printf("duration                  %.3f s\n", mo.duration());
+  std::printf("generation time           %.2f ms (%.0fx real time)%s\n", g.time_s * 1e3,
+              g.time_s > 0 ? mo.duration() / g.time_s : 0.0,
+              repeat > 1 ? ", median of --repeat runs" : "");
+  std::printf(
+      "  first run                 %.2f ms: footsteps %.2f ms, CoM %.2f ms (%zu gain sets), "
+      "joints %.2f ms\n",
+      g.first_s * 1e3, g.first_plan_s * 1e3, g.first_com_s * 1e3, g.gain_sets,
+      g.first_joints_s * 1e3);
+  std::printf("steps                     %zu\n", g.result.plan.footsteps.size());
+  std::printf("max ZMP tracking error    %.4f m (cart-table vs reference)\n", rep.zmp_err);
+  std::printf("min ZMP support margin    %.4f m (multibody, at t = %.3f s)\n", rep.min_margin,
+              rep.min_margin_t);
+  std::printf("joint limit violations    %d%s%s\n", mo.joint_limit_violations,
+              mo.joint_limit_violations ? ", first: " : "", mo.first_limit_violation.c_str());
+  std::printf("max joint velocity ratio  %.3f (of the URDF limit)\n", rep.vel_ratio);
+  std::printf("final pose error          %.4f m, %.4f rad\n", rep.pose_err, rep.yaw_err);
+  if (!checked)
+    std::printf("collision                 not checked (no --scenario)\n");
+  else if (rep.hit)
+    std::printf("collision                 at t = %.3f s, link %s\n", rep.hit->time_s,
+                rep.hit->link.c_str());
+  else
+    std::printf("collision                 none\n");
+}
+
+int run(hm::tools::Args& args) {
+  const Options opt = parseArgs(args);
+  const auto robot = hm::model::RobotModel::loadDefault();
+  const hw::WalkingConfig config =
+      hw::WalkingConfig::load(opt.config.empty() ? hw::WalkingConfig::defaultPath() : opt.config);
+  Input in = opt.plan_json.empty() ? readCommandsFile(opt.commands) : readPlanJson(opt.plan_json);
+  std::optional<hm::world::Scenario> scenario;
+  if (!opt.scenario.empty()) scenario = hm::world::loadScenario(opt.scenario);
+  if (!in.has_start && scenario)
+    in.start = {scenario->start.x, scenario->start.y, scenario->start.theta};
+  const double waist = in.start_waist ? *in.start_waist : robot->halfSittingWaistHeight();
+
+  const std::string source = opt.plan_json.empty() ? opt.commands : opt.plan_json;
+  const Generation g = generate(in, waist, robot, config, opt.repeat, source);
+  const Report rep = evaluate(in, g.result, robot, scenario);
+  if (!opt.csv.empty()) writeCsv(opt.csv, g.result.motion);
+  if (!opt.png.empty()) writePng(opt.png, g.result, rep.multibody_zmp, *robot, scenario, rep.hit);
+  if (opt.json)
+    printJson(g, rep);
+  else
+    printText(g, rep, opt.repeat, scenario.has_value());
   return 0;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const UsageError& e) {
-    std::cerr << "walk: " << e.what() << "\n" << kUsage;
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "walk: " << e.what() << "\n";
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return hm::tools::runTool("walk", kUsage, argc, argv, run); }

@@ -6,6 +6,9 @@
 
 #include <cairo.h>
 
+#include "humanoid_mldof/common/format.h"
+#include "humanoid_mldof/common/statistics.h"
+
 namespace humanoid_mldof {
 namespace viz {
 
@@ -22,11 +25,7 @@ Color palette(int i) {
 
 double quantile(std::vector<double> s, double p) {
   if (s.empty()) throw VizError("viz::quantile: empty sample");
-  std::sort(s.begin(), s.end());
-  const double pos = std::clamp(p, 0.0, 1.0) * static_cast<double>(s.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, s.size() - 1);
-  return s[lo] + (pos - static_cast<double>(lo)) * (s[hi] - s[lo]);
+  return common::quantile(std::move(s), p);
 }
 
 BoxStats boxStats(std::vector<double> s) {
@@ -266,12 +265,6 @@ std::vector<double> niceTicks(double lo, double hi, int target = 6) {
   return ticks;
 }
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%g", v);
-  return buf;
-}
-
 void showText(cairo_t* cr, double x, double y, const std::string& s, double size, double align,
               double rotate = 0.0) {
   cairo_save(cr);
@@ -304,15 +297,24 @@ void strokeFill(cairo_t* cr, const Color& fill, const Color& stroke, double widt
 
 }  // namespace
 
-void Panel::render(void* context, int canvas_w, int canvas_h) {
+// One render's geometry: the panel and data rectangles in pixels, and the ticks (pixel, label).
+struct Panel::Layout {
+  double px0 = 0, py0 = 0, pw = 0, ph = 0;  // the panel
+  double bx = 0, by = 0, bw = 0, bh = 0;    // the drawn data rectangle
+  bool rotate_x = false;                    // slanted category labels
+  std::vector<std::pair<double, std::string>> xt, yt;
+};
+
+Panel::Layout Panel::layout(void* context, int canvas_w, int canvas_h) {
   cairo_t* cr = static_cast<cairo_t*>(context);
-  const double px0 = fx_ * canvas_w, py0 = fy_ * canvas_h;
-  const double pw = fw_ * canvas_w, ph = fh_ * canvas_h;
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  Layout L;
+  L.px0 = fx_ * canvas_w;
+  L.py0 = fy_ * canvas_h;
+  L.pw = fw_ * canvas_w;
+  L.ph = fh_ * canvas_h;
   const double ml = 62, mr = 14, mt = title_.empty() ? 10 : 26;
   double mb = xlabel_.empty() ? 28 : 44;
   // Long category labels are drawn slanted; make room for them below the axis.
-  bool rotate_x = false;
   if (!categories_.empty()) {
     cairo_set_font_size(cr, 10);
     double total = 0, widest = 0;
@@ -322,13 +324,36 @@ void Panel::render(void* context, int canvas_w, int canvas_h) {
       total += ext.x_advance + 8;
       widest = std::max(widest, ext.x_advance);
     }
-    rotate_x = total > pw - ml - mr;
-    if (rotate_x) mb += 0.5 * widest * 0.9 - 6;
+    L.rotate_x = total > L.pw - ml - mr;
+    if (L.rotate_x) mb += 0.5 * widest * 0.9 - 6;
   }
-  const double ax = px0 + ml, ay = py0 + mt;
-  const double aw = std::max(10.0, pw - ml - mr), ah = std::max(10.0, ph - mt - mb);
+  const double ax = L.px0 + ml, ay = L.py0 + mt;
+  const double aw = std::max(10.0, L.pw - ml - mr), ah = std::max(10.0, L.ph - mt - mb);
+  const std::array<double, 4> lim = axisLimits();
+  const double x0 = lim[0], x1 = lim[1], y0 = lim[2], y1 = lim[3];
+  sx_ = aw / (x1 - x0);
+  sy_ = -ah / (y1 - y0);
+  L.bx = ax;
+  L.by = ay;
+  L.bw = aw;
+  L.bh = ah;
+  if (equal_aspect_) {
+    const double s = std::min(aw / (x1 - x0), ah / (y1 - y0));
+    sx_ = s;
+    sy_ = -s;
+    L.bw = s * (x1 - x0);
+    L.bh = s * (y1 - y0);
+    L.bx = ax + 0.5 * (aw - L.bw);
+    L.by = ay + 0.5 * (ah - L.bh);
+  }
+  ox_ = L.bx - sx_ * x0;
+  oy_ = L.by + L.bh - sy_ * y0;
+  if (axes_visible_) ticks(lim, &L);
+  return L;
+}
 
-  // Limits in (x, transformed y).
+// Limits in (x, transformed y): explicit, else the drawn data with a margin, never empty.
+std::array<double, 4> Panel::axisLimits() const {
   double x0, x1, y0, y1;
   if (has_limits_) {
     x0 = lim_[0];
@@ -363,122 +388,120 @@ void Panel::render(void* context, int canvas_w, int canvas_h) {
     y0 -= d;
     y1 += d;
   }
-  sx_ = aw / (x1 - x0);
-  sy_ = -ah / (y1 - y0);
-  double bx = ax, by = ay, bw = aw, bh = ah;  // the drawn data rectangle
-  if (equal_aspect_) {
-    const double s = std::min(aw / (x1 - x0), ah / (y1 - y0));
-    sx_ = s;
-    sy_ = -s;
-    bw = s * (x1 - x0);
-    bh = s * (y1 - y0);
-    bx = ax + 0.5 * (aw - bw);
-    by = ay + 0.5 * (ah - bh);
-  }
-  ox_ = bx - sx_ * x0;
-  oy_ = by + bh - sy_ * y0;
+  return {x0, x1, y0, y1};
+}
+
+// Tick positions in pixels with their labels: categories or nice numbers on x; nice numbers or
+// decades (with 2x and 5x when fewer than two decades show) on a log y axis.
+void Panel::ticks(const std::array<double, 4>& lim, Layout* L) const {
+  const double x0 = lim[0], x1 = lim[1], y0 = lim[2], y1 = lim[3];
   auto X = [&](double x) { return sx_ * x + ox_; };
-  auto Y = [&](double y) { return sy_ * ty(y) + oy_; };
   auto Yt = [&](double t) { return sy_ * t + oy_; };  // already transformed
-
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-
-  // Ticks and grid.
-  std::vector<std::pair<double, std::string>> xt, yt;  // (pixel, label)
   if (!categories_.empty()) {
     for (std::size_t i = 0; i < categories_.size(); ++i) {
-      xt.push_back({X(static_cast<double>(i)), categories_[i]});
+      L->xt.push_back({X(static_cast<double>(i)), categories_[i]});
     }
   } else {
-    for (double t : niceTicks(x0, x1)) xt.push_back({X(t), fmt(t)});
+    for (double t : niceTicks(x0, x1)) L->xt.push_back({X(t), common::formatNumber(t)});
   }
   if (log_y_) {
     const int k0 = static_cast<int>(std::ceil(y0 - 1e-9)), k1 = static_cast<int>(std::floor(y1));
-    const bool dense = k1 - k0 < 2;  // less than two decades: add 2× and 5× ticks
+    const bool dense = k1 - k0 < 2;
     for (int k = k0 - 1; k <= k1; ++k) {
       for (double m : dense ? std::vector<double>{1, 2, 5} : std::vector<double>{1}) {
         const double t = k + std::log10(m);
-        if (t >= y0 - 1e-9 && t <= y1 + 1e-9) yt.push_back({Yt(t), fmt(m * std::pow(10.0, k))});
+        if (t >= y0 - 1e-9 && t <= y1 + 1e-9)
+          L->yt.push_back({Yt(t), common::formatNumber(m * std::pow(10.0, k))});
       }
     }
   } else {
-    for (double t : niceTicks(y0, y1)) yt.push_back({Yt(t), fmt(t)});
+    for (double t : niceTicks(y0, y1)) L->yt.push_back({Yt(t), common::formatNumber(t)});
   }
-  cairo_set_line_width(cr, 1.0);
-  if (!axes_visible_) {
-    xt.clear();
-    yt.clear();
-  }
-  if (grid_ && axes_visible_) {
-    setColor(cr, Color{0.9, 0.9, 0.9, 1});
-    for (const auto& t : xt) {
-      if (!categories_.empty()) break;
-      cairo_move_to(cr, t.first, by);
-      cairo_line_to(cr, t.first, by + bh);
-    }
-    for (const auto& t : yt) {
-      cairo_move_to(cr, bx, t.first);
-      cairo_line_to(cr, bx + bw, t.first);
-    }
-    cairo_stroke(cr);
-  }
+}
 
-  // Items, clipped to the data rectangle.
-  cairo_save(cr);
-  cairo_rectangle(cr, bx, by, bw, bh);
-  cairo_clip(cr);
-  for (const auto& it : items_) {
-    cairo_new_path(cr);  // no stray segment from the previous item's current point
-    switch (it->kind) {
-      case Item::Kind::Polyline:
-      case Item::Kind::Polygon:
-        for (std::size_t i = 0; i < it->pts.size(); ++i) {
-          const double x = X(it->pts[i].x()), y = Y(it->pts[i].y());
-          if (i == 0) {
-            cairo_move_to(cr, x, y);
-          } else {
-            cairo_line_to(cr, x, y);
-          }
-        }
-        if (it->kind == Item::Kind::Polygon) {
-          cairo_close_path(cr);
-          strokeFill(cr, it->fill, it->stroke, it->width);
+void Panel::drawGrid(void* context, const Layout& L) const {
+  cairo_t* cr = static_cast<cairo_t*>(context);
+  if (!grid_ || !axes_visible_) return;
+  setColor(cr, Color{0.9, 0.9, 0.9, 1});
+  if (categories_.empty()) {
+    for (const auto& t : L.xt) {
+      cairo_move_to(cr, t.first, L.by);
+      cairo_line_to(cr, t.first, L.by + L.bh);
+    }
+  }
+  for (const auto& t : L.yt) {
+    cairo_move_to(cr, L.bx, t.first);
+    cairo_line_to(cr, L.bx + L.bw, t.first);
+  }
+  cairo_stroke(cr);
+}
+
+void Panel::drawItem(void* context, const Item& it) const {
+  cairo_t* cr = static_cast<cairo_t*>(context);
+  auto X = [&](double x) { return sx_ * x + ox_; };
+  auto Y = [&](double y) { return sy_ * ty(y) + oy_; };
+  cairo_new_path(cr);  // no stray segment from the previous item's current point
+  switch (it.kind) {
+    case Item::Kind::Polyline:
+    case Item::Kind::Polygon:
+      for (std::size_t i = 0; i < it.pts.size(); ++i) {
+        const double x = X(it.pts[i].x()), y = Y(it.pts[i].y());
+        if (i == 0) {
+          cairo_move_to(cr, x, y);
         } else {
-          strokeFill(cr, Color::none(), it->stroke, it->width);
+          cairo_line_to(cr, x, y);
         }
-        break;
-      case Item::Kind::Segments:
-        for (const auto& s : it->segs) {
-          cairo_move_to(cr, X(s[0]), Y(s[1]));
-          cairo_line_to(cr, X(s[2]), Y(s[3]));
-        }
-        strokeFill(cr, Color::none(), it->stroke, it->width);
-        break;
-      case Item::Kind::Points:
-        for (const auto& p : it->pts) {
-          cairo_new_sub_path(cr);
-          cairo_arc(cr, X(p.x()), Y(p.y()), it->radius, 0, 2 * M_PI);
-        }
-        strokeFill(cr, it->fill, it->stroke, 1.0);
-        break;
-      case Item::Kind::Circle: {
-        const Point2& c = it->pts[0];
-        const double rx = std::abs(sx_) * it->radius;
-        cairo_arc(cr, X(c.x()), Y(c.y()), rx, 0, 2 * M_PI);
-        strokeFill(cr, it->fill, it->stroke, it->width);
-        break;
       }
-      case Item::Kind::Text:
-        setColor(cr, it->fill);
-        showText(cr, X(it->pts[0].x()), Y(it->pts[0].y()) - (it->align > 0 ? 3 : 0), it->text,
-                 it->size, it->align);
-        break;
+      if (it.kind == Item::Kind::Polygon) {
+        cairo_close_path(cr);
+        strokeFill(cr, it.fill, it.stroke, it.width);
+      } else {
+        strokeFill(cr, Color::none(), it.stroke, it.width);
+      }
+      break;
+    case Item::Kind::Segments:
+      for (const auto& s : it.segs) {
+        cairo_move_to(cr, X(s[0]), Y(s[1]));
+        cairo_line_to(cr, X(s[2]), Y(s[3]));
+      }
+      strokeFill(cr, Color::none(), it.stroke, it.width);
+      break;
+    case Item::Kind::Points:
+      for (const auto& p : it.pts) {
+        cairo_new_sub_path(cr);
+        cairo_arc(cr, X(p.x()), Y(p.y()), it.radius, 0, 2 * M_PI);
+      }
+      strokeFill(cr, it.fill, it.stroke, 1.0);
+      break;
+    case Item::Kind::Circle: {
+      const Point2& c = it.pts[0];
+      const double rx = std::abs(sx_) * it.radius;
+      cairo_arc(cr, X(c.x()), Y(c.y()), rx, 0, 2 * M_PI);
+      strokeFill(cr, it.fill, it.stroke, it.width);
+      break;
     }
+    case Item::Kind::Text:
+      setColor(cr, it.fill);
+      showText(cr, X(it.pts[0].x()), Y(it.pts[0].y()) - (it.align > 0 ? 3 : 0), it.text, it.size,
+               it.align);
+      break;
   }
-  cairo_restore(cr);
+}
 
-  // Frame, tick labels, axis labels, title.
+// Items, clipped to the data rectangle.
+void Panel::drawItems(void* context, const Layout& L) const {
+  cairo_t* cr = static_cast<cairo_t*>(context);
+  cairo_save(cr);
+  cairo_rectangle(cr, L.bx, L.by, L.bw, L.bh);
+  cairo_clip(cr);
+  for (const auto& it : items_) drawItem(cr, *it);
+  cairo_restore(cr);
+}
+
+// Frame, tick marks and labels, axis labels, title.
+void Panel::drawAxes(void* context, const Layout& L) const {
+  cairo_t* cr = static_cast<cairo_t*>(context);
+  const double bx = L.bx, by = L.by, bw = L.bw, bh = L.bh;
   setColor(cr, Color::black());
   cairo_set_line_width(cr, 1.0);
   if (axes_visible_) {
@@ -486,67 +509,83 @@ void Panel::render(void* context, int canvas_w, int canvas_h) {
     cairo_stroke(cr);
   }
   const double tick_size = 10;
-  for (const auto& t : xt) {
+  for (const auto& t : L.xt) {
     if (t.first < bx - 0.5 || t.first > bx + bw + 0.5) continue;
     cairo_move_to(cr, t.first, by + bh);
     cairo_line_to(cr, t.first, by + bh + 4);
     cairo_stroke(cr);
-    if (rotate_x) {
+    if (L.rotate_x) {
       showText(cr, t.first - 4, by + bh + 8, t.second, 9, 1.0, -M_PI / 6);
     } else {
       showText(cr, t.first, by + bh + 15, t.second, tick_size, 0.5);
     }
   }
-  for (const auto& t : yt) {
+  for (const auto& t : L.yt) {
     if (t.first < by - 0.5 || t.first > by + bh + 0.5) continue;
     cairo_move_to(cr, bx - 4, t.first);
     cairo_line_to(cr, bx, t.first);
     cairo_stroke(cr);
     showText(cr, bx - 6, t.first + 3.5, t.second, tick_size, 1.0);
   }
-  if (!xlabel_.empty() && axes_visible_) showText(cr, bx + bw / 2, py0 + ph - 8, xlabel_, 11, 0.5);
+  if (!xlabel_.empty() && axes_visible_)
+    showText(cr, bx + bw / 2, L.py0 + L.ph - 8, xlabel_, 11, 0.5);
   if (!ylabel_.empty() && axes_visible_)
-    showText(cr, px0 + 14, by + bh / 2, ylabel_, 11, 0.5, -M_PI / 2);
+    showText(cr, L.px0 + 14, by + bh / 2, ylabel_, 11, 0.5, -M_PI / 2);
   if (!title_.empty()) {
     cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
-    showText(cr, bx + bw / 2, py0 + 18, title_, 12, 0.5);
+    showText(cr, bx + bw / 2, L.py0 + 18, title_, 12, 0.5);
     cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   }
+}
 
-  // Legend, top-right inside the data rectangle.
-  if (!legend_.empty()) {
-    cairo_set_font_size(cr, 10);
-    double wmax = 0;
-    for (const auto& e : legend_) {
-      cairo_text_extents_t ext;
-      cairo_text_extents(cr, e.first.c_str(), &ext);
-      wmax = std::max(wmax, ext.x_advance);
-    }
-    const double lh = 14, lw = wmax + 30, lx = bx + bw - lw - 6, ly = by + 6;
-    cairo_rectangle(cr, lx, ly, lw, lh * legend_.size() + 6);
-    strokeFill(cr, Color{1, 1, 1, 0.85}, Color::gray(), 0.8);
-    for (std::size_t i = 0; i < legend_.size(); ++i) {
-      const Color& c = legend_[i].second.first;
-      const double cy = ly + 3 + lh * (i + 0.5);
-      switch (legend_[i].second.second) {
-        case Marker::Circle:
-          cairo_arc(cr, lx + 11, cy, 4, 0, 2 * M_PI);
-          strokeFill(cr, c, Color::none(), 1);
-          break;
-        case Marker::Square:
-          cairo_rectangle(cr, lx + 6, cy - 4.5, 10, 9);
-          strokeFill(cr, c, Color::none(), 1);
-          break;
-        case Marker::Line:
-          cairo_move_to(cr, lx + 4, cy);
-          cairo_line_to(cr, lx + 18, cy);
-          strokeFill(cr, Color::none(), c, 2);
-          break;
-      }
-      setColor(cr, Color::black());
-      showText(cr, lx + 22, cy + 3.5, legend_[i].first, 10, 0.0);
-    }
+// Legend, top-right inside the data rectangle.
+void Panel::drawLegend(void* context, const Layout& L) const {
+  cairo_t* cr = static_cast<cairo_t*>(context);
+  if (legend_.empty()) return;
+  cairo_set_font_size(cr, 10);
+  double wmax = 0;
+  for (const auto& e : legend_) {
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr, e.first.c_str(), &ext);
+    wmax = std::max(wmax, ext.x_advance);
   }
+  const double lh = 14, lw = wmax + 30, lx = L.bx + L.bw - lw - 6, ly = L.by + 6;
+  cairo_rectangle(cr, lx, ly, lw, lh * legend_.size() + 6);
+  strokeFill(cr, Color{1, 1, 1, 0.85}, Color::gray(), 0.8);
+  for (std::size_t i = 0; i < legend_.size(); ++i) {
+    const Color& c = legend_[i].second.first;
+    const double cy = ly + 3 + lh * (i + 0.5);
+    switch (legend_[i].second.second) {
+      case Marker::Circle:
+        cairo_arc(cr, lx + 11, cy, 4, 0, 2 * M_PI);
+        strokeFill(cr, c, Color::none(), 1);
+        break;
+      case Marker::Square:
+        cairo_rectangle(cr, lx + 6, cy - 4.5, 10, 9);
+        strokeFill(cr, c, Color::none(), 1);
+        break;
+      case Marker::Line:
+        cairo_move_to(cr, lx + 4, cy);
+        cairo_line_to(cr, lx + 18, cy);
+        strokeFill(cr, Color::none(), c, 2);
+        break;
+    }
+    setColor(cr, Color::black());
+    showText(cr, lx + 22, cy + 3.5, legend_[i].first, 10, 0.0);
+  }
+}
+
+void Panel::render(void* context, int canvas_w, int canvas_h) {
+  cairo_t* cr = static_cast<cairo_t*>(context);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  const Layout L = layout(cr, canvas_w, canvas_h);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_set_line_width(cr, 1.0);
+  drawGrid(cr, L);
+  drawItems(cr, L);
+  drawAxes(cr, L);
+  drawLegend(cr, L);
 }
 
 // ------------------------------------------------------------------------------------------------

@@ -1,5 +1,5 @@
 # Core module 'walking': see include/humanoid_mldof/walking/.
-# One source per line: D1 (footsteps, preview control, CoM) and D2 (IK, swing, generator) add here.
+# One source per line.
 humanoid_mldof_core_library(walking
   SOURCES
     walking_config.cpp

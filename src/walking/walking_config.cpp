@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "humanoid_mldof/common/share_directory.h"
 #include "humanoid_mldof/walking/walking_error.h"
 
 namespace humanoid_mldof {
@@ -163,7 +164,7 @@ WalkingConfig WalkingConfig::loadString(const std::string& yaml_text, const std:
 }
 
 std::string WalkingConfig::defaultPath() {
-  return std::string(HUMANOID_MLDOF_SHARE_DIR) + "/config/walking.yaml";
+  return common::shareDirectory() + "/config/walking.yaml";
 }
 
 }  // namespace walking

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "humanoid_mldof/benchmark/bench.h"
+#include "humanoid_mldof/common/share_directory.h"
 
 namespace fs = std::filesystem;
 using humanoid_mldof::benchmark::allPlannerNames;
@@ -28,7 +29,7 @@ using humanoid_mldof::benchmark::summarize;
 namespace {
 
 const std::string kPaper =
-    std::string(HUMANOID_MLDOF_SHARE_DIR) + "/config/scenarios/paper_table1.yaml";
+    humanoid_mldof::common::shareDirectory() + "/config/scenarios/paper_table1.yaml";
 
 // The log as ompl_benchmark_statistics.py's readBenchmarkLog parses it: header lines, then per
 // planner its name, common properties, run property names, runs ("; "-separated values), '.'.

@@ -19,6 +19,7 @@
 #include "humanoid_mldof/benchmark/bench.h"
 #include "humanoid_mldof/benchmark/ompl_peers.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/common/share_directory.h"
 #include "humanoid_mldof/planning/planner_config.h"
 #include "humanoid_mldof/planning/state_space.h"
 
@@ -34,7 +35,7 @@ using humanoid_mldof::benchmark::Xytz;
 namespace {
 
 const std::string kPaper =
-    std::string(HUMANOID_MLDOF_SHARE_DIR) + "/config/scenarios/paper_table1.yaml";
+    humanoid_mldof::common::shareDirectory() + "/config/scenarios/paper_table1.yaml";
 
 BenchScene& paperScene() {
   static BenchScene scene = loadBenchScene(kPaper);

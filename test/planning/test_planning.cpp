@@ -1,4 +1,4 @@
-// Tests of the multi-level DOF planner (issue 4): metric, config, Fig. 5 functions, the four
+// Tests of the multi-level DOF planner: metric, config, Fig. 5 functions, the four
 // variants on every shipped scenario, the level rule on the trees, determinism, bad input.
 #include <gtest/gtest.h>
 
@@ -16,6 +16,7 @@
 
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/common/share_directory.h"
 #include "humanoid_mldof/planning/multilevel_rrt.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/world/scenario.h"
@@ -37,7 +38,7 @@ PlannerConfig defaultConfig() {
   return c;
 }
 
-std::string scenarioDir() { return std::string(HUMANOID_MLDOF_SHARE_DIR) + "/config/scenarios"; }
+std::string scenarioDir() { return common::shareDirectory() + "/config/scenarios"; }
 
 std::vector<std::string> scenarioFiles() {
   std::vector<std::string> files;

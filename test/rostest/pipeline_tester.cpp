@@ -12,6 +12,7 @@
 #include "humanoid_mldof/Octomap.h"
 #include "humanoid_mldof/PlanToGoal.h"
 #include "humanoid_mldof/WalkPlan.h"
+#include "humanoid_mldof/common/share_directory.h"
 #include "humanoid_mldof/world/octomap_io.h"
 #include "humanoid_mldof/world/scenario.h"
 
@@ -38,7 +39,7 @@ class Pipeline : public ::testing::Test {
   }
 
   void publishPaperMap() {
-    const auto scenario = world::loadScenario(std::string(HUMANOID_MLDOF_SHARE_DIR) +
+    const auto scenario = world::loadScenario(humanoid_mldof::common::shareDirectory() +
                                               "/config/scenarios/paper_table1.yaml");
     map_pub_.publish(toMsg(world::encodeOctomap(*world::buildOctree(scenario), true)));
   }

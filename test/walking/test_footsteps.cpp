@@ -1,5 +1,5 @@
 // Commands -> footsteps: exact sums, step limits, outer foot first, timing, waist changes, and
-// every bad-input case of issue 5 rejected with a message naming the command.
+// every bad-input case rejected with a message naming the command.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -52,7 +52,8 @@ double angleDiff(double a, double b) { return std::remainder(a - b, 2.0 * M_PI);
 
 double yawOf(const Eigen::Isometry3d& t) { return std::atan2(t.linear()(1, 0), t.linear()(0, 0)); }
 
-// Every physical target of issue 5 plus the continuity / contact / timing properties.
+// Every physical target of the walk (balance, limits, arrival) plus the continuity / contact /
+// timing properties.
 void checkWalk(const WalkCommands& cmds, const SolePose& start, double waist) {
   const RobotModel& m = *robot();
   const hw::WalkingConfig& cfg = generator().config();

@@ -41,7 +41,7 @@ class PreviewTest : public ::testing::Test {
     return r;
   }
 
-  // The physical checks of issue 5 on the cart-table model.
+  // The physical checks on the cart-table model: ZMP tracking, the cart-table relation, continuity.
   void checkWalk(const WalkRun& r, const char* name) const {
     const CoMTrajectory& c = r.com;
     const double dt = kCfg.dt, g = kCfg.gravity;

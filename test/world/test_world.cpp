@@ -14,6 +14,7 @@
 #include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
 
+#include "humanoid_mldof/common/share_directory.h"
 #include "humanoid_mldof/world/octomap_io.h"
 #include "humanoid_mldof/world/scenario.h"
 
@@ -22,7 +23,7 @@ using namespace humanoid_mldof::world;
 
 namespace {
 
-const std::string kScenarioDir = std::string(HUMANOID_MLDOF_SHARE_DIR) + "/config/scenarios";
+const std::string kScenarioDir = humanoid_mldof::common::shareDirectory() + "/config/scenarios";
 
 // A fresh directory per test process.
 fs::path tempDir() {

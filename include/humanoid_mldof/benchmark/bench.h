@@ -1,4 +1,4 @@
-// The planner benchmark behind `rosrun humanoid_mldof bench` (issue 4, Deliver 6): in one process,
+// The planner benchmark behind `rosrun humanoid_mldof bench`: in one process,
 // on each scenario, this package's four multi-level planners and OMPL's peers (ompl_peers.h) run
 // with the same collision checker (one collision::WholeBodyChecker per scene, shared by all), the
 // same time limit and the same seeds, through ompl::tools::Benchmark.

@@ -1,5 +1,5 @@
 // OMPL's own planners set up on the humanoid's (x, y, θ, z) problem, as the benchmark's peers of
-// the multi-level DOF planners (issue 4, Deliver 6):
+// the multi-level DOF planners:
 //
 //   "ompl-rrtconnect"   ompl::geometric::RRTConnect on SE2 × R(z), range = the input size
 //   "ompl-rrt"          ompl::geometric::RRT        on SE2 × R(z), range = the input size

@@ -14,6 +14,10 @@
 namespace KDL {
 class Tree;
 }
+namespace urdf {
+class ModelInterface;
+class Collision;
+}  // namespace urdf
 
 namespace humanoid_mldof {
 namespace model {
@@ -43,17 +47,18 @@ struct JointInfo {
 struct CollisionShape {
   enum class Type { Box, Cylinder, Sphere };
   Type type = Type::Box;
-  int link = -1;                  // index into RobotModel::links()
-  Eigen::Vector3d size{0, 0, 0};  // box: full extents; cylinder: (radius, radius, length); sphere: (r, r, r)
+  int link = -1;  // index into RobotModel::links()
+  Eigen::Vector3d size{
+      0, 0, 0};  // box: full extents; cylinder: (radius, radius, length); sphere: (r, r, r)
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // shape frame in the link frame
 };
 
 struct LinkInfo {
   std::string name;
-  int parent = -1;                                      // index of the parent link, -1 for base_link
-  double mass = 0.0;                                    // [kg]
-  Eigen::Vector3d com{0, 0, 0};                         // in the link frame
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();    // about the CoM, link-frame axes
+  int parent = -1;                                    // index of the parent link, -1 for base_link
+  double mass = 0.0;                                  // [kg]
+  Eigen::Vector3d com{0, 0, 0};                       // in the link frame
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about the CoM, link-frame axes
 };
 
 /// Leg dimensions read off the URDF, as closed-form leg IK needs them.
@@ -140,7 +145,15 @@ class RobotModel {
 
  private:
   RobotModel() = default;
+  // Loading, in its steps (each throws ModelError naming the source).
   void build(const std::string& urdf_xml, const std::string& source);
+  void readJoints(const urdf::ModelInterface& urdf);
+  void readLinks(const urdf::ModelInterface& urdf);
+  CollisionShape collisionShape(const urdf::Collision& c, int link,
+                                const std::string& link_name) const;
+  void buildKinematics(urdf::ModelInterface& urdf);
+  void measureLegs();
+  [[noreturn]] void fail(const std::string& what) const;
 
   std::string name_, source_, urdf_xml_;
   std::vector<JointInfo> joints_;

@@ -123,7 +123,17 @@ class Panel {
   struct Item;
   Panel(double x, double y, double w, double h);
   void include(double x, double y);
+  // Rendering, in its sections (cairo_t* passed as void*: cairo stays out of this header).
+  struct Layout;
   void render(void* cairo_context, int canvas_w, int canvas_h);
+  Layout layout(void* cairo_context, int canvas_w, int canvas_h);  // sets the pixel mapping
+  std::array<double, 4> axisLimits() const;
+  void ticks(const std::array<double, 4>& limits, Layout* layout) const;
+  void drawGrid(void* cairo_context, const Layout& layout) const;
+  void drawItem(void* cairo_context, const Item& item) const;
+  void drawItems(void* cairo_context, const Layout& layout) const;
+  void drawAxes(void* cairo_context, const Layout& layout) const;
+  void drawLegend(void* cairo_context, const Layout& layout) const;
   double ty(double y) const;  // log transform if enabled
 
   double fx_, fy_, fw_, fh_;  // panel rectangle as fractions of the canvas

@@ -1,4 +1,4 @@
-// CoM trajectory from the footstep plan by ZMP preview control (issue 5, Deliver 2).
+// CoM trajectory from the footstep plan by ZMP preview control.
 //
 // ZMP reference: FootstepPlan's phases (support-sole centre in single support, linear transfer
 // in double support), extended beyond the end by the preview horizon with its final value.

@@ -1,4 +1,4 @@
-// Commands -> footsteps and the support-phase timeline (issue 5, Deliver 1).
+// Commands -> footsteps and the support-phase timeline.
 //
 // A run of Move commands becomes one walking segment. Each command g = (dx, dy, dtheta) (robot
 // frame at the start of the command) is split into n equal sub-moves delta with delta^n = g in

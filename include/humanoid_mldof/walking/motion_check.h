@@ -1,4 +1,4 @@
-// Whole-body collision check of what the robot will really do (issue 5, Deliver 5): the
+// Whole-body collision check of what the robot will really do: the
 // generated motion, frame by frame, at its exact posture (legs included, no step envelope),
 // against the map, with the world model's checker. The paper names this "more precise
 // collision checking" of the executed motion as future work.

@@ -1,5 +1,4 @@
-// The 200 Hz walking pattern: footstep plan + preview-control CoM -> whole-body motion
-// (issue 5, Deliver 3-4).
+// The 200 Hz walking pattern: footstep plan + preview-control CoM -> whole-body motion.
 //
 // Per tick t_i = i * dt:
 //  - soles: the support sole stays where it landed; the swing sole follows swingFoot()

@@ -1,0 +1,28 @@
+// The plan as JSON: what `plan --json` prints and `walk --plan-json` reads. This pair owns the
+// schema:
+//   {"solved": bool, "planner": str, "seed": int, "time_s", "nodes", "collision_checks",
+//    "preview_checks", "level_switches", "path_length_m",
+//    "path": [{"x", "y", "theta" [rad], "z" [m, waist height], "level"}, ...],
+//    "commands": [{"type": "move", "dx", "dy", "dtheta" [rad]} | {"type": "waist", "dz"}, ...],
+//    "error": str | null}
+// NaN numbers are written as null and read back as NaN (consumers reject them).
+#pragma once
+
+#include <string>
+
+#include "humanoid_mldof/planning/plan.h"
+
+namespace humanoid_mldof {
+namespace planning {
+
+/// One line of JSON (no trailing newline). The trees and the path's joints are not written.
+std::string writePlanJson(const PlanResult& result);
+
+/// Parses writePlanJson's output. "commands" and "path" are required (each path state needs x, y,
+/// theta, z); the other keys are optional ("solved" defaults to true: a hand-written plan is a
+/// list of commands and a start). Throws std::runtime_error naming SOURCE and the first
+/// bad key.
+PlanResult readPlanJson(const std::string& text, const std::string& source);
+
+}  // namespace planning
+}  // namespace humanoid_mldof
