@@ -20,10 +20,10 @@ json pathJson(const std::vector<PathState>& path) {
   return a;
 }
 
-json commandsJson(const walking::WalkCommands& commands) {
+json commandsJson(const common::WalkCommands& commands) {
   json a = json::array();
   for (const auto& c : commands) {
-    if (c.type == walking::WalkCommand::Type::Move)
+    if (c.type == common::WalkCommand::Type::Move)
       a.push_back({{"type", "move"}, {"dx", c.dx}, {"dy", c.dy}, {"dtheta", c.dtheta}});
     else
       a.push_back({{"type", "waist"}, {"dz", c.dz}});
@@ -68,10 +68,10 @@ std::vector<PathState> readPath(const json& j, const std::string& source) {
   return path;
 }
 
-walking::WalkCommands readCommands(const json& j, const std::string& source) {
+common::WalkCommands readCommands(const json& j, const std::string& source) {
   if (!j.contains("commands") || !j["commands"].is_array())
     throw std::runtime_error(source + ": missing array 'commands'");
-  walking::WalkCommands commands;
+  common::WalkCommands commands;
   for (std::size_t i = 0; i < j["commands"].size(); ++i) {
     const json& c = j["commands"][i];
     const std::string where = source + ": commands[" + std::to_string(i) + "]";
@@ -82,9 +82,9 @@ walking::WalkCommands readCommands(const json& j, const std::string& source) {
       const double dx = number(c, "dx", where);
       const double dy = number(c, "dy", where);
       const double dtheta = number(c, "dtheta", where);
-      commands.push_back(walking::WalkCommand::move(dx, dy, dtheta));
+      commands.push_back(common::WalkCommand::move(dx, dy, dtheta));
     } else if (type == "waist") {
-      commands.push_back(walking::WalkCommand::waist(number(c, "dz", where)));
+      commands.push_back(common::WalkCommand::waist(number(c, "dz", where)));
     } else {
       throw std::runtime_error(where + ": unknown type '" + type + "' (move or waist)");
     }

@@ -16,6 +16,7 @@
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/plan_json.h"
 #include "humanoid_mldof/viz/canvas.h"
+#include "humanoid_mldof/walking/walk_command.h"
 #include "humanoid_mldof/world/scenario.h"
 
 using namespace humanoid_mldof;
@@ -176,7 +177,7 @@ void printResult(const planning::PlanResult& r) {
   }
   std::cout << "path: " << r.path.size() << " states, " << r.path_length_m << " m\n";
   for (const auto& c : r.commands) {
-    if (c.type == walking::WalkCommand::Type::Move)
+    if (c.type == common::WalkCommand::Type::Move)
       std::cout << "  move dx " << c.dx << " dy " << c.dy << " dtheta " << c.dtheta * 180.0 / M_PI
                 << " deg\n";
     else

@@ -17,11 +17,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,7 +30,9 @@
 #include "cli_args.h"
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/common/angles.h"
 #include "humanoid_mldof/common/statistics.h"
+#include "humanoid_mldof/common/yaml_reader.h"
 #include "humanoid_mldof/model/robot_model.h"
 #include "humanoid_mldof/planning/plan_json.h"
 #include "humanoid_mldof/viz/canvas.h"
@@ -48,8 +48,6 @@ namespace hw = humanoid_mldof::walking;
 using nlohmann::json;
 
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 const char* kUsage =
     "usage: walk (--plan-json FILE | --commands FILE) [--scenario FILE] [--config FILE]\n"
@@ -95,16 +93,9 @@ struct Input {
   bool has_start = false;
 };
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 Input readPlanJson(const std::string& path) {
-  const hm::planning::PlanResult plan = hm::planning::readPlanJson(readFile(path), path);
+  const hm::planning::PlanResult plan =
+      hm::planning::readPlanJson(hm::common::readTextFile(path, "file"), path);
   if (!plan.solved)
     throw std::runtime_error(path + ": the plan was not solved (" +
                              (plan.error.empty() ? "no reason given" : plan.error) + ")");
@@ -119,85 +110,59 @@ Input readPlanJson(const std::string& path) {
   return in;
 }
 
-double yamlNumber(const YAML::Node& n, const std::string& where) {
-  if (!n.IsScalar()) throw std::runtime_error(where + ": expected a number");
-  const std::string s = n.Scalar();
-  if (s == ".nan" || s == "nan" || s == "NaN") return std::nan("");
-  try {
-    return n.as<double>();
-  } catch (const YAML::Exception&) {
-    throw std::runtime_error(where + ": expected a number, got '" + s + "'");
-  }
+// The --commands file goes through the YAML layer: unknown or repeated keys and non-finite numbers
+// are errors naming the key path and line.
+using hm::common::YamlReader;
+
+void readStart(const YamlReader& r, const YAML::Node& s, Input* in) {
+  r.checkKeys(s, "start", {"x", "y", "theta_deg", "z"});
+  auto num = [&](const char* k) {
+    return r.number(r.required(s, "start", k), "start." + std::string(k));
+  };
+  in->start = {num("x"), num("y"), num("theta_deg") * hm::common::kDegToRad};
+  if (r.optional(s, "start", "z").IsDefined()) in->start_waist = num("z");
+  in->has_start = true;
 }
 
-void rejectUnknown(const YAML::Node& map, const std::vector<std::string>& allowed,
-                   const std::string& where) {
-  for (const auto& kv : map) {
-    const std::string k = kv.first.as<std::string>();
-    bool ok = false;
-    for (const auto& a : allowed) ok = ok || a == k;
-    if (!ok) throw std::runtime_error(where + ": unknown key '" + k + "'");
+hw::WalkCommand readCommand(const YamlReader& r, const YAML::Node& c, const std::string& key) {
+  if (!c.IsMap()) r.fail(key, "expected a map with 'type'", c);
+  const std::string type = r.string(r.required(c, key, "type"), YamlReader::join(key, "type"));
+  if (type == "move") {
+    r.checkKeys(c, key, {"type", "dx", "dy", "dtheta", "dtheta_deg"});
+    const bool deg = r.optional(c, key, "dtheta_deg").IsDefined();
+    if (deg && r.optional(c, key, "dtheta").IsDefined())
+      r.fail(key, "give dtheta [rad] or dtheta_deg, not both", c);
+    const double dx = r.number(c, key, "dx", 0.0);
+    const double dy = r.number(c, key, "dy", 0.0);
+    const double dtheta = deg ? r.number(c, key, "dtheta_deg", 0.0) * hm::common::kDegToRad
+                              : r.number(c, key, "dtheta", 0.0);
+    return hw::WalkCommand::move(dx, dy, dtheta);
   }
+  if (type == "waist") {
+    r.checkKeys(c, key, {"type", "dz"});
+    return hw::WalkCommand::waist(r.number(r.required(c, key, "dz"), YamlReader::join(key, "dz")));
+  }
+  r.fail(YamlReader::join(key, "type"), "unknown type '" + type + "' (move or waist)", c["type"]);
 }
 
 Input readCommandsFile(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw std::runtime_error(path + ": cannot open file");
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ": not valid YAML/JSON: " + e.what());
-  }
+  const YamlReader r(path);
+  const YAML::Node root =
+      r.load(hm::common::readTextFile(path, "file"), "commands file", /*allow_empty=*/true);
   Input in;
-  YAML::Node list;
-  if (root.IsSequence()) {
-    list = root;
-  } else if (root.IsMap()) {
-    rejectUnknown(root, {"start", "commands"}, path);
-    if (!root["commands"] || !root["commands"].IsSequence())
-      throw std::runtime_error(path + ": missing list 'commands'");
-    list = root["commands"];
-    if (const YAML::Node s = root["start"]) {
-      const std::string w = path + ": start";
-      if (!s.IsMap()) throw std::runtime_error(w + ": expected a map {x, y, theta_deg, z}");
-      rejectUnknown(s, {"x", "y", "theta_deg", "z"}, w);
-      for (const char* k : {"x", "y", "theta_deg"})
-        if (!s[k]) throw std::runtime_error(w + ": missing key '" + k + "'");
-      in.start = {yamlNumber(s["x"], w + ".x"), yamlNumber(s["y"], w + ".y"),
-                  yamlNumber(s["theta_deg"], w + ".theta_deg") * kDeg};
-      if (s["z"]) in.start_waist = yamlNumber(s["z"], w + ".z");
-      in.has_start = true;
-    }
-  } else if (root.IsNull()) {
-    return in;  // an empty file: no commands
-  } else {
-    throw std::runtime_error(path + ": expected a list of commands or a map with 'commands'");
+  if (root.IsNull()) return in;  // an empty file: no commands
+  YAML::Node list = root;
+  if (root.IsMap()) {
+    r.checkKeys(root, "", {"start", "commands"});
+    list = r.required(root, "", "commands");
+    if (!list.IsSequence()) r.fail("commands", "expected a list", list);
+    const YAML::Node start = r.optional(root, "", "start");
+    if (start.IsDefined()) readStart(r, start, &in);
+  } else if (!root.IsSequence()) {
+    r.fail("", "expected a list of commands or a map with 'commands'", root);
   }
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const YAML::Node c = list[i];
-    const std::string where = path + ": commands[" + std::to_string(i) + "]";
-    if (!c.IsMap() || !c["type"]) throw std::runtime_error(where + ": expected a map with 'type'");
-    const std::string type = c["type"].as<std::string>();
-    if (type == "move") {
-      rejectUnknown(c, {"type", "dx", "dy", "dtheta", "dtheta_deg"}, where);
-      if (c["dtheta"] && c["dtheta_deg"])
-        throw std::runtime_error(where + ": give dtheta [rad] or dtheta_deg, not both");
-      const double dx = c["dx"] ? yamlNumber(c["dx"], where + ".dx") : 0.0;
-      const double dy = c["dy"] ? yamlNumber(c["dy"], where + ".dy") : 0.0;
-      const double dth = c["dtheta"] ? yamlNumber(c["dtheta"], where + ".dtheta")
-                         : c["dtheta_deg"]
-                             ? yamlNumber(c["dtheta_deg"], where + ".dtheta_deg") * kDeg
-                             : 0.0;
-      in.commands.push_back(hw::WalkCommand::move(dx, dy, dth));
-    } else if (type == "waist") {
-      rejectUnknown(c, {"type", "dz"}, where);
-      if (!c["dz"]) throw std::runtime_error(where + ": missing key 'dz'");
-      in.commands.push_back(hw::WalkCommand::waist(yamlNumber(c["dz"], where + ".dz")));
-    } else {
-      throw std::runtime_error(where + ": unknown type '" + type + "' (move or waist)");
-    }
-  }
+  for (std::size_t i = 0; i < list.size(); ++i)
+    in.commands.push_back(readCommand(r, list[i], YamlReader::index("commands", i)));
   return in;
 }
 

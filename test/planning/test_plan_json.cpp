@@ -33,7 +33,7 @@ PlanResult samplePlan() {
   b.z = 0.5;
   b.level = 2;
   r.path = {a, b};
-  r.commands = {walking::WalkCommand::move(0.5, -0.1, 0.2), walking::WalkCommand::waist(-0.149)};
+  r.commands = {common::WalkCommand::move(0.5, -0.1, 0.2), common::WalkCommand::waist(-0.149)};
   return r;
 }
 
@@ -60,11 +60,11 @@ TEST(PlanJson, RoundTripKeepsEveryWrittenField) {
     EXPECT_EQ(out.path[i].level, in.path[i].level);
   }
   ASSERT_EQ(out.commands.size(), 2u);
-  EXPECT_EQ(out.commands[0].type, walking::WalkCommand::Type::Move);
+  EXPECT_EQ(out.commands[0].type, common::WalkCommand::Type::Move);
   EXPECT_DOUBLE_EQ(out.commands[0].dx, 0.5);
   EXPECT_DOUBLE_EQ(out.commands[0].dy, -0.1);
   EXPECT_DOUBLE_EQ(out.commands[0].dtheta, 0.2);
-  EXPECT_EQ(out.commands[1].type, walking::WalkCommand::Type::WaistHeight);
+  EXPECT_EQ(out.commands[1].type, common::WalkCommand::Type::WaistHeight);
   EXPECT_DOUBLE_EQ(out.commands[1].dz, -0.149);
   EXPECT_TRUE(out.error.empty());
 }
