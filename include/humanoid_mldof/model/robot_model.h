@@ -48,8 +48,8 @@ struct CollisionShape {
   enum class Type { Box, Cylinder, Sphere };
   Type type = Type::Box;
   int link = -1;  // index into RobotModel::links()
-  Eigen::Vector3d size{
-      0, 0, 0};  // box: full extents; cylinder: (radius, radius, length); sphere: (r, r, r)
+  // Box: full extents; cylinder: (radius, radius, length); sphere: (r, r, r).
+  Eigen::Vector3d size{0, 0, 0};
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // shape frame in the link frame
 };
 
