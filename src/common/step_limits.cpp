@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "humanoid_mldof/common/angles.h"
+#include "humanoid_mldof/common/share_directory.h"
 #include "humanoid_mldof/common/yaml_reader.h"
 
 namespace humanoid_mldof {
@@ -31,7 +32,7 @@ constexpr Field kFields[] = {
 }  // namespace
 
 std::string defaultWalkingConfigPath() {
-  return std::string(HUMANOID_MLDOF_SHARE_DIR) + "/config/walking.yaml";
+  return shareDirectory() + "/config/walking.yaml";
 }
 
 const std::set<std::string>& stepLimitKeys() {

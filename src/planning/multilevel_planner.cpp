@@ -1,5 +1,7 @@
 #include "humanoid_mldof/planning/multilevel_planner.h"
 
+#include "humanoid_mldof/common/body_part.h"
+
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
@@ -16,11 +18,11 @@ namespace ob = ompl::base;
 namespace {
 
 collision::BodyPart partOf(const std::string& trigger) {
-  if (trigger == "head") return collision::BodyPart::Head;
-  if (trigger == "torso") return collision::BodyPart::Torso;
-  if (trigger == "left_hand") return collision::BodyPart::LeftHand;
-  if (trigger == "right_hand") return collision::BodyPart::RightHand;
-  throw PlanningError("unknown trigger body part '" + trigger + "'");
+  common::BodyPart part;
+  if (!common::bodyPartFromName(trigger, &part))
+    throw PlanningError("unknown trigger body part '" + trigger + "' (" + common::bodyPartNames() +
+                        ")");
+  return part;
 }
 
 }  // namespace

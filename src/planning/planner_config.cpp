@@ -7,6 +7,8 @@
 #include "humanoid_mldof/common/body_part.h"
 #include "humanoid_mldof/common/yaml_reader.h"
 
+#include "humanoid_mldof/common/share_directory.h"
+
 namespace humanoid_mldof {
 namespace planning {
 namespace {
@@ -244,9 +246,7 @@ PlannerConfig loadPlannerConfig(const std::string& yaml_path) {
   return parsePlannerConfig(text, yaml_path);
 }
 
-std::string defaultPlannerConfigPath() {
-  return std::string(HUMANOID_MLDOF_SHARE_DIR) + "/config/planner.yaml";
-}
+std::string defaultPlannerConfigPath() { return common::shareDirectory() + "/config/planner.yaml"; }
 
 int numGlobalDofs(const PlannerConfig& config) {
   int n = kNumBaseDofs;

@@ -19,6 +19,7 @@
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/common/step_limits.h"
+#include "humanoid_mldof/common/share_directory.h"
 #include "humanoid_mldof/planning/multilevel_rrt.h"
 #include "humanoid_mldof/planning/multilevel_rrt_connect.h"
 #include "humanoid_mldof/planning/plan.h"
@@ -64,7 +65,7 @@ PlannerConfig defaultConfig() {
   return c;
 }
 
-std::string scenarioDir() { return std::string(HUMANOID_MLDOF_SHARE_DIR) + "/config/scenarios"; }
+std::string scenarioDir() { return common::shareDirectory() + "/config/scenarios"; }
 
 std::vector<std::string> scenarioFiles() {
   std::vector<std::string> files;
