@@ -31,7 +31,10 @@ max_connect_steps: 1000   # CONNECT gives up after this many Advanced steps
 check_step:               # motion checks near obstacles, bridges, shortcuts (1 cm / 1 deg)
   translation: 0.01
   rotation_deg: 1.0
-shortcut: false           # post-process (keeps the command form, re-checks collisions)
+# Post-process the tree's path into the walk the robot makes (planning/short_walk.h): waist
+# lowered only where needed, runs of inputs merged into single moves checked along the arc the
+# walker executes. false: the tree's inputs are the commands (the paper's raw output).
+shortcut: true
 
 # Joint groups a level may control, {name: [joint names]}: e.g. the torso for a later level.
 # Only groups some level names in its dofs become part of the planned state.

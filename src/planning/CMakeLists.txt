@@ -1,6 +1,6 @@
 # Core module 'planning': see include/humanoid_mldof/planning/.
 humanoid_mldof_core_library(planning
-  SOURCES planner_config.cpp state_space.cpp multilevel_rrt.cpp plan.cpp
+  SOURCES planner_config.cpp state_space.cpp multilevel_rrt.cpp short_walk.cpp plan.cpp
   LINK humanoid_mldof_collision humanoid_mldof_world humanoid_mldof_model
        ${OMPL_LIBRARIES} yaml-cpp)
 target_include_directories(humanoid_mldof_planning SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})

@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <random>
 #include <sstream>
 
 #include <octomap/OcTree.h>
@@ -13,6 +12,7 @@
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/planning/multilevel_rrt.h"
+#include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/state_space.h"
 
 namespace humanoid_mldof {
@@ -23,8 +23,6 @@ using walking::WalkCommand;
 using walking::WalkCommands;
 
 namespace {
-
-constexpr int kShortcutAttempts = 50;
 
 std::string fmt(double v) {
   std::ostringstream os;
@@ -75,34 +73,6 @@ void inputCommands(const PlannerConfig& c, int level, int input, WalkCommands& o
   }
   if (dz != 0.0) out.push_back(WalkCommand::waist(dz));
   if (dx != 0.0 || dy != 0.0 || dth != 0.0) out.push_back(WalkCommand::move(dx, dy, dth));
-}
-
-// Shortcutting that keeps the command form: a stretch of states at one waist height becomes a
-// single relative move when that straight motion is collision-free (checked at the check step).
-// Seeded random pairs, a fixed number of attempts.
-void shortcut(MultiLevelPlannerBase& planner, std::uint32_t seed, std::vector<PathState>& path,
-              std::vector<WalkCommands>& steps) {
-  std::mt19937 rng(seed);
-  auto global = [](const PathState& p) {
-    GlobalState g = {p.x, p.y, p.theta, p.z};
-    g.insert(g.end(), p.joints.begin(), p.joints.end());
-    return g;
-  };
-  for (int attempt = 0; attempt < kShortcutAttempts && path.size() > 2; ++attempt) {
-    std::uniform_int_distribution<std::size_t> pick(0, path.size() - 1);
-    std::size_t i = pick(rng), j = pick(rng);
-    if (i > j) std::swap(i, j);
-    if (j < i + 2) continue;
-    bool same = true;  // one waist height and joint posture throughout: a pure move
-    for (std::size_t k = i + 1; k <= j && same; ++k)
-      same = path[k].z == path[i].z && path[k].joints == path[i].joints;
-    if (!same) continue;
-    if (!planner.motionFreeBetween(global(path[i]), global(path[j]))) continue;
-    WalkCommands move = {relativeCommand(path[i], path[j])};
-    path.erase(path.begin() + i + 1, path.begin() + j);
-    steps.erase(steps.begin() + i + 1, steps.begin() + j);
-    steps[i + 1] = move;
-  }
 }
 
 }  // namespace
@@ -224,16 +194,24 @@ PlanResult plan(const PlanRequest& req) {
           steps[i].push_back(c);
       }
     }
+    WalkCommands commands;
     if (ctx->config.shortcut) {
       const std::uint64_t before = ctx->checker->collisionChecks();
-      shortcut(*planner, req.seed, r.path, steps);
+      r.tree_path = r.path;
+      r.path = shortenWalk(*ctx, r.tree_path);
       r.collision_checks += ctx->checker->collisionChecks() - before;
+      for (std::size_t i = 1; i < r.path.size(); ++i) {
+        const WalkCommand c = relativeCommand(r.path[i - 1], r.path[i]);
+        if (c.type == WalkCommand::Type::WaistHeight ? c.dz != 0.0
+                                                     : (c.dx != 0.0 || c.dy != 0.0 || c.dtheta != 0.0))
+          commands.push_back(c);
+      }
+    } else {
+      for (std::size_t i = 1; i < r.path.size(); ++i)
+        commands.insert(commands.end(), steps[i].begin(), steps[i].end());
     }
-    WalkCommands commands;
-    for (std::size_t i = 1; i < r.path.size(); ++i) {
-      commands.insert(commands.end(), steps[i].begin(), steps[i].end());
+    for (std::size_t i = 1; i < r.path.size(); ++i)
       r.path_length_m += std::hypot(r.path[i].x - r.path[i - 1].x, r.path[i].y - r.path[i - 1].y);
-    }
     r.commands = mergeCommands(commands);
     r.solved = true;
   } catch (const std::exception& e) {

@@ -1,6 +1,9 @@
 #include "humanoid_mldof/planning/state_space.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
@@ -174,6 +177,78 @@ bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b) con
     if (!isFree(s, clearance)) return false;
   }
   return true;
+}
+
+namespace {
+// Twist (v, ω) of the SE(2) arc from a to b: exp([v, ω]) = a⁻¹·b.
+struct ArcTwist {
+  double vx, vy, w;
+};
+// V(θ) of SE(2)'s exponential: the translation of exp([v, θ]) is V(θ)·v.
+void arcMatrixApply(double th, double vx, double vy, double* x, double* y) {
+  double a = 1.0, b = 0.5 * th;
+  if (std::fabs(th) > 1e-9) {
+    a = std::sin(th) / th;
+    b = (1.0 - std::cos(th)) / th;
+  }
+  *x = a * vx - b * vy;
+  *y = b * vx + a * vy;
+}
+ArcTwist arcTwist(const GlobalState& a, const GlobalState& b) {
+  const double c = std::cos(a[kDofTheta]), s = std::sin(a[kDofTheta]);
+  const double ex = b[kDofX] - a[kDofX], ey = b[kDofY] - a[kDofY];
+  const double dx = c * ex + s * ey, dy = -s * ex + c * ey;
+  const double w = wrapAngle(b[kDofTheta] - a[kDofTheta]);
+  // V(w)⁻¹: V is a scaled rotation [[a, -b], [b, a]].
+  double va = 1.0, vb = 0.5 * w;
+  if (std::fabs(w) > 1e-9) {
+    va = std::sin(w) / w;
+    vb = (1.0 - std::cos(w)) / w;
+  }
+  const double det = va * va + vb * vb;
+  return {(va * dx + vb * dy) / det, (-vb * dx + va * dy) / det, w};
+}
+void arcPoint(const GlobalState& a, const ArcTwist& tw, double t, GlobalState& out) {
+  out = a;
+  double lx, ly;
+  arcMatrixApply(tw.w * t, tw.vx * t, tw.vy * t, &lx, &ly);
+  const double c = std::cos(a[kDofTheta]), s = std::sin(a[kDofTheta]);
+  out[kDofX] = a[kDofX] + c * lx - s * ly;
+  out[kDofY] = a[kDofY] + s * lx + c * ly;
+  out[kDofTheta] = wrapAngle(a[kDofTheta] + tw.w * t);
+}
+}  // namespace
+
+GlobalState arcState(const GlobalState& a, const GlobalState& b, double t) {
+  GlobalState out;
+  arcPoint(a, arcTwist(a, b), t, out);
+  return out;
+}
+
+bool PlanningContext::arcMotionFree(const GlobalState& a, const GlobalState& b) const {
+  const ArcTwist tw = arcTwist(a, b);
+  thread_local collision::PlacedShapes shapes;
+  checker->worldShapes(toBodyState(a), &shapes);
+  const double reach = horizontalReach(shapes, a[kDofX], a[kDofY]);
+  // Every body point moves at most this far per unit of t (base speed plus turn × reach).
+  const double speed = std::hypot(tw.vx, tw.vy) + std::fabs(tw.w) * reach;
+  // Pieces shorter than the check step are not split further (motionFree's resolution).
+  const double finest = std::max(std::hypot(tw.vx, tw.vy) / config.check_step_m,
+                                 std::fabs(tw.w) / config.check_step_rad);
+  GlobalState s;
+  // Explicit stack of pieces [t0, t1] (no recursion); the nearer-to-a piece first.
+  std::vector<std::pair<double, double>> stack = {{0.0, 1.0}};
+  while (!stack.empty()) {
+    const auto [t0, t1] = stack.back();
+    stack.pop_back();
+    arcPoint(a, tw, 0.5 * (t0 + t1), s);
+    if (isFree(s, 0.5 * (t1 - t0) * speed + 1e-6)) continue;
+    if ((t1 - t0) * finest <= 1.0) return false;
+    const double tm = 0.5 * (t0 + t1);
+    stack.emplace_back(tm, t1);
+    stack.emplace_back(t0, tm);
+  }
+  return inBounds(b);
 }
 
 bool PlanningContext::stepFree(const GlobalState& a, const GlobalState& b) const {

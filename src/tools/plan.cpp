@@ -15,6 +15,7 @@
 #include "humanoid_mldof/planning/multilevel_rrt.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/viz/canvas.h"
+#include "humanoid_mldof/walking/walk_bound.h"
 #include "humanoid_mldof/world/scenario.h"
 
 using namespace humanoid_mldof;
@@ -53,6 +54,23 @@ json toJson(const planning::PlanResult& r) {
   }
   j["error"] = r.error.empty() ? json(nullptr) : json(r.error);
   return j;
+}
+
+// The walk the commands make: footsteps, its duration and the lower bound (walk_bound.h).
+void addWalkFigures(const planning::PlanResult& r, json& j) {
+  j["steps"] = nullptr;
+  j["walk_duration_s"] = nullptr;
+  j["walk_duration_bound_s"] = nullptr;
+  if (!r.solved || r.path.empty()) return;
+  static const model::RobotModelConstPtr robot = model::RobotModel::loadDefault();
+  static const walking::WalkingConfig config =
+      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  const planning::PathState& s = r.path.front();
+  const walking::WalkFigures f =
+      walking::walkFigures(r.commands, {s.x, s.y, s.theta}, s.z, *robot, config);
+  j["steps"] = f.steps;
+  j["walk_duration_s"] = f.duration_s;
+  j["walk_duration_bound_s"] = f.lower_bound_s;
 }
 
 viz::Color levelColor(int level) {
@@ -119,6 +137,16 @@ void drawPng(const world::Scenario& sc, const planning::PlanResult& r, const std
       top.legend("level " + cfg.levels[l].name, c, viz::Marker::Circle);
     }
   }
+  if (!r.tree_path.empty()) {
+    viz::Points2 ttop, tside;
+    for (const auto& s : r.tree_path) {
+      ttop.emplace_back(s.x, s.y);
+      tside.emplace_back(s.x, s.z);
+    }
+    top.polyline(ttop, viz::Color::gray(), 1.5);
+    side.polyline(tside, viz::Color::gray(), 1.5);
+    top.legend("tree path", viz::Color::gray(), viz::Marker::Line);
+  }
   viz::Points2 ptop, pside;
   for (const auto& s : r.path) {
     ptop.emplace_back(s.x, s.y);
@@ -126,7 +154,8 @@ void drawPng(const world::Scenario& sc, const planning::PlanResult& r, const std
   }
   top.polyline(ptop, viz::Color::black(), 2.5);
   side.polyline(pside, viz::Color::black(), 2.5);
-  top.legend("path", viz::Color::black(), viz::Marker::Line);
+  top.legend(r.tree_path.empty() ? "path" : "walk (post-processed)", viz::Color::black(),
+             viz::Marker::Line);
   top.circle({sc.start.x, sc.start.y}, 0.08, viz::Color::green(), viz::Color::black());
   top.circle({sc.goal.x, sc.goal.y}, 0.08, viz::Color::orange(), viz::Color::black());
   canvas.save(path);
@@ -143,13 +172,20 @@ int summarize(planning::PlanRequest req, int runs, bool as_json) {
   req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
   req.robot = model::RobotModel::loadDefault();
   req.keep_trees = false;
-  std::vector<double> times, checks, nodes;
+  std::vector<double> times, checks, nodes, steps, walk, ratio;
   int solved = 0;
   const std::uint32_t first = req.seed;
   for (int i = 0; i < runs; ++i) {
     req.seed = first + static_cast<std::uint32_t>(i);
     const planning::PlanResult r = planning::plan(req);
-    if (as_json) std::cout << toJson(r).dump() << "\n";
+    json j = toJson(r);
+    addWalkFigures(r, j);
+    if (as_json) std::cout << j.dump() << "\n";
+    if (!j["steps"].is_null()) {
+      steps.push_back(j["steps"].get<double>());
+      walk.push_back(j["walk_duration_s"].get<double>());
+      ratio.push_back(j["walk_duration_s"].get<double>() / j["walk_duration_bound_s"].get<double>());
+    }
     solved += r.solved ? 1 : 0;
     times.push_back(r.time_s);
     checks.push_back(static_cast<double>(r.collision_checks));
@@ -159,7 +195,9 @@ int summarize(planning::PlanRequest req, int runs, bool as_json) {
   std::cout << req.scenario.name << " " << req.planner << " seeds " << first << ".."
             << first + runs - 1 << ": solved " << solved << "/" << runs << ", time median "
             << median(times) * 1e3 << " ms (max " << tmax * 1e3 << " ms), collision checks median "
-            << median(checks) << ", nodes median " << median(nodes) << std::endl;
+            << median(checks) << ", nodes median " << median(nodes) << ", steps median "
+            << median(steps) << ", walk median " << median(walk) << " s (" << median(ratio)
+            << "x the bound)" << std::endl;
   return solved == runs ? 0 : 1;
 }
 
@@ -244,7 +282,13 @@ int main(int argc, char** argv) {
     r.error = e.what();
   }
   if (as_json) {
-    std::cout << toJson(r).dump() << std::endl;
+    json j = toJson(r);
+    try {
+      addWalkFigures(r, j);
+    } catch (const std::exception& e) {
+      std::cerr << "plan: the walk of the plan: " << e.what() << "\n";
+    }
+    std::cout << j.dump() << std::endl;
   } else {
     std::cout << (r.solved ? "solved" : "NOT solved") << "  planner " << r.planner << "  seed "
               << r.seed << "  time " << r.time_s * 1e3 << " ms  nodes " << r.nodes

@@ -10,4 +10,5 @@ humanoid_mldof_core_library(walking
     pattern_generator.cpp
     multibody_zmp.cpp
     motion_check.cpp
+    walk_bound.cpp
   LINK humanoid_mldof_model humanoid_mldof_collision Eigen3::Eigen yaml-cpp)

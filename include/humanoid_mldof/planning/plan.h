@@ -54,8 +54,12 @@ struct PlanResult {
   std::uint64_t preview_checks = 0;
   std::uint64_t level_switches = 0;  // tree edges joining states of different levels
   double path_length_m = 0.0;        // xy length of the state path
+  /// The walk: the tree's path post-processed by shortenWalk() when the config's `shortcut` is
+  /// on (the default), else the tree's path itself.
   std::vector<PathState> path;
-  walking::WalkCommands commands;  // equal consecutive inputs merged
+  /// The tree's path before post-processing (empty when `shortcut` is off).
+  std::vector<PathState> tree_path;
+  walking::WalkCommands commands;  // one per path edge; equal consecutive inputs merged
   std::string error;               // empty when solved
   /// The planner after solve (trees, context), when keep_trees.
   std::shared_ptr<MultiLevelPlannerBase> planner_object;

@@ -42,6 +42,11 @@ struct Metric {
 /// Wraps an angle to (-π, π].
 double wrapAngle(double a);
 
+/// The state at t ∈ [0, 1] on the constant-curvature arc from a to b in (x, y, θ): the base
+/// pose a·exp(t·log(a⁻¹·b)) in SE(2) (the walker's sub-moves δ with δⁿ = a⁻¹·b lie on it);
+/// the other components are a's.
+GlobalState arcState(const GlobalState& a, const GlobalState& b, double t);
+
 /// RealVectorStateSpace over x^G: bounds x, y from the scenario, θ ∈ [-π, π], z in the waist
 /// range, joints in their limits. distance() is the paper's metric; interpolate() takes the
 /// short way round in θ; enforceBounds() wraps θ.
@@ -94,6 +99,12 @@ struct PlanningContext {
   /// largest displacement of any body point of b's shapes (every swept point is that close to
   /// them); otherwise motionFree(a, b).
   bool stepFree(const GlobalState& a, const GlobalState& b) const;
+  /// A move a→b as the walker executes it (same waist height and joints): base_link along the
+  /// constant-curvature arc arcState(a, b, t), t ∈ [0, 1], that the footstep sequencer divides
+  /// into equal steps (walking/footsteps.h). Pieces of the arc are bisected until a piece's
+  /// midpoint is free with a clearance that covers every point the piece sweeps, down to the
+  /// check step, so the whole swept volume is covered (conservative at the finest pieces).
+  bool arcMotionFree(const GlobalState& a, const GlobalState& b) const;
   /// Largest displacement of any body point between a and b, given b's world shapes' reach r
   /// from the base axis (translation + turn × r + waist change + joints × arm length).
   static double sweepBound(const GlobalState& a, const GlobalState& b, double reach);

@@ -1,0 +1,51 @@
+// Post-processing of the tree's path into the walk the robot makes (on by default: the
+// `shortcut` key of config/planner.yaml).
+//
+// The tree's path is a chain of Table I inputs: 0.05 m moves, 10° turns and 0.05 m waist steps,
+// with the waist lowered wherever the RRT happened to lower it inside the preview zone. Walked
+// as it is, that is several times longer than needed. shortenWalk():
+//  1. splits the path into moves (pose to pose at one posture: waist height and joints) and
+//     posture changes (standing);
+//  2. posture: every move that is free at the nominal posture (half-sitting waist) is walked at
+//     it, so the waist goes down only where an obstacle needs it and comes back up as soon as
+//     it clears; a run of lowered moves is walked at its lowest waist height when that is free,
+//     so it takes one change down and one back up;
+//  3. shortens each run of moves at one posture: from where the walk stands, the farthest later
+//     tree pose it can reach (found by bisection over the run), by the cheapest free one of: one
+//     arc to that pose, one forward arc to its position, or a turn in place to face it and a
+//     straight walk (every leg checked by PlanningContext::arcMotionFree, the constant-curvature
+//     arc the footstep sequencer walks; cheapest = fewest estimated footsteps, as walking
+//     forward is faster than sideways); headings in between are free, the goal's is kept;
+//  4. checks every posture change where it now happens (standing, PlanningContext::motionFree),
+//     else turns to the tree's heading there first; where that fails too, or a run cannot be
+//     followed, the tree's path is returned unchanged.
+// Every motion of the result is collision-checked with the same checker as the planner's, so
+// the guarantee of the raw path (the executed walk clears the map) carries over.
+#pragma once
+
+#include <vector>
+
+#include "humanoid_mldof/planning/plan.h"
+#include "humanoid_mldof/planning/state_space.h"
+
+namespace humanoid_mldof {
+namespace planning {
+
+/// The walker's step limits the post-processing estimates walking time with (forward, backward
+/// and sideways stride [m], turn per step [rad]): config/walking.yaml's.
+struct ShortWalkLimits {
+  double max_forward = 0.15, max_backward = 0.05, max_lateral = 0.08;
+  double max_turn = 0.2617993877991494;
+};
+
+/// The short walk along `path` (the tree's solution, start to goal). The first and last states
+/// are kept; the result alternates moves and standing posture changes.
+std::vector<PathState> shortenWalk(const PlanningContext& context,
+                                   const std::vector<PathState>& path,
+                                   const ShortWalkLimits& limits = ShortWalkLimits());
+
+/// x^G of a path state.
+GlobalState toGlobalState(const PathState& p);
+
+}  // namespace planning
+}  // namespace humanoid_mldof

@@ -1,0 +1,39 @@
+// What a walk costs, and the least it could cost: the figures `plan --json` and `bench` report
+// for the walk a plan makes.
+#pragma once
+
+#include <vector>
+
+#include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/walking/footsteps.h"
+#include "humanoid_mldof/walking/walk_command.h"
+#include "humanoid_mldof/walking/walking_config.h"
+
+namespace humanoid_mldof {
+namespace walking {
+
+struct WalkFigures {
+  int steps = 0;               // footsteps the sequencer makes of the commands
+  double duration_s = 0.0;     // walking time, standing phases included [s]
+  double lower_bound_s = 0.0;  // walkDurationLowerBound() for the same start, goal and waist
+};
+
+/// A lower bound on the duration of any walk of this walker from `start` to `goal` (base poses
+/// on the ground) that lowers the waist by `waist_drop` [m] and raises it back (0: no waist
+/// change). It counts only what the walker cannot avoid: the standing time before the first
+/// and after the last step, the start and stop transfers, one step period per step of the
+/// fewest steps that cover the straight-line distance at max_forward AND the heading change at
+/// max_turn (walked at the same time), and, for a waist drop, the two changes (stopped, with
+/// their standing time before and after, at the configured peak speed on the quintic profile).
+/// Obstacles are ignored, so the true shortest walk is at least this long.
+double walkDurationLowerBound(const SolePose& start, const SolePose& goal, double waist_drop,
+                              const WalkingConfig& config);
+
+/// Steps and duration of the walk `commands` make from start (base pose, waist height), and
+/// the lower bound for its start, its end and the drop from start_waist to the lowest waist
+/// height the commands reach. Throws WalkingError as planFootsteps does.
+WalkFigures walkFigures(const WalkCommands& commands, const SolePose& start, double start_waist,
+                        const model::RobotModel& model, const WalkingConfig& config);
+
+}  // namespace walking
+}  // namespace humanoid_mldof

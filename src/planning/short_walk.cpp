@@ -1,0 +1,412 @@
+#include "humanoid_mldof/planning/short_walk.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <utility>
+
+namespace humanoid_mldof {
+namespace planning {
+
+namespace {
+
+// End poses tried per shortcut from one pose.
+constexpr std::size_t kCandidates = 10;
+
+// Waist height and planned joints: what stays constant during a move.
+struct Posture {
+  double z = 0.0;
+  std::vector<double> joints;
+  bool operator==(const Posture& o) const {
+    if (std::fabs(z - o.z) > 1e-9 || joints.size() != o.joints.size()) return false;
+    for (std::size_t i = 0; i < joints.size(); ++i)
+      if (std::fabs(joints[i] - o.joints[i]) > 1e-9) return false;
+    return true;
+  }
+  bool operator!=(const Posture& o) const { return !(*this == o); }
+};
+
+Posture postureOf(const PathState& p) { return {p.z, p.joints}; }
+
+PathState withPosture(PathState p, const Posture& q) {
+  p.z = q.z;
+  p.joints = q.joints;
+  return p;
+}
+
+bool samePose(const PathState& a, const PathState& b) {
+  return std::hypot(a.x - b.x, a.y - b.y) < 1e-9 && std::fabs(wrapAngle(a.theta - b.theta)) < 1e-9;
+}
+
+// The path as poses P_0..P_m joined by moves, move k (P_k → P_k+1) at posture[k]; posture
+// changes happen standing at the poses.
+struct Walk {
+  std::vector<PathState> poses;
+  std::vector<Posture> posture;  // one per move
+  Posture start, end;
+};
+
+// False when an edge changes pose and posture at once (not a walker motion: keep the path).
+bool split(const std::vector<PathState>& path, Walk& w) {
+  w.poses = {path.front()};
+  w.start = postureOf(path.front());
+  Posture current = w.start;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Posture next = postureOf(path[i]);
+    if (samePose(path[i], w.poses.back())) {
+      current = next;
+      continue;
+    }
+    if (next != current) return false;
+    w.poses.push_back(path[i]);
+    w.posture.push_back(current);
+  }
+  w.end = current;
+  return true;
+}
+
+class Shortener {
+ public:
+  Shortener(const PlanningContext& ctx, Walk& w, const ShortWalkLimits& limits)
+      : ctx_(ctx), w_(w), limits_(limits) {
+    const GlobalState n = ctx.nominalState(0.0, 0.0, 0.0);
+    nominal_.z = n[kDofZ];
+    nominal_.joints.assign(n.begin() + kNumBaseDofs, n.end());
+  }
+
+  void run() {
+    const std::vector<Posture> tree = w_.posture;
+    raiseToNominal();
+    lowestOfRuns();
+    keepFreePostureChanges(tree);
+  }
+
+  // A move from pose i to pose j at posture q, as the walker executes it.
+  bool moveFree(std::size_t i, std::size_t j, const Posture& q) const {
+    return ctx_.arcMotionFree(toGlobalState(withPosture(w_.poses[i], q)),
+                              toGlobalState(withPosture(w_.poses[j], q)));
+  }
+
+  // The short walk along the run of moves [r0, r1) at one posture, from the actual pose c
+  // (the tree's pose r0, or wherever the previous run ended): appends its poses to out and
+  // returns false when not even the tree's own moves can be followed from c.
+  // Fewest estimated footsteps over the run's poses (dynamic programming in path order; from
+  // each pose the next one and about kCandidates later ones are tried, pruned by a lower bound).
+  // Headings in between are free (walking forward is faster than sideways); the run ends at the
+  // tree's heading when `exact_end` (the goal).
+  bool walkRun(std::size_t r0, std::size_t r1, bool exact_end, GlobalState& c,
+               std::vector<GlobalState>& out) const {
+    const Posture& q = w_.posture[r0];
+    const std::size_t n = r1 - r0 + 1;
+    // Two labels per pose: the cheapest arrival at any heading, and the cheapest at the tree's
+    // heading (from which the tree's own next move always continues).
+    struct Label {
+      double cost = std::numeric_limits<double>::infinity();
+      std::size_t pred = 0;
+      int pred_label = 0;
+      std::vector<GlobalState> legs;
+      GlobalState at;
+    };
+    std::vector<std::array<Label, 2>> label(n);
+    label[0][0].cost = 0.0;
+    label[0][0].at = c;
+    const bool c_exact = std::fabs(wrapAngle(c[kDofTheta] - w_.poses[r0].theta)) < 1e-9;
+    if (c_exact) label[0][1] = label[0][0];
+    // The poses tried as ends of a move: about kCandidates along the run, its end included.
+    const std::size_t stride = (n - 1 + kCandidates - 1) / kCandidates;
+    std::vector<std::size_t> ends;
+    for (std::size_t j = 0; j < n - 1; j += stride) ends.push_back(j);
+    ends.push_back(n - 1);
+    auto relax = [&](std::size_t i, int li, std::size_t j, std::vector<GlobalState> legs,
+                     double lc) {
+      const bool exact =
+          std::fabs(wrapAngle(legs.back()[kDofTheta] - w_.poses[r0 + j].theta)) < 1e-9;
+      const double total = label[i][li].cost + lc;
+      for (int lj : {0, 1}) {
+        if (lj == 1 && !exact) continue;
+        Label& l = label[j][lj];
+        if (total >= l.cost) continue;
+        l = {total, i, li, legs, legs.back()};
+      }
+    };
+    const double inf = std::numeric_limits<double>::infinity();
+    for (std::size_t a = 0; a + 1 < ends.size(); ++a) {
+      const std::size_t i = ends[a];
+      for (int li : {0, 1}) {
+        const Label& from = label[i][li];
+        if (from.cost == inf) continue;
+        if (li == 1) {  // the tree's own moves to the next end, as the planner checked them
+          std::vector<GlobalState> tree;
+          for (std::size_t k = i + 1; k <= ends[a + 1]; ++k)
+            tree.push_back(toGlobalState(withPosture(w_.poses[r0 + k], q)));
+          relax(i, 1, ends[a + 1], tree, walkCost(from.at, tree));
+        }
+        for (std::size_t b = ends.size() - 1; b > a; --b) {
+          const std::size_t j = ends[b];
+          const PathState& pj = w_.poses[r0 + j];
+          const double bound =
+              1.0 + std::hypot(pj.x - from.at[kDofX], pj.y - from.at[kDofY]) / limits_.max_forward;
+          const bool want_exact = exact_end && j == n - 1;
+          const double budget = label[j][want_exact ? 1 : 0].cost - from.cost;
+          if (bound >= budget) continue;
+          std::vector<GlobalState> l;
+          double lc = 0.0;
+          if (!reach(from.at, r0 + j, q, want_exact, budget, l, lc)) continue;
+          relax(i, li, j, std::move(l), lc);
+        }
+      }
+    }
+    const int end = exact_end ? 1 : 0;
+    if (label[n - 1][end].cost == std::numeric_limits<double>::infinity()) return false;
+    std::vector<const Label*> chain;
+    for (std::size_t j = n - 1, lj = end; j != 0;) {
+      const Label& l = label[j][lj];
+      chain.push_back(&l);
+      lj = l.pred_label;
+      j = l.pred;
+    }
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it)
+      out.insert(out.end(), (*it)->legs.begin(), (*it)->legs.end());
+    c = label[n - 1][end].at;
+    return true;
+  }
+
+  // Turns in place at c to the tree's heading at pose i (checked); false when not free.
+  bool alignTo(std::size_t i, GlobalState& c, std::vector<GlobalState>& out) const {
+    GlobalState t = c;
+    t[kDofTheta] = w_.poses[i].theta;
+    if (std::fabs(wrapAngle(t[kDofTheta] - c[kDofTheta])) < 1e-9) return true;
+    if (!ctx_.arcMotionFree(c, t)) return false;
+    out.push_back(t);
+    c = t;
+    return true;
+  }
+
+  /// A posture change standing at c from posture a to b is free.
+  bool changeFreeAt(const GlobalState& c, const Posture& a, const Posture& b) const {
+    if (a == b) return true;
+    return ctx_.motionFree(withPostureG(c, a), withPostureG(c, b));
+  }
+
+  static GlobalState withPostureG(GlobalState g, const Posture& q) {
+    g[kDofZ] = q.z;
+    std::copy(q.joints.begin(), q.joints.end(), g.begin() + kNumBaseDofs);
+    return g;
+  }
+
+  const Posture& postureOfMove(std::size_t k) const { return w_.posture[k]; }
+  const Posture& endPosture() const { return w_.end; }
+
+ private:
+  // The cheapest free way from c to the tree's pose j (every leg one arc-checked move):
+  //   direct   one arc to pose j (the tree's heading),
+  //   forward  one arc to j's position walking forward (its heading turns twice the bearing),
+  //   turn-go  turn in place to face j, then straight forward;
+  // the last two end at the heading they arrive with unless `exact` asks for j's heading
+  // (then a turn in place follows). The walk from i to i + 1 the tree took is the fallback.
+  bool reach(const GlobalState& c, std::size_t j, const Posture& q, bool exact, double budget,
+             std::vector<GlobalState>& legs, double& legs_cost) const {
+    const GlobalState target = toGlobalState(withPosture(w_.poses[j], q));
+    std::vector<std::vector<GlobalState>> options;
+    const bool turn = std::fabs(wrapAngle(target[kDofTheta] - c[kDofTheta])) > 1e-9;
+    GlobalState slide = target;  // translation at the current heading
+    slide[kDofTheta] = c[kDofTheta];
+    GlobalState spin = c;  // turn in place to the target heading
+    spin[kDofTheta] = target[kDofTheta];
+    if (!turn) {
+      options.push_back({target});
+    } else {
+      options.push_back({slide, target});
+      options.push_back({spin, target});
+    }
+    const double ex = target[kDofX] - c[kDofX], ey = target[kDofY] - c[kDofY];
+    if (std::hypot(ex, ey) > 1e-6) {
+      GlobalState face = c, go = target;
+      face[kDofTheta] = go[kDofTheta] = std::atan2(ey, ex);
+      std::vector<GlobalState> tg = {face, go};
+      if (exact) tg.push_back(target);
+      options.push_back(tg);
+    }
+    // A leg that neither moves nor turns is dropped.
+    for (auto& o : options) {
+      GlobalState from = c;
+      std::vector<GlobalState> kept;
+      for (const GlobalState& leg : o) {
+        if (std::hypot(leg[kDofX] - from[kDofX], leg[kDofY] - from[kDofY]) > 1e-9 ||
+            std::fabs(wrapAngle(leg[kDofTheta] - from[kDofTheta])) > 1e-9)
+          kept.push_back(leg);
+        from = leg;
+      }
+      if (kept.empty()) kept.push_back(target);
+      o = kept;
+    }
+    std::vector<std::pair<double, std::size_t>> order;
+    for (std::size_t k = 0; k < options.size(); ++k)
+      order.emplace_back(walkCost(c, options[k]), k);
+    std::sort(order.begin(), order.end());
+    for (const auto& [oc, k] : order) {
+      if (oc >= budget) break;
+      GlobalState from = c;
+      bool ok = true;
+      for (const GlobalState& leg : options[k]) {
+        ok = ok && ctx_.arcMotionFree(from, leg);
+        from = leg;
+      }
+      if (ok) {
+        legs = options[k];
+        legs_cost = oc;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // Estimated footsteps of a chain of moves, as the footstep sequencer takes them: a
+  // translation needs the binding one of forward, backward and sideways strides (a sideways
+  // step is followed by the inner foot closing up), plus the closing step; a turn in place two
+  // steps per max_turn (the inner foot does not toe in); a move that turns while it translates
+  // makes the inner foot close up after every step, so it counts four times.
+  double walkCost(const GlobalState& c, const std::vector<GlobalState>& legs) const {
+    double steps = 0.0;
+    GlobalState from = c;
+    for (const GlobalState& to : legs) {
+      const double cs = std::cos(from[kDofTheta]), sn = std::sin(from[kDofTheta]);
+      const double ex = to[kDofX] - from[kDofX], ey = to[kDofY] - from[kDofY];
+      const double dx = cs * ex + sn * ey, dy = -sn * ex + cs * ey;
+      const double dth = std::fabs(wrapAngle(to[kDofTheta] - from[kDofTheta]));
+      const double trans = std::max(dx >= 0 ? dx / limits_.max_forward : -dx / limits_.max_backward,
+                                    2.0 * std::fabs(dy) / limits_.max_lateral);
+      const double rot = 2.0 * dth / limits_.max_turn;
+      if (rot < 1e-9)
+        steps += 1.0 + std::ceil(trans - 1e-9);
+      else if (trans < 1e-9)
+        steps += std::ceil(rot - 1e-9);
+      else
+        steps += 1.0 + 4.0 * std::ceil(std::max(trans, rot) - 1e-9);
+      from = to;
+    }
+    return steps;
+  }
+
+  void raiseToNominal() {
+    for (std::size_t k = 0; k < w_.posture.size(); ++k)
+      if (w_.posture[k] != nominal_ && moveFree(k, k + 1, nominal_)) w_.posture[k] = nominal_;
+  }
+
+  // A run of lowered moves at several heights is walked at its lowest, when that is free.
+  void lowestOfRuns() {
+    const std::size_t m = w_.posture.size();
+    for (std::size_t r0 = 0; r0 < m;) {
+      std::size_t r1 = r0;
+      while (r1 < m && w_.posture[r1] != nominal_) ++r1;
+      if (r1 > r0 + 1) tryCommonPosture(r0, r1);
+      r0 = r1 + 1;
+    }
+  }
+
+  void tryCommonPosture(std::size_t r0, std::size_t r1) {
+    Posture low = w_.posture[r0];
+    for (std::size_t k = r0; k < r1; ++k) {
+      if (w_.posture[k].joints != low.joints) return;
+      low.z = std::min(low.z, w_.posture[k].z);
+    }
+    for (std::size_t k = r0; k < r1; ++k)
+      if (w_.posture[k] != low && !moveFree(k, k + 1, low)) return;
+    for (std::size_t k = r0; k < r1; ++k) w_.posture[k] = low;
+  }
+
+  // Posture before / after pose i (the start and end postures at the ends).
+  const Posture& before(std::size_t i) const { return i == 0 ? w_.start : w_.posture[i - 1]; }
+  const Posture& after(std::size_t i) const {
+    return i == w_.posture.size() ? w_.end : w_.posture[i];
+  }
+
+  bool changeFree(std::size_t i) const {
+    if (before(i) == after(i)) return true;
+    return ctx_.motionFree(toGlobalState(withPosture(w_.poses[i], before(i))),
+                           toGlobalState(withPosture(w_.poses[i], after(i))));
+  }
+
+  // A posture change that is not free standing where it now happens: both neighbouring moves go
+  // back to the tree's postures (whose changes the planner checked), until none is left.
+  void keepFreePostureChanges(const std::vector<Posture>& tree) {
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (std::size_t i = 0; i < w_.poses.size(); ++i) {
+        if (changeFree(i)) continue;
+        for (std::size_t k : {i - 1, i})
+          if (k < w_.posture.size() && w_.posture[k] != tree[k]) {
+            w_.posture[k] = tree[k];
+            changed = true;
+          }
+      }
+    }
+  }
+
+  const PlanningContext& ctx_;
+  Walk& w_;
+  ShortWalkLimits limits_;
+  Posture nominal_;
+};
+
+}  // namespace
+
+GlobalState toGlobalState(const PathState& p) {
+  GlobalState g = {p.x, p.y, p.theta, p.z};
+  g.insert(g.end(), p.joints.begin(), p.joints.end());
+  return g;
+}
+
+std::vector<PathState> shortenWalk(const PlanningContext& context,
+                                   const std::vector<PathState>& path,
+                                   const ShortWalkLimits& limits) {
+  Walk w;
+  if (path.size() < 2 || !split(path, w) || w.posture.empty()) return path;
+  Shortener sh(context, w, limits);
+  sh.run();
+  const std::size_t m = w.posture.size();
+  GlobalState c = toGlobalState(path.front());
+  std::vector<GlobalState> out = {c};
+  Posture current = w.start;
+  for (std::size_t r0 = 0; r0 < m;) {
+    std::size_t r1 = r0 + 1;
+    while (r1 < m && w.posture[r1] == w.posture[r0]) ++r1;
+    const Posture& q = sh.postureOfMove(r0);
+    // The change to this run's posture, where the walk stands now, else at the tree's heading.
+    if (!sh.changeFreeAt(c, current, q) &&
+        !(sh.alignTo(r0, c, out) && sh.changeFreeAt(c, current, q)))
+      return path;
+    if (current != q) out.push_back(c = Shortener::withPostureG(c, q));
+    current = q;
+    if (!sh.walkRun(r0, r1, r1 == m, c, out)) return path;
+    r0 = r1;
+  }
+  if (!sh.changeFreeAt(c, current, w.end)) return path;
+  if (current != w.end) out.push_back(Shortener::withPostureG(c, w.end));
+  // Back to path states; the level of each is that of the tree state it stands at or nearest.
+  std::vector<PathState> result;
+  for (const GlobalState& g : out) {
+    PathState p = path.front();
+    double best = 1e300;
+    for (const PathState& t : path) {
+      const double d = std::hypot(t.x - g[kDofX], t.y - g[kDofY]);
+      if (d < best) {
+        best = d;
+        p.level = t.level;
+        p.level_name = t.level_name;
+      }
+    }
+    p.x = g[kDofX];
+    p.y = g[kDofY];
+    p.theta = g[kDofTheta];
+    p.z = g[kDofZ];
+    p.joints.assign(g.begin() + kNumBaseDofs, g.end());
+    result.push_back(p);
+  }
+  return result;
+}
+
+}  // namespace planning
+}  // namespace humanoid_mldof

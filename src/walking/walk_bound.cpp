@@ -1,0 +1,47 @@
+#include "humanoid_mldof/walking/walk_bound.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace humanoid_mldof {
+namespace walking {
+
+namespace {
+// One waist change as the sequencer times it: stop, change on the quintic profile, stand.
+double waistChangeTime(double dz, const WalkingConfig& c) {
+  return 2.0 * c.stop_standing_time +
+         std::max(c.min_waist_change_time, 1.875 * std::fabs(dz) / c.waist_change_speed);
+}
+}  // namespace
+
+double walkDurationLowerBound(const SolePose& start, const SolePose& goal, double waist_drop,
+                              const WalkingConfig& c) {
+  const double d = std::hypot(goal.x - start.x, goal.y - start.y);
+  const double turn = std::fabs(wrapAngle(goal.yaw - start.yaw));
+  double t = c.initial_standing_time + c.final_standing_time;
+  if (waist_drop > 1e-9) t += 2.0 * waistChangeTime(waist_drop, c);
+  const int n = static_cast<int>(std::max(std::ceil(d / c.max_forward - 1e-9),
+                                          std::ceil(turn / c.max_turn - 1e-9)));
+  if (n == 0) return t;
+  // n steps of the base and the closing step that brings the feet side by side; the first and
+  // the last transfer are the gentle start and stop.
+  return t + 2.0 * c.start_stop_transfer_time + (n + 1) * c.singleSupportTime() +
+         n * c.doubleSupportTime();
+}
+
+WalkFigures walkFigures(const WalkCommands& commands, const SolePose& start, double start_waist,
+                        const model::RobotModel& model, const WalkingConfig& config) {
+  const FootstepPlan plan = planFootsteps(commands, start, start_waist, model, config);
+  WalkFigures f;
+  f.steps = static_cast<int>(plan.footsteps.size());
+  f.duration_s = plan.duration;
+  double lowest = start_waist, z = start_waist;
+  for (const WalkCommand& cmd : commands)
+    if (cmd.type == WalkCommand::Type::WaistHeight) lowest = std::min(lowest, z += cmd.dz);
+  f.lower_bound_s = walkDurationLowerBound(plan.start_base, plan.final_base, start_waist - lowest,
+                                           config);
+  return f;
+}
+
+}  // namespace walking
+}  // namespace humanoid_mldof

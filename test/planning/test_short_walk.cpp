@@ -1,0 +1,199 @@
+// The short walk: the arc the planner checks is the arc the walker walks, and the
+// post-processed plan is shorter, still checked, and lowers the waist only where it must.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "humanoid_mldof/collision/map_snapshot.h"
+#include "humanoid_mldof/planning/plan.h"
+#include "humanoid_mldof/planning/short_walk.h"
+#include "humanoid_mldof/planning/state_space.h"
+#include "humanoid_mldof/walking/footsteps.h"
+#include "humanoid_mldof/walking/walk_bound.h"
+#include "humanoid_mldof/world/scenario.h"
+
+using namespace humanoid_mldof;
+using planning::GlobalState;
+
+namespace {
+
+planning::PlanningContextPtr contextFor(const world::Scenario& sc) {
+  const auto robot = model::RobotModel::loadDefault();
+  const auto map = collision::MapSnapshot::create(world::buildOctree(sc));
+  return planning::makePlanningContext(
+      robot, map, planning::loadPlannerConfig(planning::defaultPlannerConfigPath()), sc.bounds);
+}
+
+world::Scenario emptyScene() {
+  world::Scenario sc;
+  sc.name = "empty";
+  sc.bounds = {-5.0, 5.0, -5.0, 5.0};
+  sc.resolution = 0.05;
+  sc.start = {0.0, 0.0, 0.0};
+  sc.goal = {1.0, 0.0, 0.0};
+  world::Box far;  // a map is never empty
+  far.size = {0.1, 0.1, 0.1};
+  far.center = {4.8, 4.8, 0.05};
+  sc.obstacles.push_back(far);
+  return sc;
+}
+
+// A post far from the chord of a turning move, on the arc the walker walks.
+world::Scenario postOnArc(const GlobalState& a, const GlobalState& b) {
+  world::Scenario sc = emptyScene();
+  const GlobalState mid = planning::arcState(a, b, 0.5);
+  world::Box post;
+  post.size = {0.1, 0.1, 2.0};
+  post.center = {mid[planning::kDofX], mid[planning::kDofY], 1.0};
+  sc.obstacles.push_back(post);
+  return sc;
+}
+
+}  // namespace
+
+// The footstep sequencer splits a move into equal sub-moves delta with delta^n = g: every
+// base pose it steps through lies on arcState(a, b, k / n).
+TEST(Arc, WalkerBasePosesLieOnTheCheckedArc) {
+  const auto robot = model::RobotModel::loadDefault();
+  const walking::WalkingConfig wc = walking::WalkingConfig::defaults();
+  const walking::SolePose off_l = walking::nominalFootOffset(*robot, model::Side::Left);
+  const walking::SolePose off_r = walking::nominalFootOffset(*robot, model::Side::Right);
+  for (const auto& m : {std::array<double, 3>{1.0, 0.3, M_PI / 2}, {0.8, -0.4, -1.2},
+                        {0.6, 0.0, 0.7}, {0.0, 0.5, 0.4}}) {
+    const walking::SolePose start{0.3, -0.2, 0.4};
+    const walking::FootstepPlan fp = planFootsteps({walking::WalkCommand::move(m[0], m[1], m[2])},
+                                                   start, robot->halfSittingWaistHeight(), *robot,
+                                                   wc);
+    const GlobalState a = {start.x, start.y, start.yaw, 0.6};
+    const walking::SolePose end = start.compose({m[0], m[1], m[2]});
+    const GlobalState b = {end.x, end.y, end.yaw, 0.6};
+    int on_arc = 0;
+    for (const walking::Footstep& f : fp.footsteps) {
+      if (f.squaring) continue;
+      const walking::SolePose base =
+          f.to.compose((f.swing == model::Side::Left ? off_l : off_r).inverse());
+      double best = 1e9;
+      for (int k = 0; k <= 1000; ++k) {
+        const GlobalState s = planning::arcState(a, b, k / 1000.0);
+        best = std::min(best, std::hypot(s[0] - base.x, s[1] - base.y) +
+                                  std::fabs(planning::wrapAngle(s[2] - base.yaw)));
+      }
+      EXPECT_LT(best, 2e-3) << "move " << m[0] << " " << m[1] << " " << m[2];
+      ++on_arc;
+    }
+    EXPECT_GE(on_arc, 3);
+    const GlobalState e = planning::arcState(a, b, 1.0);
+    EXPECT_NEAR(e[0], b[0], 1e-9);
+    EXPECT_NEAR(e[1], b[1], 1e-9);
+    EXPECT_NEAR(planning::wrapAngle(e[2] - b[2]), 0.0, 1e-9);
+  }
+}
+
+// A 1 m move turning 90 degrees leaves its chord by ~0.2 m: a post on the arc blocks the walk
+// although the chord is free, and a post on the chord does not block the arc.
+TEST(Arc, CheckFollowsTheArcNotTheChord) {
+  const double z = 0.6;
+  const GlobalState a = {0.0, 0.0, 0.0, z}, b = {1.0, 1.0, M_PI / 2, z};
+  {
+    const auto ctx = contextFor(postOnArc(a, b));
+    GlobalState a2 = a, b2 = b;
+    a2[3] = b2[3] = ctx->nominal_waist_height;
+    EXPECT_FALSE(ctx->arcMotionFree(a2, b2));
+  }
+  {
+    world::Scenario sc = emptyScene();
+    world::Box post;
+    post.size = {0.1, 0.1, 2.0};
+    post.center = {0.5, 1.5, 1.0};  // on the chord, 0.88 m inside the arc
+    sc.obstacles.push_back(post);
+    const auto ctx = contextFor(sc);
+    GlobalState a2 = {-1.0, 0.0, 0.0, ctx->nominal_waist_height};
+    GlobalState b2 = {2.0, 3.0, M_PI / 2, ctx->nominal_waist_height};
+    EXPECT_FALSE(ctx->motionFree(a2, b2));  // the chord passes through the post
+    // ... while the arc of that move bulges around it.
+    const GlobalState m = planning::arcState(a2, b2, 0.5);
+    EXPECT_GT(std::hypot(m[0] - 0.5, m[1] - 1.5), 0.8);
+    EXPECT_TRUE(ctx->arcMotionFree(a2, b2));
+  }
+  {
+    const auto ctx = contextFor(emptyScene());
+    const GlobalState f0 = {0.0, 0.0, 0.0, ctx->nominal_waist_height};
+    const GlobalState f1 = {2.0, -1.0, -2.0, ctx->nominal_waist_height};
+    EXPECT_TRUE(ctx->arcMotionFree(f0, f1));
+  }
+}
+
+// The paper's scene: far fewer commands than the tree's inputs, each checked as walked, the
+// waist lowered only for moves that are not free at the nominal height.
+TEST(ShortWalk, PaperScenePostProcessed) {
+  planning::PlanRequest req;
+  req.scenario = world::loadScenario("config/scenarios/paper_table1.yaml");
+  req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
+  ASSERT_TRUE(req.config.shortcut) << "post-processing is on by default";
+  const auto robot = model::RobotModel::loadDefault();
+  req.robot = robot;
+  req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
+  const auto ctx = planning::makePlanningContext(robot, req.map, req.config, req.scenario.bounds);
+  const walking::WalkingConfig wc = walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  for (std::uint32_t seed : {1u, 2u, 3u, 4u}) {
+    req.seed = seed;
+    const planning::PlanResult r = planning::plan(req);
+    ASSERT_TRUE(r.solved) << r.error;
+    ASSERT_FALSE(r.tree_path.empty());
+    EXPECT_LT(r.path.size(), r.tree_path.size());
+    bool lowered = false, needed = false;
+    for (std::size_t i = 1; i < r.path.size(); ++i) {
+      const GlobalState a = planning::toGlobalState(r.path[i - 1]);
+      const GlobalState b = planning::toGlobalState(r.path[i]);
+      if (std::fabs(a[3] - b[3]) > 1e-9) {  // standing waist change
+        EXPECT_LT(std::hypot(a[0] - b[0], a[1] - b[1]), 1e-9);
+        EXPECT_TRUE(ctx->motionFree(a, b));
+        if (b[3] > a[3]) {  // back up: the lowered stretch had a move it needed to be low for
+          EXPECT_TRUE(needed) << "seed " << seed << ": lowered where it need not, before " << i;
+          needed = false;
+        }
+        continue;
+      }
+      EXPECT_TRUE(ctx->arcMotionFree(a, b)) << "seed " << seed << " edge " << i;
+      if (a[3] < ctx->nominal_waist_height - 1e-9) {
+        lowered = true;
+        GlobalState an = a, bn = b;
+        an[3] = bn[3] = ctx->nominal_waist_height;
+        needed = needed || !ctx->arcMotionFree(an, bn);
+      }
+    }
+    EXPECT_TRUE(lowered) << "Obstacle 2 spans the width: the walk must pass under it";
+    const walking::WalkFigures f = walking::walkFigures(
+        r.commands, {r.path[0].x, r.path[0].y, r.path[0].theta}, r.path[0].z, *robot, wc);
+    EXPECT_GE(f.duration_s, f.lower_bound_s);
+    // Never a longer walk than the tree's own inputs (the same tree: same seed).
+    planning::PlanRequest raw_req = req;
+    raw_req.config.shortcut = false;
+    const planning::PlanResult raw = planning::plan(raw_req);
+    ASSERT_TRUE(raw.solved) << raw.error;
+    const walking::WalkFigures fr = walking::walkFigures(
+        raw.commands, {r.path[0].x, r.path[0].y, r.path[0].theta}, r.path[0].z, *robot, wc);
+    EXPECT_LE(f.duration_s, fr.duration_s) << "seed " << seed;
+    EXPECT_LT(r.commands.size(), raw.commands.size()) << "seed " << seed;
+  }
+}
+
+// The bound is a bound: a straight walk at the walker's longest stride is not faster, and no
+// slower than 1.5 times it.
+TEST(WalkBound, StraightWalkAtMaxStride) {
+  const auto robot = model::RobotModel::loadDefault();
+  const walking::WalkingConfig wc = walking::WalkingConfig::defaults();
+  for (double d : {0.15, 0.6, 1.5, 3.0}) {
+    const walking::WalkFigures f =
+        walking::walkFigures({walking::WalkCommand::move(d, 0.0, 0.0)}, {0, 0, 0},
+                             robot->halfSittingWaistHeight(), *robot, wc);
+    EXPECT_GE(f.duration_s + 1e-9, f.lower_bound_s) << d;
+    EXPECT_LE(f.duration_s, 1.5 * f.lower_bound_s) << d;
+  }
+  const walking::WalkFigures w = walking::walkFigures(
+      {walking::WalkCommand::waist(-0.15), walking::WalkCommand::move(1.0, 0, 0),
+       walking::WalkCommand::waist(0.15)},
+      {0, 0, 0}, robot->halfSittingWaistHeight(), *robot, wc);
+  EXPECT_GE(w.duration_s + 1e-9, w.lower_bound_s);
+  EXPECT_GT(w.lower_bound_s, walking::walkDurationLowerBound({0, 0, 0}, {1, 0, 0}, 0.0, wc));
+}
