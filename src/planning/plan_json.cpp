@@ -94,7 +94,7 @@ common::WalkCommands readCommands(const json& j, const std::string& source) {
 
 }  // namespace
 
-std::string writePlanJson(const PlanResult& r) {
+std::string writePlanJson(const PlanResult& r, const WalkFiguresJson* walk) {
   json j;
   j["solved"] = r.solved;
   j["planner"] = r.planner;
@@ -108,6 +108,11 @@ std::string writePlanJson(const PlanResult& r) {
   j["path"] = pathJson(r.path);
   j["commands"] = commandsJson(r.commands);
   j["error"] = r.error.empty() ? json(nullptr) : json(r.error);
+  if (walk) {
+    j["steps"] = walk->steps;
+    j["walk_duration_s"] = walk->duration_s;
+    j["walk_duration_bound_s"] = walk->bound_s;
+  }
   return j.dump();
 }
 

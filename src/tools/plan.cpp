@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -17,6 +18,7 @@
 #include "humanoid_mldof/planning/plan_json.h"
 #include "humanoid_mldof/viz/canvas.h"
 #include "humanoid_mldof/walking/walk_command.h"
+#include "humanoid_mldof/walking/walk_bound.h"
 #include "humanoid_mldof/world/scenario.h"
 
 using namespace humanoid_mldof;
@@ -28,6 +30,24 @@ const char* kUsage =
     "multilevel-connect|multilevel-rrt|full-connect|full-rrt]\n"
     "            [--seed N] [--time-limit S] [--config PLANNER.yaml] [--json] [--png FILE]\n"
     "            [--runs N]   (N seeds from --seed on, one process, summary line)\n";
+
+// The walk the commands make: footsteps, its duration and the lower bound (walk_bound.h);
+// none for an unsolved plan or commands the walker rejects (the reason on stderr).
+std::optional<planning::WalkFiguresJson> walkOf(const planning::PlanResult& r) {
+  if (!r.solved || r.path.empty()) return std::nullopt;
+  static const model::RobotModelConstPtr robot = model::RobotModel::loadDefault();
+  static const walking::WalkingConfig config =
+      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  const planning::PathState& s = r.path.front();
+  try {
+    const walking::WalkFigures f =
+        walking::walkFigures(r.commands, {s.x, s.y, s.theta}, s.z, *robot, config);
+    return planning::WalkFiguresJson{f.steps, f.duration_s, f.lower_bound_s};
+  } catch (const std::exception& e) {
+    std::cerr << "plan: the walk of the plan: " << e.what() << "\n";
+    return std::nullopt;
+  }
+}
 
 viz::Color levelColor(int level) {
   static const viz::Color colors[] = {viz::Color::blue(), viz::Color::red(), viz::Color::green(),
@@ -93,6 +113,16 @@ void drawPng(const world::Scenario& sc, const planning::PlanResult& r, const std
       top.legend("level " + cfg.levels[l].name, c, viz::Marker::Circle);
     }
   }
+  if (!r.tree_path.empty()) {
+    viz::Points2 ttop, tside;
+    for (const auto& s : r.tree_path) {
+      ttop.emplace_back(s.x, s.y);
+      tside.emplace_back(s.x, s.z);
+    }
+    top.polyline(ttop, viz::Color::gray(), 1.5);
+    side.polyline(tside, viz::Color::gray(), 1.5);
+    top.legend("tree path", viz::Color::gray(), viz::Marker::Line);
+  }
   viz::Points2 ptop, pside;
   for (const auto& s : r.path) {
     ptop.emplace_back(s.x, s.y);
@@ -100,7 +130,8 @@ void drawPng(const world::Scenario& sc, const planning::PlanResult& r, const std
   }
   top.polyline(ptop, viz::Color::black(), 2.5);
   side.polyline(pside, viz::Color::black(), 2.5);
-  top.legend("path", viz::Color::black(), viz::Marker::Line);
+  top.legend(r.tree_path.empty() ? "path" : "walk (post-processed)", viz::Color::black(),
+             viz::Marker::Line);
   top.circle({sc.start.x, sc.start.y}, 0.08, viz::Color::green(), viz::Color::black());
   top.circle({sc.goal.x, sc.goal.y}, 0.08, viz::Color::orange(), viz::Color::black());
   canvas.save(path);
@@ -112,13 +143,19 @@ int summarize(planning::PlanRequest req, int runs, bool as_json) {
   req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
   req.robot = model::RobotModel::loadDefault();
   req.keep_trees = false;
-  std::vector<double> times, checks, nodes;
+  std::vector<double> times, checks, nodes, steps, walk, ratio;
   int solved = 0;
   const std::uint32_t first = req.seed;
   for (int i = 0; i < runs; ++i) {
     req.seed = first + static_cast<std::uint32_t>(i);
     const planning::PlanResult r = planning::plan(req);
-    if (as_json) std::cout << planning::writePlanJson(r) << "\n";
+    const std::optional<planning::WalkFiguresJson> w = walkOf(r);
+    if (as_json) std::cout << planning::writePlanJson(r, w ? &*w : nullptr) << "\n";
+    if (w) {
+      steps.push_back(w->steps);
+      walk.push_back(w->duration_s);
+      ratio.push_back(w->duration_s / w->bound_s);
+    }
     solved += r.solved ? 1 : 0;
     times.push_back(r.time_s);
     checks.push_back(static_cast<double>(r.collision_checks));
@@ -129,7 +166,9 @@ int summarize(planning::PlanRequest req, int runs, bool as_json) {
             << first + runs - 1 << ": solved " << solved << "/" << runs << ", time median "
             << common::median(times) * 1e3 << " ms (max " << tmax * 1e3
             << " ms), collision checks median " << common::median(checks) << ", nodes median "
-            << common::median(nodes) << std::endl;
+            << common::median(nodes) << ", steps median " << common::median(steps)
+            << ", walk median " << common::median(walk) << " s (" << common::median(ratio)
+            << "x the bound)" << std::endl;
   return solved == runs ? 0 : 1;
 }
 
@@ -200,10 +239,12 @@ int run(tools::Args& args) {
   } catch (const std::exception& e) {  // scenario / config files
     r.error = e.what();
   }
-  if (o.as_json)
-    std::cout << planning::writePlanJson(r) << std::endl;
-  else
+  if (o.as_json) {
+    const std::optional<planning::WalkFiguresJson> w = walkOf(r);
+    std::cout << planning::writePlanJson(r, w ? &*w : nullptr) << std::endl;
+  } else {
     printResult(r);
+  }
   if (!o.png.empty() && !req.scenario.name.empty()) {
     try {
       drawPng(req.scenario, r, o.png);

@@ -4,7 +4,9 @@
 //    "preview_checks", "level_switches", "path_length_m",
 //    "path": [{"x", "y", "theta" [rad], "z" [m, waist height], "level"}, ...],
 //    "commands": [{"type": "move", "dx", "dy", "dtheta" [rad]} | {"type": "waist", "dz"}, ...],
-//    "error": str | null}
+//    "error": str | null,
+//    and, when the caller walked the commands: "steps", "walk_duration_s" [s],
+//    "walk_duration_bound_s" [s] (walking/walk_bound.h)}
 // NaN numbers are written as null and read back as NaN (consumers reject them).
 #pragma once
 
@@ -15,8 +17,14 @@
 namespace humanoid_mldof {
 namespace planning {
 
+/// The walk the plan's commands make (walking::walkFigures: the planning module does not walk).
+struct WalkFiguresJson {
+  int steps = 0;
+  double duration_s = 0.0, bound_s = 0.0;
+};
+
 /// One line of JSON (no trailing newline). The trees and the path's joints are not written.
-std::string writePlanJson(const PlanResult& result);
+std::string writePlanJson(const PlanResult& result, const WalkFiguresJson* walk = nullptr);
 
 /// Parses writePlanJson's output. "commands" and "path" are required (each path state needs x, y,
 /// theta, z); the other keys are optional ("solved" defaults to true: a hand-written plan is a
