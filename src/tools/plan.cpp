@@ -113,25 +113,20 @@ void drawPng(const world::Scenario& sc, const planning::PlanResult& r, const std
       top.legend("level " + cfg.levels[l].name, c, viz::Marker::Circle);
     }
   }
-  if (!r.tree_path.empty()) {
-    viz::Points2 ttop, tside;
-    for (const auto& s : r.tree_path) {
-      ttop.emplace_back(s.x, s.y);
-      tside.emplace_back(s.x, s.z);
+  // A path from above and from the side, with its legend entry.
+  auto drawPath = [&](const std::vector<planning::PathState>& path, const viz::Color& color,
+                      double width, const std::string& name) {
+    viz::Points2 ptop, pside;
+    for (const auto& s : path) {
+      ptop.emplace_back(s.x, s.y);
+      pside.emplace_back(s.x, s.z);
     }
-    top.polyline(ttop, viz::Color::gray(), 1.5);
-    side.polyline(tside, viz::Color::gray(), 1.5);
-    top.legend("tree path", viz::Color::gray(), viz::Marker::Line);
-  }
-  viz::Points2 ptop, pside;
-  for (const auto& s : r.path) {
-    ptop.emplace_back(s.x, s.y);
-    pside.emplace_back(s.x, s.z);
-  }
-  top.polyline(ptop, viz::Color::black(), 2.5);
-  side.polyline(pside, viz::Color::black(), 2.5);
-  top.legend(r.tree_path.empty() ? "path" : "walk (post-processed)", viz::Color::black(),
-             viz::Marker::Line);
+    top.polyline(ptop, color, width);
+    side.polyline(pside, color, width);
+    top.legend(name, color, viz::Marker::Line);
+  };
+  if (!r.tree_path.empty()) drawPath(r.tree_path, viz::Color::gray(), 1.5, "tree path");
+  drawPath(r.path, viz::Color::black(), 2.5, r.tree_path.empty() ? "path" : "walk (post-processed)");
   top.circle({sc.start.x, sc.start.y}, 0.08, viz::Color::green(), viz::Color::black());
   top.circle({sc.goal.x, sc.goal.y}, 0.08, viz::Color::orange(), viz::Color::black());
   canvas.save(path);
