@@ -20,6 +20,10 @@ humanoid_mldof_gtest(test_preview_control walking/test_preview_control.cpp LINK 
 humanoid_mldof_gtest(test_canvas viz/test_canvas.cpp LINK humanoid_mldof_viz)
 humanoid_mldof_gtest(test_bench benchmark/test_bench.cpp LINK humanoid_mldof_benchmark)
 humanoid_mldof_gtest(test_ompl_peers benchmark/test_ompl_peers.cpp LINK humanoid_mldof_benchmark)
+humanoid_mldof_gtest(test_walk_judge benchmark/test_walk_judge.cpp LINK humanoid_mldof_benchmark)
+# `bench --quick`, the tool itself, as a smoke test.
+target_compile_definitions(test_bench PRIVATE HUMANOID_MLDOF_BENCH_TOOL="$<TARGET_FILE:bench>")
+add_dependencies(test_bench bench)
 
 # The whole chain: plan -> walk -> the executed motion checked against the map.
 humanoid_mldof_gtest(test_plan_and_walk integration/test_plan_and_walk.cpp

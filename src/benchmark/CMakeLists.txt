@@ -1,7 +1,8 @@
 # Core module 'benchmark': see include/humanoid_mldof/benchmark/.
-# OMPL's peers (ompl_peers.cpp) and the ompl::tools::Benchmark harness behind `bench`.
+# OMPL's peers (ompl_peers.cpp), the walk judge (walk_judge.cpp) and the ompl::tools::Benchmark
+# harness behind `bench`.
 humanoid_mldof_core_library(benchmark
-  SOURCES ompl_peers.cpp bench.cpp
-  LINK humanoid_mldof_planning humanoid_mldof_collision humanoid_mldof_world humanoid_mldof_model
-       humanoid_mldof_viz ${OMPL_LIBRARIES} nlohmann_json::nlohmann_json)
+  SOURCES ompl_peers.cpp walk_judge.cpp bench.cpp
+  LINK humanoid_mldof_planning humanoid_mldof_walking humanoid_mldof_collision
+       humanoid_mldof_world humanoid_mldof_model humanoid_mldof_viz ${OMPL_LIBRARIES} nlohmann_json::nlohmann_json)
 target_include_directories(humanoid_mldof_benchmark SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})

@@ -5,14 +5,22 @@
 #include <stdexcept>
 #include <utility>
 
+#include <limits>
+
 #include <ompl/base/MotionValidator.h>
+#include <ompl/base/ProjectionEvaluator.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/control/DirectedControlSampler.h>
 #include <ompl/control/StatePropagator.h>
 #include <ompl/control/planners/rrt/RRT.h>
 #include <ompl/control/spaces/RealVectorControlSpace.h>
+#include <ompl/geometric/planners/kpiece/KPIECE1.h>
+#include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
+#include <ompl/geometric/planners/prm/LazyPRM.h>
+#include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/quotientspace/QRRT.h>
+#include <ompl/geometric/planners/rrt/BiTRRT.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 
@@ -30,12 +38,19 @@ double wrap(double a) {
   return a <= -M_PI ? a + 2.0 * M_PI : a;
 }
 
-// QRRT with the range of every level set (MultiQuotient keeps its levels protected).
+// QRRT with access to its levels' range (MultiQuotient keeps its levels protected). range <= 0
+// leaves every level at OMPL's default (its setup() configures it per level).
 class QrrtPeer : public og::MultiQuotient<og::QRRTImpl> {
  public:
   QrrtPeer(std::vector<ob::SpaceInformationPtr>& levels, double range)
       : og::MultiQuotient<og::QRRTImpl>(levels, "ompl-qrrt") {
-    for (auto* q : quotientSpaces_) static_cast<og::QRRTImpl*>(q)->setRange(range);
+    if (range > 0)
+      for (auto* q : quotientSpaces_) static_cast<og::QRRTImpl*>(q)->setRange(range);
+  }
+  double fullLevelRange() const {
+    return quotientSpaces_.empty()
+               ? std::numeric_limits<double>::quiet_NaN()
+               : static_cast<const og::QRRTImpl*>(quotientSpaces_.back())->getRange();
   }
 };
 
@@ -114,7 +129,9 @@ class PeerMotionValidator : public ob::MotionValidator {
     (ok ? valid_ : invalid_)++;
     return ok;
   }
-  // Last valid state by bisection-free marching at the check step (rarely used by the peers).
+  // Last valid state: marches at the check step, each sub-step under the same motion test as
+  // a whole motion (motionValid), so lazy planners (LBKPIECE1, which validates its path this
+  // way) accept exactly what the others accept.
   bool checkMotion(const ob::State* s1, const ob::State* s2,
                    std::pair<ob::State*, double>& last_valid) const override {
     const Xytz a = setup_->toXytz(s1), b = setup_->toXytz(s2);
@@ -124,11 +141,12 @@ class PeerMotionValidator : public ob::MotionValidator {
         1, static_cast<int>(std::ceil(std::max(
                {std::hypot(b[0] - a[0], b[1] - a[1]) / p.check_step_m,
                 std::abs(b[3] - a[3]) / p.check_step_m, std::abs(dth) / p.check_step_rad}))));
+    Xytz prev = a;
     for (int k = 1; k <= n; ++k) {
       const double t = static_cast<double>(k) / n;
       const Xytz m{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), wrap(a[2] + t * dth),
                    a[3] + t * (b[3] - a[3])};
-      if (!p.is_free(m)) {
+      if (!setup_->motionValid(prev, m)) {
         const double tv = static_cast<double>(k - 1) / n;
         if (last_valid.first != nullptr)
           si_->getStateSpace()->interpolate(s1, s2, tv, last_valid.first);
@@ -136,6 +154,7 @@ class PeerMotionValidator : public ob::MotionValidator {
         invalid_++;
         return false;
       }
+      prev = m;
     }
     valid_++;
     return true;
@@ -171,9 +190,27 @@ NearEnoughGoal::NearEnoughGoal(const ob::SpaceInformationPtr& si,
 double NearEnoughGoal::distanceGoal(const ob::State* st) const { return distance_to_goal_(st); }
 
 const std::vector<std::string>& PeerSetup::plannerNames() {
-  static const std::vector<std::string> kNames = {"ompl-rrtconnect", "ompl-rrt", "ompl-qrrt",
-                                                  "ompl-control-rrt"};
+  static const std::vector<std::string> kNames = {
+      "ompl-rrtconnect", "ompl-rrt",     "ompl-bitrrt", "ompl-kpiece1",    "ompl-lbkpiece1",
+      "ompl-prm",        "ompl-lazyprm", "ompl-qrrt",   "ompl-control-rrt"};
   return kNames;
+}
+
+bool PeerSetup::hasRange(const std::string& name) {
+  return name != "ompl-prm" && name != "ompl-control-rrt" &&
+         std::find(plannerNames().begin(), plannerNames().end(), name) != plannerNames().end();
+}
+
+double PeerSetup::rangeOf(const ob::Planner& planner) {
+  // The planners' own getters: the parameter strings are rounded.
+  if (const auto* q = dynamic_cast<const QrrtPeer*>(&planner)) return q->fullLevelRange();
+  if (const auto* p = dynamic_cast<const og::RRTConnect*>(&planner)) return p->getRange();
+  if (const auto* p = dynamic_cast<const og::RRT*>(&planner)) return p->getRange();
+  if (const auto* p = dynamic_cast<const og::BiTRRT*>(&planner)) return p->getRange();
+  if (const auto* p = dynamic_cast<const og::KPIECE1*>(&planner)) return p->getRange();
+  if (const auto* p = dynamic_cast<const og::LBKPIECE1*>(&planner)) return p->getRange();
+  if (const auto* p = dynamic_cast<const og::LazyPRM*>(&planner)) return p->getRange();
+  return std::numeric_limits<double>::quiet_NaN();
 }
 
 PeerSetup::PeerSetup(PeerProblem problem) : problem_(std::move(problem)) {
@@ -199,6 +236,9 @@ PeerSetup::PeerSetup(PeerProblem problem) : problem_(std::move(problem)) {
   compound->addSubspace(makeSe2(p), 1.0);
   compound->addSubspace(z, 1.0);
   compound->setName("SE2xZ");
+  // (x, y) of the SE2 part: the projection KPIECE-style planners ask the space for.
+  compound->registerDefaultProjection(
+      std::make_shared<ob::SubspaceProjectionEvaluator>(compound.get(), 0));
   compound->lock();
   space_ = compound;
   // A range-long motion is checked at its end only (one check per step, like one input).
@@ -310,30 +350,36 @@ ob::ProblemDefinitionPtr PeerSetup::makeProblemDefinition(bool control) const {
   return pdef;
 }
 
-ob::PlannerPtr PeerSetup::makePlanner(const std::string& name) const {
-  if (name == "ompl-rrtconnect") {
-    auto p = std::make_shared<og::RRTConnect>(si_);
-    p->setRange(problem_.step_m);
-    p->setName(name);
-    return p;
-  }
-  if (name == "ompl-rrt") {
-    auto p = std::make_shared<og::RRT>(si_);
-    p->setRange(problem_.step_m);
+ob::PlannerPtr PeerSetup::makePlanner(const std::string& name, double range) const {
+  // Named like the benchmark names them; everything else stays at OMPL's defaults.
+  auto geometric = [&](auto planner) -> ob::PlannerPtr {
+    if (range > 0) planner->setRange(range);
+    planner->setName(name);
+    return planner;
+  };
+  if (name == "ompl-rrtconnect") return geometric(std::make_shared<og::RRTConnect>(si_));
+  if (name == "ompl-rrt") return geometric(std::make_shared<og::RRT>(si_));
+  if (name == "ompl-bitrrt") return geometric(std::make_shared<og::BiTRRT>(si_));
+  if (name == "ompl-kpiece1") return geometric(std::make_shared<og::KPIECE1>(si_));
+  if (name == "ompl-lbkpiece1") return geometric(std::make_shared<og::LBKPIECE1>(si_));
+  if (name == "ompl-lazyprm") return geometric(std::make_shared<og::LazyPRM>(si_));
+  if (name == "ompl-prm") {
+    auto p = std::make_shared<og::PRM>(si_);
     p->setName(name);
     return p;
   }
   if (name == "ompl-qrrt") {
     std::vector<ob::SpaceInformationPtr> levels{base_si_, si_};
-    return std::make_shared<QrrtPeer>(levels, problem_.step_m);
+    return std::make_shared<QrrtPeer>(levels, range);
   }
   if (name == "ompl-control-rrt") {
     auto p = std::make_shared<oc::RRT>(control_si_);
     p->setName(name);
     return p;
   }
-  throw std::invalid_argument("unknown OMPL peer planner '" + name +
-                              "' (known: ompl-rrtconnect, ompl-rrt, ompl-qrrt, ompl-control-rrt)");
+  std::string known;
+  for (const auto& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown OMPL peer planner '" + name + "' (known: " + known + ")");
 }
 
 }  // namespace benchmark

@@ -1,6 +1,8 @@
-// bench: the multi-level DOF planners against OMPL's peers (see benchmark/bench.h).
+// bench: the multi-level DOF planners against OMPL's peers, judged on walkable plans (see
+// benchmark/bench.h).
 //   bench [--runs N] [--quick] [--time-limit S] [--seed N] [--planners a,b,...]
-//         [--config planner.yaml] --out DIR [SCENARIO.yaml ...]
+//         [--ranges r1,r2,...] [--calibration-runs N] [--calibration-seed N]
+//         [--config planner.yaml] [--report FILE] --out DIR [SCENARIO.yaml ...]
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
@@ -15,15 +17,24 @@ namespace {
 
 const char* kUsage =
     "usage: bench [--runs N] [--quick] [--time-limit S] [--seed N] [--planners a,b,...]\n"
-    "             [--config planner.yaml] --out DIR [SCENARIO.yaml ...]\n"
+    "             [--ranges r1,r2,...] [--calibration-runs N] [--calibration-seed N]\n"
+    "             [--config planner.yaml] [--report FILE] --out DIR [SCENARIO.yaml ...]\n"
     "  Runs the four multi-level planners and OMPL's peers (ompl-rrtconnect, ompl-rrt,\n"
-    "  ompl-qrrt, ompl-control-rrt) on each scenario (default: config/scenarios/*.yaml) with\n"
-    "  the same collision checker, time limit and seeds. Writes DIR/results.json, one OMPL\n"
-    "  benchmark log and one PNG per scenario, and DIR/summary.png.\n"
-    "  --runs N        seeded runs per planner and scenario (default 100)\n"
-    "  --quick         10 runs (smoke test), unless --runs is given\n"
-    "  --time-limit S  seconds per run (default 1)\n"
-    "  --seed N        seed of run 0; run r uses N + r (default 1)\n";
+    "  ompl-bitrrt, ompl-kpiece1, ompl-lbkpiece1, ompl-prm, ompl-lazyprm, ompl-qrrt,\n"
+    "  ompl-control-rrt) on each scenario (default: config/scenarios/*.yaml) on the same map,\n"
+    "  time limit and seeds, and judges each run by the walk of its plan. The peers' range is\n"
+    "  chosen on calibration seeds over a sweep (the ranges and OMPL's default). Writes\n"
+    "  DIR/results.json, OMPL benchmark logs (NAME.log, NAME.sweep.log), one PNG per scenario\n"
+    "  and DIR/summary.png.\n"
+    "  --runs N              reported runs per planner and scenario (default 100)\n"
+    "  --quick               smoke test: 3 runs, 1 calibration run, unless given\n"
+    "  --time-limit S        seconds per run (default 1)\n"
+    "  --seed N              seed of run 0; run r uses N + r (default 1)\n"
+    "  --ranges r1,r2,...    the peers' range sweep [m] besides OMPL's default\n"
+    "                        (default 0.05,0.1,0.25,0.5,1; 'none': OMPL's default only)\n"
+    "  --calibration-runs N  runs per sweep point (default 10; 0: OMPL's default range)\n"
+    "  --calibration-seed N  seed of calibration run 0 (default 1000001)\n"
+    "  --report FILE         also write a Markdown report (machine, date, command, tables)\n";
 
 [[noreturn]] void fail(const std::string& msg) {
   std::cerr << "bench: " << msg << "\n" << kUsage;
@@ -58,7 +69,9 @@ double parseDouble(const std::string& opt, const std::string& v) {
 
 int main(int argc, char** argv) {
   humanoid_mldof::benchmark::BenchOptions options;
-  bool runs_given = false, quick = false;
+  bool runs_given = false, quick = false, calibration_given = false;
+  std::string command = "rosrun humanoid_mldof bench";
+  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -88,6 +101,28 @@ int main(int argc, char** argv) {
       while (std::getline(ss, name, ',')) {
         if (!name.empty()) options.planners.push_back(name);
       }
+    } else if (a == "--ranges") {
+      options.sweep_ranges.clear();
+      const std::string list = value();
+      std::stringstream ss(list);
+      std::string r;
+      while (list != "none" && std::getline(ss, r, ',')) {
+        if (r.empty()) continue;
+        const double d = parseDouble(a, r);
+        if (!(d > 0)) fail("--ranges: every range must be > 0 m, got " + r);
+        options.sweep_ranges.push_back(d);
+      }
+    } else if (a == "--calibration-runs") {
+      const long n = parseInt(a, value());
+      if (n < 0 || n > 100000) fail("--calibration-runs: must be in 0..100000");
+      options.calibration_runs = static_cast<int>(n);
+      calibration_given = true;
+    } else if (a == "--calibration-seed") {
+      const long n = parseInt(a, value());
+      if (n <= 0 || n > 4000000000L) fail("--calibration-seed: must be in 1..4000000000");
+      options.calibration_seed = static_cast<std::uint32_t>(n);
+    } else if (a == "--report") {
+      options.report_file = value();
     } else if (a == "--config") {
       options.planner_config = value();
     } else if (a == "--out") {
@@ -98,7 +133,9 @@ int main(int argc, char** argv) {
       options.scenarios.push_back(a);
     }
   }
-  if (quick && !runs_given) options.runs = 10;
+  if (quick && !runs_given) options.runs = 3;
+  if (quick && !calibration_given) options.calibration_runs = 1;
+  if (!options.report_file.empty()) options.report_command = command;
   if (options.out_dir.empty()) fail("--out DIR is required");
 
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
@@ -106,7 +143,9 @@ int main(int argc, char** argv) {
     const auto results = humanoid_mldof::benchmark::runBenchmark(options);
     std::cout << humanoid_mldof::benchmark::formatTable(results);
     std::cout << "wrote " << options.out_dir << "/results.json, " << results.size()
-              << " OMPL logs and plots\n";
+              << " scenarios' OMPL logs and plots";
+    if (!options.report_file.empty()) std::cout << ", " << options.report_file;
+    std::cout << "\n";
   } catch (const std::exception& e) {
     std::cerr << "bench: " << e.what() << "\n";
     return 1;

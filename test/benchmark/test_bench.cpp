@@ -1,6 +1,7 @@
 // The benchmark harness end to end on one scenario with 2 runs: results.json with every planner
-// and key, an OMPL benchmark log that parses the way ompl_benchmark_statistics.py reads it, and
-// the PNG plots.
+// and key, the peers' ranges as measured, OMPL benchmark logs that parse the way
+// ompl_benchmark_statistics.py reads them, the PNG plots; parameters reach every run's planner;
+// `bench --quick` runs.
 #include <unistd.h>
 
 #include <cstdlib>
@@ -16,11 +17,15 @@
 #include <ompl/util/Console.h>
 #include <nlohmann/json.hpp>
 
+#include <ompl/tools/config/MagicConstants.h>
+
 #include "humanoid_mldof/benchmark/bench.h"
+#include "humanoid_mldof/benchmark/ompl_peers.h"
 
 namespace fs = std::filesystem;
 using humanoid_mldof::benchmark::allPlannerNames;
 using humanoid_mldof::benchmark::BenchOptions;
+using humanoid_mldof::benchmark::PeerSetup;
 using humanoid_mldof::benchmark::runBenchmark;
 using humanoid_mldof::benchmark::RunRecord;
 using humanoid_mldof::benchmark::summarize;
@@ -34,6 +39,7 @@ const std::string kPaper =
 // planner its name, common properties, run property names, runs ("; "-separated values), '.'.
 struct ParsedPlanner {
   std::string name;
+  std::map<std::string, std::string> common;  // "key = value" lines
   std::vector<std::string> properties;
   std::vector<std::vector<std::string>> runs;
 };
@@ -64,7 +70,12 @@ std::vector<ParsedPlanner> parseLog(const std::string& path) {
     ParsedPlanner pl;
     pl.name = next();
     const int common = leadingInt(next(), "common properties");
-    for (int k = 0; k < common; ++k) EXPECT_NE(next().find(" = "), std::string::npos);
+    for (int k = 0; k < common; ++k) {
+      const std::string l = next();
+      const auto eq = l.find(" = ");
+      EXPECT_NE(eq, std::string::npos) << l;
+      if (eq != std::string::npos) pl.common[l.substr(0, eq)] = l.substr(eq + 3);
+    }
     const int props = leadingInt(next(), "properties for each run");
     for (int k = 0; k < props; ++k) pl.properties.push_back(next());
     const int runs = leadingInt(next(), " runs");
@@ -108,17 +119,30 @@ TEST(Bench, TwoRunsOnOneScenarioWriteResultsLogAndPlots) {
   options.runs = 2;
   options.time_limit_s = 1.0;
   options.base_seed = 5;
+  options.calibration_runs = 1;
+  options.calibration_seed = 100;
+  options.sweep_ranges = {0.25};
   options.out_dir = "/tmp/test_bench_" + std::to_string(getpid());
   options.scenarios = {kPaper};
+  options.report_command = "test_bench";
   std::vector<std::string> progress;
   options.progress = [&](const std::string& s) { progress.push_back(s); };
   const auto results = runBenchmark(options);
 
   const auto names = allPlannerNames();
-  ASSERT_EQ(names.size(), 8u);
-  EXPECT_EQ(progress.size(), names.size() * 2);
+  ASSERT_EQ(names.size(), 13u);
+  std::size_t ranged = 0;
+  for (const auto& n : names) ranged += PeerSetup::hasRange(n) ? 1 : 0;
+  EXPECT_EQ(ranged, 7u);  // every geometric peer but PRM
+  // Calibration: each ranged peer at 0.25 m and at the default, once; then 2 runs of each.
+  EXPECT_EQ(progress.size(), ranged * 2 * 1 + names.size() * 2);
   ASSERT_EQ(results.size(), 1u);
   ASSERT_EQ(results[0].planners.size(), names.size());
+
+  // OMPL's default range on this scene, computed the way OMPL's SelfConfig does.
+  const auto scene = humanoid_mldof::benchmark::loadBenchScene(kPaper);
+  const double default_range = scene.peers->geometricSi()->getMaximumExtent() *
+                               ompl::magic::MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION;
 
   // results.json
   std::ifstream jf(options.out_dir + "/results.json");
@@ -130,23 +154,53 @@ TEST(Bench, TwoRunsOnOneScenarioWriteResultsLogAndPlots) {
   for (const auto& n : names) {
     ASSERT_TRUE(planners.contains(n)) << n;
     const auto& p = planners[n];
-    for (const char* key : {"runs", "success_rate", "time_median_s", "time_iqr_s", "nodes_median",
-                            "collision_checks_median"}) {
+    for (const char* key : {"runs", "success_rate", "solved_rate", "time_median_s", "time_iqr_s",
+                            "nodes_median", "collision_checks_median", "walk_steps_median",
+                            "walk_duration_median_s", "range_m", "range_is_default", "sweep"}) {
       EXPECT_TRUE(p.contains(key)) << n << " lacks " << key;
     }
     EXPECT_EQ(p["runs"].get<int>(), 2) << n;
     EXPECT_GE(p["success_rate"].get<double>(), 0.0);
-    EXPECT_LE(p["success_rate"].get<double>(), 1.0);
+    EXPECT_LE(p["success_rate"].get<double>(), p["solved_rate"].get<double>()) << n;
     ASSERT_EQ(p["time_iqr_s"].size(), 2u);
     EXPECT_LE(p["time_iqr_s"][0].get<double>(), p["time_median_s"].get<double>());
     EXPECT_GE(p["time_iqr_s"][1].get<double>(), p["time_median_s"].get<double>());
     EXPECT_GT(p["collision_checks_median"].get<double>(), 0.0) << n;
     EXPECT_GT(p["nodes_median"].get<double>(), 0.0) << n;
+    if (p["success_rate"].get<double>() > 0.5) {
+      EXPECT_GT(p["walk_steps_median"].get<double>(), 0.0) << n;
+      EXPECT_GT(p["walk_duration_median_s"].get<double>(), 0.0) << n;
+    }
+    if (!PeerSetup::hasRange(n)) {
+      EXPECT_TRUE(p["range_m"].is_null()) << n;
+      EXPECT_TRUE(p["sweep"].empty()) << n;
+      continue;
+    }
+    // The sweep: 0.25 m, then OMPL's default; the reported range is the best point's.
+    ASSERT_EQ(p["sweep"].size(), 2u) << n;
+    EXPECT_NEAR(p["sweep"][0]["range_m"].get<double>(), 0.25, 1e-12) << n;
+    EXPECT_FALSE(p["sweep"][0]["default"].get<bool>());
+    EXPECT_TRUE(p["sweep"][1]["default"].get<bool>());
+    // (QRRT reports its full level, whose space is the same; BiTRRT's setup() scales it.)
+    const double ompl_default =
+        n == "ompl-bitrrt"
+            ? default_range * ompl::magic::COST_MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION
+            : default_range;
+    EXPECT_NEAR(p["sweep"][1]["range_m"].get<double>(), ompl_default, 1e-9) << n;
+    const std::size_t best = p["range_is_default"].get<bool>() ? 1 : 0;
+    EXPECT_DOUBLE_EQ(p["range_m"].get<double>(), p["sweep"][best]["range_m"].get<double>()) << n;
+    // A peer built by bench with the reported setting has the reported range.
+    const auto bp = humanoid_mldof::benchmark::makeBenchPlanner(
+        scene, n, p["range_is_default"].get<bool>() ? 0.0 : p["range_m"].get<double>(), 1.0);
+    humanoid_mldof::benchmark::startBenchRun(bp, 5);
+    EXPECT_NEAR(PeerSetup::rangeOf(*humanoid_mldof::benchmark::innerPlanner(bp)),
+                p["range_m"].get<double>(), 1e-9)
+        << n;
   }
-  // The paper's planner solves its own scene within 1 s.
+  // The paper's planner solves its own scene within 1 s, and its plans walk.
   EXPECT_EQ(planners["multilevel-connect"]["success_rate"].get<double>(), 1.0);
 
-  // OMPL log: every planner, the added run properties, seeds base_seed + r.
+  // OMPL log: every planner, the added run properties, seeds base_seed + r, the range.
   const std::string log = options.out_dir + "/" + results[0].log_file;
   const auto parsed = parseLog(log);
   ASSERT_EQ(parsed.size(), names.size());
@@ -159,12 +213,33 @@ TEST(Bench, TwoRunsOnOneScenarioWriteResultsLogAndPlots) {
     EXPECT_GT(std::stol(value(p, 0, "collision checks INTEGER")), 0) << p.name;
     EXPECT_GT(std::stod(value(p, 0, "time REAL")), 0.0) << p.name;
     EXPECT_FALSE(value(p, 0, "solved BOOLEAN").empty());
+    EXPECT_FALSE(value(p, 0, "walkable BOOLEAN").empty());
+    EXPECT_GE(std::stod(value(p, 0, "time to walkable plan REAL")),
+              std::stod(value(p, 0, "time REAL")) * 0.999)
+        << p.name;
     // The results.json figures are these runs' figures.
     const auto& rec = results[0].planners[k].records;
     EXPECT_EQ(std::to_string(rec[1].collision_checks), value(p, 1, "collision checks INTEGER"));
+    if (PeerSetup::hasRange(names[k])) {
+      const double reported = planners[names[k]]["range_m"].get<double>();
+      EXPECT_NEAR(std::stod(value(p, 0, "range REAL")), reported, 1e-9) << p.name;
+      if (names[k] != "ompl-qrrt") {  // QRRT declares no parameters
+        ASSERT_TRUE(p.common.count("range")) << p.name;
+        // (The log's parameter strings are rounded to 6 digits.)
+        EXPECT_NEAR(std::stod(p.common.at("range")), reported, 1e-5 * reported) << p.name;
+      }
+    }
   }
+  // The sweep log: one entry per peer and range.
+  const auto sweep = parseLog(options.out_dir + "/" + results[0].sweep_log_file);
+  ASSERT_EQ(sweep.size(), ranged * 2);
+  EXPECT_NE(sweep[0].name.find("ompl-rrtconnect@0.25"), std::string::npos) << sweep[0].name;
+  EXPECT_NE(sweep[1].name.find("ompl-rrtconnect@default"), std::string::npos) << sweep[1].name;
+  EXPECT_EQ(value(sweep[0], 0, "seed INTEGER"), "100");
+  EXPECT_NEAR(std::stod(sweep[0].common.at("range")), 0.25, 1e-12);
+  EXPECT_NEAR(std::stod(sweep[1].common.at("range")), default_range, 1e-5 * default_range);
 
-  // PNGs exist and are images of the canvas size.
+  // PNGs exist and are images of the canvas size; the report names the command.
   for (const std::string& f : {results[0].plot_file, std::string("summary.png")}) {
     const std::string path = options.out_dir + "/" + f;
     cairo_surface_t* s = cairo_image_surface_create_from_png(path.c_str());
@@ -172,25 +247,86 @@ TEST(Bench, TwoRunsOnOneScenarioWriteResultsLogAndPlots) {
     EXPECT_GT(cairo_image_surface_get_width(s), 500) << path;
     cairo_surface_destroy(s);
   }
+  std::ifstream md(options.out_dir + "/benchmark.md");
+  const std::string report((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("`test_bench`"), std::string::npos);
+  EXPECT_NE(report.find("| " + scen + " |"), std::string::npos);
+  EXPECT_NE(report.find("(" + results[0].plot_file + ")"), std::string::npos);
   fs::remove_all(options.out_dir);
+}
+
+TEST(Bench, ParametersSetOnTheBenchPlannerReachEveryRunsPlanner) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const auto scene = humanoid_mldof::benchmark::loadBenchScene(kPaper);
+  for (const std::string name : {"ompl-rrtconnect", "ompl-kpiece1"}) {
+    const auto bp = humanoid_mldof::benchmark::makeBenchPlanner(scene, name, 0.0, 1.0);
+    ASSERT_TRUE(bp->params().hasParam("range")) << name;
+    ASSERT_TRUE(bp->params().setParam("range", "0.3")) << name;
+    humanoid_mldof::benchmark::startBenchRun(bp, 7);
+    const auto first = humanoid_mldof::benchmark::innerPlanner(bp);
+    EXPECT_NEAR(PeerSetup::rangeOf(*first), 0.3, 1e-12) << name;
+    humanoid_mldof::benchmark::startBenchRun(bp, 8);
+    const auto second = humanoid_mldof::benchmark::innerPlanner(bp);
+    EXPECT_NE(first.get(), second.get()) << name << ": each run has a fresh planner";
+    EXPECT_NEAR(PeerSetup::rangeOf(*second), 0.3, 1e-12) << name;
+    std::string v;
+    ASSERT_TRUE(bp->params().getParam("range", v));
+    EXPECT_NEAR(std::stod(v), 0.3, 1e-12);
+  }
+}
+
+TEST(Bench, QuickRunOfTheToolIsASmokeTest) {
+  const std::string dir = "/tmp/test_bench_tool_" + std::to_string(getpid());
+  const std::string cmd = std::string(HUMANOID_MLDOF_BENCH_TOOL) +
+                          " --quick --planners multilevel-connect,ompl-rrtconnect,ompl-prm"
+                          " --ranges 0.5 --out " +
+                          dir + " --report " + dir + "/report.md " + kPaper + " > " + dir +
+                          ".out 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream jf(dir + "/results.json");
+  ASSERT_TRUE(jf.good());
+  const nlohmann::json j = nlohmann::json::parse(jf);
+  EXPECT_EQ(j["runs"].get<int>(), 3);
+  EXPECT_EQ(j["scenarios"]["paper_table1"]["planners"].size(), 3u);
+  EXPECT_TRUE(fs::exists(dir + "/report.md"));
+  fs::remove_all(dir);
+  fs::remove(dir + ".out");
 }
 
 TEST(Bench, SummaryStatistics) {
   std::vector<RunRecord> r(4);
   const double t[4] = {0.004, 0.001, 0.003, 0.002};
   for (int i = 0; i < 4; ++i) {
-    r[i].time_s = t[i];
-    r[i].solved = i != 2;
+    r[i].time_s = 0.5 * t[i];
+    r[i].time_to_walkable_s = t[i];
+    r[i].solved = true;
+    r[i].walkable = i != 2;
     r[i].collision_checks = 100 * (i + 1);
     r[i].nodes = 10;
+    r[i].walk_steps = 10 * (i + 1);
+    r[i].walk_duration_s = i + 1;
   }
   const auto s = summarize("x", r);
   EXPECT_EQ(s.runs, 4);
   EXPECT_DOUBLE_EQ(s.success_rate, 0.75);
+  EXPECT_DOUBLE_EQ(s.solved_rate, 1.0);
   EXPECT_DOUBLE_EQ(s.time_median_s, 0.0025);
   EXPECT_DOUBLE_EQ(s.time_q1_s, 0.00175);
   EXPECT_DOUBLE_EQ(s.time_q3_s, 0.00325);
+  EXPECT_DOUBLE_EQ(s.plan_time_median_s, 0.00125);
   EXPECT_DOUBLE_EQ(s.collision_checks_median, 250);
+  // Walks: over the walkable runs (1, 2, 4) only.
+  EXPECT_DOUBLE_EQ(s.walk_steps_median, 20);
+  EXPECT_DOUBLE_EQ(s.walk_duration_median_s, 2.0);
+
+  std::vector<humanoid_mldof::benchmark::SweepPoint> sweep(3);
+  sweep[0].success_rate = 0.9;
+  sweep[0].time_median_s = 0.001;
+  sweep[1].success_rate = 1.0;
+  sweep[1].time_median_s = 0.010;
+  sweep[2].success_rate = 1.0;
+  sweep[2].time_median_s = 0.005;
+  EXPECT_EQ(humanoid_mldof::benchmark::bestSweepPoint(sweep), 2u);
 }
 
 TEST(Bench, BadOptionsNameTheProblem) {
@@ -221,5 +357,11 @@ TEST(Bench, BadOptionsNameTheProblem) {
   b = o;
   b.out_dir = "/proc/forbidden_dir";
   expectError(b, "/proc/forbidden_dir");
+  b = o;
+  b.calibration_seed = o.base_seed;
+  expectError(b, "overlap");
+  b = o;
+  b.sweep_ranges = {0.1, -1.0};
+  expectError(b, "range");
   fs::remove_all(o.out_dir);
 }

@@ -1,6 +1,7 @@
 // OMPL's peer planners on the real stack (scenario map, WholeBodyChecker through the planning
 // context): they solve the paper scenario with valid paths, reproducibly per seed; the directed
 // control sampler keeps the nearest free input; QRRT's base level is a relaxation.
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -13,6 +14,7 @@
 #include <ompl/control/PathControl.h>
 #include <ompl/control/spaces/RealVectorControlSpace.h>
 #include <ompl/geometric/PathGeometric.h>
+#include <ompl/tools/config/MagicConstants.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -59,7 +61,7 @@ Solved solve(const PeerSetup& peers, const std::string& name, std::uint32_t seed
   ob::ProblemDefinitionPtr pdef = peers.makeProblemDefinition(PeerSetup::isControlPlanner(name));
   planner->setProblemDefinition(pdef);
   planner->setup();
-  long evaluations = 0;
+  std::atomic<long> evaluations{0};  // PRM evaluates the condition from two threads
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::duration<double>(time_limit);
   planner->solve(ob::PlannerTerminationCondition(
@@ -135,6 +137,36 @@ TEST(OmplPeers, EachPeerSolvesThePaperScenarioWithAValidPath) {
                          << s.iterations << " iterations";
     std::cerr << name << ": " << s.iterations << " iterations, " << s.vertices << " vertices\n";
     expectValidPath(scene, s, name);
+  }
+}
+
+// Left alone, every peer plans with OMPL's own default range: SelfConfig's 0.2 × the space's
+// maximum extent (QRRT: per level, of that level's space; BiTRRT scales it by OMPL's
+// COST_MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION, as its setup() does); a given range is used.
+TEST(OmplPeers, DefaultRangeIsOmplsOwnAndAGivenRangeIsUsed) {
+  BenchScene& scene = paperScene();
+  const auto& peers = *scene.peers;
+  const double fraction = ompl::magic::MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION;
+  const double full = peers.geometricSi()->getMaximumExtent() * fraction;
+  EXPECT_NEAR(fraction, 0.2, 1e-12);
+  EXPECT_GT(full, 1.0);  // 10 m × 6 m bounds: about 2.4 m, far above one 0.05 m input
+  for (const auto& name : PeerSetup::plannerNames()) {
+    if (PeerSetup::isControlPlanner(name)) continue;
+    for (double range : {0.0, 0.37}) {
+      ob::PlannerPtr p = peers.makePlanner(name, range);
+      p->setProblemDefinition(peers.makeProblemDefinition(false));
+      p->setup();
+      const double r = PeerSetup::rangeOf(*p);
+      if (!PeerSetup::hasRange(name)) {
+        EXPECT_TRUE(std::isnan(r)) << name;
+        continue;
+      }
+      const double ompl_default =
+          name == "ompl-bitrrt"
+              ? full * ompl::magic::COST_MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION
+              : full;
+      EXPECT_NEAR(r, range > 0 ? range : ompl_default, 1e-12) << name << " range " << range;
+    }
   }
 }
 
@@ -300,9 +332,9 @@ TEST(OmplPeers, BadInputNamesTheProblem) {
   expectError(q, "start");
   PeerSetup ok(p);
   try {
-    ok.makePlanner("ompl-prm");
+    ok.makePlanner("ompl-no-such-planner");
     ADD_FAILURE() << "expected an unknown-planner error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("ompl-prm"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("ompl-no-such-planner"), std::string::npos) << e.what();
   }
 }

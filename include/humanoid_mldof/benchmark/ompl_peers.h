@@ -1,14 +1,26 @@
 // OMPL's own planners set up on the humanoid's (x, y, θ, z) problem, as the benchmark's peers of
 // the multi-level DOF planners (issue 4, Deliver 6):
 //
-//   "ompl-rrtconnect"   ompl::geometric::RRTConnect on SE2 × R(z), range = the input size
-//   "ompl-rrt"          ompl::geometric::RRT        on SE2 × R(z), range = the input size
+//   "ompl-rrtconnect"   ompl::geometric::RRTConnect on SE2 × R(z)
+//   "ompl-rrt"          ompl::geometric::RRT        on SE2 × R(z)
+//   "ompl-bitrrt"       ompl::geometric::BiTRRT     on SE2 × R(z) (its default objective)
+//   "ompl-kpiece1"      ompl::geometric::KPIECE1    on SE2 × R(z), projection (x, y)
+//   "ompl-lbkpiece1"    ompl::geometric::LBKPIECE1  on SE2 × R(z), projection (x, y)
+//   "ompl-prm"          ompl::geometric::PRM        on SE2 × R(z) (no range parameter)
+//   "ompl-lazyprm"      ompl::geometric::LazyPRM    on SE2 × R(z)
 //   "ompl-qrrt"         ompl::geometric::QRRT (OMPL 1.5 quotient-space RRT), levels SE2 = (x, y, θ)
 //                       then SE2 × R(z) = (x, y, θ, z)
 //   "ompl-control-rrt"  ompl::control::RRT with the SAME discrete inputs as the multi-level
 //                       planner's full level (Table I), through a StatePropagator applying one
 //                       input per step; its DirectedControlSampler tries every input and keeps
 //                       the collision-free result nearest to the target (GEN_STATE's rule).
+//
+// Range. Every geometric peer is made as an OMPL user makes it: every parameter at OMPL's
+// default, so setup() picks the range with ompl::tools::SelfConfig::configurePlannerRange (0.2 ×
+// the space's maximum extent; QRRT: per level, of that level's space). makePlanner(name, range)
+// with range > 0 sets it instead (all levels of QRRT), for the benchmark's range sweep.
+// The space's default projection, (x, y) of the SE2 part, serves KPIECE1 and LBKPIECE1 (OMPL
+// infers its cell sizes: a twentieth of the bounds per axis).
 //
 // The space. SE2 × R(z): SE2 (x, y, θ) with the SO2 subspace weighted so that one turn input
 // (10°) measures as far as one translation input (0.05 m), times R(z) with weight 1, so a step of
@@ -97,9 +109,15 @@ class PeerSetup {
   PeerSetup(const PeerSetup&) = delete;  // the validity checkers point at this object
   PeerSetup& operator=(const PeerSetup&) = delete;
 
-  /// "ompl-rrtconnect", "ompl-rrt", "ompl-qrrt", "ompl-control-rrt".
+  /// "ompl-rrtconnect", "ompl-rrt", "ompl-bitrrt", "ompl-kpiece1", "ompl-lbkpiece1",
+  /// "ompl-prm", "ompl-lazyprm", "ompl-qrrt", "ompl-control-rrt".
   static const std::vector<std::string>& plannerNames();
   static bool isControlPlanner(const std::string& name) { return name == "ompl-control-rrt"; }
+  /// Whether the planner has a range (maximum motion length) to set or sweep.
+  static bool hasRange(const std::string& name);
+  /// The range of a planner made by makePlanner (after setup(): the one it plans with; QRRT: its
+  /// last, full level's); NaN when it has none.
+  static double rangeOf(const ompl::base::Planner& planner);
 
   const PeerProblem& problem() const { return problem_; }
   /// SE2 × R(z): the space of ompl-rrtconnect, ompl-rrt and QRRT's last level.
@@ -114,10 +132,11 @@ class PeerSetup {
   void setStartAndGoal(ompl::base::ProblemDefinition& pdef) const;
   /// A problem definition on geometricSi() (control = false) or controlSi(), start and goal set.
   ompl::base::ProblemDefinitionPtr makeProblemDefinition(bool control) const;
-  /// A fresh, configured (range, goal bias defaults) planner; not yet given a problem. OMPL
-  /// seeds each RNG from ompl::RNG::setSeed's stream at construction: call setSeed first for a
-  /// reproducible run. Throws std::invalid_argument for an unknown name.
-  ompl::base::PlannerPtr makePlanner(const std::string& name) const;
+  /// A fresh planner at OMPL's defaults (range <= 0) or with the given range [space units; m
+  /// along a translation], not yet given a problem. OMPL seeds each RNG from ompl::RNG::setSeed's
+  /// stream at construction: call setSeed first for a reproducible run. Throws
+  /// std::invalid_argument for an unknown name.
+  ompl::base::PlannerPtr makePlanner(const std::string& name, double range = 0.0) const;
 
   Xytz toXytz(const ompl::base::State* s) const;
   void fromXytz(const Xytz& v, ompl::base::State* s) const;
