@@ -132,6 +132,7 @@ class BenchPlanner : public ob::Planner {
     // The probe describes every run's planner: its specs, its parameters (set up on a problem,
     // so that the defaults OMPL configures in setup(), e.g. the range, are the ones reported).
     inner_ = factory_(1);
+    probe_pdef_ = probe_pdef;
     if (probe_pdef) {
       inner_->setProblemDefinition(probe_pdef);
       inner_->setup();
@@ -164,7 +165,8 @@ class BenchPlanner : public ob::Planner {
     ompl::msg::setLogLevel(level);
     inner_ = factory_(seed);
     for (const auto& kv : set_values_) inner_->params().setParam(kv.first, kv.second);
-    if (pdef_) inner_->setProblemDefinition(pdef_);
+    // Outside a benchmark (no problem given yet) the probe's problem serves.
+    if (pdef_ || probe_pdef_) inner_->setProblemDefinition(pdef_ ? pdef_ : probe_pdef_);
     inner_->setup();
   }
   void setProblemDefinition(const ob::ProblemDefinitionPtr& pdef) override {
@@ -202,6 +204,7 @@ class BenchPlanner : public ob::Planner {
   Factory factory_;
   std::function<Counts()> counter_;
   ob::PlannerPtr inner_;
+  ob::ProblemDefinitionPtr probe_pdef_;
   std::map<std::string, std::string> set_values_;
   Counts last_;
   std::uint32_t seed_ = 0;
@@ -405,6 +408,7 @@ std::string judgeRun(BenchPlanner& bp, const BenchScene& scene, const WalkJudge&
     const planning::PlanResult& r = f->result();
     nodes = r.nodes;
     solved = solved && r.solved;
+    run["solve time REAL"] = ompl::toString(r.time_s);  // solve() alone, inside plan()
     if (!solved) failure = "not solved: " + r.error;
     if (solved && !r.path.empty()) {
       commands = r.commands;
@@ -468,7 +472,8 @@ std::vector<PlannerSummary> runEntries(const BenchScene& scene, const WalkJudge&
                                        const std::vector<Entry>& entries, std::uint32_t seed0,
                                        int runs, const BenchOptions& options,
                                        const std::function<void(const std::string&)>& progress,
-                                       const std::string& experiment, std::string* log_text) {
+                                       const std::string& experiment, const std::string& stage,
+                                       std::string* log_text) {
   const world::Scenario& scenario = scene.scenario;
   const planning::PlanningContextPtr ctx = scene.context;
   const PeerSetup& peers = *scene.peers;
@@ -519,7 +524,7 @@ std::vector<PlannerSummary> runEntries(const BenchScene& scene, const WalkJudge&
     b.setPreRunEvent([&, seed0, runs](const ob::PlannerPtr& planner) {
       auto* bp = static_cast<BenchPlanner*>(planner.get());
       const unsigned int r = b.getStatus().activeRun;
-      progress("scenario " + scenario.name + ": " + experiment + " " + bp->getName() + " run " +
+      progress("scenario " + scenario.name + ": " + stage + bp->getName() + " run " +
                std::to_string(r + 1) + "/" + std::to_string(runs));
       bp->startRun(seed0 + r);
     });
@@ -776,7 +781,7 @@ ScenarioResult benchmarkScenario(const std::string& scenario_yaml, const BenchOp
     std::string log;
     const auto points =
         runEntries(scene, judge, calibration, options.calibration_seed, options.calibration_runs,
-                   options, progress, result.name + " calibration", &log);
+                   options, progress, result.name + " calibration", "calibration ", &log);
     for (std::size_t i = 0; i < points.size() && i < calibration.size(); ++i) {
       SweepPoint sp;
       sp.range_m = points[i].range_m;
@@ -802,7 +807,7 @@ ScenarioResult benchmarkScenario(const std::string& scenario_yaml, const BenchOp
   }
   std::string log;
   result.planners = runEntries(scene, judge, reported, options.base_seed, options.runs, options,
-                               progress, result.name, &log);
+                               progress, result.name, "", &log);
   for (auto& p : result.planners) {
     const auto it = chosen.find(p.name);
     if (it != chosen.end()) p.range_is_default = it->second.second;
@@ -1068,15 +1073,10 @@ std::string formatMarkdown(const std::vector<ScenarioResult>& results, const Ben
      << options.calibration_runs << " calibration runs per range (seeds "
      << options.calibration_seed << "..), ranges";
   for (double r : options.sweep_ranges) md << " " << r;
-  md << " m and OMPL's default.\n\n"
-     << "A run succeeds when the planner finds an exact solution and the walk of its commands "
-        "(pattern generator, executed motion checked frame by frame against the map, joint "
-        "limits) is free. Time = time to a walkable plan (planning + post-processing), failed "
-        "runs counted at the limit; IQR = quartiles; steps and walk duration are medians over "
-        "the walkable runs.\n\n";
+  md << " m and OMPL's default.\n\n";
   md << "## Headline: multi-level RRT-connect against the best OMPL peer\n\n"
      << "| scene | multilevel-connect: success, median [ms], walk [s] | best peer (range) | "
-        "its success, median [ms], walk [s] | time ratio |\n|---|---|---|---|---|---|\n";
+        "its success, median [ms], walk [s] | time ratio |\n|---|---|---|---|---|\n";
   for (const auto& sc : results) {
     const PlannerSummary* ml = nullptr;
     const PlannerSummary* best = nullptr;
@@ -1091,7 +1091,7 @@ std::string formatMarkdown(const std::vector<ScenarioResult>& results, const Ben
     std::string range = "-";
     if (std::isfinite(best->range_m)) {
       std::snprintf(b, sizeof(b), "%.3g m%s", best->range_m,
-                    best->range_is_default ? " (default)" : "");
+                    best->range_is_default ? ", OMPL's default" : "");
       range = b;
     }
     std::snprintf(b, sizeof(b), "| %s | %s, %s, %.1f | %s (%s) | %s, %s, %.1f | %.2f |\n",

@@ -214,9 +214,13 @@ TEST(Bench, TwoRunsOnOneScenarioWriteResultsLogAndPlots) {
     EXPECT_GT(std::stod(value(p, 0, "time REAL")), 0.0) << p.name;
     EXPECT_FALSE(value(p, 0, "solved BOOLEAN").empty());
     EXPECT_FALSE(value(p, 0, "walkable BOOLEAN").empty());
-    EXPECT_GE(std::stod(value(p, 0, "time to walkable plan REAL")),
-              std::stod(value(p, 0, "time REAL")) * 0.999)
-        << p.name;
+    // Walkable: planning + post-processing; not walkable: the limit.
+    const double to_walkable = std::stod(value(p, 0, "time to walkable plan REAL"));
+    if (value(p, 0, "walkable BOOLEAN") == "1") {
+      EXPECT_GE(to_walkable, std::stod(value(p, 0, "time REAL")) * 0.999) << p.name;
+    } else {
+      EXPECT_DOUBLE_EQ(to_walkable, options.time_limit_s) << p.name;
+    }
     // The results.json figures are these runs' figures.
     const auto& rec = results[0].planners[k].records;
     EXPECT_EQ(std::to_string(rec[1].collision_checks), value(p, 1, "collision checks INTEGER"));
