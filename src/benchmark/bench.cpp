@@ -854,6 +854,128 @@ std::vector<ScenarioResult> runBenchmark(const BenchOptions& options_in) {
   return results;
 }
 
+std::vector<ScenarioResult> mergeBenchmarks(const std::vector<std::string>& dirs,
+                                            const BenchOptions& options_in) {
+  BenchOptions options = options_in;
+  if (options.out_dir.empty()) throw std::runtime_error("bench: no output directory (--out)");
+  if (dirs.empty()) throw std::runtime_error("bench --merge: no benchmark directories");
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (ec || !fs::is_directory(options.out_dir))
+    throw std::runtime_error(options.out_dir + ": cannot create the output directory");
+  auto real = [](const nlohmann::json& v) {
+    return v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN();
+  };
+  nlohmann::json merged;
+  std::vector<ScenarioResult> results;
+  std::vector<std::string> dates;
+  std::string machine;
+  for (std::size_t d = 0; d < dirs.size(); ++d) {
+    const fs::path dir(dirs[d]);
+    std::ifstream in(dir / "results.json");
+    if (!in) throw std::runtime_error((dir / "results.json").string() + ": cannot read");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (d == 0) {
+      merged = j;
+      merged["scenarios"] = nlohmann::json::object();
+      options.runs = j.at("runs").get<int>();
+      options.time_limit_s = j.at("time_limit_s").get<double>();
+      options.base_seed = j.at("base_seed").get<std::uint32_t>();
+      options.calibration_runs = j.at("calibration_runs").get<int>();
+      options.calibration_seed = j.at("calibration_seed").get<std::uint32_t>();
+      options.sweep_ranges = j.at("sweep_ranges_m").get<std::vector<double>>();
+    } else if (j.at("runs") != merged.at("runs") ||
+               j.at("time_limit_s") != merged.at("time_limit_s") ||
+               j.at("base_seed") != merged.at("base_seed") ||
+               j.at("calibration_runs") != merged.at("calibration_runs") ||
+               j.at("sweep_ranges_m") != merged.at("sweep_ranges_m")) {
+      throw std::runtime_error((dir / "results.json").string() + ": other settings than " +
+                               dirs[0] + " (cannot merge)");
+    }
+    for (const auto& [name, sc] : j.at("scenarios").items()) {
+      merged["scenarios"][name] = sc;
+      ScenarioResult r;
+      r.name = name;
+      r.source = sc.value("source", "");
+      r.log_file = sc.value("log", "");
+      r.sweep_log_file = sc.value("sweep_log", "");
+      r.plot_file = sc.value("plot", "");
+      for (const std::string& f : {r.log_file, r.sweep_log_file, r.plot_file}) {
+        if (!f.empty())
+          fs::copy_file(dir / f, fs::path(options.out_dir) / f,
+                        fs::copy_options::overwrite_existing);
+      }
+      for (const auto& [pname, pj] : sc.at("planners").items()) {
+        PlannerSummary ps;
+        ps.name = pname;
+        ps.runs = pj.at("runs").get<int>();
+        ps.success_rate = pj.at("success_rate").get<double>();
+        ps.solved_rate = pj.at("solved_rate").get<double>();
+        ps.time_median_s = pj.at("time_median_s").get<double>();
+        ps.time_q1_s = pj.at("time_iqr_s").at(0).get<double>();
+        ps.time_q3_s = pj.at("time_iqr_s").at(1).get<double>();
+        ps.plan_time_median_s = pj.at("plan_time_median_s").get<double>();
+        ps.nodes_median = pj.at("nodes_median").get<double>();
+        ps.collision_checks_median = pj.at("collision_checks_median").get<double>();
+        ps.walk_steps_median = pj.at("walk_steps_median").get<double>();
+        ps.walk_duration_median_s = pj.at("walk_duration_median_s").get<double>();
+        ps.range_m = real(pj.at("range_m"));
+        ps.range_is_default = pj.at("range_is_default").get<bool>();
+        for (const auto& sp : pj.at("sweep")) {
+          SweepPoint p;
+          p.range_m = real(sp.at("range_m"));
+          p.is_default = sp.at("default").get<bool>();
+          p.runs = sp.at("runs").get<int>();
+          p.success_rate = sp.at("success_rate").get<double>();
+          p.time_median_s = sp.at("time_median_s").get<double>();
+          p.collision_checks_median = sp.at("collision_checks_median").get<double>();
+          ps.sweep.push_back(p);
+        }
+        r.planners.push_back(ps);
+      }
+      // Planner order as the benchmark runs them (JSON objects are sorted by name).
+      const auto order = allPlannerNames();
+      auto rank = [&](const PlannerSummary& p) {
+        return std::find(order.begin(), order.end(), p.name) - order.begin();
+      };
+      std::stable_sort(
+          r.planners.begin(), r.planners.end(),
+          [&](const PlannerSummary& a, const PlannerSummary& b) { return rank(a) < rank(b); });
+      results.push_back(r);
+    }
+    // The part's own report (if any) says when and where it ran.
+    std::ifstream md(dir / "benchmark.md");
+    for (std::string line; std::getline(md, line);) {
+      if (line.rfind("- date (UTC): ", 0) == 0) dates.push_back(line.substr(14));
+      if (line.rfind("- machine: ", 0) == 0 && machine.empty()) machine = line.substr(11);
+    }
+  }
+  std::sort(results.begin(), results.end(),
+            [](const ScenarioResult& a, const ScenarioResult& b) { return a.name < b.name; });
+  writeText(fs::path(options.out_dir) / "results.json", merged.dump(2) + "\n");
+  writeSummaryPlot(results, (fs::path(options.out_dir) / "summary.png").string());
+  if (!options.report_command.empty()) {
+    const fs::path report = options.report_file.empty() ? fs::path(options.out_dir) / "benchmark.md"
+                                                        : fs::path(options.report_file);
+    std::string image_dir =
+        fs::relative(fs::absolute(options.out_dir), fs::absolute(report).parent_path()).string();
+    image_dir = image_dir.empty() || image_dir == "." ? "" : image_dir + "/";
+    std::ostringstream md;
+    md << "# Benchmark: the multi-level planners against OMPL's, judged on walkable plans\n\n"
+       << "Merged by `" << options.report_command << "` from " << dirs.size()
+       << " benchmark processes that ran at the same time (one per scene; a scene's runs do not "
+          "depend on the other scenes, so one process over all scenes gives the same "
+          "runs).\n\n";
+    for (std::size_t d = 0; d < dates.size(); ++d)
+      md << "- date (UTC), part " << d + 1 << ": " << dates[d] << "\n";
+    md << "- machine: " << (machine.empty() ? machineDescription() : machine) << "\n\n"
+       << kMethod << "\n"
+       << formatMarkdown(results, options, image_dir);
+    writeText(report, md.str());
+  }
+  return results;
+}
+
 void writeResultsJson(const std::vector<ScenarioResult>& results, const BenchOptions& options,
                       const std::string& path) {
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };

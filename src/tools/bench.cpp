@@ -34,7 +34,9 @@ const char* kUsage =
     "                        (default 0.05,0.1,0.25,0.5,1; 'none': OMPL's default only)\n"
     "  --calibration-runs N  runs per sweep point (default 10; 0: OMPL's default range)\n"
     "  --calibration-seed N  seed of calibration run 0 (default 1000001)\n"
-    "  --report FILE         also write a Markdown report (machine, date, command, tables)\n";
+    "  --report FILE         also write a Markdown report (machine, date, command, tables)\n"
+    "  --merge               the arguments are output directories of earlier runs with the\n"
+    "                        same settings (e.g. one per scene): merge them into --out\n";
 
 [[noreturn]] void fail(const std::string& msg) {
   std::cerr << "bench: " << msg << "\n" << kUsage;
@@ -69,7 +71,7 @@ double parseDouble(const std::string& opt, const std::string& v) {
 
 int main(int argc, char** argv) {
   humanoid_mldof::benchmark::BenchOptions options;
-  bool runs_given = false, quick = false, calibration_given = false;
+  bool runs_given = false, quick = false, calibration_given = false, merge = false;
   std::string command = "rosrun humanoid_mldof bench";
   for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
   for (int i = 1; i < argc; ++i) {
@@ -121,6 +123,8 @@ int main(int argc, char** argv) {
       const long n = parseInt(a, value());
       if (n <= 0 || n > 4000000000L) fail("--calibration-seed: must be in 1..4000000000");
       options.calibration_seed = static_cast<std::uint32_t>(n);
+    } else if (a == "--merge") {
+      merge = true;
     } else if (a == "--report") {
       options.report_file = value();
     } else if (a == "--config") {
@@ -140,7 +144,9 @@ int main(int argc, char** argv) {
 
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   try {
-    const auto results = humanoid_mldof::benchmark::runBenchmark(options);
+    const auto results =
+        merge ? humanoid_mldof::benchmark::mergeBenchmarks(options.scenarios, options)
+              : humanoid_mldof::benchmark::runBenchmark(options);
     std::cout << humanoid_mldof::benchmark::formatTable(results);
     std::cout << "wrote " << options.out_dir << "/results.json, " << results.size()
               << " scenarios' OMPL logs and plots";

@@ -256,6 +256,24 @@ TEST(Bench, TwoRunsOnOneScenarioWriteResultsLogAndPlots) {
   EXPECT_NE(report.find("`test_bench`"), std::string::npos);
   EXPECT_NE(report.find("| " + scen + " |"), std::string::npos);
   EXPECT_NE(report.find("(" + results[0].plot_file + ")"), std::string::npos);
+
+  // Merging the directory (as parallel per-scene runs are merged) keeps every figure.
+  BenchOptions merge;
+  merge.out_dir = options.out_dir + "_merged";
+  merge.report_command = "merge";
+  const auto merged = humanoid_mldof::benchmark::mergeBenchmarks({options.out_dir}, merge);
+  ASSERT_EQ(merged.size(), 1u);
+  ASSERT_EQ(merged[0].planners.size(), names.size());
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    EXPECT_EQ(merged[0].planners[k].name, results[0].planners[k].name);
+    EXPECT_DOUBLE_EQ(merged[0].planners[k].time_median_s, results[0].planners[k].time_median_s);
+    EXPECT_EQ(merged[0].planners[k].sweep.size(), results[0].planners[k].sweep.size());
+  }
+  std::ifstream mf(merge.out_dir + "/results.json");
+  EXPECT_EQ(nlohmann::json::parse(mf)["scenarios"], j["scenarios"]);
+  EXPECT_TRUE(fs::exists(merge.out_dir + "/" + results[0].log_file));
+  EXPECT_TRUE(fs::exists(merge.out_dir + "/benchmark.md"));
+  fs::remove_all(merge.out_dir);
   fs::remove_all(options.out_dir);
 }
 

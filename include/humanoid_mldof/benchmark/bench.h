@@ -174,6 +174,12 @@ ScenarioResult benchmarkScenario(const std::string& scenario_yaml, const BenchOp
 /// The whole benchmark: every scenario, then results.json and summary.png. Creates out_dir.
 std::vector<ScenarioResult> runBenchmark(const BenchOptions& options);
 
+/// Merges the output directories of several runBenchmark() calls with the same settings (e.g.
+/// one process per scene) into options.out_dir: results.json, logs, plots, summary.png and,
+/// with options.report_command, the report. Throws std::runtime_error naming the directory.
+std::vector<ScenarioResult> mergeBenchmarks(const std::vector<std::string>& dirs,
+                                            const BenchOptions& options);
+
 void writeResultsJson(const std::vector<ScenarioResult>& results, const BenchOptions& options,
                       const std::string& path);
 void writeScenarioPlot(const ScenarioResult& result, double time_limit_s, const std::string& path);
