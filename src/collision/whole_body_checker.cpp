@@ -144,7 +144,7 @@ struct WholeBodyChecker::Posture {
 
 struct WholeBodyChecker::Fcl {
   fcl::detail::GJKSolver_libccd<double> solver;
-  std::unique_ptr<NaiveChecker> fallback;  // for maps too large for the dense grid
+  std::unique_ptr<NaiveChecker> fallback;  // for maps too large for the grid (logged, counted)
 };
 
 WholeBodyChecker::WholeBodyChecker(model::RobotModelConstPtr robot, MapSnapshotConstPtr map,
@@ -271,7 +271,7 @@ const WholeBodyChecker::Posture& WholeBodyChecker::posture(const model::BodyStat
 
 namespace {
 
-// The search of one world shape (inflated by `inflation`) against the snapshot's dense grid.
+// The search of one world shape (inflated by `inflation`) against the snapshot's sparse grid.
 struct GridSearch {
   const MapSnapshot& map;
   const PlacedShape& shape;
@@ -374,6 +374,7 @@ struct GridSearch {
 
 bool WholeBodyChecker::shapeHits(const PlacedShape& s, double inflation) const {
   if (!map_->hasGrid()) {
+    ++fallback_queries_;
     PlacedShapes one{s};
     return inflation <= 0.0 ? fcl_->fallback->collides(one)
                             : fcl_->fallback->distance(one) <= inflation;

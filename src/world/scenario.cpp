@@ -218,6 +218,47 @@ Scenario loadScenario(const std::string& yaml_path) {
   return s;
 }
 
+namespace {
+
+// Makes `node` a leaf of `value`. OctoMap frees a node's child array only in pruneNode() (and
+// deleting a node that still has one is an error), so the subtree is made collapsible (eight
+// leaves of one value) bottom-up and pruned.
+void collapse(octomap::OcTree& tree, octomap::OcTreeNode* node, float value) {
+  for (unsigned i = 0; i < 8; ++i) {
+    octomap::OcTreeNode* child =
+        tree.nodeChildExists(node, i) ? tree.getNodeChild(node, i) : tree.createNodeChild(node, i);
+    if (tree.nodeHasChildren(child)) collapse(tree, child, value);
+    child->setLogOdds(value);
+  }
+  tree.pruneNode(node);
+}
+
+// Sets the node of `depth` holding `key` to `value`, as if every voxel under it had been set
+// (its children, if any, are dropped), creating or expanding the nodes above it as
+// setNodeValue() does. Inner nodes' occupancy is left to updateInnerOccupancy().
+void setCube(octomap::OcTree& tree, const octomap::OcTreeKey& key, unsigned depth, float value) {
+  if (!tree.getRoot()) tree.setNodeValue(key, value, true);  // creates the root (voxel is inside)
+  octomap::OcTreeNode* node = tree.getRoot();
+  bool created = false;
+  const unsigned tree_depth = tree.getTreeDepth();
+  for (unsigned d = 0; d < depth; ++d) {
+    const unsigned pos = octomap::computeChildIdx(key, static_cast<int>(tree_depth - 1 - d));
+    if (!tree.nodeChildExists(node, pos)) {
+      if (!created && !tree.nodeHasChildren(node)) {
+        tree.expandNode(node);  // a pruned leaf: its other children keep its value
+      } else {
+        tree.createNodeChild(node, pos);
+        created = true;
+      }
+    }
+    node = tree.getNodeChild(node, pos);
+  }
+  if (tree.nodeHasChildren(node)) collapse(tree, node, value);
+  node->setLogOdds(value);
+}
+
+}  // namespace
+
 std::size_t fillBox(octomap::OcTree& tree, const Box& box) {
   const double res = tree.getResolution();
   const Eigen::Vector3d half = 0.5 * box.size;
@@ -243,25 +284,57 @@ std::size_t fillBox(octomap::OcTree& tree, const Box& box) {
                      fmt(kMaxVoxelsPerBox) + ")");
   }
   const float occupied = tree.getClampingThresMaxLog();
-  std::size_t count = 0;
-  for (int ix = lo[0]; ix <= hi[0]; ++ix) {
+  // A voxel column (ix, iy) is in the box when its centre is (rotated by -yaw into the box
+  // frame); z is a range. The footprint is convex, so an aligned block of columns is wholly in
+  // when its four corner columns are: such blocks are set as one node of the octree.
+  auto inside = [&](int ix, int iy) {
     const double dx = (ix + 0.5) * res - box.center.x();
-    for (int iy = lo[1]; iy <= hi[1]; ++iy) {
-      const double dy = (iy + 0.5) * res - box.center.y();
-      // The centre in the box frame (rotated by -yaw).
-      if (std::abs(c * dx + s * dy) > half.x() + eps) continue;
-      if (std::abs(-s * dx + c * dy) > half.y() + eps) continue;
-      for (int iz = lo[2]; iz <= hi[2]; ++iz) {
-        const double dz = (iz + 0.5) * res - box.center.z();
-        if (std::abs(dz) > half.z() + eps) continue;
-        const octomap::OcTreeKey key(static_cast<octomap::key_type>(ix + 32768),
-                                     static_cast<octomap::key_type>(iy + 32768),
-                                     static_cast<octomap::key_type>(iz + 32768));
-        tree.setNodeValue(key, occupied, true);
-        ++count;
-      }
-    }
+    const double dy = (iy + 0.5) * res - box.center.y();
+    return std::abs(c * dx + s * dy) <= half.x() + eps &&
+           std::abs(-s * dx + c * dy) <= half.y() + eps;
+  };
+  auto z_inside = [&](int iz) {
+    return std::abs((iz + 0.5) * res - box.center.z()) <= half.z() + eps;
+  };
+  const int tree_depth = static_cast<int>(tree.getTreeDepth());
+  if (hi[0] < lo[0] || hi[1] < lo[1] || hi[2] < lo[2]) return 0;
+  int klo[3], khi[3];  // the same range as keys (>= 0, so aligned cells are plain bit masks)
+  for (int k = 0; k < 3; ++k) {
+    klo[k] = lo[k] + 32768;
+    khi[k] = hi[k] + 32768;
   }
+  std::size_t count = 0;
+  // Octree cells in keys: [b, b + 2^level) per axis, b a multiple of 2^level.
+  auto visit = [&](auto&& self, int bx, int by, int bz, int level) -> void {
+    const int n = 1 << level;
+    const int ex = bx + n - 1, ey = by + n - 1, ez = bz + n - 1;
+    if (ex < klo[0] || bx > khi[0] || ey < klo[1] || by > khi[1] || ez < klo[2] || bz > khi[2])
+      return;
+    const bool in_range = bx >= klo[0] && ex <= khi[0] && by >= klo[1] && ey <= khi[1] &&
+                          bz >= klo[2] && ez <= khi[2];
+    if (in_range && z_inside(bz - 32768) && z_inside(ez - 32768) &&
+        inside(bx - 32768, by - 32768) && inside(ex - 32768, by - 32768) &&
+        inside(bx - 32768, ey - 32768) && inside(ex - 32768, ey - 32768)) {
+      const octomap::OcTreeKey key(static_cast<octomap::key_type>(bx),
+                                   static_cast<octomap::key_type>(by),
+                                   static_cast<octomap::key_type>(bz));
+      setCube(tree, key, static_cast<unsigned>(tree_depth - level), occupied);
+      count += static_cast<std::size_t>(n) * n * n;
+      return;
+    }
+    if (level == 0) return;  // a single voxel outside the box
+    const int h = n / 2;
+    for (int i = 0; i < 8; ++i)
+      self(self, bx + (i & 1) * h, by + ((i >> 1) & 1) * h, bz + ((i >> 2) & 1) * h, level - 1);
+  };
+  // Start at the smallest aligned cell holding the whole range.
+  int level = 0;
+  while (level < tree_depth &&
+         ((klo[0] >> level) != (khi[0] >> level) || (klo[1] >> level) != (khi[1] >> level) ||
+          (klo[2] >> level) != (khi[2] >> level)))
+    ++level;
+  const int m = ~((1 << level) - 1);
+  visit(visit, klo[0] & m, klo[1] & m, klo[2] & m, level);
   return count;
 }
 

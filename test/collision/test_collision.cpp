@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include "brute_force_reference.h"
 #include "humanoid_mldof/collision/collision_error.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/model/robot_model.h"
@@ -23,13 +24,9 @@
 namespace hc = humanoid_mldof::collision;
 namespace hm = humanoid_mldof::model;
 namespace hw = humanoid_mldof::world;
+using namespace brute_force;  // NOLINT: the reference's names read as the test's own
 
 namespace {
-
-hm::RobotModelConstPtr robot() {
-  static const hm::RobotModelConstPtr r = hm::RobotModel::loadDefault();
-  return r;
-}
 
 std::vector<std::string> scenarioFiles() {
   std::vector<std::string> files;
@@ -37,112 +34,6 @@ std::vector<std::string> scenarioFiles() {
     if (e.path().extension() == ".yaml") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
   return files;
-}
-
-// --- the brute-force reference: the URDF's primitives (placed by the model's FK, not by the
-// checker) against every occupied OctoMap leaf near them, each pair by FCL ---------------------
-struct RefShape {
-  std::shared_ptr<fcl::CollisionGeometry<double>> geom;
-  Eigen::Isometry3d pose;
-  int link;
-};
-
-std::vector<RefShape> referenceShapes(const Eigen::Isometry3d& base, const hm::JointVector& q) {
-  const hm::LinkPoses poses = robot()->forwardKinematics(q);
-  std::vector<RefShape> out;
-  for (const hm::CollisionShape& cs : robot()->collisionShapes()) {
-    RefShape r;
-    switch (cs.type) {
-      case hm::CollisionShape::Type::Box:
-        r.geom = std::make_shared<fcl::Box<double>>(cs.size);
-        break;
-      case hm::CollisionShape::Type::Cylinder:
-        r.geom = std::make_shared<fcl::Cylinder<double>>(cs.size.x(), cs.size.z());
-        break;
-      case hm::CollisionShape::Type::Sphere:
-        r.geom = std::make_shared<fcl::Sphere<double>>(cs.size.x());
-        break;
-    }
-    r.pose = base * poses[cs.link] * cs.origin;
-    r.link = cs.link;
-    out.push_back(r);
-  }
-  return out;
-}
-
-Eigen::Isometry3d stateBase(const hm::BodyState& s) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(s.theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  T.translation() = Eigen::Vector3d(s.x, s.y, s.waist_height);
-  return T;
-}
-
-// Minimum distance from the shape to occupied leaves within `reach` of its AABB; 0 if touching,
-// +inf if none. With `stop_below` the search ends as soon as a distance <= it is found.
-double referenceDistance(const octomap::OcTree& tree, const RefShape& r, double reach,
-                         double stop_below = -1.0) {
-  fcl::CollisionObject<double> obj(r.geom, r.pose);
-  obj.computeAABB();
-  const fcl::AABB<double>& bb = obj.getAABB();
-  const octomap::point3d lo(bb.min_.x() - reach, bb.min_.y() - reach, bb.min_.z() - reach);
-  const octomap::point3d hi(bb.max_.x() + reach, bb.max_.y() + reach, bb.max_.z() + reach);
-  double best = std::numeric_limits<double>::infinity();
-  for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
-    if (!tree.isNodeOccupied(*it)) continue;
-    const double size = it.getSize();
-    auto box = std::make_shared<fcl::Box<double>>(size, size, size);
-    Eigen::Isometry3d tf = Eigen::Isometry3d::Identity();
-    tf.translation() = Eigen::Vector3d(it.getX(), it.getY(), it.getZ());
-    fcl::CollisionObject<double> leaf(box, tf);
-    fcl::CollisionRequest<double> creq;
-    fcl::CollisionResult<double> cres;
-    if (fcl::collide(&obj, &leaf, creq, cres) > 0) return 0.0;
-    if (reach > 0.0) {
-      fcl::DistanceRequest<double> dreq;
-      fcl::DistanceResult<double> dres;
-      fcl::distance(&obj, &leaf, dreq, dres);
-      best = std::min(best, std::max(0.0, dres.min_distance));
-      if (best <= stop_below) return best;
-    }
-  }
-  return best;
-}
-
-bool referenceCollides(const octomap::OcTree& tree, const std::vector<RefShape>& shapes) {
-  for (const RefShape& r : shapes)
-    if (referenceDistance(tree, r, 0.0) == 0.0) return true;
-  return false;
-}
-
-double referenceBodyDistance(const octomap::OcTree& tree, const std::vector<RefShape>& shapes,
-                             double reach) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const RefShape& r : shapes) best = std::min(best, referenceDistance(tree, r, reach));
-  return best;
-}
-
-// Random states: half uniform over the bounds, half near an obstacle (where the answers differ).
-std::vector<hm::BodyState> randomStates(const hw::Scenario& sc, int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  const double z_lo = std::max(0.33, robot()->minWaistHeight());
-  const double z_hi = std::min(0.67, robot()->maxWaistHeight());
-  std::vector<hm::BodyState> out(n);
-  for (int i = 0; i < n; ++i) {
-    hm::BodyState& s = out[i];
-    if (i % 2 == 0 || sc.obstacles.empty()) {
-      s.x = sc.bounds.x_min + u01(rng) * (sc.bounds.x_max - sc.bounds.x_min);
-      s.y = sc.bounds.y_min + u01(rng) * (sc.bounds.y_max - sc.bounds.y_min);
-    } else {
-      const hw::Box& b = sc.obstacles[rng() % sc.obstacles.size()];
-      const double r = 0.5 * b.size.head<2>().norm() + 0.6;
-      s.x = std::clamp(b.center.x() + (2 * u01(rng) - 1) * r, sc.bounds.x_min, sc.bounds.x_max);
-      s.y = std::clamp(b.center.y() + (2 * u01(rng) - 1) * r, sc.bounds.y_min, sc.bounds.y_max);
-    }
-    s.theta = (2 * u01(rng) - 1) * M_PI;
-    s.waist_height = z_lo + u01(rng) * (z_hi - z_lo);
-  }
-  return out;
 }
 
 hc::MapSnapshotConstPtr scenarioMap(const std::string& file, double res) {
@@ -167,7 +58,7 @@ TEST(WholeBodyChecker, ExactPostureAgreesWithBruteForceOnAllScenarios) {
     const auto states = randomStates(sc, 10000, 7);
     for (const hm::BodyState& s : states) {
       const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
-      const bool ref = referenceCollides(map->octree(), shapes);
+      const bool ref = referenceCollides(map->octree(), shapes, map->floorBand());
       const bool fast_free = checker.isFree(s);
       colliding += ref;
       if (ref) {
@@ -175,7 +66,7 @@ TEST(WholeBodyChecker, ExactPostureAgreesWithBruteForceOnAllScenarios) {
                                 << s.y << " theta " << s.theta << " z " << s.waist_height;
       } else if (!fast_free) {
         ++band;
-        const double d = referenceBodyDistance(map->octree(), shapes, res);
+        const double d = referenceBodyDistance(map->octree(), shapes, res, map->floorBand());
         ASSERT_LT(d, res) << "checker collides " << d << " m from the nearest voxel";
       }
       // The envelope contains the standing legs: exact collision implies envelope collision.
@@ -204,14 +95,14 @@ TEST(WholeBodyChecker, ExactPostureAgreesAtTwoCentimetres) {
     int colliding = 0;
     for (const hm::BodyState& s : randomStates(sc, 10000, 11)) {
       const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
-      const bool ref = referenceCollides(map->octree(), shapes);
+      const bool ref = referenceCollides(map->octree(), shapes, map->floorBand());
       const bool fast_free = checker.isFree(s);
       colliding += ref;
       if (ref) {
         ASSERT_FALSE(fast_free);
       }
       if (!ref && !fast_free) {
-        ASSERT_LT(referenceBodyDistance(map->octree(), shapes, res), res);
+        ASSERT_LT(referenceBodyDistance(map->octree(), shapes, res, map->floorBand()), res);
       }
     }
     EXPECT_GT(colliding, 200);
@@ -248,7 +139,8 @@ TEST(WholeBodyChecker, PreviewAgreesWithBruteForceDistance) {
             if (in) part_shapes.push_back(r);
           }
           ASSERT_FALSE(part_shapes.empty());
-          const double d = referenceBodyDistance(map->octree(), part_shapes, D + res);
+          const double d =
+              referenceBodyDistance(map->octree(), part_shapes, D + res, map->floorBand());
           const bool fires = checker.previewFires(s, part);
           ++n;
           fired += fires;
@@ -316,11 +208,11 @@ TEST(WholeBodyChecker, FirstCollidingLinkAtArbitraryPostures) {
     base.translation() = Eigen::Vector3d(0.3 + 2.2 * u01(rng), -1.0 + 2.0 * u01(rng), z);
     const auto shapes = referenceShapes(base, q);
     const std::string link = checker.firstCollidingLink(base, q);
-    const bool ref = referenceCollides(map->octree(), shapes);
+    const bool ref = referenceCollides(map->octree(), shapes, map->floorBand());
     if (ref) {
       ASSERT_FALSE(link.empty());
     } else if (!link.empty()) {
-      ASSERT_LT(referenceBodyDistance(map->octree(), shapes, 0.05), 0.05);
+      ASSERT_LT(referenceBodyDistance(map->octree(), shapes, 0.05, map->floorBand()), 0.05);
     }
     if (!link.empty()) {
       ++hits;
@@ -328,7 +220,7 @@ TEST(WholeBodyChecker, FirstCollidingLinkAtArbitraryPostures) {
       double d = std::numeric_limits<double>::infinity();
       for (const RefShape& r : shapes)
         if (robot()->links()[r.link].name == link)
-          d = std::min(d, referenceDistance(map->octree(), r, 0.05));
+          d = std::min(d, referenceDistance(map->octree(), r, 0.05, -1.0, map->floorBand()));
       EXPECT_LT(d, 0.05) << link;
     }
   }
@@ -361,9 +253,17 @@ TEST(WholeBodyChecker, FloorIsNotAnObstacle) {
       for (double z = -0.16; z < 0.16; z += res)
         block->updateNode(x + 0.01, y + 0.01, z + 0.01, true);
   block->prune();
-  auto block_map = hc::MapSnapshot::create(block);
+  // With floor_band 0 only its part above z = 0 counts; with the default band (one voxel) the
+  // layer [0, r) is floor too.
+  hc::MapOptions no_band;
+  no_band.floor_band = 0.0;
+  auto block_map = hc::MapSnapshot::create(block, no_band);
   EXPECT_EQ(block_map->occupiedVoxels(), 8u * 8u * 8u);
   EXPECT_NEAR(block_map->occupiedMin().z(), 0.0, 1e-9);
+  auto banded = hc::MapSnapshot::create(block);
+  EXPECT_DOUBLE_EQ(banded->floorBand(), res);
+  EXPECT_EQ(banded->occupiedVoxels(), 8u * 8u * 7u);
+  EXPECT_NEAR(banded->occupiedMin().z(), res, 1e-9);
   hc::CheckerOptions exact;
   exact.step_envelope = false;
   for (bool envelope : {false, true}) {
@@ -374,14 +274,25 @@ TEST(WholeBodyChecker, FloorIsNotAnObstacle) {
                                    robot()->standingPosture(s.waist_height)),
               "");
   }
-  // ...but one voxel resting on the floor under a sole is a collision of that foot.
-  auto pebble = std::make_shared<octomap::OcTree>(res);
-  pebble->updateNode(0.01, -0.09, 0.01, true);
-  hc::WholeBodyChecker c(robot(), hc::MapSnapshot::create(pebble));
-  EXPECT_FALSE(c.isFree({0.0, 0.0, 0.0, robot()->halfSittingWaistHeight(), {}}));
-  EXPECT_EQ(c.firstCollidingLink(Eigen::Isometry3d(Eigen::Translation3d(0, 0, s.waist_height)),
-                                 robot()->standingPosture(s.waist_height)),
-            "r_ankle");
+  // ...but one voxel resting on the floor layer under a sole is a collision of that foot (and,
+  // with floor_band 0, one voxel resting on z = 0).
+  const hm::BodyState stand{0.0, 0.0, 0.0, robot()->halfSittingWaistHeight(), {}};
+  for (const bool band : {true, false}) {
+    auto pebble = std::make_shared<octomap::OcTree>(res);
+    pebble->updateNode(0.01, -0.09, band ? 0.03 : 0.01, true);
+    if (band) pebble->updateNode(0.01, -0.09, 0.01, true);  // the floor under it
+    hc::WholeBodyChecker c(
+        robot(), band ? hc::MapSnapshot::create(pebble) : hc::MapSnapshot::create(pebble, no_band));
+    EXPECT_FALSE(c.isFree(stand)) << band;
+    EXPECT_EQ(c.firstCollidingLink(Eigen::Isometry3d(Eigen::Translation3d(0, 0, s.waist_height)),
+                                   robot()->standingPosture(s.waist_height)),
+              "r_ankle")
+        << band;
+  }
+  // The same voxel at z in [0, r) with the default band is floor.
+  auto flat = std::make_shared<octomap::OcTree>(res);
+  flat->updateNode(0.01, -0.09, 0.01, true);
+  EXPECT_TRUE(hc::WholeBodyChecker(robot(), hc::MapSnapshot::create(flat)).isFree(stand));
 }
 
 TEST(WholeBodyChecker, OverridesMoveTheBodyAndAreCached) {

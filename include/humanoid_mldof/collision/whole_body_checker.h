@@ -4,13 +4,15 @@
 // robot->standingPosture(z) with the overrides applied; link shapes (the URDF's boxes, cylinders
 // and spheres) are placed by forward kinematics with base_link at world (x, y, z) yawed by θ, so
 // the soles stand on z = 0. isFree() replaces the leg links by the StepEnvelope (legs over a whole
-// step, see step_envelope.h) unless CheckerOptions::step_envelope is false; the floor is not in
-// the maps (no voxel below z = 0), and unknown space is free.
+// step, see step_envelope.h) unless CheckerOptions::step_envelope is false; voxels within the
+// snapshot's floor band (MapOptions::floor_band) are the floor, not obstacles; unknown space is
+// free.
 //
 // How it is fast. Postures are cached in base_link (the upper body at standingPosture is the
 // same for every z, so without overrides no FK runs at all; other postures are cached by their
 // exact (z, overrides) value). A query first culls with the world AABB of the whole body against
-// the snapshot's brick prefix sums (O(1): free if no occupied 4³ brick touches it), then per
+// the snapshot's sparse grid (free if no occupied 4³ brick touches it: a prefix-sum test over
+// chunks, then the occupied-brick bits of the few chunks it touches), then per
 // shape, then recursively splits the shape's voxel range at brick boundaries (dropping parts out
 // of the shape's reach), and tests the occupied voxels of the last few bricks bit by bit against
 // the shape: a voxel centre within r/2 of the (inflated) shape collides, one farther than r·√3/2 is
@@ -106,6 +108,9 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
   /// Low level: does any occupied voxel lie within `inflation` of any of these world shapes?
   bool anyOccupiedNear(const PlacedShapes& world_shapes, double inflation) const;
 
+  /// Shape queries answered by FCL's octree because the map is too large for the grid
+  /// (MapSnapshot::usesFallback(); 0 otherwise).
+  std::uint64_t fallbackQueries() const { return fallback_queries_; }
   std::uint64_t collisionChecks() const { return collision_checks_; }
   std::uint64_t previewChecks() const { return preview_checks_; }
   void resetCounters() { collision_checks_ = preview_checks_ = 0; }
@@ -136,6 +141,7 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
   std::vector<bool> leg_joint_;  // per joint: moves a leg link
   std::uint64_t collision_checks_ = 0;
   std::uint64_t preview_checks_ = 0;
+  mutable std::uint64_t fallback_queries_ = 0;
   double min_waist_ = 0.0, max_waist_ = 0.0;
   struct Fcl;
   std::unique_ptr<Fcl> fcl_;

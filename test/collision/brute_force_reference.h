@@ -1,0 +1,147 @@
+// The brute-force collision reference shared by the collision tests: the URDF's primitives
+// (placed by the model's FK, not by the checker) against every occupied OctoMap leaf near them,
+// each pair by FCL.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+#include <octomap/OcTree.h>
+
+#include "humanoid_mldof/model/body_state.h"
+#include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/world/scenario.h"
+
+namespace brute_force {
+
+namespace hm = humanoid_mldof::model;
+
+inline hm::RobotModelConstPtr robot() {
+  static const hm::RobotModelConstPtr r = hm::RobotModel::loadDefault();
+  return r;
+}
+
+struct RefShape {
+  std::shared_ptr<fcl::CollisionGeometry<double>> geom;
+  Eigen::Isometry3d pose;
+  int link;
+};
+
+inline std::vector<RefShape> referenceShapes(const Eigen::Isometry3d& base,
+                                             const hm::JointVector& q) {
+  const hm::LinkPoses poses = robot()->forwardKinematics(q);
+  std::vector<RefShape> out;
+  for (const hm::CollisionShape& cs : robot()->collisionShapes()) {
+    RefShape r;
+    switch (cs.type) {
+      case hm::CollisionShape::Type::Box:
+        r.geom = std::make_shared<fcl::Box<double>>(cs.size);
+        break;
+      case hm::CollisionShape::Type::Cylinder:
+        r.geom = std::make_shared<fcl::Cylinder<double>>(cs.size.x(), cs.size.z());
+        break;
+      case hm::CollisionShape::Type::Sphere:
+        r.geom = std::make_shared<fcl::Sphere<double>>(cs.size.x());
+        break;
+    }
+    r.pose = base * poses[cs.link] * cs.origin;
+    r.link = cs.link;
+    out.push_back(r);
+  }
+  return out;
+}
+
+inline Eigen::Isometry3d stateBase(const hm::BodyState& s) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(s.theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(s.x, s.y, s.waist_height);
+  return T;
+}
+
+// Minimum distance from the shape to occupied leaves within `reach` of its AABB; 0 if touching,
+// +inf if none. With `stop_below` the search ends as soon as a distance <= it is found.
+// Only the parts of leaves above `floor_top` count (the snapshot's floor band).
+inline double referenceDistance(const octomap::OcTree& tree, const RefShape& r, double reach,
+                                double stop_below = -1.0, double floor_top = -1e9) {
+  fcl::CollisionObject<double> obj(r.geom, r.pose);
+  obj.computeAABB();
+  const fcl::AABB<double>& bb = obj.getAABB();
+  const octomap::point3d lo(bb.min_.x() - reach, bb.min_.y() - reach, bb.min_.z() - reach);
+  const octomap::point3d hi(bb.max_.x() + reach, bb.max_.y() + reach, bb.max_.z() + reach);
+  double best = std::numeric_limits<double>::infinity();
+  for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const double size = it.getSize();
+    double z_lo = it.getZ() - 0.5 * size;
+    const double z_hi = it.getZ() + 0.5 * size;
+    if (z_hi <= floor_top + 1e-9) continue;
+    z_lo = std::max(z_lo, floor_top);
+    auto box = std::make_shared<fcl::Box<double>>(size, size, z_hi - z_lo);
+    Eigen::Isometry3d tf = Eigen::Isometry3d::Identity();
+    tf.translation() = Eigen::Vector3d(it.getX(), it.getY(), 0.5 * (z_lo + z_hi));
+    fcl::CollisionObject<double> leaf(box, tf);
+    fcl::CollisionRequest<double> creq;
+    fcl::CollisionResult<double> cres;
+    if (fcl::collide(&obj, &leaf, creq, cres) > 0) return 0.0;
+    if (reach > 0.0) {
+      fcl::DistanceRequest<double> dreq;
+      fcl::DistanceResult<double> dres;
+      fcl::distance(&obj, &leaf, dreq, dres);
+      best = std::min(best, std::max(0.0, dres.min_distance));
+      if (best <= stop_below) return best;
+    }
+  }
+  return best;
+}
+
+inline bool referenceCollides(const octomap::OcTree& tree, const std::vector<RefShape>& shapes,
+                              double floor_top = -1e9) {
+  for (const RefShape& r : shapes)
+    if (referenceDistance(tree, r, 0.0, -1.0, floor_top) == 0.0) return true;
+  return false;
+}
+
+inline double referenceBodyDistance(const octomap::OcTree& tree,
+                                    const std::vector<RefShape>& shapes, double reach,
+                                    double floor_top = -1e9) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const RefShape& r : shapes)
+    best = std::min(best, referenceDistance(tree, r, reach, -1.0, floor_top));
+  return best;
+}
+
+// Random states: half uniform over the bounds, half near an obstacle (where the answers differ).
+inline std::vector<hm::BodyState> randomStates(const humanoid_mldof::world::Scenario& sc, int n,
+                                               unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double z_lo = std::max(0.33, robot()->minWaistHeight());
+  const double z_hi = std::min(0.67, robot()->maxWaistHeight());
+  std::vector<hm::BodyState> out(n);
+  for (int i = 0; i < n; ++i) {
+    hm::BodyState& s = out[i];
+    if (i % 2 == 0 || sc.obstacles.empty()) {
+      s.x = sc.bounds.x_min + u01(rng) * (sc.bounds.x_max - sc.bounds.x_min);
+      s.y = sc.bounds.y_min + u01(rng) * (sc.bounds.y_max - sc.bounds.y_min);
+    } else {
+      const humanoid_mldof::world::Box& b = sc.obstacles[rng() % sc.obstacles.size()];
+      const double r = 0.5 * b.size.head<2>().norm() + 0.6;
+      s.x = std::clamp(b.center.x() + (2 * u01(rng) - 1) * r, sc.bounds.x_min, sc.bounds.x_max);
+      s.y = std::clamp(b.center.y() + (2 * u01(rng) - 1) * r, sc.bounds.y_min, sc.bounds.y_max);
+    }
+    s.theta = (2 * u01(rng) - 1) * M_PI;
+    s.waist_height = z_lo + u01(rng) * (z_hi - z_lo);
+  }
+  return out;
+}
+
+}  // namespace brute_force
