@@ -172,7 +172,7 @@ PlanResult plan(const PlanRequest& req) {
                             "].inputs: empty input set");
     model::RobotModelConstPtr robot = req.robot ? req.robot : model::RobotModel::loadDefault();
     std::shared_ptr<const collision::MapSnapshot> map = req.map;
-    if (!map) map = collision::MapSnapshot::create(world::buildOctree(sc));
+    if (!map) map = collision::MapSnapshot::create(world::buildOctree(sc), {sc.floor_band});
     PlanningContextPtr ctx = makePlanningContext(robot, map, req.config, sc.bounds);
     const GlobalState start = ctx->nominalState(sc.start.x, sc.start.y, sc.start.theta);
     const GlobalState goal = ctx->nominalState(sc.goal.x, sc.goal.y, sc.goal.theta);

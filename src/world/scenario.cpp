@@ -126,7 +126,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source_n
     r.fail("", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
   if (!root.IsDefined() || root.IsNull()) r.fail("", "empty scenario file");
-  r.checkKeys(root, "", {"name", "bounds", "resolution", "start", "goal", "obstacles", "map"});
+  r.checkKeys(root, "",
+              {"name", "bounds", "resolution", "start", "goal", "obstacles", "map", "floor_band"});
 
   Scenario s;
   s.source_path = source_name;
@@ -166,7 +167,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source_n
     }
   }
 
-  const YAML::Node obstacles = r.required(root, "", "obstacles");
+  const YAML::Node obstacles =
+      root["obstacles"].IsDefined() ? root["obstacles"] : YAML::Node(YAML::NodeType::Sequence);
   if (!obstacles.IsSequence()) r.fail("obstacles", "expected a list of boxes", obstacles);
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     const std::string key = "obstacles[" + std::to_string(i) + "]";
@@ -187,6 +189,12 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source_n
       r.fail(key, "lies entirely below the floor (z = 0)", o);
     }
     s.obstacles.push_back(b);
+  }
+
+  if (root["floor_band"].IsDefined()) {
+    s.floor_band = r.number(root["floor_band"], "floor_band");
+    if (s.floor_band < 0.0 || s.floor_band > 0.5)
+      r.fail("floor_band", "must be in [0, 0.5] m, got " + fmt(s.floor_band), root["floor_band"]);
   }
 
   if (root["map"].IsDefined()) {

@@ -673,8 +673,21 @@ TEST(OctomapMessageBadInput, RandomCorruptionNeverCrashes) {
 
 TEST(ScenarioBadInput, ValidBaseParses) { EXPECT_NO_THROW(parse(kValidYaml)); }
 
+// `obstacles` is optional (a scenario may be just a `map`); `floor_band` is optional, in metres.
+TEST(ScenarioBadInput, OptionalObstaclesAndFloorBand) {
+  const std::string text =
+      std::string(kValidYaml).substr(0, std::string(kValidYaml).find("obstacles:"));
+  const Scenario s = parse(text);
+  EXPECT_TRUE(s.obstacles.empty());
+  EXPECT_LT(s.floor_band, 0.0);  // default: one voxel of the map
+  EXPECT_DOUBLE_EQ(parse(text + "floor_band: 0.03\n").floor_band, 0.03);
+  expectWorldError([&] { parse(text + "floor_band: -0.01\n"); }, {"floor_band", "[0, 0.5]"});
+  expectWorldError([&] { parse(text + "floor_band: 1.0\n"); }, {"floor_band", "[0, 0.5]"});
+  expectWorldError([&] { parse(text + "floor_band: low\n"); }, {"floor_band", "number"});
+}
+
 TEST(ScenarioBadInput, MissingKeys) {
-  for (const char* key : {"name", "bounds", "resolution", "start", "goal", "obstacles"}) {
+  for (const char* key : {"name", "bounds", "resolution", "start", "goal"}) {
     SCOPED_TRACE(key);
     std::string text;
     std::istringstream in(kValidYaml);

@@ -44,6 +44,9 @@ struct Scenario {
   Pose2D start, goal;
   std::vector<Box> obstacles;
   std::string map_path;  // absolute path, empty if none
+  // Voxels whose top is at most this high are the floor, not obstacles [m]; < 0: one voxel of
+  // the map (collision::MapOptions::floor_band).
+  double floor_band = -1.0;
 };
 
 // Reads and validates a scenario YAML. Throws WorldError naming the file and key.
