@@ -13,6 +13,8 @@ humanoid_mldof_gtest(test_statistics common/test_statistics.cpp LINK humanoid_ml
 humanoid_mldof_gtest(test_robot_model model/test_robot_model.cpp LINK humanoid_mldof_model)
 humanoid_mldof_gtest(test_world world/test_world.cpp LINK humanoid_mldof_world)
 humanoid_mldof_gtest(test_collision collision/test_collision.cpp LINK humanoid_mldof_collision humanoid_mldof_world)
+humanoid_mldof_gtest(test_large_map collision/test_large_map.cpp LINK humanoid_mldof_planning humanoid_mldof_world)
+humanoid_mldof_gtest(test_floor collision/test_floor.cpp LINK humanoid_mldof_planning humanoid_mldof_world)
 humanoid_mldof_gtest(test_step_envelope collision/test_step_envelope.cpp LINK humanoid_mldof_collision humanoid_mldof_walking)
 humanoid_mldof_gtest(test_planning planning/test_planning.cpp LINK humanoid_mldof_planning)
 humanoid_mldof_gtest(test_plan_json planning/test_plan_json.cpp LINK humanoid_mldof_planning)

@@ -1,5 +1,7 @@
 #include "humanoid_mldof/planning/plan.h"
 
+#include "humanoid_mldof/common/format.h"
+
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -25,11 +27,7 @@ using common::WalkCommands;
 
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
+std::string fmt(double v) { return common::formatNumber(v); }
 
 bool finitePose(const world::Pose2D& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
@@ -141,7 +139,7 @@ PlanResult plan(const PlanRequest& req) {
                             "].inputs: empty input set");
     model::RobotModelConstPtr robot = req.robot ? req.robot : model::RobotModel::loadDefault();
     std::shared_ptr<const collision::MapSnapshot> map = req.map;
-    if (!map) map = collision::MapSnapshot::create(world::buildOctree(sc));
+    if (!map) map = collision::MapSnapshot::create(world::buildOctree(sc), {sc.floor_band});
     PlanningContextPtr ctx = makePlanningContext(robot, map, req.config, sc.bounds);
     const GlobalState start = ctx->nominalState(sc.start.x, sc.start.y, sc.start.theta);
     const GlobalState goal = ctx->nominalState(sc.goal.x, sc.goal.y, sc.goal.theta);
