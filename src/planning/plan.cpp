@@ -189,8 +189,16 @@ PlanResult plan(const PlanRequest& req) {
     planner->setup();
     ctx->checker->resetCounters();
     const auto t0 = std::chrono::steady_clock::now();
-    const ob::PlannerStatus status =
-        planner->solve(ob::timedPlannerTerminationCondition(req.time_limit_s));
+    bool cancelled = false;
+    const ob::PlannerStatus status = planner->solve(ob::plannerOrTerminationCondition(
+        ob::timedPlannerTerminationCondition(req.time_limit_s),
+        ob::PlannerTerminationCondition([&] {
+          if (!req.cancel) return false;
+          const std::uint64_t n = (planner->startTree() ? planner->startTree()->size() : 0) +
+                                  (planner->goalTree() ? planner->goalTree()->size() : 0);
+          return cancelled = cancelled || req.cancel(n);
+        })));
+    r.cancelled = cancelled;
     r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const PlannerStats& st = planner->stats();
     r.collision_checks = st.collision_checks;
@@ -199,6 +207,10 @@ PlanResult plan(const PlanRequest& req) {
     r.nodes = (planner->startTree() ? planner->startTree()->size() : 0) +
               (planner->goalTree() ? planner->goalTree()->size() : 0);
     if (req.keep_trees) r.planner_object = planner;
+    if (r.cancelled) {
+      r.error = "cancelled";
+      return r;
+    }
     if (status != ob::PlannerStatus::EXACT_SOLUTION) {
       r.error =
           planner->lastError().empty() ? std::string(status.asString()) : planner->lastError();

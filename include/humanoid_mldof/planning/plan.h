@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,6 +35,9 @@ struct PlanRequest {
   std::uint32_t seed = 1;
   double time_limit_s = 1.0;
   bool keep_trees = false;  // fill PlanResult::planner_object (for drawing the trees)
+  /// Polled between planner iterations (in the planning thread) with the trees' node count;
+  /// returning true stops planning at once (PlanResult::cancelled). Must be cheap.
+  std::function<bool(std::uint64_t nodes)> cancel;
 };
 
 struct PathState {
@@ -57,6 +61,7 @@ struct PlanResult {
   std::vector<PathState> path;
   walking::WalkCommands commands;  // equal consecutive inputs merged
   std::string error;               // empty when solved
+  bool cancelled = false;          // PlanRequest::cancel stopped it
   /// The planner after solve (trees, context), when keep_trees.
   std::shared_ptr<MultiLevelPlannerBase> planner_object;
 };
