@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages that are missing (scripts/packages.txt), then builds the package
-# in Release in the git-ignored catkin workspace .ws/ (the repository is linked into .ws/src).
+# in Release in the git-ignored catkin workspace .ws/ (the repository's entries linked into
+# .ws/src/humanoid_mldof).
 # Extra arguments go to catkin_make (e.g. `scripts/build.sh tests`).
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -21,8 +22,15 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 WS="$ROOT/.ws"
-mkdir -p "$WS/src"
-ln -sfn "$ROOT" "$WS/src/humanoid_mldof"
+# The package in the workspace is a directory of links to the repository's entries, not a link
+# to the repository itself: that would contain .ws again, and rosrun's `find -L` reports the loop.
+PKG="$WS/src/humanoid_mldof"
+[ -L "$PKG" ] && rm "$PKG"
+mkdir -p "$PKG"
+for e in "$ROOT"/* "$ROOT"/.clang-format; do
+  [ -e "$e" ] && ln -sfn "$e" "$PKG/$(basename "$e")"
+done
+for e in "$PKG"/*; do [ -e "$e" ] || rm -f "$e"; done  # entries since removed
 cd "$WS"
 echo "build.sh: building in $WS (Release)"
 catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \

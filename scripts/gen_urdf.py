@@ -115,15 +115,18 @@ def geometry(shape):
     return xyz, g
 
 
-def link_xml(name, mass, shape, material="grey"):
+def inertial_xml(mass, shape):
     com = shape[2] if shape else (0, 0, 0)
     ixx, iyy, izz = inertia(mass, shape)
-    out = [f'  <link name="{name}">',
-           '    <inertial>',
-           f'      <origin xyz="{" ".join(f"{v:g}" for v in com)}" rpy="0 0 0"/>',
-           f'      <mass value="{mass:g}"/>',
-           f'      <inertia ixx="{ixx:.6g}" ixy="0" ixz="0" iyy="{iyy:.6g}" iyz="0" izz="{izz:.6g}"/>',
-           '    </inertial>']
+    return ['    <inertial>',
+            f'      <origin xyz="{" ".join(f"{v:g}" for v in com)}" rpy="0 0 0"/>',
+            f'      <mass value="{mass:g}"/>',
+            f'      <inertia ixx="{ixx:.6g}" ixy="0" ixz="0" iyy="{iyy:.6g}" iyz="0" izz="{izz:.6g}"/>',
+            '    </inertial>']
+
+
+def link_xml(name, mass, shape, material="grey", with_inertial=True):
+    out = [f'  <link name="{name}">'] + (inertial_xml(mass, shape) if with_inertial else [])
     if shape:
         xyz, g = geometry(shape)
         out += ['    <visual>', f'      <origin xyz="{xyz}" rpy="0 0 0"/>',
@@ -197,7 +200,12 @@ def main():
              '<robot name="hrp2_class">',
              '  <material name="grey"><color rgba="0.75 0.75 0.78 1"/></material>',
              '  <material name="dark"><color rgba="0.35 0.38 0.45 1"/></material>',
-             link_xml(*base)]
+             # KDL (robot_state_publisher) cannot hold an inertia on the root link: the pelvis
+             # mass sits on base_inertia, fixed to base_link at its origin (same mass and CoM).
+             link_xml(*base, with_inertial=False),
+             f'  <link name="base_inertia">\n' + "\n".join(inertial_xml(base[1], base[2])) +
+             '\n  </link>',
+             joint_xml("base_inertia_fixed", "base_link", "base_inertia", (0, 0, 0), "fixed")]
     parts += leg("r") + leg("l")
     parts += [link_xml(*chest_yaw), joint_xml("chest_yaw_joint", "base_link", "chest_yaw_link",
                                               (0, 0, CHEST_Z)),

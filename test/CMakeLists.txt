@@ -2,7 +2,8 @@
 # humanoid_mldof_gtest(NAME FILE LINK libs...)
 function(humanoid_mldof_gtest name file)
   cmake_parse_arguments(ARG "" "" "LINK" ${ARGN})
-  catkin_add_gtest(${name} ${file} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)
+  # No TIMEOUT argument: catkin_add_gtest ignores it (with a warning).
+  catkin_add_gtest(${name} ${file} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   # catkin links gtest itself; the tests use gtest's main.
   target_link_libraries(${name} ${ARG_LINK} ${GTEST_MAIN_LIBRARIES})
   target_compile_options(${name} PRIVATE ${HUMANOID_MLDOF_WARNINGS})

@@ -4,11 +4,6 @@
   <material name="grey"><color rgba="0.75 0.75 0.78 1"/></material>
   <material name="dark"><color rgba="0.35 0.38 0.45 1"/></material>
   <link name="base_link">
-    <inertial>
-      <origin xyz="0 0 0.02" rpy="0 0 0"/>
-      <mass value="8"/>
-      <inertia ixx="0.0581333" ixy="0" ixz="0" iyy="0.0397333" iyz="0" izz="0.0717333"/>
-    </inertial>
     <visual>
       <origin xyz="0 0 0.02" rpy="0 0 0"/>
       <geometry><box size="0.2 0.26 0.14"/></geometry>
@@ -19,6 +14,18 @@
       <geometry><box size="0.2 0.26 0.14"/></geometry>
     </collision>
   </link>
+  <link name="base_inertia">
+    <inertial>
+      <origin xyz="0 0 0.02" rpy="0 0 0"/>
+      <mass value="8"/>
+      <inertia ixx="0.0581333" ixy="0" ixz="0" iyy="0.0397333" iyz="0" izz="0.0717333"/>
+    </inertial>
+  </link>
+  <joint name="base_inertia_fixed" type="fixed">
+    <parent link="base_link"/>
+    <child link="base_inertia"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+  </joint>
   <link name="r_hip_yaw_link">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
