@@ -11,7 +11,7 @@ set(HUMANOID_MLDOF_WARNINGS -Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs tf2 tf2_ros
-  urdf kdl_parser actionlib message_generation topic_tools rostest)
+  urdf kdl_parser actionlib actionlib_msgs message_generation topic_tools rostest)
 
 find_package(Eigen3 REQUIRED)
 find_package(orocos_kdl REQUIRED)
@@ -26,16 +26,19 @@ find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED cairo)
 
-add_message_files(DIRECTORY msg FILES Octomap.msg WalkCommand.msg WalkPlan.msg)
+add_message_files(DIRECTORY msg FILES Octomap.msg WalkCommand.msg WalkPlan.msg WalkState.msg
+                  Footsteps.msg)
 add_service_files(DIRECTORY srv FILES PlanToGoal.srv)
-generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+add_action_files(DIRECTORY action FILES WalkTo.action ExecuteWalk.action)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES humanoid_mldof_model humanoid_mldof_world humanoid_mldof_collision
             humanoid_mldof_planning humanoid_mldof_walking humanoid_mldof_viz
             humanoid_mldof_benchmark
-  CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs tf2_ros message_runtime
+  CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs tf2_ros actionlib_msgs
+                 message_runtime
   DEPENDS EIGEN3 orocos_kdl urdfdom)
 
 # Where the core finds its data (URDF, config) when no path is given.

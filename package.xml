@@ -25,6 +25,7 @@
   <depend>urdf</depend>
   <depend>kdl_parser</depend>
   <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
   <depend>topic_tools</depend>
   <depend>orocos_kdl</depend>
   <depend>liburdfdom-dev</depend>

@@ -10,3 +10,8 @@ add_rostest_gtest(test_pipeline pipeline.test pipeline_tester.cpp)
 add_dependencies(test_pipeline planner_node walking_node)
 target_link_libraries(test_pipeline humanoid_mldof_ros ${catkin_LIBRARIES})
 target_compile_options(test_pipeline PRIVATE ${HUMANOID_MLDOF_WARNINGS})
+
+add_rostest_gtest(test_nodes nodes.test nodes_tester.cpp)
+add_dependencies(test_nodes planner_node walking_node)
+target_link_libraries(test_nodes humanoid_mldof_ros ${catkin_LIBRARIES})
+target_compile_options(test_nodes PRIVATE ${HUMANOID_MLDOF_WARNINGS})

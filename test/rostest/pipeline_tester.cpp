@@ -12,6 +12,7 @@
 #include "humanoid_mldof/Octomap.h"
 #include "humanoid_mldof/PlanToGoal.h"
 #include "humanoid_mldof/WalkPlan.h"
+#include "humanoid_mldof/WalkToAction.h"
 #include "humanoid_mldof/world/octomap_io.h"
 #include "humanoid_mldof/world/scenario.h"
 
@@ -48,6 +49,7 @@ class Pipeline : public ::testing::Test {
     srv.request.goal.x = x, srv.request.goal.y = y, srv.request.goal.theta = theta;
     srv.request.seed = 3;
     srv.request.time_limit = 5.0;
+    srv.request.execute = true;
     EXPECT_TRUE(client_.call(srv));
     return srv.response;
   }
@@ -62,6 +64,7 @@ TEST_F(Pipeline, BadInputIsAnsweredNotFatal) {
   PlanToGoal::Response r = call(3.5, 1.0, -M_PI / 2);
   EXPECT_FALSE(r.solved);
   EXPECT_NE(r.error.find("no map"), std::string::npos) << r.error;
+  EXPECT_EQ(r.error_code, WalkToResult::NO_MAP);
   // A map with a wrong tree id is ignored (the node logs why) and the node keeps serving.
   world::OctomapMessage bad;
   bad.id = "ColorOcTree";
@@ -78,17 +81,18 @@ TEST_F(Pipeline, BadInputIsAnsweredNotFatal) {
   r = call(std::nan(""), 1.0, 0.0);
   EXPECT_FALSE(r.solved);
   EXPECT_FALSE(r.error.empty());
+  EXPECT_EQ(r.error_code, WalkToResult::INVALID_GOAL);
   r = call(9.0, 0.0, 0.0);
   EXPECT_FALSE(r.solved);
   EXPECT_FALSE(r.error.empty());
+  EXPECT_EQ(r.error_code, WalkToResult::INVALID_GOAL);
 }
 
 TEST_F(Pipeline, GoalCallPlansPublishesAndWalks) {
   std::atomic<int> plans{0}, markers{0}, joint_states{0};
   std::atomic<std::size_t> joints{0};
-  auto plan_sub = nh_.subscribe<WalkPlan>("walk_plan", 1, [&](const WalkPlan::ConstPtr&) {
-    ++plans;
-  });
+  auto plan_sub =
+      nh_.subscribe<WalkPlan>("walk_plan", 1, [&](const WalkPlan::ConstPtr&) { ++plans; });
   auto marker_sub = nh_.subscribe<visualization_msgs::MarkerArray>(
       "planner_node/markers", 1, [&](const visualization_msgs::MarkerArray::ConstPtr& m) {
         for (const auto& marker : m->markers)
