@@ -367,8 +367,13 @@ class PlannerNode {
       fb.step = f->step;
       fb.steps = f->steps;
       fb.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-      const Start now = robotStart();
-      fb.distance_remaining = std::hypot(target.x - now.pose.x, target.y - now.pose.y);
+      humanoid_mldof::WalkState::ConstPtr s;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        s = walk_state_;
+      }
+      if (s)  // from the body now (walk_state.pose), not from the stop pose
+        fb.distance_remaining = std::hypot(target.x - s->pose.x, target.y - s->pose.y);
       server_.publishFeedback(fb);
     });
     bool cancelled = false;

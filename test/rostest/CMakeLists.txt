@@ -15,3 +15,8 @@ add_rostest_gtest(test_nodes nodes.test nodes_tester.cpp)
 add_dependencies(test_nodes planner_node walking_node)
 target_link_libraries(test_nodes humanoid_mldof_ros ${catkin_LIBRARIES})
 target_compile_options(test_nodes PRIVATE ${HUMANOID_MLDOF_WARNINGS})
+
+add_rostest_gtest(test_rviz rviz.test rviz_tester.cpp)
+target_link_libraries(test_rviz ${catkin_LIBRARIES})
+target_include_directories(test_rviz SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_compile_options(test_rviz PRIVATE ${HUMANOID_MLDOF_WARNINGS})

@@ -275,7 +275,7 @@ TEST_F(Nodes, WalkToGoalWithFeedback) {
 
 TEST_F(Nodes, NewGoalWhileWalkingIsContinuous) {
   monitor_->reset();
-  client_->sendGoal(goal(0.0, -0.7, 0.0));
+  client_->sendGoal(goal(1.2, -0.4, 0.0));
   // Wait until the first walk is under way, then send the next goal (preempts the first goal).
   for (int i = 0; i < 300; ++i) {
     const auto s = state();
@@ -284,15 +284,15 @@ TEST_F(Nodes, NewGoalWhileWalkingIsContinuous) {
   }
   const auto s = state();
   ASSERT_TRUE(s && s->state == s->WALKING);
-  const WalkToResult r = run(goal(-0.3, 0.3, 0.4), 90.0);
+  const WalkToResult r = run(goal(1.3, 0.0, 0.2), 90.0);
   EXPECT_EQ(r.error_code, WalkToResult::SUCCESS) << r.message;
-  expectAt(-0.3, 0.3, 0.4);
+  expectAt(1.3, 0.0, 0.2);
   EXPECT_EQ(monitor_->violations(), 0) << monitor_->worst();
 }
 
 TEST_F(Nodes, CancelWhileWalkingStopsEarly) {
   monitor_->reset();
-  client_->sendGoal(goal(1.6, -1.0, 0.0));  // around obstacle 1: a long walk
+  client_->sendGoal(goal(3.0, -0.5, 0.0));  // a long walk
   WalkState::ConstPtr s;
   for (int i = 0; i < 300; ++i) {
     s = state();
@@ -324,9 +324,12 @@ TEST_F(Nodes, CancelWhileWalkingStopsEarly) {
 TEST_F(Nodes, RestartedWalkerDoesNotReplay) {
   // A latched plan on walk_plan (the service with execute), walked to its end.
   ros::ServiceClient srv = nh_->serviceClient<PlanToGoal>("planner_node/plan_to_goal");
+  const auto here = state();
+  ASSERT_TRUE(here);
+  const double x = here->stop_pose.x + 0.3, y = here->stop_pose.y;
   PlanToGoal call;
-  call.request.goal.x = 0.3;
-  call.request.goal.y = 0.0;
+  call.request.goal.x = x;
+  call.request.goal.y = y;
   call.request.goal.theta = 0.0;
   call.request.time_limit = 5.0;
   call.request.execute = true;
@@ -342,7 +345,7 @@ TEST_F(Nodes, RestartedWalkerDoesNotReplay) {
     if (s && s->state == s->STANDING && s->walks_done > 0) break;
     ros::Duration(0.1).sleep();
   }
-  expectAt(0.3, 0.0, 0.0);
+  expectAt(x, y, 0.0);
   ros::Duration(0.3).sleep();
 
   // Kill the walker; the launch file respawns it.
@@ -359,13 +362,13 @@ TEST_F(Nodes, RestartedWalkerDoesNotReplay) {
   const auto s = state();
   EXPECT_EQ(s->state, s->STANDING);
   EXPECT_NE(s->last_error.find("stamped before"), std::string::npos) << s->last_error;
-  expectAt(0.3, 0.0, 0.0);  // it stands where the robot stopped and did not replay
+  expectAt(x, y, 0.0);  // it stands where the robot stopped and did not replay
   EXPECT_EQ(monitor_->violations(), 0) << monitor_->worst();
 
   // The next goal walks.
-  const WalkToResult r = run(goal(0.3, -0.25, 0.0));
+  const WalkToResult r = run(goal(x, y - 0.25, 0.0));
   EXPECT_EQ(r.error_code, WalkToResult::SUCCESS) << r.message;
-  expectAt(0.3, -0.25, 0.0);
+  expectAt(x, y - 0.25, 0.0);
 }
 
 TEST_F(Nodes, CancelWhilePlanningAndMapUpdates) {
@@ -379,11 +382,11 @@ TEST_F(Nodes, CancelWhilePlanningAndMapUpdates) {
     b.center = {cx, cy, 1.0};
     sc.obstacles.push_back(b);
   };
-  wall(3.0, -1.6, 1.2, 0.1), wall(3.0, -0.4, 1.2, 0.1);
-  wall(2.4, -1.0, 0.1, 1.2), wall(3.6, -1.0, 0.1, 1.2);
+  wall(3.5, -2.6, 1.2, 0.1), wall(3.5, -1.4, 1.2, 0.1);
+  wall(2.9, -2.0, 0.1, 1.2), wall(4.1, -2.0, 0.1, 1.2);
   publishMap(sc);
 
-  auto g = goal(3.0, -1.0, 0.0, false);
+  auto g = goal(3.5, -2.0, 0.0, false);
   g.time_limit = 30.0;
   client_->sendGoal(g);
   ros::Duration(0.5).sleep();
