@@ -23,6 +23,7 @@
   <depend>tf2_ros</depend>
   <depend>kdl_parser</depend>
   <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
   <depend>topic_tools</depend>
   <depend>orocos_kdl</depend>
   <depend>liburdfdom-dev</depend>
