@@ -12,7 +12,9 @@
 //             ~markers        (visualization_msgs/MarkerArray, latched: tree, path, footsteps, map)
 // Parameters  ~scenario       scenario YAML: planning bounds, start pose and an initial map ("")
 //             ~planner_config planner YAML (the package's config/planner.yaml)
-//             ~walking_config walking YAML, for the footstep markers (config/walking.yaml)
+//             ~walking_config walking YAML: footstep markers and the leg envelope's step limits
+//             ~floor_band    [m] occupied voxels whose top is this close to the floor are the floor
+//                            (the scenario's floor_band, else one voxel)
 //             ~planner        default planner (multilevel-connect)
 //             ~time_limit     default time limit [s] (1.0)
 //             ~frame_id       frame of maps, plans and the robot's pose (odom)
@@ -111,6 +113,7 @@ class PlannerNode {
         pnh_.param<std::string>("planner_config", planning::defaultPlannerConfigPath()));
     walking_ = walking::WalkingConfig::load(
         pnh_.param<std::string>("walking_config", walking::WalkingConfig::defaultPath()));
+    config_.step_limits = walking_;  // the leg envelope follows the walker's own limits
     planner_ = pnh_.param<std::string>("planner", "multilevel-connect");
     time_limit_ = pnh_.param("time_limit", 1.0);
     frame_ = pnh_.param<std::string>("frame_id", "odom");
@@ -133,8 +136,11 @@ class PlannerNode {
     const std::string path = pnh_.param<std::string>("scenario", "");
     if (!path.empty()) {
       scenario_ = world::loadScenario(path);
-      maps_.publish(collision::MapSnapshot::create(world::buildOctree(scenario_)));
+      if (scenario_.floor_band >= 0.0) floor_band_ = scenario_.floor_band;
+      pnh_.param("floor_band", floor_band_, floor_band_);
+      maps_.publish(collision::MapSnapshot::create(world::buildOctree(scenario_), {floor_band_}));
     } else {
+      pnh_.param("floor_band", floor_band_, floor_band_);
       std::vector<double> b{-5.0, 5.0, -3.0, 3.0};
       pnh_.getParam("bounds", b);
       if (b.size() != 4 || !(b[0] < b[1]) || !(b[2] < b[3]))
@@ -157,7 +163,8 @@ class PlannerNode {
     }
     try {
       maps_.publish(
-          collision::MapSnapshot::create(world::decodeOctomap(ros_conversions::fromMsg(octomap))));
+          collision::MapSnapshot::create(world::decodeOctomap(ros_conversions::fromMsg(octomap)),
+                                         {floor_band_}));
     } catch (const std::exception& e) {
       ROS_ERROR("planner_node: map ignored: %s", e.what());
       return;
@@ -444,6 +451,8 @@ class PlannerNode {
   walking::WalkingConfig walking_;
   std::string planner_, frame_;
   double time_limit_ = 1.0;
+  // Occupied voxels this close to the floor are the floor (collision::MapOptions); < 0: one voxel.
+  double floor_band_ = -1.0;
   collision::MapStore maps_;  // maps arrive while a plan reads its snapshot (own lock)
   std::atomic<bool> busy_{false}, cancel_{false};
 
