@@ -195,6 +195,7 @@ PlanResult plan(const PlanRequest& req) {
     const PlannerStats& st = planner->stats();
     r.collision_checks = st.collision_checks;
     r.preview_checks = st.preview_checks + st.sweep_checks;
+    r.map_fallback_queries = ctx->checker->fallbackQueries();
     r.level_switches = st.level_switches;
     r.nodes = (planner->startTree() ? planner->startTree()->size() : 0) +
               (planner->goalTree() ? planner->goalTree()->size() : 0);

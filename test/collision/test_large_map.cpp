@@ -358,3 +358,36 @@ TEST(LargeMap, BlockFillMatchesPerVoxelFill) {
     EXPECT_EQ(free_fast, free_slow) << res;
   }
 }
+
+// Beyond the coarse table's limit (here two voxels 2 km apart and 50 m apart in height) no grid is
+// built: every query goes to FCL, and that is reported (snapshot flag, checker and plan counters).
+TEST(LargeMap, FallbackIsReported) {
+  auto tree = std::make_shared<octomap::OcTree>(0.05);
+  tree->updateNode(-1000.0, -1000.0, 0.5, true);
+  tree->updateNode(1000.0, 1000.0, 50.0, true);
+  tree->updateNode(0.6, 0.0, 1.0, true);  // beside the start
+  auto map = hc::MapSnapshot::create(tree);
+  ASSERT_TRUE(map->usesFallback());
+  EXPECT_FALSE(map->hasGrid());
+  EXPECT_EQ(map->occupiedVoxels(), 3u);
+  hc::WholeBodyChecker c(robot(), map);
+  EXPECT_FALSE(c.isFree({0.6, 0.0, 0.0, robot()->halfSittingWaistHeight(), {}}));
+  EXPECT_TRUE(c.isFree({-1.0, 0.0, 0.0, robot()->halfSittingWaistHeight(), {}}));
+  EXPECT_GT(c.fallbackQueries(), 0u);
+
+  hp::PlanRequest req;
+  req.scenario.bounds = {-3, 3, -2, 2};
+  req.scenario.resolution = 0.05;
+  req.scenario.start = {-1.5, 0.0, 0.0};
+  req.scenario.goal = {-1.0, 1.0, 0.0};
+  req.map = map;
+  req.robot = robot();
+  req.config = hp::loadPlannerConfig(hp::defaultPlannerConfigPath());
+  req.time_limit_s = 5.0;
+  const hp::PlanResult r = hp::plan(req);
+  EXPECT_TRUE(r.solved) << r.error;
+  EXPECT_GT(r.map_fallback_queries, 0u);
+  // ...and a map that fits reports none.
+  req.map = hc::MapSnapshot::create(hw::buildOctree(pillarFloor(20.0, 10, 0.05, 1)));
+  EXPECT_EQ(hp::plan(req).map_fallback_queries, 0u);
+}

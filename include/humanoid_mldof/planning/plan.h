@@ -53,6 +53,9 @@ struct PlanResult {
   /// Proximity queries: the level rule's head previews plus the step-sweep queries of GEN_STATE.
   std::uint64_t preview_checks = 0;
   std::uint64_t level_switches = 0;  // tree edges joining states of different levels
+  /// Shape queries that went to FCL's octree because the map is too large for the collision
+  /// grid (collision::MapSnapshot::usesFallback(); ~1000x slower). 0 on every map that fits.
+  std::uint64_t map_fallback_queries = 0;
   double path_length_m = 0.0;        // xy length of the state path
   std::vector<PathState> path;
   walking::WalkCommands commands;  // equal consecutive inputs merged
