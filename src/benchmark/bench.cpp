@@ -324,7 +324,8 @@ BenchScene loadBenchScene(const std::string& scenario_yaml, const std::string& p
     scene.scenario = world::loadScenario(scenario_yaml);
     const planning::PlannerConfig config = planning::loadPlannerConfig(
         planner_config.empty() ? planning::defaultPlannerConfigPath() : planner_config);
-    auto map = collision::MapSnapshot::create(world::buildOctree(scene.scenario));
+    auto map = collision::MapSnapshot::create(world::buildOctree(scene.scenario),
+                                              {scene.scenario.floor_band});
     scene.context = planning::makePlanningContext(model::RobotModel::loadDefault(), map, config,
                                                   scene.scenario.bounds);
     scene.peers = std::make_unique<PeerSetup>(peerProblem(scene.context, scene.scenario));

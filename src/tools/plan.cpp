@@ -135,7 +135,7 @@ void drawPng(const world::Scenario& sc, const planning::PlanResult& r, const std
 // --runs N: seeds seed .. seed+N-1 on one map in one process (the map is built once, outside the
 // timing); prints each run's JSON line with --json, then a summary line.
 int summarize(planning::PlanRequest req, int runs, bool as_json) {
-  req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
+  req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario), {req.scenario.floor_band});
   req.robot = model::RobotModel::loadDefault();
   req.keep_trees = false;
   std::vector<double> times, checks, nodes, steps, walk, ratio;

@@ -362,7 +362,7 @@ Report evaluate(const Input& in, const hw::WalkResult& r,
   rep.yaw_err = std::fabs(hw::wrapAngle(fin.yaw - goal.yaw));
   if (scenario) {
     auto tree = hm::world::buildOctree(*scenario);
-    hm::collision::WholeBodyChecker checker(robot, hm::collision::MapSnapshot::create(tree));
+    hm::collision::WholeBodyChecker checker(robot, hm::collision::MapSnapshot::create(tree, {scenario->floor_band}));
     rep.hit = hw::checkMotion(checker, mo);
   }
   rep.vel_ratio = mo.maxJointVelocityRatio(*robot);
