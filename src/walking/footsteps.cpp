@@ -14,11 +14,6 @@ using model::Side;
 // ---------------------------------------------------------------------------------------------
 // SE(2) helpers
 
-double wrapAngle(double a) {
-  a = std::remainder(a, 2.0 * M_PI);
-  return a <= -M_PI ? a + 2.0 * M_PI : a;
-}
-
 SolePose SolePose::compose(const SolePose& r) const {
   const double c = std::cos(yaw), s = std::sin(yaw);
   return {x + c * r.x - s * r.y, y + s * r.x + c * r.y, wrapAngle(yaw + r.yaw)};

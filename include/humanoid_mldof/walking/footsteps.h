@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include "humanoid_mldof/common/angles.h"
 #include "humanoid_mldof/model/robot_model.h"
 #include "humanoid_mldof/walking/walk_command.h"
 #include "humanoid_mldof/walking/walking_config.h"
@@ -38,8 +39,8 @@ struct SolePose {
   Eigen::Vector2d position() const { return {x, y}; }
 };
 
-/// Yaw wrapped to (-pi, pi].
-double wrapAngle(double a);
+/// Yaw wrapped to (-pi, pi] (the common one).
+using common::wrapAngle;
 /// Midpoint of two poses, mean yaw (shortest way).
 SolePose midPose(const SolePose& a, const SolePose& b);
 
