@@ -1,7 +1,9 @@
 # Multi-level DOF RRT parameters: Table I of Yoshida 2005 ("Humanoid Motion Planning using
-# Multi-Level DOF Exploitation based on Randomized Method"). Units: metres; angles in DEGREES
-# (converted to radians at load). Every key is required except joint_groups; unknown keys are
-# rejected so that a typo cannot become a silent default.
+# Multi-Level DOF Exploitation based on Randomized Method") plus longer inputs in free space (one
+# departure from Table I, see levels below; config/planner_table1.yaml is the paper's set
+# exactly). Units: metres; angles in DEGREES (converted to radians at load).
+# Every key is required except joint_groups and free_space_inputs; unknown keys are rejected so
+# that a typo cannot become a silent default.
 
 # Metric sqrt(dx^2 + dy^2 + w_z dz^2 + w_q sum_i dq_i^2 + w_joint sum djoint^2), q = the yaw
 # quaternion (Table I: w_z = 400, w_q = 2).
@@ -56,6 +58,18 @@ levels:
       - [0.0, -0.05, 0.0]
       - [0.0, 0.0, 10.0]
       - [0.0, 0.0, -10.0]
+    # Not in Table I: the same moves, longer, used only where nothing occupied lies within the
+    # step's largest body displacement (its whole swept volume is clear: one proximity query, no
+    # sub-steps). Far from obstacles the tree grows in long strides (as RRT-Connect's range
+    # does); near them GEN_STATE falls back to the Table I inputs. No free-space inputs at the
+    # head level: there the head is within D of an obstacle, so a long sweep is never clear.
+    free_space_inputs:
+      - [0.2, 0.0, 0.0]
+      - [0.6, 0.0, 0.0]
+      - [0.0, 0.2, 0.0]
+      - [0.0, -0.2, 0.0]
+      - [0.0, 0.0, 45.0]
+      - [0.0, 0.0, -45.0]
   - name: xyztheta
     trigger: head
     dofs: [x, y, z, theta]

@@ -23,6 +23,26 @@ collision::BodyPart partOf(const std::string& trigger) {
   throw PlanningError("unknown trigger body part '" + trigger + "'");
 }
 
+// Largest horizontal distance of a shape point from the vertical axis through (x, y).
+double horizontalReach(const collision::PlacedShapes& shapes, double x, double y) {
+  double r2 = 0.0;
+  for (const auto& sh : shapes) {
+    Eigen::Vector3d lo, hi;
+    collision::shapeAabb(sh, &lo, &hi);
+    for (double cx : {lo.x(), hi.x()})
+      for (double cy : {lo.y(), hi.y()})
+        r2 = std::max(r2, (cx - x) * (cx - x) + (cy - y) * (cy - y));
+  }
+  return std::sqrt(r2);
+}
+
+// The motion of one input as a displacement per global DOF.
+std::vector<double> inputMotion(const DofLevel& lv, const std::vector<double>& u, int dim) {
+  std::vector<double> m(dim, 0.0);
+  for (std::size_t k = 0; k < u.size(); ++k) m[lv.dof_indices[k]] = u[k];
+  return m;
+}
+
 }  // namespace
 
 MultiLevelPlannerBase::MultiLevelPlannerBase(const ob::SpaceInformationPtr& si,
@@ -45,6 +65,21 @@ MultiLevelPlannerBase::MultiLevelPlannerBase(const ob::SpaceInformationPtr& si,
     max_inputs = std::max(max_inputs, c.levels[i].inputs.size());
   }
   candidates_.assign(max_inputs, GlobalState(context_->dimension(), 0.0));
+  const int n_levels = static_cast<int>(c.levels.size());
+  input_map_.resize(n_levels);
+  for (int from = 0; from < n_levels; ++from) {
+    const DofLevel& lf = c.levels[from];
+    input_map_[from].assign(lf.inputs.size(), std::vector<int>(n_levels, -1));
+    for (std::size_t i = 0; i < lf.inputs.size(); ++i) {
+      const std::vector<double> mi = inputMotion(lf, lf.inputs[i], context_->dimension());
+      for (int to = 0; to < n_levels; ++to) {
+        const DofLevel& lt = c.levels[to];
+        for (std::size_t j = 0; j < lt.inputs.size() && input_map_[from][i][to] < 0; ++j)
+          if (inputMotion(lt, lt.inputs[j], context_->dimension()) == mi)
+            input_map_[from][i][to] = static_cast<int>(j);
+      }
+    }
+  }
   order_.reserve(max_inputs);
   specs_.approximateSolutions = false;
   specs_.directed = true;
@@ -71,11 +106,17 @@ void MultiLevelPlannerBase::clear() {
   freePlannerDataStates();
 }
 
-int MultiLevelPlannerBase::levelAt(const GlobalState& x) {
+int MultiLevelPlannerBase::levelAt(const GlobalState& x, double clearance) {
   const auto& levels = context_->config.levels;
   const int last = static_cast<int>(levels.size()) - 1;
   if (full_dof_) return last;
   if (last == 0) return 0;
+  // The trigger parts are upper-body shapes, which the checked body contains (grown by the
+  // sway): nothing within D of it, so nothing within D of any trigger part.
+  if (clearance >= context_->checker->options().preview_distance) {
+    ++stats_.previews_reused;
+    return 0;
+  }
   const model::BodyState body = context_->toBodyState(x);
   for (int li = last; li >= 1; --li)
     if (context_->checker->previewFires(body, parts_[li])) return li;
@@ -146,7 +187,8 @@ void MultiLevelPlannerBase::applyInput(const GlobalState& x, int level, int inpu
 bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& target, bool reversed,
                                      TreeNode& out, double max_distance) {
   const Metric& m = context_->space->metric();
-  const int n_inputs = static_cast<int>(getInputs(near.level).size());
+  const DofLevel& lv = context_->config.levels[near.level];
+  const int n_inputs = static_cast<int>(lv.inputs.size());
   order_.clear();
   for (int i = 0; i < n_inputs; ++i) {
     GlobalState& cand = candidates_[i];
@@ -161,12 +203,22 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
   // Nearest first; collision-check in that order, so the first free one is the answer.
   std::sort(order_.begin(), order_.end());
   for (const auto& di : order_) {
-    if (!context_->checker->isFree(context_->toBodyState(candidates_[di.second]))) continue;
-    if (!stepFree(near.state, candidates_[di.second])) continue;
-    out.state = candidates_[di.second];
+    const GlobalState& cand = candidates_[di.second];
+    double clearance = 0.0;
+    if (!checkStep(near.state, cand, lv.freeSpaceOnly(di.second), &clearance)) continue;
+    const int level = levelAt(cand, clearance);  // the level rule, at the new state
+    int input = di.second, input_level = near.level;
+    if (reversed) {
+      // Walked forward, this input runs at cand: it must be an input of cand's level.
+      input = inputAtLevel(near.level, di.second, level);
+      if (input < 0) continue;
+      input_level = level;
+    }
+    out.state = cand;
+    out.level = level;
     out.parent = &near;
-    out.input = di.second;
-    out.input_level = near.level;
+    out.input = input;
+    out.input_level = input_level;
     return true;
   }
   return false;  // Trapped
@@ -196,7 +248,6 @@ MultiLevelPlannerBase::ExtendResult MultiLevelPlannerBase::extendFrom(SearchTree
   node.goal_tree = tree.goalTree();
   // GET_INPUTS(x_near) and CONVERT_STATE happen inside GEN_STATE via near.level.
   if (!genState(near, x, tree.goalTree(), node, max_distance)) return ExtendResult::Trapped;
-  node.level = levelAt(node.state);  // the level rule, evaluated at the new state
   if (node.level != near.level) ++stats_.level_switches;
   TreeNode* n = tree.add(std::move(node));
   if (added) *added = n;
@@ -239,6 +290,45 @@ bool MultiLevelPlannerBase::motionFree(const GlobalState& a, const GlobalState& 
 bool MultiLevelPlannerBase::stepFree(const GlobalState& a, const GlobalState& b) {
   ++stats_.sweep_checks;
   return context_->stepFree(a, b);
+}
+
+bool MultiLevelPlannerBase::occupiedNear(const collision::PlacedShapes& shapes, double inflation) {
+  ++stats_.sweep_checks;
+  const collision::MapSnapshot& map = context_->checker->map();
+  if (map.hasGrid() && !shapes.empty()) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo, a, b;
+    for (const auto& sh : shapes) {
+      collision::shapeAabb(sh, &a, &b);
+      lo = lo.cwiseMin(a);
+      hi = hi.cwiseMax(b);
+    }
+    if (!map.mayBeOccupied(map.voxelRange(lo.array() - inflation, hi.array() + inflation)))
+      return false;
+  }
+  return context_->checker->anyOccupiedNear(shapes, inflation);
+}
+
+bool MultiLevelPlannerBase::checkStep(const GlobalState& from, const GlobalState& x,
+                                      bool free_space_only, double* clearance) {
+  // Every body point moves at most `sweep` on the way (PlanningContext::sweepBound), so the
+  // swept volume, x included, lies within `sweep` of x's body. Asking for D as well costs little
+  // and, when nothing is that close, tells the level without a preview.
+  context_->checker->worldShapes(context_->toBodyState(x), &shapes_);
+  const double sweep =
+      PlanningContext::sweepBound(from, x, horizontalReach(shapes_, x[kDofX], x[kDofY]));
+  const double probe = std::max(sweep, context_->checker->options().preview_distance);
+  *clearance = 0.0;
+  if (!occupiedNear(shapes_, probe)) {
+    *clearance = probe;
+    return true;
+  }
+  if (probe > sweep && !occupiedNear(shapes_, sweep)) {
+    *clearance = sweep;
+    return true;
+  }
+  if (free_space_only) return false;
+  if (!context_->isFree(x)) return false;
+  return motionFree(from, x);
 }
 
 double MultiLevelPlannerBase::poseDistance(const GlobalState& a, const GlobalState& b) const {
@@ -316,8 +406,10 @@ bool MultiLevelPlannerBase::beginSolve(GlobalState& start, GlobalState& goal,
 TreeNode MultiLevelPlannerBase::rootAt(const GlobalState& x, bool goal_tree) {
   TreeNode root;
   root.state = x;
-  root.level = levelAt(x);
   root.goal_tree = goal_tree;
+  context_->checker->worldShapes(context_->toBodyState(x), &shapes_);
+  const double d = context_->checker->options().preview_distance;
+  root.level = levelAt(x, occupiedNear(shapes_, d) ? 0.0 : d);
   return root;
 }
 

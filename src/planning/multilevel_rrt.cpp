@@ -25,6 +25,27 @@ MultiLevelRRT::MultiLevelRRT(const ob::SpaceInformationPtr& si, PlanningContextP
                        "0.:.05:1.");
 }
 
+bool MultiLevelRRT::bridgeToGoal(const TreeNode& n, const GlobalState& goal,
+                                 std::vector<GlobalState>& bridge) {
+  // One move at the node's waist height onto the goal pose, then (if the tree arrived crouched)
+  // one waist change back to the goal's; each collision-checked.
+  const Metric& m = context_->space->metric();
+  bridge.clear();
+  GlobalState at_goal = n.state;
+  at_goal[kDofX] = goal[kDofX];
+  at_goal[kDofY] = goal[kDofY];
+  at_goal[kDofTheta] = goal[kDofTheta];
+  if (m.distance(n.state, at_goal) > 1e-12) {
+    if (!context_->isFree(at_goal) || !motionFree(n.state, at_goal)) return false;
+    bridge.push_back(at_goal);
+  }
+  if (m.distance(at_goal, goal) > 1e-12) {
+    if (!motionFree(at_goal, goal)) return false;
+    bridge.push_back(goal);
+  }
+  return true;
+}
+
 // BUILD_RRT_STATE (Fig. 5): one tree from x_init, EXTEND_STATE_MULTIDOF toward RAND_STATE
 // samples, the goal pose at the goal bias.
 ob::PlannerStatus MultiLevelRRT::solve(const ob::PlannerTerminationCondition& ptc) {
@@ -36,7 +57,13 @@ ob::PlannerStatus MultiLevelRRT::solve(const ob::PlannerTerminationCondition& pt
   if (!beginSolve(start, goal, status)) return status;
   const TreeNode* last = start_tree_->add(rootAt(start, false));
   GlobalState target(context_->dimension());
-  bool solved = poseDistance(last->state, goal) <= near_enough_;
+  // Arrived: at the goal pose within NEAR_ENOUGH, and the rest of the way to the goal state
+  // bridged (else the search goes on: the path must end at the goal, not merely near it).
+  std::vector<GlobalState> bridge;
+  auto arrived = [&](const TreeNode* n) {
+    return n && poseDistance(n->state, goal) <= near_enough_ && bridgeToGoal(*n, goal, bridge);
+  };
+  bool solved = arrived(last);
   while (!solved && !ptc) {
     // RAND_STATE; at the goal bias the goal pose, its waist height (and joints) random: the goal
     // is a pose, and a tree that went under a beam may only reach it crouched.
@@ -68,7 +95,7 @@ ob::PlannerStatus MultiLevelRRT::solve(const ob::PlannerTerminationCondition& pt
       const TreeNode* reached = nullptr;
       connect(*start_tree_, target, &reached, ptc,
               [&](const TreeNode& n) { return poseDistance(n.state, goal) <= near_enough_; });
-      if (reached && poseDistance(reached->state, goal) <= near_enough_) {
+      if (arrived(reached)) {
         last = reached;
         solved = true;
       }
@@ -76,7 +103,7 @@ ob::PlannerStatus MultiLevelRRT::solve(const ob::PlannerTerminationCondition& pt
     }
     TreeNode* added = nullptr;
     extendStateMultiDof(*start_tree_, target, &added);
-    if (added && poseDistance(added->state, goal) <= near_enough_) {
+    if (arrived(added)) {
       last = added;
       solved = true;
     }
@@ -101,14 +128,7 @@ ob::PlannerStatus MultiLevelRRT::solve(const ob::PlannerTerminationCondition& pt
   }
   for (const TreeNode* n = last; n; n = n->parent) solution_.push_back(n);
   std::reverse(solution_.begin(), solution_.end());
-  // End exactly at the goal when the remaining NEAR_ENOUGH gap is free: one move at the node's
-  // waist height, then (if the tree arrived crouched) one waist change back to the goal's.
-  GlobalState at_goal = last->state;
-  at_goal[kDofX] = goal[kDofX];
-  at_goal[kDofY] = goal[kDofY];
-  at_goal[kDofTheta] = goal[kDofTheta];
-  const Metric& m = context_->space->metric();
-  auto append = [&](const GlobalState& x) {
+  for (const GlobalState& x : bridge) {
     TreeNode g;
     g.state = x;
     g.level = levelAt(x);
@@ -116,13 +136,7 @@ ob::PlannerStatus MultiLevelRRT::solve(const ob::PlannerTerminationCondition& pt
     g.input = -1;  // a bridge, not one of the inputs
     g.input_level = g.parent->level;
     solution_.push_back(start_tree_->add(std::move(g)));
-  };
-  if (m.distance(last->state, at_goal) > 1e-12 && context_->isFree(at_goal) &&
-      motionFree(last->state, at_goal))
-    append(at_goal);
-  if (m.distance(solution_.back()->state, at_goal) <= 1e-12 && m.distance(at_goal, goal) > 1e-12 &&
-      motionFree(at_goal, goal))
-    append(goal);
+  }
   endStats();
   publishSolution();
   return ob::PlannerStatus::EXACT_SOLUTION;

@@ -158,7 +158,7 @@ PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string
   for (std::size_t li = 0; li < levels.size(); ++li) {
     const std::string key = "levels[" + std::to_string(li) + "]";
     const YAML::Node ln = levels[li];
-    p.checkKeys(ln, key, {"name", "trigger", "dofs", "inputs"});
+    p.checkKeys(ln, key, {"name", "trigger", "dofs", "inputs", "free_space_inputs"});
     DofLevel level;
     level.name = p.string(p.require(ln, key, "name"), key + ".name");
     if (!level_names.insert(level.name).second) p.fail(key + ".name", "duplicate level name");
@@ -198,6 +198,18 @@ PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string
       for (std::size_t k = 0; k < inputs[i].size(); ++k)
         raw.push_back(p.number(inputs[i][k], ikey + "[" + std::to_string(k) + "]"));
       level.inputs.push_back(raw);  // expanded to dof_indices below
+    }
+    if (const YAML::Node fs = ln["free_space_inputs"]) {
+      if (!fs.IsSequence()) p.fail(key + ".free_space_inputs", "expected a list of inputs");
+      level.free_space_begin = level.inputs.size();
+      for (std::size_t i = 0; i < fs.size(); ++i) {
+        const std::string ikey = key + ".free_space_inputs[" + std::to_string(i) + "]";
+        if (!fs[i].IsSequence()) p.fail(ikey, "expected a list of numbers");
+        std::vector<double> raw;
+        for (std::size_t k = 0; k < fs[i].size(); ++k)
+          raw.push_back(p.number(fs[i][k], ikey + "[" + std::to_string(k) + "]"));
+        level.inputs.push_back(raw);
+      }
     }
     c.levels.push_back(level);
   }
@@ -242,17 +254,20 @@ PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string
       level.dof_indices.insert(level.dof_indices.end(), e.begin(), e.end());
     for (std::size_t i = 0; i < level.inputs.size(); ++i) {
       std::vector<double>& in = level.inputs[i];
+      const std::string ikey =
+          level.freeSpaceOnly(i)
+              ? key + ".free_space_inputs[" + std::to_string(i - level.free_space_begin) + "]"
+              : key + ".inputs[" + std::to_string(i) + "]";
       if (in.size() != level.dof_indices.size())
-        p.fail(key + ".inputs[" + std::to_string(i) + "]",
-               "expected " + std::to_string(level.dof_indices.size()) +
-                   " numbers (one per DOF of " + key + ".dofs, joint groups expanded), got " +
-                   std::to_string(in.size()));
+        p.fail(ikey, "expected " + std::to_string(level.dof_indices.size()) +
+                         " numbers (one per DOF of " + key + ".dofs, joint groups expanded), got " +
+                         std::to_string(in.size()));
       bool nonzero = false;
       for (std::size_t k = 0; k < in.size(); ++k) {
         if (angular[k]) in[k] *= kDegToRad;
         nonzero = nonzero || in[k] != 0.0;
       }
-      if (!nonzero) p.fail(key + ".inputs[" + std::to_string(i) + "]", "all-zero input");
+      if (!nonzero) p.fail(ikey, "all-zero input");
     }
   }
   // Levels are nested: a later level controls (at least) the DOFs of the base level, so a

@@ -63,6 +63,13 @@ PlannerConfig defaultConfig() {
   return c;
 }
 
+// The paper's configuration exactly (the default adds free-space inputs).
+PlannerConfig tableOneConfig() {
+  static PlannerConfig c =
+      loadPlannerConfig(std::string(HUMANOID_MLDOF_SHARE_DIR) + "/config/planner_table1.yaml");
+  return c;
+}
+
 std::string scenarioDir() { return std::string(HUMANOID_MLDOF_SHARE_DIR) + "/config/scenarios"; }
 
 std::vector<std::string> scenarioFiles() {
@@ -228,7 +235,7 @@ TEST(Metric, StateSpaceUsesIt) {
 // --- config -----------------------------------------------------------------------------------
 
 TEST(Config, TableOneDefaults) {
-  const PlannerConfig c = defaultConfig();
+  const PlannerConfig c = tableOneConfig();
   ASSERT_EQ(c.levels.size(), 2u);
   EXPECT_EQ(c.levels[0].trigger, "");
   EXPECT_EQ(c.levels[1].trigger, "head");
@@ -248,6 +255,25 @@ TEST(Config, TableOneDefaults) {
   EXPECT_DOUBLE_EQ(c.waist_max, 0.67);
   EXPECT_TRUE(c.joint_groups.empty());  // torso is defined but no level uses it
   EXPECT_EQ(numGlobalDofs(c), 4);
+  EXPECT_FALSE(c.levels[0].freeSpaceOnly(4));
+  EXPECT_FALSE(c.levels[1].freeSpaceOnly(6));
+}
+
+TEST(Config, DefaultIsTableOnePlusFreeSpaceInputs) {
+  const PlannerConfig t = tableOneConfig(), c = defaultConfig();
+  ASSERT_EQ(c.levels.size(), t.levels.size());
+  // Table I's inputs first, unchanged; the free-space inputs after them, on the base level only.
+  ASSERT_EQ(c.levels[0].free_space_begin, t.levels[0].inputs.size());
+  ASSERT_GT(c.levels[0].inputs.size(), t.levels[0].inputs.size());
+  for (std::size_t i = 0; i < t.levels[0].inputs.size(); ++i) {
+    EXPECT_EQ(c.levels[0].inputs[i], t.levels[0].inputs[i]);
+    EXPECT_FALSE(c.levels[0].freeSpaceOnly(i));
+  }
+  EXPECT_TRUE(c.levels[0].freeSpaceOnly(t.levels[0].inputs.size()));
+  EXPECT_EQ(c.levels[1].inputs, t.levels[1].inputs);
+  EXPECT_FALSE(c.levels[1].freeSpaceOnly(c.levels[1].inputs.size() - 1));
+  // Degrees in the YAML here too, and the key of a bad free-space input is named.
+  EXPECT_NEAR(c.levels[0].inputs.back()[2], -45 * kDeg, 1e-12);
 }
 
 namespace {
@@ -283,6 +309,8 @@ TEST(Config, BadInputNamesTheKey) {
                     "levels[1].dofs[2]: unknown DOF 'w'");
   expectConfigError(replaced(t, "      - [0.05, 0.0, 0.0]\n", "      - [0.05, 0.0]\n"),
                     "levels[0].inputs[0]: expected 3 numbers");
+  expectConfigError(replaced(t, "      - [0.6, 0.0, 0.0]\n", "      - [0.6, 0.0]\n"),
+                    "levels[0].free_space_inputs[1]: expected 3 numbers");
   expectConfigError(replaced(t, "trigger: head", "trigger: foot"), "levels[1].trigger");
   expectConfigError(replaced(t, "w_q: 2.0", "w_q: -2.0"), "metric.w_q: must be > 0");
   expectConfigError(replaced(t, "  max: 0.67", "  max: 0.2"), "waist_height");
@@ -339,7 +367,7 @@ TEST(Functions, InputsMoveInTheRobotFrame) {
   EXPECT_NEAR(out[kDofZ], x[kDofZ] - 0.05, 1e-12);
   EXPECT_NEAR(out[kDofX], x[kDofX], 1e-12);
   EXPECT_NEAR(out[kDofY], x[kDofY], 1e-12);
-  EXPECT_EQ(p->getInputs(0).size(), 5u);
+  EXPECT_EQ(p->getInputs(0).size(), 5u + 6u);  // Table I's, then the free-space inputs
   EXPECT_EQ(p->getInputs(1).size(), 7u);
   // The goal tree's reversed input undoes the forward one, for every input of every level.
   for (int level = 0; level < 2; ++level)
@@ -502,6 +530,11 @@ TEST_P(Scenarios, EveryVariantFindsAValidPath) {
     const PlanResult r = plan(req);
     SCOPED_TRACE(s.scenario.name + " " + GetParam());
     expectValidPath(s, r);
+    if (r.solved) {  // every variant ends exactly at the goal state, not merely NEAR_ENOUGH
+      const GlobalState goal =
+          contextFor(s)->nominalState(s.scenario.goal.x, s.scenario.goal.y, s.scenario.goal.theta);
+      EXPECT_LT(contextFor(s)->space->metric().distance(toGlobal(r.path.back()), goal), 1e-9);
+    }
     EXPECT_GT(r.collision_checks, 0u);
     EXPECT_FALSE(r.commands.empty());
     ASSERT_TRUE(r.planner_object);
@@ -512,7 +545,8 @@ TEST_P(Scenarios, EveryVariantFindsAValidPath) {
       EXPECT_EQ(r.level_switches, 0u);
       EXPECT_EQ(st.preview_checks, 0u);  // no level rule, no previews
     } else {
-      EXPECT_GE(st.preview_checks, r.nodes - 1);  // every new node's level was previewed
+      // Every new node's level was previewed, or known from its clearance (>= D: none fires).
+      EXPECT_GE(st.preview_checks + st.previews_reused, r.nodes - 1);
     }
   }
 }
@@ -543,6 +577,11 @@ TEST(LevelRule, AugmentedExactlyWherePreviewFiresOnTheTrees) {
           // z only changes along edges expanded at the augmented level.
           if (node->parent && node->input >= 0 && node->input_level == 0) {
             EXPECT_EQ(node->state[kDofZ], node->parent->state[kDofZ]);
+          }
+          // Goal tree: the edge is walked forward from this node, so its input is one of this
+          // node's level (the level rule in the executed direction).
+          if (t->goalTree() && node->parent) {
+            EXPECT_EQ(node->input_level, node->level) << name << " " << planner;
           }
         }
       }
@@ -576,6 +615,64 @@ TEST(LevelRule, FullVariantsNeverDropZ) {
       for (const auto& node : t->nodes()) EXPECT_EQ(node->level, 1);
     }
   }
+}
+
+namespace {
+// Largest horizontal distance of a shape point from the vertical axis through (x, y).
+double reachOf(const collision::PlacedShapes& shapes, double x, double y) {
+  double r = 0.0;
+  for (const auto& sh : shapes) {
+    Eigen::Vector3d lo, hi;
+    collision::shapeAabb(sh, &lo, &hi);
+    for (double cx : {lo.x(), hi.x()})
+      for (double cy : {lo.y(), hi.y()}) r = std::max(r, std::hypot(cx - x, cy - y));
+  }
+  return r;
+}
+}  // namespace
+
+TEST(FreeSpaceInputs, UsedOnlyWhereTheWholeSweepIsClear) {
+  for (const std::string name : {"paper_table1.yaml", "cluttered_room.yaml"}) {
+    const Scene& s = scene(scenarioDir() + "/" + name);
+    for (const std::string planner : {"multilevel-connect", "multilevel-rrt"}) {
+      PlanRequest req = request(s, planner, 3, 20.0);
+      req.keep_trees = true;
+      const PlanResult r = plan(req);
+      ASSERT_TRUE(r.solved) << r.error;
+      const auto& ctx = r.planner_object->context();
+      int long_edges = 0;
+      for (const SearchTree* t : {r.planner_object->startTree(), r.planner_object->goalTree()}) {
+        if (!t) continue;
+        for (const auto& node : t->nodes()) {
+          if (!node->parent || node->input < 0) continue;
+          if (!ctx.config.levels[node->input_level].freeSpaceOnly(node->input)) continue;
+          ++long_edges;
+          // Every body point on the way lies within the sweep bound of the new node's shapes
+          // (either tree): nothing occupied there.
+          const GlobalState& end = node->state;
+          const GlobalState& from = node->parent->state;
+          const collision::PlacedShapes shapes = ctx.checker->worldShapes(ctx.toBodyState(end));
+          const double sweep =
+              PlanningContext::sweepBound(from, end, reachOf(shapes, end[kDofX], end[kDofY]));
+          EXPECT_GT(sweep, 0.1);
+          EXPECT_FALSE(ctx.checker->anyOccupiedNear(shapes, sweep)) << name << " " << planner;
+        }
+      }
+      EXPECT_GT(long_edges, 0) << name << " " << planner;
+    }
+  }
+  // The Table I configuration has none.
+  const Scene& s = scene(scenarioDir() + "/paper_table1.yaml");
+  PlanRequest req = request(s, "multilevel-connect", 3, 20.0);
+  req.config = tableOneConfig();
+  req.keep_trees = true;
+  const PlanResult r = plan(req);
+  ASSERT_TRUE(r.solved) << r.error;
+  for (const SearchTree* t : {r.planner_object->startTree(), r.planner_object->goalTree()})
+    for (const auto& node : t->nodes())
+      if (node->input >= 0) {
+        EXPECT_LT(node->input, 7);
+      }
 }
 
 // --- determinism ------------------------------------------------------------------------------

@@ -28,7 +28,8 @@ struct PlannerStats {
   std::uint64_t preview_checks = 0;    // the level rule's previews (previewFires)
   std::uint64_t level_switches = 0;    // tree edges whose endpoints have different levels
   std::uint64_t extensions = 0;
-  std::uint64_t sweep_checks = 0;  // stepFree's proximity queries (preview-like, not collisions)
+  std::uint64_t sweep_checks = 0;     // stepFree's proximity queries (preview-like, not collisions)
+  std::uint64_t previews_reused = 0;  // levels known from a clearance >= D (no preview query)
 };
 
 /// Common machinery of Fig. 5. Subclasses implement solve().
@@ -74,7 +75,9 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
 
   // --- the paper's functions (Fig. 5) -------------------------------------------------------
   /// Level active at x^G: the last level whose trigger preview fires, else 0 (full_dof: last).
-  int levelAt(const GlobalState& x);
+  /// clearance: nothing occupied within it of x's checked body (which holds every trigger part);
+  /// at least D means no preview can fire, so no query is made.
+  int levelAt(const GlobalState& x, double clearance = 0.0);
   /// GET_INPUTS(x_near): the inputs of the node's level.
   const std::vector<std::vector<double>>& getInputs(int level) const;
   /// CONVERT_STATE: the controlled components x^c of x^G at `level`.
@@ -88,8 +91,12 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
                   GlobalState& out) const;
   /// GEN_STATE: every input of near's level applied; the in-bounds, collision-free result nearest
   /// to target wins (collision checks in order of distance, so usually one). The motion of the
-  /// step is checked too (stepFree). False = Trapped.
-  /// max_distance: only candidates strictly nearer than this to target (CONNECT's progress).
+  /// step is checked too (checkStep). A free-space input counts only where its whole sweep is
+  /// clear. Goal tree (reversed): the new node x is walked forward to near by the input, so the
+  /// input must be one of x's own level (the level rule in the executed direction); out gets it
+  /// as (input_level, input) of that level. out.level is set (the level rule at the new state).
+  /// False = Trapped. max_distance: only candidates strictly nearer than this to target
+  /// (CONNECT's progress).
   bool genState(const TreeNode& near, const GlobalState& target, bool reversed, TreeNode& out,
                 double max_distance = std::numeric_limits<double>::infinity());
   /// NEAR_ENOUGH: metric distance within the near_enough tolerance.
@@ -117,6 +124,15 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   /// PlanningContext::motionFree / stepFree (the latter counted in stats_.sweep_checks).
   bool motionFree(const GlobalState& a, const GlobalState& b);
   bool stepFree(const GlobalState& a, const GlobalState& b);
+  /// The step from → x (x from one input) is collision-free, x included: one proximity query at
+  /// x's shapes with max(sweep, D) (nothing that close: free, and no preview can fire at x); else
+  /// with the sweep; else (free-space inputs stop here) isFree(x) and motionFree's sub-steps.
+  /// clearance: what the queries proved clear around x's body (0 if nothing).
+  bool checkStep(const GlobalState& from, const GlobalState& x, bool free_space_only,
+                 double* clearance);
+  /// Any occupied voxel within `inflation` of the shapes? (whole-set AABB cull first.) Counted
+  /// in stats_.sweep_checks.
+  bool occupiedNear(const collision::PlacedShapes& shapes, double inflation);
   /// (x, y, θ) part of the metric only: the goal of the single-tree RRT is a pose (Table I gives
   /// no goal waist height).
   double poseDistance(const GlobalState& a, const GlobalState& b) const;
@@ -131,6 +147,9 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   bool beginSolve(GlobalState& start, GlobalState& goal, ompl::base::PlannerStatus& status);
   /// A tree root at x, at the level its preview gives.
   TreeNode rootAt(const GlobalState& x, bool goal_tree);
+  /// The index of input `input` of level `from` among the inputs of level `to` (the same motion),
+  /// or -1 when that level has no such input.
+  int inputAtLevel(int from, int input, int to) const { return input_map_[from][input][to]; }
 
   PlanningContextPtr context_;
   bool full_dof_;
@@ -145,7 +164,9 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   // Scratch buffers of GEN_STATE (no allocation in the hot loop).
   std::vector<GlobalState> candidates_;
   std::vector<std::pair<double, int>> order_;
-  std::vector<collision::BodyPart> parts_;  // trigger of each level
+  std::vector<collision::BodyPart> parts_;                // trigger of each level
+  std::vector<std::vector<std::vector<int>>> input_map_;  // [from][input][to], see inputAtLevel
+  collision::PlacedShapes shapes_;                        // checkStep's scratch
   std::string last_error_;
   mutable std::vector<ompl::base::State*> pd_states_;  // states handed out by getPlannerData
 };

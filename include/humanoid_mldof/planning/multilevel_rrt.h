@@ -9,8 +9,10 @@ namespace humanoid_mldof {
 namespace planning {
 
 /// One tree from the start, EXTEND_STATE_MULTIDOF toward RAND_STATE samples; at the goal bias
-/// the goal pose (CONNECT toward it, or a sample near it). The goal is a pose: the path ends at
-/// the goal's (x, y, θ) and, when the bridge is free, at its waist height.
+/// the goal pose (CONNECT toward it, or a sample near it). The goal is a pose: a node within
+/// NEAR_ENOUGH of it ends the search only when the bridge from it to the goal state (a move onto
+/// the goal pose at the node's waist height, then a waist change to the goal's) is free, so the
+/// path always ends exactly at the goal.
 ///
 /// Parameter (besides the base's): "goal_bias", the probability of a goal-biased sample
 /// (starts at the config's goal_bias).
@@ -25,6 +27,9 @@ class MultiLevelRRT : public MultiLevelPlannerBase {
   double getGoalBias() const { return goal_bias_; }
 
  protected:
+  /// The bridge from n to the goal (0, 1 or 2 states, in `bridge`); false when blocked.
+  bool bridgeToGoal(const TreeNode& n, const GlobalState& goal, std::vector<GlobalState>& bridge);
+
   double goal_bias_;
 };
 

@@ -2,6 +2,8 @@
 // Plain C++: no ROS headers. Angles are degrees in the YAML, radians here.
 #pragma once
 
+#include <cstddef>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -32,6 +34,10 @@ struct DofLevel {
   std::vector<int> dof_indices;
   /// Inputs: each one value per dof_indices entry (m, rad), applied over one step Δt.
   std::vector<std::vector<double>> inputs;
+  /// inputs[i] with i >= free_space_begin came from the config's free_space_inputs: the planner
+  /// uses them only where the whole swept volume of the step is clear of obstacles.
+  std::size_t free_space_begin = std::numeric_limits<std::size_t>::max();
+  bool freeSpaceOnly(std::size_t input) const { return input >= free_space_begin; }
 };
 
 struct PlannerConfig {
