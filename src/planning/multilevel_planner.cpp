@@ -205,7 +205,7 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
   for (const auto& di : order_) {
     const GlobalState& cand = candidates_[di.second];
     double clearance = 0.0;
-    if (!checkStep(near.state, cand, lv.freeSpaceOnly(di.second), &clearance)) continue;
+    if (!checkStep(near, cand, lv.freeSpaceOnly(di.second), &clearance)) continue;
     const int level = levelAt(cand, clearance);  // the level rule, at the new state
     int input = di.second, input_level = near.level;
     if (reversed) {
@@ -219,6 +219,7 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
     out.parent = &near;
     out.input = input;
     out.input_level = input_level;
+    out.clearance = clearance;
     return true;
   }
   return false;  // Trapped
@@ -308,15 +309,18 @@ bool MultiLevelPlannerBase::occupiedNear(const collision::PlacedShapes& shapes, 
   return context_->checker->anyOccupiedNear(shapes, inflation);
 }
 
-bool MultiLevelPlannerBase::checkStep(const GlobalState& from, const GlobalState& x,
+bool MultiLevelPlannerBase::checkStep(const TreeNode& near, const GlobalState& x,
                                       bool free_space_only, double* clearance) {
   // Every body point moves at most `sweep` on the way (PlanningContext::sweepBound), so the
-  // swept volume, x included, lies within `sweep` of x's body. Asking for D as well costs little
-  // and, when nothing is that close, tells the level without a preview.
+  // swept volume, x included, lies within `sweep` of x's body. Asking for D as well (where near
+  // was that open) costs little and, when nothing is that close, tells the level without a
+  // preview.
+  const GlobalState& from = near.state;
   context_->checker->worldShapes(context_->toBodyState(x), &shapes_);
   const double sweep =
       PlanningContext::sweepBound(from, x, horizontalReach(shapes_, x[kDofX], x[kDofY]));
-  const double probe = std::max(sweep, context_->checker->options().preview_distance);
+  const double d = context_->checker->options().preview_distance;
+  const double probe = near.clearance >= d ? std::max(sweep, d) : sweep;
   *clearance = 0.0;
   if (!occupiedNear(shapes_, probe)) {
     *clearance = probe;
@@ -409,7 +413,8 @@ TreeNode MultiLevelPlannerBase::rootAt(const GlobalState& x, bool goal_tree) {
   root.goal_tree = goal_tree;
   context_->checker->worldShapes(context_->toBodyState(x), &shapes_);
   const double d = context_->checker->options().preview_distance;
-  root.level = levelAt(x, occupiedNear(shapes_, d) ? 0.0 : d);
+  root.clearance = occupiedNear(shapes_, d) ? 0.0 : d;
+  root.level = levelAt(x, root.clearance);
   return root;
 }
 

@@ -24,6 +24,10 @@ struct TreeNode {
   int input = -1;
   int input_level = 0;
   bool goal_tree = false;
+  /// Nothing occupied within this distance [m] of the node's checked body, as far as its step's
+  /// queries showed (0: unknown). GEN_STATE asks for the preview distance from its children only
+  /// when it was that open here (near obstacles the wider query would just hit).
+  double clearance = 0.0;
 };
 
 /// The search tree of one RRT: nodes (owned) plus OMPL nearest-neighbour structure (GNAT,
