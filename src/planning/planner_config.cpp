@@ -88,11 +88,25 @@ JointGroups readJointGroups(const YamlReader& r, const YAML::Node& root) {
   return groups;
 }
 
+// A list of inputs as written (numbers; checked against the DOFs by expandLevels).
+void readInputs(const YamlReader& r, const YAML::Node& inputs, const std::string& key,
+                std::vector<std::vector<double>>* out) {
+  if (!inputs.IsSequence()) r.fail(key, "expected a list of inputs", inputs);
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const std::string ikey = YamlReader::index(key, i);
+    if (!inputs[i].IsSequence()) r.fail(ikey, "expected a list of numbers", inputs[i]);
+    std::vector<double> raw;
+    for (std::size_t k = 0; k < inputs[i].size(); ++k)
+      raw.push_back(r.number(inputs[i][k], YamlReader::index(ikey, k)));
+    out->push_back(raw);
+  }
+}
+
 // One entry of `levels`, inputs as written (expanded and converted by expandLevels).
 DofLevel readLevel(const YamlReader& r, const YAML::Node& ln, std::size_t li,
                    const JointGroups& groups, std::set<std::string>* used_groups) {
   const std::string key = YamlReader::index("levels", li);
-  r.checkKeys(ln, key, {"name", "trigger", "dofs", "inputs"});
+  r.checkKeys(ln, key, {"name", "trigger", "dofs", "inputs", "free_space_inputs"});
   DofLevel level;
   level.name = r.string(r.required(ln, key, "name"), key + ".name");
   const YAML::Node trigger_node = r.required(ln, key, "trigger");
@@ -125,15 +139,13 @@ DofLevel readLevel(const YamlReader& r, const YAML::Node& ln, std::size_t li,
     level.dofs.push_back(d);
   }
   const YAML::Node inputs = r.required(ln, key, "inputs");
-  if (!inputs.IsSequence()) r.fail(key + ".inputs", "expected a list of inputs", inputs);
-  if (inputs.size() == 0) r.fail(key + ".inputs", "empty input set", inputs);
-  for (std::size_t i = 0; i < inputs.size(); ++i) {
-    const std::string ikey = YamlReader::index(key + ".inputs", i);
-    if (!inputs[i].IsSequence()) r.fail(ikey, "expected a list of numbers", inputs[i]);
-    std::vector<double> raw;
-    for (std::size_t k = 0; k < inputs[i].size(); ++k)
-      raw.push_back(r.number(inputs[i][k], YamlReader::index(ikey, k)));
-    level.inputs.push_back(raw);
+  if (inputs.IsSequence() && inputs.size() == 0)
+    r.fail(key + ".inputs", "empty input set", inputs);
+  readInputs(r, inputs, key + ".inputs", &level.inputs);
+  // free_space_inputs (optional, default none): used only where the step's sweep is clear.
+  if (const YAML::Node fs = r.optional(ln, key, "free_space_inputs"); fs.IsDefined()) {
+    level.free_space_begin = level.inputs.size();
+    readInputs(r, fs, key + ".free_space_inputs", &level.inputs);
   }
   return level;
 }
@@ -175,22 +187,25 @@ void expandLevels(const YamlReader& r, const YAML::Node& levels_node, const Join
         }
       }
     }
-    const YAML::Node inputs_node = levels_node[li]["inputs"];
     for (std::size_t i = 0; i < level.inputs.size(); ++i) {
       std::vector<double>& in = level.inputs[i];
-      const std::string ikey = YamlReader::index(key + ".inputs", i);
+      const bool fs = level.freeSpaceOnly(i);
+      const std::size_t k_in = fs ? i - level.free_space_begin : i;
+      const std::string ikey =
+          YamlReader::index(key + (fs ? ".free_space_inputs" : ".inputs"), k_in);
+      const YAML::Node in_node = levels_node[li][fs ? "free_space_inputs" : "inputs"][k_in];
       if (in.size() != level.dof_indices.size())
         r.fail(ikey,
                "expected " + std::to_string(level.dof_indices.size()) +
                    " numbers (one per DOF of " + key + ".dofs, joint groups expanded), got " +
                    std::to_string(in.size()),
-               inputs_node[i]);
+               in_node);
       bool nonzero = false;
       for (std::size_t k = 0; k < in.size(); ++k) {
         if (angular[k]) in[k] *= kDegToRad;
         nonzero = nonzero || in[k] != 0.0;
       }
-      if (!nonzero) r.fail(ikey, "all-zero input", inputs_node[i]);
+      if (!nonzero) r.fail(ikey, "all-zero input", in_node);
     }
   }
   // Levels are nested: a later level controls (at least) the DOFs of the base level, so a

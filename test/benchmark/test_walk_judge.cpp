@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "humanoid_mldof/common/share_directory.h"
 #include "humanoid_mldof/benchmark/bench.h"
 #include "humanoid_mldof/benchmark/walk_judge.h"
 #include "humanoid_mldof/planning/plan.h"
@@ -24,7 +25,7 @@ namespace walking = humanoid_mldof::walking;
 namespace {
 
 const std::string kPaper =
-    std::string(HUMANOID_MLDOF_SHARE_DIR) + "/config/scenarios/paper_table1.yaml";
+    humanoid_mldof::common::shareDirectory() + "/config/scenarios/paper_table1.yaml";
 
 // Applies the commands to a start pose (moves: SE(2) composition in the robot frame).
 Xytz walkThrough(const WalkCommands& commands, Xytz p) {
