@@ -15,3 +15,4 @@ humanoid_mldof_tool(bench_collision LINK humanoid_mldof_collision humanoid_mldof
 humanoid_mldof_tool(plan LINK humanoid_mldof_planning humanoid_mldof_viz nlohmann_json::nlohmann_json)
 humanoid_mldof_tool(walk LINK humanoid_mldof_walking humanoid_mldof_collision humanoid_mldof_world humanoid_mldof_viz nlohmann_json::nlohmann_json)
 humanoid_mldof_tool(bench LINK humanoid_mldof_benchmark)
+humanoid_mldof_tool(sway LINK humanoid_mldof_walking)

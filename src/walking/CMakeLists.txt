@@ -11,4 +11,5 @@ humanoid_mldof_core_library(walking
     pattern_generator.cpp
     multibody_zmp.cpp
     motion_check.cpp
+    sway.cpp
   LINK humanoid_mldof_model humanoid_mldof_collision Eigen3::Eigen yaml-cpp)
