@@ -12,4 +12,4 @@ humanoid_mldof_core_library(walking
     multibody_zmp.cpp
     motion_check.cpp
     sway.cpp
-  LINK humanoid_mldof_model humanoid_mldof_collision Eigen3::Eigen yaml-cpp)
+  LINK humanoid_mldof_common humanoid_mldof_model humanoid_mldof_collision Eigen3::Eigen yaml-cpp)
