@@ -15,6 +15,8 @@ humanoid_mldof_gtest(test_collision collision/test_collision.cpp LINK humanoid_m
 humanoid_mldof_gtest(test_step_envelope collision/test_step_envelope.cpp LINK humanoid_mldof_collision humanoid_mldof_walking)
 humanoid_mldof_gtest(test_planning planning/test_planning.cpp LINK humanoid_mldof_planning)
 humanoid_mldof_gtest(test_footsteps walking/test_footsteps.cpp LINK humanoid_mldof_walking)
+humanoid_mldof_gtest(test_sway walking/test_sway.cpp LINK humanoid_mldof_walking)
+humanoid_mldof_gtest(test_openings collision/test_openings.cpp LINK humanoid_mldof_collision humanoid_mldof_world)
 humanoid_mldof_gtest(test_leg_ik model/test_leg_ik.cpp LINK humanoid_mldof_model)
 humanoid_mldof_gtest(test_pattern_generator walking/test_pattern_generator.cpp LINK humanoid_mldof_walking humanoid_mldof_world)
 humanoid_mldof_gtest(test_preview_control walking/test_preview_control.cpp LINK humanoid_mldof_walking)

@@ -160,9 +160,14 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
   }
   // Nearest first; collision-check in that order, so the first free one is the answer.
   std::sort(order_.begin(), order_.end());
+  // The walk of this input right after near's own (in either tree the two run back to back).
+  const collision::MotionKind before = context_->inputKind(near.input_level, near.input);
   for (const auto& di : order_) {
-    if (!context_->checker->isFree(context_->toBodyState(candidates_[di.second]))) continue;
-    if (!stepFree(near.state, candidates_[di.second])) continue;
+    const collision::MotionKind kind =
+        collision::combine(before, context_->inputKind(near.level, di.second));
+    if (!context_->checker->isFree(context_->toBodyState(candidates_[di.second]), 0.0, kind))
+      continue;
+    if (!stepFree(near.state, candidates_[di.second], kind)) continue;
     out.state = candidates_[di.second];
     out.parent = &near;
     out.input = di.second;
@@ -236,9 +241,10 @@ bool MultiLevelPlannerBase::motionFree(const GlobalState& a, const GlobalState& 
   return context_->motionFree(a, b);
 }
 
-bool MultiLevelPlannerBase::stepFree(const GlobalState& a, const GlobalState& b) {
+bool MultiLevelPlannerBase::stepFree(const GlobalState& a, const GlobalState& b,
+                                     collision::MotionKind kind) {
   ++stats_.sweep_checks;
-  return context_->stepFree(a, b);
+  return context_->stepFree(a, b, kind);
 }
 
 double MultiLevelPlannerBase::poseDistance(const GlobalState& a, const GlobalState& b) const {

@@ -117,9 +117,27 @@ bool PlanningContext::inBounds(const GlobalState& g) const {
   return true;
 }
 
-bool PlanningContext::isFree(const GlobalState& g, double clearance) const {
+bool PlanningContext::isFree(const GlobalState& g, double clearance,
+                             collision::MotionKind kind) const {
   if (!inBounds(g)) return false;
-  return checker->isFree(toBodyState(g), clearance);
+  return checker->isFree(toBodyState(g), clearance, kind);
+}
+
+collision::MotionKind PlanningContext::inputKind(int level, int input) const {
+  if (input < 0) return collision::MotionKind::Waist;
+  const DofLevel& lv = config.levels.at(level);
+  const std::vector<double>& u = lv.inputs.at(input);
+  double d[kNumBaseDofs] = {0.0, 0.0, 0.0, 0.0};
+  bool joints = false;
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    const int idx = lv.dof_indices[k];
+    if (idx < kNumBaseDofs)
+      d[idx] = u[k];
+    else
+      joints = joints || u[k] != 0.0;
+  }
+  if (joints) return collision::MotionKind::Any;
+  return collision::motionKindOf(d[kDofX], d[kDofY], d[kDofTheta], d[kDofZ]);
 }
 
 namespace {
@@ -147,7 +165,8 @@ double PlanningContext::sweepBound(const GlobalState& a, const GlobalState& b, d
          std::fabs(b[kDofZ] - a[kDofZ]) + joints * kMaxLeverArm;
 }
 
-bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b) const {
+bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b,
+                                 collision::MotionKind kind) const {
   const double trans = std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]);
   const double rot = std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta]));
   double other = 0.0;  // z and joints, at the translation step
@@ -156,7 +175,7 @@ bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b) con
       {trans / config.check_step_m, rot / config.check_step_rad, other / config.check_step_m,
        1.0})));
   thread_local collision::PlacedShapes shapes;  // GEN_STATE's hot path: no allocation per step
-  checker->worldShapes(toBodyState(b), &shapes);
+  checker->worldShapes(toBodyState(b), &shapes, kind);
   const double reach = horizontalReach(shapes, b[kDofX], b[kDofY]);
   // Every point swept between two neighbouring sub-steps is within half their displacement of
   // one of them.
@@ -166,17 +185,18 @@ bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b) con
     const double t = static_cast<double>(k) / steps;
     for (std::size_t i = 0; i < a.size(); ++i) s[i] = a[i] + (b[i] - a[i]) * t;
     s[kDofTheta] = wrapAngle(a[kDofTheta] + wrapAngle(b[kDofTheta] - a[kDofTheta]) * t);
-    if (!isFree(s, clearance)) return false;
+    if (!isFree(s, clearance, kind)) return false;
   }
   return true;
 }
 
-bool PlanningContext::stepFree(const GlobalState& a, const GlobalState& b) const {
+bool PlanningContext::stepFree(const GlobalState& a, const GlobalState& b,
+                               collision::MotionKind kind) const {
   thread_local collision::PlacedShapes shapes;  // GEN_STATE's hot path: no allocation per step
-  checker->worldShapes(toBodyState(b), &shapes);
+  checker->worldShapes(toBodyState(b), &shapes, kind);
   const double sweep = sweepBound(a, b, horizontalReach(shapes, b[kDofX], b[kDofY]));
   if (!checker->anyOccupiedNear(shapes, sweep)) return true;
-  return motionFree(a, b);
+  return motionFree(a, b, kind);
 }
 
 PlanningContextPtr makePlanningContext(model::RobotModelConstPtr robot,
@@ -237,6 +257,7 @@ PlanningContextPtr makePlanningContext(model::RobotModelConstPtr robot,
   collision::CheckerOptions options;
   options.preview_distance = config.preview_distance;
   static_cast<common::StepLimits&>(options.step_limits) = config.step_limits;
+  options.step_limits.sway = config.sway;
   ctx->checker = std::make_shared<collision::WholeBodyChecker>(robot, map, options);
   ctx->si = std::make_shared<ob::SpaceInformation>(ctx->space);
   ctx->si->setStateValidityChecker(

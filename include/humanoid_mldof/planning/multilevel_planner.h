@@ -116,7 +116,8 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   ProblemError readProblem(GlobalState& start, GlobalState& goal, std::string& error);
   /// PlanningContext::motionFree / stepFree (the latter counted in stats_.sweep_checks).
   bool motionFree(const GlobalState& a, const GlobalState& b);
-  bool stepFree(const GlobalState& a, const GlobalState& b);
+  bool stepFree(const GlobalState& a, const GlobalState& b,
+                collision::MotionKind kind = collision::MotionKind::Any);
   /// (x, y, θ) part of the metric only: the goal of the single-tree RRT is a pose (Table I gives
   /// no goal waist height).
   double poseDistance(const GlobalState& a, const GlobalState& b) const;
