@@ -168,6 +168,11 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
     if (!context_->checker->isFree(context_->toBodyState(candidates_[di.second]), 0.0, kind))
       continue;
     if (!stepFree(near.state, candidates_[di.second], kind)) continue;
+    // Goal tree: this input is walked right BEFORE near's own, whose step may still lag behind
+    // it, so near's edge is rechecked for the pair when the kinds differ.
+    if (reversed && near.parent && kind != before &&
+        !context_->motionFree(near.state, near.parent->state, kind))
+      continue;
     out.state = candidates_[di.second];
     out.parent = &near;
     out.input = di.second;
