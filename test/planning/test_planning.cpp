@@ -762,8 +762,9 @@ TEST(Commands, ShortcutKeepsTheCommandFormAndIsChecked) {
   for (const std::string name : {"paper_table1.yaml", "cluttered_room.yaml"}) {
     const Scene& s = scene(scenarioDir() + "/" + name);
     PlanRequest req = request(s, "multilevel-connect", 4);
+    req.config.shortcut = false;  // the tree's own inputs
     const PlanResult plain = plan(req);
-    req.config.shortcut = true;
+    req.config.shortcut = true;  // the default: the short walk
     const PlanResult cut = plan(req);
     ASSERT_TRUE(plain.solved && cut.solved) << plain.error << cut.error;
     expectValidPath(s, cut);  // every remaining motion re-checked at 1 cm / 2 deg
