@@ -45,6 +45,18 @@ void shapeAabb(const PlacedShape& s, Eigen::Vector3d* lo, Eigen::Vector3d* hi) {
   *hi = s.pose.translation() + e;
 }
 
+double horizontalReach(const PlacedShapes& shapes, double x, double y) {
+  double r2 = 0.0;
+  for (const auto& sh : shapes) {
+    Eigen::Vector3d lo, hi;
+    shapeAabb(sh, &lo, &hi);
+    for (double cx : {lo.x(), hi.x()})
+      for (double cy : {lo.y(), hi.y()})
+        r2 = std::max(r2, (cx - x) * (cx - x) + (cy - y) * (cy - y));
+  }
+  return std::sqrt(r2);
+}
+
 namespace {
 
 // Signed distance from p (in the shape's frame) to the shape.

@@ -25,18 +25,7 @@ collision::BodyPart partOf(const std::string& trigger) {
   return part;
 }
 
-// Largest horizontal distance of a shape point from the vertical axis through (x, y).
-double horizontalReach(const collision::PlacedShapes& shapes, double x, double y) {
-  double r2 = 0.0;
-  for (const auto& sh : shapes) {
-    Eigen::Vector3d lo, hi;
-    collision::shapeAabb(sh, &lo, &hi);
-    for (double cx : {lo.x(), hi.x()})
-      for (double cy : {lo.y(), hi.y()})
-        r2 = std::max(r2, (cx - x) * (cx - x) + (cy - y) * (cy - y));
-  }
-  return std::sqrt(r2);
-}
+using collision::horizontalReach;
 
 // The motion of one input as a displacement per global DOF.
 std::vector<double> inputMotion(const DofLevel& lv, const std::vector<double>& u, int dim) {

@@ -129,17 +129,7 @@ namespace {
 // Upper bound on the distance from a planned joint to any body point it moves (arm reach) [m].
 constexpr double kMaxLeverArm = 1.0;
 
-// Largest horizontal distance of a shape point from the vertical axis through (x, y).
-double horizontalReach(const collision::PlacedShapes& shapes, double x, double y) {
-  double r2 = 0.0;
-  for (const auto& sh : shapes) {
-    Eigen::Vector3d lo, hi;
-    collision::shapeAabb(sh, &lo, &hi);
-    for (double cx : {lo.x(), hi.x()})
-      for (double cy : {lo.y(), hi.y()}) r2 = std::max(r2, (cx - x) * (cx - x) + (cy - y) * (cy - y));
-  }
-  return std::sqrt(r2);
-}
+using collision::horizontalReach;
 }  // namespace
 
 double PlanningContext::sweepBound(const GlobalState& a, const GlobalState& b, double reach) {

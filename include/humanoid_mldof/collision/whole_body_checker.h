@@ -67,6 +67,9 @@ using PlacedShapes = std::vector<PlacedShape, Eigen::aligned_allocator<PlacedSha
 
 /// World-frame AABB of a placed shape.
 void shapeAabb(const PlacedShape& s, Eigen::Vector3d* lo, Eigen::Vector3d* hi);
+/// Largest horizontal distance of a point of the shapes' AABBs from the vertical axis through
+/// (x, y): the lever arm of a turn about that axis.
+double horizontalReach(const PlacedShapes& shapes, double x, double y);
 
 class WholeBodyChecker {  // one per thread: the caches and counters are not synchronised
  public:
