@@ -277,18 +277,7 @@ std::size_t MapSnapshot::gridBytes() const {
 }
 
 std::uint64_t MapSnapshot::rangeMask(const VoxelRange& r, int bi, int bj, int bk) const {
-  auto axis_bits = [&](int a, int b) {
-    const int lo = std::max(r.lo[a] - 4 * b, 0), hi = std::min(r.hi[a] - 4 * b, 3);
-    return hi < lo ? 0u : ((1u << (hi + 1)) - 1u) & ~((1u << lo) - 1u);
-  };
-  const unsigned mx = axis_bits(0, bi), my = axis_bits(1, bj), mz = axis_bits(2, bk);
-  std::uint64_t row = 0;  // the x bits of every selected y row of one z layer
-  for (int j = 0; j < 4; ++j)
-    if (my & (1u << j)) row |= static_cast<std::uint64_t>(mx) << (4 * j);
-  std::uint64_t m = 0;
-  for (int k = 0; k < 4; ++k)
-    if (mz & (1u << k)) m |= row << (16 * k);
-  return m;
+  return brickMask(IndexBox{r.lo, r.hi}, 4 * bi, 4 * bj, 4 * bk);
 }
 
 std::size_t MapSnapshot::countOccupied(const VoxelRange& r) const {
