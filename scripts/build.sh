@@ -32,8 +32,14 @@ for e in "$ROOT"/* "$ROOT"/.clang-format; do
 done
 for e in "$PKG"/*; do [ -e "$e" ] || rm -f "$e"; done  # entries since removed
 cd "$WS"
+# ccache, when installed (not required), shares objects between several clones or worktrees.
+launcher=()
+if command -v ccache >/dev/null; then
+  export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$(dirname "$ROOT")}" CCACHE_NOHASHDIR=1
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
 echo "build.sh: building in $WS (Release)"
-catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 "${launcher[@]}" \
   -j"$(nproc)" "$@" > "$WS/build.log" 2>&1 || { tail -n 60 "$WS/build.log"; echo "build.sh: build failed (full log: $WS/build.log)"; exit 1; }
 grep -E "warning:" "$WS/build.log" | grep "humanoid_mldof/" | sort -u || true
 echo "build.sh: ok"
