@@ -20,3 +20,4 @@ humanoid_mldof_tool(plan LINK humanoid_mldof_planning humanoid_mldof_walking hum
 humanoid_mldof_tool(walk LINK humanoid_mldof_planning humanoid_mldof_walking humanoid_mldof_collision humanoid_mldof_world humanoid_mldof_viz nlohmann_json::nlohmann_json)
 humanoid_mldof_tool(bench LINK humanoid_mldof_benchmark)
 humanoid_mldof_tool(bench_maps LINK humanoid_mldof_planning humanoid_mldof_world)
+humanoid_mldof_tool(sway LINK humanoid_mldof_walking)

@@ -12,4 +12,5 @@ humanoid_mldof_core_library(walking
     multibody_zmp.cpp
     motion_check.cpp
     walk_bound.cpp
+    sway.cpp
   LINK humanoid_mldof_common humanoid_mldof_model humanoid_mldof_collision Eigen3::Eigen yaml-cpp)

@@ -1,0 +1,83 @@
+#include "humanoid_mldof/walking/sway.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Core>
+
+namespace humanoid_mldof {
+namespace walking {
+
+void SwayDeviation::max(const SwayDeviation& o) {
+  lateral = std::max(lateral, o.lateral);
+  fore_aft = std::max(fore_aft, o.fore_aft);
+  yaw = std::max(yaw, o.yaw);
+}
+
+namespace {
+
+// Pose at fraction t of the arc of the relative move g (exp(t log g) in SE(2)).
+SolePose arcAt(const WalkCommand& g, double t) {
+  const double th = g.dtheta;
+  if (std::fabs(th) < 1e-12) return {t * g.dx, t * g.dy, 0.0};
+  // g's translation = V(θ) v with V(θ) = [sinθ, -(1-cosθ); 1-cosθ, sinθ] / θ.
+  const double a = std::sin(th) / th, b = (1.0 - std::cos(th)) / th;
+  const double det = a * a + b * b;
+  const double vx = (a * g.dx + b * g.dy) / det, vy = (-b * g.dx + a * g.dy) / det;
+  const double p = t * th;
+  const double at = std::sin(p) / th, bt = (1.0 - std::cos(p)) / th;
+  return {at * vx - bt * vy, bt * vx + at * vy, p};
+}
+
+}  // namespace
+
+std::vector<SolePose> plannedPath(const WalkCommands& commands, const SolePose& start_base,
+                                  double step) {
+  std::vector<SolePose> path{start_base};
+  SolePose at = start_base;
+  for (const WalkCommand& c : commands) {
+    if (c.type != WalkCommand::Type::Move) continue;
+    const double len = std::hypot(c.dx, c.dy);
+    const int n =
+        std::max(1, static_cast<int>(std::ceil(std::max(len / step, std::fabs(c.dtheta) /
+                                                                        (M_PI / 180.0)))));
+    for (int k = 1; k <= n; ++k) path.push_back(at.compose(arcAt(c, static_cast<double>(k) / n)));
+    at = path.back();
+  }
+  return path;
+}
+
+SwayDeviation deviationFromPath(const std::vector<SolePose>& path, const SolePose& base,
+                                double yaw_radius) {
+  double best = std::numeric_limits<double>::infinity();
+  SwayDeviation d;
+  for (const SolePose& p : path) {
+    const double dyaw = wrapAngle(base.yaw - p.yaw);
+    const double ex = base.x - p.x, ey = base.y - p.y;
+    const double cost = ex * ex + ey * ey + yaw_radius * yaw_radius * dyaw * dyaw;
+    if (cost >= best) continue;
+    best = cost;
+    const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+    d.fore_aft = std::fabs(c * ex + s * ey);
+    d.lateral = std::fabs(-s * ex + c * ey);
+    d.yaw = std::fabs(dyaw);
+  }
+  return d;
+}
+
+SwayDeviation measureSway(const WalkMotion& motion, const WalkCommands& commands,
+                          const SolePose& start_base, double yaw_radius) {
+  const std::vector<SolePose> path = plannedPath(commands, start_base);
+  SwayDeviation worst;
+  for (const WalkFrame& f : motion.frames) {
+    const Eigen::Vector3d x = f.base.linear().col(0);
+    const SolePose base{f.base.translation().x(), f.base.translation().y(),
+                        std::atan2(x.y(), x.x())};
+    worst.max(deviationFromPath(path, base, yaw_radius));
+  }
+  return worst;
+}
+
+}  // namespace walking
+}  // namespace humanoid_mldof
