@@ -21,6 +21,8 @@ humanoid_mldof_gtest(test_planning planning/test_planning.cpp LINK humanoid_mldo
 humanoid_mldof_gtest(test_plan_json planning/test_plan_json.cpp LINK humanoid_mldof_planning)
 humanoid_mldof_gtest(test_short_walk planning/test_short_walk.cpp LINK humanoid_mldof_planning humanoid_mldof_walking)
 humanoid_mldof_gtest(test_footsteps walking/test_footsteps.cpp LINK humanoid_mldof_walking)
+humanoid_mldof_gtest(test_sway walking/test_sway.cpp LINK humanoid_mldof_walking)
+humanoid_mldof_gtest(test_openings collision/test_openings.cpp LINK humanoid_mldof_collision humanoid_mldof_world)
 humanoid_mldof_gtest(test_leg_ik model/test_leg_ik.cpp LINK humanoid_mldof_model)
 humanoid_mldof_gtest(test_pattern_generator walking/test_pattern_generator.cpp LINK humanoid_mldof_walking humanoid_mldof_world)
 humanoid_mldof_gtest(test_preview_control walking/test_preview_control.cpp LINK humanoid_mldof_walking)

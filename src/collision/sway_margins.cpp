@@ -43,8 +43,8 @@ MotionKind motionKindFromName(const std::string& name) {
 
 MotionKind motionKindOf(double dx, double dy, double dtheta, double dz) {
   const bool x = dx != 0.0, y = dy != 0.0, t = dtheta != 0.0;
-  if (!x && !y && !t) return dz != 0.0 ? MotionKind::Waist : MotionKind::Waist;
-  if (dz != 0.0) return MotionKind::Any;  // a waist change and a move in one input
+  if (!x && !y && !t) return MotionKind::Waist;  // a waist change, or standing
+  if (dz != 0.0) return MotionKind::Any;         // a waist change and a move in one input
   if (x && !y && !t) return dx > 0.0 ? MotionKind::Forward : MotionKind::Backward;
   if (y && !x && !t) return MotionKind::Sideways;
   if (t && !x && !y) return MotionKind::Turn;
@@ -98,8 +98,9 @@ SwayMargins parseSwayMargins(const std::string& text, const std::string& source)
     try {
       motionKindFromName(key);
     } catch (const CollisionError&) {
-      fail(key, "unknown key (expected safety_margin, any, forward, backward, sideways, turn, "
-                "waist)");
+      fail(key,
+           "unknown key (expected safety_margin, any, forward, backward, sideways, turn, "
+           "waist)");
     }
   }
   const double safety = number(root["safety_margin"], "safety_margin");

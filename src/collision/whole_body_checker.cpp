@@ -393,35 +393,69 @@ bool WholeBodyChecker::anyOccupiedNear(const PlacedShapes& world_shapes, double 
 }
 
 namespace {
-// The upper body sways with the CoM while walking (base_link strays up to StepLimits::sway from
-// the feet's midpoint, sideways and fore-aft, at a constant waist height): grow each shape by the
-// sway horizontally, so that what isFree() accepts the executed walk also clears.
-PlacedShape swayed(PlacedShape s, double sway) {
-  if (s.type == CollisionShape::Type::Box) {
-    s.half.x() += sway;
-    s.half.y() += sway;
-  } else {  // cylinders (arms, nearly upright) and spheres: the radius
-    s.half.x() += sway;
-    s.half.y() += sway;
-    if (s.type == CollisionShape::Type::Sphere) s.half.z() += sway;
+// The upper body sways with the CoM while walking: base_link strays from the planned path by up
+// to the kind's margins, lateral and fore-aft in the robot frame, plus a yaw that moves a point
+// at horizontal distance r from the base axis by at most r·yaw. So in base_link every shape
+// moves by at most g = (fore_aft + r·yaw, lateral + r·yaw) per horizontal axis, r the shape's
+// farthest reach. Two supersets of the swept shape: `boxSwayed` (the shape's box in its own
+// axes, each half extent grown by g's component along that axis: exact for boxes), and
+// `roundSwayed` for cylinders and spheres (radius and length grown by |g|). A shape collides only
+// if both do.
+Eigen::Vector2d swayGrowth(const PlacedShape& s, const Sway& w) {
+  if (w.yaw <= 0.0) return {w.fore_aft, w.lateral};
+  Eigen::Vector3d lo, hi;
+  shapeAabb(s, &lo, &hi);
+  const double r = std::hypot(std::max(std::abs(lo.x()), std::abs(hi.x())),
+                              std::max(std::abs(lo.y()), std::abs(hi.y())));
+  return {w.fore_aft + r * w.yaw, w.lateral + r * w.yaw};
+}
+
+// `s` in base_link.
+PlacedShape boxSwayed(PlacedShape s, const Eigen::Vector2d& g) {
+  if (g.isZero()) return s;
+  const Eigen::Matrix3d& R = s.pose.linear();
+  if (s.type != CollisionShape::Type::Box) {
+    // The box around the cylinder (r, r, half length) or sphere (r, r, r) in its own axes.
+    if (s.type == CollisionShape::Type::Sphere) s.half.z() = s.half.x();
+    s.type = CollisionShape::Type::Box;
+  }
+  for (int i = 0; i < 3; ++i) s.half[i] += g.x() * std::abs(R(0, i)) + g.y() * std::abs(R(1, i));
+  return s;
+}
+
+PlacedShape roundSwayed(PlacedShape s, const Eigen::Vector2d& g) {
+  const double rho = g.norm();
+  if (s.type == CollisionShape::Type::Sphere) {
+    s.half.setConstant(s.half.x() + rho);
+  } else {  // cylinder: the radius, and the length by the axis' horizontal part
+    const Eigen::Vector3d a = s.pose.linear().col(2);
+    s.half.x() += rho;
+    s.half.y() += rho;
+    s.half.z() += rho * std::sqrt(std::max(0.0, 1.0 - a.z() * a.z()));
   }
   return s;
 }
 }  // namespace
 
-bool WholeBodyChecker::isFree(const model::BodyState& s, double clearance) {
+bool WholeBodyChecker::isFree(const model::BodyState& s, double clearance, MotionKind kind) {
   ++collision_checks_;
   validate(s);
   const bool envelope = options_.step_envelope;
-  const double sway = envelope ? options_.step_limits.sway : 0.0;
+  const Sway sway = envelope ? options_.step_limits.sway[kind] : Sway{0.0, 0.0, 0.0};
   const Posture& p = posture(s, envelope);
   const Eigen::Isometry3d T = stateTransform(s);
-  const Eigen::Vector3d grow(sway, sway, 0.0);
+  // The whole body's growth bounds every shape's (the reach of the body's AABB).
+  PlacedShape body;
+  body.type = CollisionShape::Type::Box;
+  body.pose.translation() = 0.5 * (p.lo + p.hi);
+  body.half = 0.5 * (p.hi - p.lo);
+  const Eigen::Vector2d gb = swayGrowth(body, sway);
+  const Eigen::Vector3d grow(gb.x(), gb.y(), 0.0);
   Eigen::Vector3d lo = p.lo - grow, hi = p.hi + grow;
   const Eigen::Vector3d margin = Eigen::Vector3d::Constant(clearance);
   std::array<PlacedShape, 2> env;
   if (envelope) {
-    const std::array<EnvelopeBox, 2> boxes = envelope_->boxes(s.waist_height);
+    const std::array<EnvelopeBox, 2> boxes = envelope_->boxes(s.waist_height, kind);
     for (int i = 0; i < 2; ++i) {
       env[i].type = CollisionShape::Type::Box;
       env[i].half = 0.5 * (boxes[i].max - boxes[i].min);
@@ -447,7 +481,12 @@ bool WholeBodyChecker::isFree(const model::BodyState& s, double clearance) {
     }
   }
   for (const PlacedShape& b : p.shapes) {
-    w = swayed(b, sway);
+    const Eigen::Vector2d g = swayGrowth(b, sway);
+    w = boxSwayed(b, g);
+    w.pose = T * b.pose;
+    if (!shapeHits(w, clearance)) continue;
+    if (b.type == CollisionShape::Type::Box || g.isZero()) return false;
+    w = roundSwayed(b, g);
     w.pose = T * b.pose;
     if (shapeHits(w, clearance)) return false;
   }
@@ -497,20 +536,21 @@ std::string WholeBodyChecker::firstCollidingLink(const Eigen::Isometry3d& base_i
   return {};
 }
 
-PlacedShapes WholeBodyChecker::worldShapes(const model::BodyState& s) {
+PlacedShapes WholeBodyChecker::worldShapes(const model::BodyState& s, MotionKind kind) {
   PlacedShapes out;
-  worldShapes(s, &out);
+  worldShapes(s, &out, kind);
   return out;
 }
 
-void WholeBodyChecker::worldShapes(const model::BodyState& s, PlacedShapes* out) {
+void WholeBodyChecker::worldShapes(const model::BodyState& s, PlacedShapes* out,
+                                   MotionKind kind) {
   validate(s);
   const bool envelope = options_.step_envelope;
   const Posture& p = posture(s, envelope);
   const Eigen::Isometry3d T = stateTransform(s);
   out->clear();
   if (envelope) {
-    const std::array<EnvelopeBox, 2> boxes = envelope_->boxes(s.waist_height);
+    const std::array<EnvelopeBox, 2> boxes = envelope_->boxes(s.waist_height, kind);
     for (int i = 0; i < 2; ++i) {
       PlacedShape e;
       e.type = CollisionShape::Type::Box;
@@ -522,9 +562,9 @@ void WholeBodyChecker::worldShapes(const model::BodyState& s, PlacedShapes* out)
       out->push_back(e);
     }
   }
-  const double sway = envelope ? options_.step_limits.sway : 0.0;
+  const Sway sway = envelope ? options_.step_limits.sway[kind] : Sway{0.0, 0.0, 0.0};
   for (const PlacedShape& b : p.shapes) {
-    PlacedShape w = swayed(b, sway);
+    PlacedShape w = boxSwayed(b, swayGrowth(b, sway));
     w.pose = T * b.pose;
     out->push_back(w);
   }

@@ -193,10 +193,19 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
   }
   // Nearest first; collision-check in that order, so the first free one is the answer.
   std::sort(order_.begin(), order_.end());
+  // The walk of this input right after near's own (in either tree the two run back to back).
+  const collision::MotionKind before = context_->inputKind(near.input_level, near.input);
   for (const auto& di : order_) {
     const GlobalState& cand = candidates_[di.second];
+    const collision::MotionKind kind =
+        collision::combine(before, context_->inputKind(near.level, di.second));
     double clearance = 0.0;
-    if (!checkStep(near, cand, lv.freeSpaceOnly(di.second), &clearance)) continue;
+    if (!checkStep(near, cand, lv.freeSpaceOnly(di.second), kind, &clearance)) continue;
+    // Goal tree: this input is walked right BEFORE near's own, whose step may still lag behind
+    // it, so near's edge is rechecked for the pair when the kinds differ.
+    if (reversed && near.parent && kind != before &&
+        !context_->motionFree(near.state, near.parent->state, kind))
+      continue;
     const int level = levelAt(cand, clearance);  // the level rule, at the new state
     int input = di.second, input_level = near.level;
     if (reversed) {
@@ -279,9 +288,10 @@ bool MultiLevelPlannerBase::motionFree(const GlobalState& a, const GlobalState& 
   return context_->motionFree(a, b);
 }
 
-bool MultiLevelPlannerBase::stepFree(const GlobalState& a, const GlobalState& b) {
+bool MultiLevelPlannerBase::stepFree(const GlobalState& a, const GlobalState& b,
+                                     collision::MotionKind kind) {
   ++stats_.sweep_checks;
-  return context_->stepFree(a, b);
+  return context_->stepFree(a, b, kind);
 }
 
 bool MultiLevelPlannerBase::occupiedNear(const collision::PlacedShapes& shapes, double inflation) {
@@ -301,13 +311,14 @@ bool MultiLevelPlannerBase::occupiedNear(const collision::PlacedShapes& shapes, 
 }
 
 bool MultiLevelPlannerBase::checkStep(const TreeNode& near, const GlobalState& x,
-                                      bool free_space_only, double* clearance) {
+                                      bool free_space_only, collision::MotionKind kind,
+                                      double* clearance) {
   // Every body point moves at most `sweep` on the way (PlanningContext::sweepBound), so the
   // swept volume, x included, lies within `sweep` of x's body. Asking for D as well (where near
   // was that open) costs little and, when nothing is that close, tells the level without a
   // preview.
   const GlobalState& from = near.state;
-  context_->checker->worldShapes(context_->toBodyState(x), &shapes_);
+  context_->checker->worldShapes(context_->toBodyState(x), &shapes_, kind);
   const double sweep =
       PlanningContext::sweepBound(from, x, horizontalReach(shapes_, x[kDofX], x[kDofY]));
   const double d = context_->checker->options().preview_distance;
@@ -322,8 +333,8 @@ bool MultiLevelPlannerBase::checkStep(const TreeNode& near, const GlobalState& x
     return true;
   }
   if (free_space_only) return false;
-  if (!context_->isFree(x)) return false;
-  return motionFree(from, x);
+  if (!context_->isFree(x, 0.0, kind)) return false;
+  return context_->motionFree(from, x, kind);
 }
 
 double MultiLevelPlannerBase::poseDistance(const GlobalState& a, const GlobalState& b) const {

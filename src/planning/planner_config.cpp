@@ -246,6 +246,7 @@ PlannerConfig parse(const std::string& yaml_text, const std::string& source_name
   }
   expandLevels(r, levels, groups, used_groups, &c);
   c.step_limits = common::loadStepLimits();
+  c.sway = collision::loadSwayMargins();
   return c;
 }
 

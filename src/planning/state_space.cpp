@@ -120,9 +120,27 @@ bool PlanningContext::inBounds(const GlobalState& g) const {
   return true;
 }
 
-bool PlanningContext::isFree(const GlobalState& g, double clearance) const {
+bool PlanningContext::isFree(const GlobalState& g, double clearance,
+                             collision::MotionKind kind) const {
   if (!inBounds(g)) return false;
-  return checker->isFree(toBodyState(g), clearance);
+  return checker->isFree(toBodyState(g), clearance, kind);
+}
+
+collision::MotionKind PlanningContext::inputKind(int level, int input) const {
+  if (input < 0) return collision::MotionKind::Waist;
+  const DofLevel& lv = config.levels.at(level);
+  const std::vector<double>& u = lv.inputs.at(input);
+  double d[kNumBaseDofs] = {0.0, 0.0, 0.0, 0.0};
+  bool joints = false;
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    const int idx = lv.dof_indices[k];
+    if (idx < kNumBaseDofs)
+      d[idx] = u[k];
+    else
+      joints = joints || u[k] != 0.0;
+  }
+  if (joints) return collision::MotionKind::Any;
+  return collision::motionKindOf(d[kDofX], d[kDofY], d[kDofTheta], d[kDofZ]);
 }
 
 namespace {
@@ -140,7 +158,8 @@ double PlanningContext::sweepBound(const GlobalState& a, const GlobalState& b, d
          std::fabs(b[kDofZ] - a[kDofZ]) + joints * kMaxLeverArm;
 }
 
-bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b) const {
+bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b,
+                                 collision::MotionKind kind) const {
   const double trans = std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]);
   const double rot = std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta]));
   double other = 0.0;  // z and joints, at the translation step
@@ -149,7 +168,7 @@ bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b) con
       {trans / config.check_step_m, rot / config.check_step_rad, other / config.check_step_m,
        1.0})));
   thread_local collision::PlacedShapes shapes;  // GEN_STATE's hot path: no allocation per step
-  checker->worldShapes(toBodyState(b), &shapes);
+  checker->worldShapes(toBodyState(b), &shapes, kind);
   const double reach = horizontalReach(shapes, b[kDofX], b[kDofY]);
   // Every point swept between two neighbouring sub-steps is within half their displacement of
   // one of them.
@@ -159,7 +178,7 @@ bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b) con
     const double t = static_cast<double>(k) / steps;
     for (std::size_t i = 0; i < a.size(); ++i) s[i] = a[i] + (b[i] - a[i]) * t;
     s[kDofTheta] = wrapAngle(a[kDofTheta] + wrapAngle(b[kDofTheta] - a[kDofTheta]) * t);
-    if (!isFree(s, clearance)) return false;
+    if (!isFree(s, clearance, kind)) return false;
   }
   return true;
 }
@@ -210,10 +229,11 @@ GlobalState arcState(const GlobalState& a, const GlobalState& b, double t) {
   return out;
 }
 
-bool PlanningContext::arcMotionFree(const GlobalState& a, const GlobalState& b) const {
+bool PlanningContext::arcMotionFree(const GlobalState& a, const GlobalState& b,
+                                    collision::MotionKind kind) const {
   const ArcTwist tw = arcTwist(a, b);
   thread_local collision::PlacedShapes shapes;
-  checker->worldShapes(toBodyState(a), &shapes);
+  checker->worldShapes(toBodyState(a), &shapes, kind);
   const double reach = horizontalReach(shapes, a[kDofX], a[kDofY]);
   // Every body point moves at most this far per unit of t (base speed plus turn × reach).
   const double speed = std::hypot(tw.vx, tw.vy) + std::fabs(tw.w) * reach;
@@ -227,7 +247,7 @@ bool PlanningContext::arcMotionFree(const GlobalState& a, const GlobalState& b) 
     const auto [t0, t1] = stack.back();
     stack.pop_back();
     arcPoint(a, tw, 0.5 * (t0 + t1), s);
-    if (isFree(s, 0.5 * (t1 - t0) * speed + 1e-6)) continue;
+    if (isFree(s, 0.5 * (t1 - t0) * speed + 1e-6, kind)) continue;
     if ((t1 - t0) * finest <= 1.0) return false;
     const double tm = 0.5 * (t0 + t1);
     stack.emplace_back(tm, t1);
@@ -236,12 +256,20 @@ bool PlanningContext::arcMotionFree(const GlobalState& a, const GlobalState& b) 
   return inBounds(b);
 }
 
-bool PlanningContext::stepFree(const GlobalState& a, const GlobalState& b) const {
+collision::MotionKind PlanningContext::moveKind(const GlobalState& a, const GlobalState& b) {
+  const double c = std::cos(a[kDofTheta]), s = std::sin(a[kDofTheta]);
+  const double ex = b[kDofX] - a[kDofX], ey = b[kDofY] - a[kDofY];
+  return collision::motionKindOf(c * ex + s * ey, -s * ex + c * ey,
+                                 wrapAngle(b[kDofTheta] - a[kDofTheta]));
+}
+
+bool PlanningContext::stepFree(const GlobalState& a, const GlobalState& b,
+                               collision::MotionKind kind) const {
   thread_local collision::PlacedShapes shapes;  // GEN_STATE's hot path: no allocation per step
-  checker->worldShapes(toBodyState(b), &shapes);
+  checker->worldShapes(toBodyState(b), &shapes, kind);
   const double sweep = sweepBound(a, b, horizontalReach(shapes, b[kDofX], b[kDofY]));
   if (!checker->anyOccupiedNear(shapes, sweep)) return true;
-  return motionFree(a, b);
+  return motionFree(a, b, kind);
 }
 
 PlanningContextPtr makePlanningContext(model::RobotModelConstPtr robot,
@@ -302,6 +330,7 @@ PlanningContextPtr makePlanningContext(model::RobotModelConstPtr robot,
   collision::CheckerOptions options;
   options.preview_distance = config.preview_distance;
   static_cast<common::StepLimits&>(options.step_limits) = config.step_limits;
+  options.step_limits.sway = config.sway;
   ctx->checker = std::make_shared<collision::WholeBodyChecker>(robot, map, options);
   ctx->si = std::make_shared<ob::SpaceInformation>(ctx->space);
   ctx->si->setStateValidityChecker(

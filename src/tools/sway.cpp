@@ -7,7 +7,8 @@
 // base_link from the commands' arcs in the robot frame [m], and the yaw deviation [deg], over a
 // fixed set of walks of that kind (short planner inputs and long moves). --yaml prints the
 // per-kind maxima over every waist height in config/sway.yaml's form instead (without the safety
-// margin, which that file adds). Plain C++ (no ROS master needed).
+// margin, which that file adds; `any` also covers the maxima of every kind). Plain C++ (no ROS
+// master needed).
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -24,29 +25,7 @@ namespace hm = humanoid_mldof;
 namespace hw = humanoid_mldof::walking;
 
 namespace {
-
 constexpr double kDeg = M_PI / 180.0;
-using C = hw::WalkCommand;
-
-// The walks of each kind: the planner's inputs (0.05 m, 10°, 0.05 m of waist) and longer moves.
-std::map<std::string, std::vector<hw::WalkCommands>> walksByKind() {
-  std::map<std::string, std::vector<hw::WalkCommands>> w;
-  w["forward"] = {{C::move(0.05, 0, 0)}, {C::move(0.2, 0, 0)}, {C::move(1.0, 0, 0)}};
-  w["backward"] = {{C::move(-0.05, 0, 0)}, {C::move(-0.3, 0, 0)}};
-  w["sideways"] = {{C::move(0, 0.05, 0)}, {C::move(0, -0.05, 0)}, {C::move(0, 0.3, 0)},
-                   {C::move(0, -0.6, 0)}};
-  w["turn"] = {{C::move(0, 0, 10 * kDeg)}, {C::move(0, 0, -10 * kDeg)},
-               {C::move(0, 0, 45 * kDeg)},  {C::move(0, 0, -90 * kDeg)}};
-  w["waist"] = {{C::waist(-0.05)}, {C::waist(0.05)}};
-  // The raw tree's alternation of inputs, and arcs.
-  w["mixed"] = {{C::move(0.05, 0, 0), C::move(0, 0.05, 0), C::move(0.05, 0, 0),
-                 C::move(0, -0.05, 0), C::move(0, 0, 10 * kDeg), C::move(0.05, 0, 0),
-                 C::move(0, 0, -10 * kDeg), C::move(0, 0.05, 0)},
-                {C::move(0.6, 0.2, 30 * kDeg)},
-                {C::move(0.5, 0, 0), C::move(0, 0.3, 0), C::move(0, 0, 45 * kDeg)}};
-  return w;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -68,27 +47,21 @@ int main(int argc, char** argv) {
     const hw::WalkingConfig cfg =
         config_path.empty() ? hw::WalkingConfig::defaults() : hw::WalkingConfig::load(config_path);
     hw::PatternGenerator gen(robot, cfg);
-    const double nominal = robot->halfSittingWaistHeight();
-    const std::vector<double> heights = {0.39, 0.45, 0.52, 0.59, nominal, 0.67};
+    const std::vector<double> heights = hw::swayMeasurementHeights(robot->halfSittingWaistHeight());
     std::map<std::string, hw::SwayDeviation> per_kind;
-    if (!yaml) std::printf("%-9s %7s %9s %9s %8s\n", "kind", "waist", "lateral", "fore_aft", "yaw_deg");
-    for (const auto& kw : walksByKind()) {
+    if (!yaml)
+      std::printf("%-9s %7s %9s %9s %8s\n", "kind", "waist", "lateral", "fore_aft", "yaw_deg");
+    for (const auto& kw : hw::swayMeasurementWalks()) {
+      const std::string name = hm::collision::toString(kw.first);
       for (double z : heights) {
-        hw::SwayDeviation worst;
-        for (hw::WalkCommands cmds : kw.second) {
-          // Waist changes stay inside the range.
-          for (C& c : cmds)
-            if (c.type == C::Type::WaistHeight && (z + c.dz < 0.39 || z + c.dz > 0.67)) c.dz = -c.dz;
-          const hw::SolePose start{0.0, 0.0, 0.0};
-          const hw::WalkResult r = gen.walk(cmds, start, z);
-          worst.max(hw::measureSway(r.motion, cmds, start));
-        }
-        per_kind[kw.first].max(worst);
+        const hw::SwayDeviation worst = hw::measureKind(gen, kw.second, z);
+        per_kind[name].max(worst);
         if (!yaml)
-          std::printf("%-9s %7.3f %9.4f %9.4f %8.3f\n", kw.first.c_str(), z, worst.lateral,
+          std::printf("%-9s %7.3f %9.4f %9.4f %8.3f\n", name.c_str(), z, worst.lateral,
                       worst.fore_aft, worst.yaw / kDeg);
       }
     }
+    for (const auto& k : per_kind) per_kind["any"].max(k.second);
     if (yaml) {
       for (const auto& k : per_kind)
         std::printf("%s: {lateral: %.4f, fore_aft: %.4f, yaw_deg: %.3f}\n", k.first.c_str(),

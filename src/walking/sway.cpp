@@ -39,9 +39,8 @@ std::vector<SolePose> plannedPath(const WalkCommands& commands, const SolePose& 
   for (const WalkCommand& c : commands) {
     if (c.type != WalkCommand::Type::Move) continue;
     const double len = std::hypot(c.dx, c.dy);
-    const int n =
-        std::max(1, static_cast<int>(std::ceil(std::max(len / step, std::fabs(c.dtheta) /
-                                                                        (M_PI / 180.0)))));
+    const int n = std::max(
+        1, static_cast<int>(std::ceil(std::max(len / step, std::fabs(c.dtheta) / (M_PI / 180.0)))));
     for (int k = 1; k <= n; ++k) path.push_back(at.compose(arcAt(c, static_cast<double>(k) / n)));
     at = path.back();
   }
@@ -75,6 +74,55 @@ SwayDeviation measureSway(const WalkMotion& motion, const WalkCommands& commands
     const SolePose base{f.base.translation().x(), f.base.translation().y(),
                         std::atan2(x.y(), x.x())};
     worst.max(deviationFromPath(path, base, yaw_radius));
+  }
+  return worst;
+}
+
+std::vector<std::pair<collision::MotionKind, std::vector<WalkCommands>>> swayMeasurementWalks() {
+  using C = WalkCommand;
+  using collision::MotionKind;
+  constexpr double kDeg = M_PI / 180.0;
+  return {
+      {MotionKind::Forward, {{C::move(0.05, 0, 0)}, {C::move(0.2, 0, 0)}, {C::move(1.0, 0, 0)}}},
+      {MotionKind::Backward, {{C::move(-0.05, 0, 0)}, {C::move(-0.3, 0, 0)}}},
+      {MotionKind::Sideways,
+       {{C::move(0, 0.05, 0)},
+        {C::move(0, -0.05, 0)},
+        {C::move(0, 0.3, 0)},
+        {C::move(0, -0.6, 0)}}},
+      {MotionKind::Turn,
+       {{C::move(0, 0, 10 * kDeg)},
+        {C::move(0, 0, -10 * kDeg)},
+        {C::move(0, 0, 45 * kDeg)},
+        {C::move(0, 0, -90 * kDeg)}}},
+      {MotionKind::Waist, {{C::waist(-0.05)}, {C::waist(0.05)}}},
+      {MotionKind::Any,
+       {{C::move(0.05, 0, 0), C::move(0, 0.05, 0), C::move(0.05, 0, 0), C::move(0, -0.05, 0),
+         C::move(0, 0, 10 * kDeg), C::move(0.05, 0, 0), C::move(0, 0, -10 * kDeg),
+         C::move(0, 0.05, 0)},
+        {C::move(0.6, 0.2, 30 * kDeg)},
+        {C::move(0.5, 0, 0), C::move(0, 0.3, 0), C::move(0, 0, 45 * kDeg)},
+        {C::move(0.3, 0, 0), C::waist(-0.1), C::move(0, 0.2, 0)}}},
+  };
+}
+
+std::vector<double> swayMeasurementHeights(double nominal_waist) {
+  return {0.39, 0.45, 0.52, 0.59, nominal_waist, 0.67};
+}
+
+SwayDeviation measureKind(const PatternGenerator& generator, const std::vector<WalkCommands>& walks,
+                          double z) {
+  SwayDeviation worst;
+  for (WalkCommands cmds : walks) {
+    double at = z;
+    for (WalkCommand& c : cmds) {
+      if (c.type != WalkCommand::Type::WaistHeight) continue;
+      if (at + c.dz < 0.39 || at + c.dz > 0.67) c.dz = -c.dz;
+      at += c.dz;
+    }
+    const SolePose start{0.0, 0.0, 0.0};
+    const WalkResult r = generator.walk(cmds, start, z);
+    worst.max(measureSway(r.motion, cmds, start));
   }
   return worst;
 }

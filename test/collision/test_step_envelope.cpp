@@ -11,6 +11,7 @@
 #include "humanoid_mldof/common/step_limits.h"
 #include "humanoid_mldof/model/robot_model.h"
 #include "humanoid_mldof/walking/pattern_generator.h"
+#include "humanoid_mldof/walking/sway.h"
 #include "humanoid_mldof/walking/walking_config.h"
 
 namespace hc = humanoid_mldof::collision;
@@ -60,6 +61,32 @@ double worstExcess(const hc::StepEnvelope& env, const Eigen::Isometry3d& base,
   return worst;
 }
 
+// worstExcess for the boxes of one kind; base_link at `base` in frame B of the checked state.
+double worstExcessKind(const hc::StepEnvelope& env, const Eigen::Isometry3d& base,
+                       const hm::LinkPoses& poses, double waist, hc::MotionKind kind) {
+  const auto boxes = env.boxes(waist, kind);
+  double worst = -1e9;
+  for (const hm::CollisionShape& cs : robot()->collisionShapes()) {
+    if (!env.legLinks()[cs.link]) continue;
+    const std::string& name = robot()->links()[cs.link].name;
+    const int side =
+        name[0] == 'l' ? static_cast<int>(hm::Side::Left) : static_cast<int>(hm::Side::Right);
+    hc::PlacedShape ps;
+    ps.type = cs.type;
+    ps.half = cs.type == hm::CollisionShape::Type::Box ? Eigen::Vector3d(0.5 * cs.size)
+              : cs.type == hm::CollisionShape::Type::Cylinder
+                  ? Eigen::Vector3d(cs.size.x(), cs.size.x(), 0.5 * cs.size.z())
+                  : Eigen::Vector3d::Constant(cs.size.x());
+    ps.pose = base * poses[cs.link] * cs.origin;
+    Eigen::Vector3d lo, hi;
+    hc::shapeAabb(ps, &lo, &hi);
+    Eigen::Vector3d below = boxes[side].min - lo;
+    below.z() = -1e9;  // the envelope's bottom is clipped to the floor, where the soles stand
+    worst = std::max(worst, std::max(below.maxCoeff(), (hi - boxes[side].max).maxCoeff()));
+  }
+  return worst;
+}
+
 }  // namespace
 
 // Fallback check independent of the walking module: random sole poses anywhere in the step set.
@@ -75,9 +102,10 @@ TEST(StepEnvelope, ContainsLegPosturesSampledInTheStepSet) {
     const double z = env.minWaist() + u(rng) * (env.maxWaist() - env.minWaist());
     const hm::Side side = i % 2 ? hm::Side::Left : hm::Side::Right;
     const double sgn = side == hm::Side::Left ? 1.0 : -1.0;
-    const double x = (2 * u(rng) - 1) * (0.5 * limits.max_forward + limits.sway);
+    const hc::Sway& sway = limits.sway[hc::MotionKind::Any];
+    const double x = (2 * u(rng) - 1) * (0.5 * limits.max_forward + sway.fore_aft);
     const double y =
-        sgn * (half_stance - limits.sway + u(rng) * (limits.max_lateral + 2 * limits.sway));
+        sgn * (half_stance - sway.lateral + u(rng) * (limits.max_lateral + 2 * sway.lateral));
     const double psi = (u(rng) - 0.5) * limits.max_turn;
     const double yaw = (2 * u(rng) - 1) * limits.max_turn;
     const double lift = u(rng) * limits.swing_height;
@@ -138,6 +166,72 @@ TEST(StepEnvelope, ContainsEveryFrameOfGeneratedSteps) {
   }
   std::printf("%ld frames, closest approach to the envelope faces %.4f m\n", frames, -worst_all);
   EXPECT_GT(frames, 5000);
+}
+
+// The guarantee the planner relies on, per kind of motion: the planner checks the states of the
+// planned path, each with the kind's envelope and sway. So every frame of a walk of that kind
+// must be covered by one state of its path: some path point from which base_link deviates by no
+// more than the kind's sway margins, and whose envelope boxes contain the legs.
+TEST(StepEnvelope, EveryKindCoversItsWalksFromThePlannedPath) {
+  hc::EnvelopeLimits limits(humanoid_mldof::common::loadStepLimits());
+  limits.sway = hc::loadSwayMargins();
+  const auto env = hc::StepEnvelope::get(robot(), limits);
+  const hwk::PatternGenerator gen(robot(), hwk::WalkingConfig::load(hwk::WalkingConfig::defaultPath()));
+  auto walks = hwk::swayMeasurementWalks();
+  using hwk::WalkCommand;
+  // A waist change between two moves of one kind keeps that kind (the feet stand side by side).
+  walks.push_back({hc::MotionKind::Forward,
+                   {{WalkCommand::move(0.3, 0, 0), WalkCommand::waist(-0.05),
+                     WalkCommand::move(0.3, 0, 0)}}});
+  walks.push_back({hc::MotionKind::Sideways,
+                   {{WalkCommand::move(0, 0.2, 0), WalkCommand::waist(-0.05),
+                     WalkCommand::move(0, -0.3, 0)}}});
+  long frames = 0;
+  for (const auto& kw : walks) {
+    const hc::Sway& m = limits.sway[kw.first];
+    for (double waist : {0.45, 0.55, robot()->halfSittingWaistHeight()}) {
+      for (hwk::WalkCommands cmds : kw.second) {
+        double at = waist;  // waist steps stay in the planner's range, as in the measurement
+        for (WalkCommand& c : cmds) {
+          if (c.type != WalkCommand::Type::WaistHeight) continue;
+          if (at + c.dz < 0.39 || at + c.dz > 0.67) c.dz = -c.dz;
+          at += c.dz;
+        }
+        const hwk::SolePose start{1.0, -2.0, 0.3};
+        const hwk::WalkResult r = gen.walk(cmds, start, waist);
+        const std::vector<hwk::SolePose> path = hwk::plannedPath(cmds, start);
+        for (std::size_t f = 0; f < r.motion.size(); ++f) {
+          const hwk::WalkFrame& fr = r.motion.frames[f];
+          const Eigen::Vector3d ax = fr.base.linear().col(0);
+          const hwk::SolePose base{fr.base.translation().x(), fr.base.translation().y(),
+                                   std::atan2(ax.y(), ax.x())};
+          const double z = fr.base.translation().z();
+          const hm::LinkPoses poses = robot()->forwardKinematics(r.motion.jointPositions(f));
+          double best = 1e9;
+          for (const hwk::SolePose& p : path) {
+            const double ex = base.x - p.x, ey = base.y - p.y;
+            const double c = std::cos(p.yaw), sn = std::sin(p.yaw);
+            if (std::abs(c * ex + sn * ey) > m.fore_aft || std::abs(-sn * ex + c * ey) > m.lateral ||
+                std::abs(hwk::wrapAngle(base.yaw - p.yaw)) > m.yaw)
+              continue;
+            // base_link seen from the path point's frame B (at the frame's waist height).
+            Eigen::Isometry3d P = Eigen::Isometry3d::Identity();
+            P.linear() = Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+            P.translation() = Eigen::Vector3d(p.x, p.y, 0.0);
+            Eigen::Isometry3d rel = P.inverse() * fr.base;
+            rel.translation().z() = z;
+            best = std::min(best, worstExcessKind(*env, rel, poses, z, kw.first));
+            if (best <= 1e-9) break;
+          }
+          ASSERT_LE(best, 1e-9) << hc::toString(kw.first) << " walk at waist " << waist
+                                << ", t " << fr.t << ": no path point covers the frame (legs out by "
+                                << best << " m)";
+          ++frames;
+        }
+      }
+    }
+  }
+  EXPECT_GT(frames, 20000);
 }
 
 TEST(StepEnvelope, BadInput) {

@@ -36,7 +36,8 @@ std::string caseName(const ::testing::TestParamInfo<Case>& info) {
 std::vector<Case> cases() {
   std::vector<Case> out;
   for (const char* s :
-       {"paper_table1", "narrow_gap", "low_beam", "corridor_beams", "cluttered_room"})
+       {"paper_table1", "narrow_gap", "low_beam", "corridor_beams", "cluttered_room", "doorway",
+        "narrow_opening", "furnished_doorway"})
     for (const char* p : {"multilevel-connect", "full-connect"})
       for (std::uint32_t seed : {1u, 2u, 3u}) out.push_back({s, p, seed});
   return out;

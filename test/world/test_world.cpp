@@ -210,6 +210,8 @@ bool footprintPathExists(const Scenario& s, double radius, double head_top) {
 // The robot model's figures these scenarios are designed around (urdf/hrp2_class.urdf): about
 // 0.70 m wide at the hands in half-sitting, head top = waist + 0.89 m.
 constexpr double kFootprintRadius = 0.40;
+// Scenes passed sideways: the robot's half depth with the soles (about 0.18 m) plus margin.
+constexpr double kSidewaysFootprintRadius = 0.25;
 constexpr double kHeadTopLowestWaist = 1.25;  // waist 0.36 m
 constexpr double kHeadTopHalfSitting = 1.54;  // waist 0.649 m
 
@@ -223,7 +225,9 @@ TEST(Scenario, ShippedScenariosLoadAndAreSolvable) {
     const Scenario s = loadScenario(entry.path().string());
     names.push_back(s.name);
     EXPECT_EQ(s.name, entry.path().stem().string());
-    EXPECT_TRUE(footprintPathExists(s, kFootprintRadius, kHeadTopLowestWaist));
+    const bool sideways = s.name == "narrow_opening";
+    EXPECT_TRUE(footprintPathExists(s, sideways ? kSidewaysFootprintRadius : kFootprintRadius,
+                                    kHeadTopLowestWaist));
     const auto tree = buildOctree(s);
     // Start and goal stand clear of every voxel by the footprint radius, floor to head.
     for (const Pose2D& p : {s.start, s.goal}) {
@@ -246,7 +250,9 @@ TEST(Scenario, BeamScenariosNeedALoweredWaist) {
   for (const char* name : {"paper_table1", "low_beam", "corridor_beams"}) {
     SCOPED_TRACE(name);
     const Scenario s = loadScenario(kScenarioDir + "/" + name + ".yaml");
-    EXPECT_TRUE(footprintPathExists(s, kFootprintRadius, kHeadTopLowestWaist));
+    const bool sideways = s.name == "narrow_opening";
+    EXPECT_TRUE(footprintPathExists(s, sideways ? kSidewaysFootprintRadius : kFootprintRadius,
+                                    kHeadTopLowestWaist));
     EXPECT_FALSE(footprintPathExists(s, kFootprintRadius, kHeadTopHalfSitting));
   }
 }

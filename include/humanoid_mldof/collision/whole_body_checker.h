@@ -78,14 +78,16 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
                    CheckerOptions options = {});
   ~WholeBodyChecker();
 
-  /// Whole body free of every occupied voxel, as walking will really use it: unless
-  /// step_envelope is false, the legs are the step envelope and the upper-body shapes are grown
-  /// horizontally by step_limits.sway (the body sways with the CoM while walking). Counts one
-  /// collision check. Throws CollisionError for a non-finite state, a waist height outside the
-  /// robot's range or an override index out of range.
+  /// Whole body free of every occupied voxel, as walking will really use it for a motion of
+  /// `kind` at s: unless step_envelope is false, the legs are the kind's step envelope and the
+  /// upper-body shapes are grown by the kind's sway (step_limits.sway: lateral and fore-aft in
+  /// the robot frame, and yaw; the body sways with the CoM while walking). Any covers every
+  /// motion. Counts one collision check. Throws CollisionError for a non-finite state, a waist
+  /// height outside the robot's range or an override index out of range.
   /// With clearance > 0: no occupied voxel within `clearance` of those shapes either (motion
   /// checks use it to cover the gap between their sub-steps).
-  bool isFree(const model::BodyState& s, double clearance = 0.0);
+  bool isFree(const model::BodyState& s, double clearance = 0.0,
+              MotionKind kind = MotionKind::Any);
   /// Is an occupied voxel within D of body part p (at the exact posture)? Counts one preview.
   bool previewFires(const model::BodyState& s, BodyPart p);
   /// The exact posture at one instant (walking generator's frames): world pose of base_link and
@@ -94,10 +96,12 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
   std::string firstCollidingLink(const Eigen::Isometry3d& base_in_world,
                                  const model::JointVector& q);
 
-  /// The shapes isFree() tests (envelope boxes and sway included when enabled), in the world.
-  PlacedShapes worldShapes(const model::BodyState& s);
+  /// The shapes isFree() tests first (envelope boxes and sway included when enabled; swayed
+  /// shapes as boxes), in the world: a superset of the body isFree() accepts.
+  PlacedShapes worldShapes(const model::BodyState& s, MotionKind kind = MotionKind::Any);
   /// Same into `out` (cleared first), so hot loops reuse one buffer.
-  void worldShapes(const model::BodyState& s, PlacedShapes* out);
+  void worldShapes(const model::BodyState& s, PlacedShapes* out,
+                   MotionKind kind = MotionKind::Any);
   /// The exact-posture shapes of the state (no envelope), in the world.
   PlacedShapes exactWorldShapes(const model::BodyState& s);
   /// Same for an arbitrary base pose and posture.

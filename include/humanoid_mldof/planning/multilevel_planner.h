@@ -123,14 +123,16 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   ProblemError readProblem(GlobalState& start, GlobalState& goal, std::string& error);
   /// PlanningContext::motionFree / stepFree (the latter counted in stats_.sweep_checks).
   bool motionFree(const GlobalState& a, const GlobalState& b);
-  bool stepFree(const GlobalState& a, const GlobalState& b);
-  /// The step near → x (x from one input) is collision-free, x included: one proximity query at
-  /// x's shapes with max(sweep, D) when near's clearance is at least D, else with the sweep
-  /// (nothing that close: free; with D, no preview can fire at x either); else with the sweep;
-  /// else (free-space inputs stop here) isFree(x) and motionFree's sub-steps. clearance: what
-  /// the queries proved clear around x's body (0 if nothing).
+  bool stepFree(const GlobalState& a, const GlobalState& b,
+                collision::MotionKind kind = collision::MotionKind::Any);
+  /// The step near → x (x from one input, walked as a motion of `kind`) is collision-free, x
+  /// included: one proximity query at x's shapes (of that kind) with max(sweep, D) when near's
+  /// clearance is at least D, else with the sweep (nothing that close: free; with D, no preview
+  /// can fire at x either); else with the sweep; else (free-space inputs stop here) isFree(x)
+  /// and motionFree's sub-steps. clearance: what the queries proved clear around x's body (0 if
+  /// nothing).
   bool checkStep(const TreeNode& near, const GlobalState& x, bool free_space_only,
-                 double* clearance);
+                 collision::MotionKind kind, double* clearance);
   /// Any occupied voxel within `inflation` of the shapes? (whole-set AABB cull first.) Counted
   /// in stats_.sweep_checks.
   bool occupiedNear(const collision::PlacedShapes& shapes, double inflation);

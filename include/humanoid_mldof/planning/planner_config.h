@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "humanoid_mldof/collision/sway_margins.h"
 #include "humanoid_mldof/common/step_limits.h"
 
 namespace humanoid_mldof {
@@ -74,6 +75,9 @@ struct PlannerConfig {
   /// key): parsePlannerConfig/loadPlannerConfig read them from the packaged config/walking.yaml
   /// (common::loadStepLimits()); whoever walks with another walking.yaml sets them from it.
   common::StepLimits step_limits;
+  /// How far the walk strays from the planned path per kind of motion (not a planner.yaml key:
+  /// read from the packaged config/sway.yaml, measured with the tool `sway`).
+  collision::SwayMargins sway;
 };
 
 /// Loads and validates the YAML (common/yaml_reader.h's policy; every key is required except

@@ -10,6 +10,7 @@
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
+#include "humanoid_mldof/collision/motion_kind.h"
 #include "humanoid_mldof/common/angles.h"
 #include "humanoid_mldof/model/body_state.h"
 #include "humanoid_mldof/model/robot_model.h"
@@ -87,24 +88,37 @@ struct PlanningContext {
   GlobalState nominalState(double x, double y, double theta) const;
   /// Bounds (x, y), waist range and joint limits; θ is wrapped, not bounded.
   bool inBounds(const GlobalState& g) const;
-  /// Whole-body check (counts one collision check). Out of bounds ⇒ false (no check counted).
+  /// Whole-body check (counts one collision check) for a motion of `kind` at g (the step set
+  /// and sway of that kind; Any covers every motion). Out of bounds ⇒ false (no check counted).
   /// clearance > 0: nothing occupied within that distance of the body either.
-  bool isFree(const GlobalState& g, double clearance = 0.0) const;
+  bool isFree(const GlobalState& g, double clearance = 0.0,
+              collision::MotionKind kind = collision::MotionKind::Any) const;
   /// The motion a→b (straight in x, y, z, joints; the short way round in θ) is free, a and b
-  /// included: sub-steps at the config's check step, each checked with a clearance of half the
-  /// largest body displacement between two sub-steps, so the checks cover the whole swept volume
-  /// (not only samples of it).
-  bool motionFree(const GlobalState& a, const GlobalState& b) const;
+  /// included, for a walk of `kind`: sub-steps at the config's check step, each checked with a
+  /// clearance of half the largest body displacement between two sub-steps, so the checks cover
+  /// the whole swept volume (not only samples of it).
+  bool motionFree(const GlobalState& a, const GlobalState& b,
+                  collision::MotionKind kind = collision::MotionKind::Any) const;
   /// One planner step a→b, b known free: free at once when nothing occupied lies within the
   /// largest displacement of any body point of b's shapes (every swept point is that close to
-  /// them); otherwise motionFree(a, b).
-  bool stepFree(const GlobalState& a, const GlobalState& b) const;
+  /// them); otherwise motionFree(a, b, kind).
+  bool stepFree(const GlobalState& a, const GlobalState& b,
+                collision::MotionKind kind = collision::MotionKind::Any) const;
   /// A move a→b as the walker executes it (same waist height and joints): base_link along the
   /// constant-curvature arc arcState(a, b, t), t ∈ [0, 1], that the footstep sequencer divides
-  /// into equal steps (walking/footsteps.h). Pieces of the arc are bisected until a piece's
-  /// midpoint is free with a clearance that covers every point the piece sweeps, down to the
-  /// check step, so the whole swept volume is covered (conservative at the finest pieces).
-  bool arcMotionFree(const GlobalState& a, const GlobalState& b) const;
+  /// into equal steps (walking/footsteps.h), every state checked for a motion of `kind` (the
+  /// move's own kind, motionKindOf of its relative move, combined with the move walked right
+  /// before it when the two flow into one walking segment). Pieces of the arc are bisected until
+  /// a piece's midpoint is free with a clearance that covers every point the piece sweeps, down
+  /// to the check step, so the whole swept volume is covered (conservative at the finest pieces).
+  bool arcMotionFree(const GlobalState& a, const GlobalState& b,
+                     collision::MotionKind kind = collision::MotionKind::Any) const;
+  /// The kind of motion the walker executes for input `input` of level `level` (a move along
+  /// one axis, a turn, a waist step; anything else Any); -1 (a tree's root: standing) is Waist.
+  collision::MotionKind inputKind(int level, int input) const;
+  /// The kind of the move a→b (robot frame at a) as the walker executes it: motionKindOf of the
+  /// relative move; a change of waist or joints standing is Waist.
+  static collision::MotionKind moveKind(const GlobalState& a, const GlobalState& b);
   /// Largest displacement of any body point between a and b, given b's world shapes' reach r
   /// from the base axis (translation + turn × r + waist change + joints × arm length).
   static double sweepBound(const GlobalState& a, const GlobalState& b, double reach);

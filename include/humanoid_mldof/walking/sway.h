@@ -5,7 +5,10 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "humanoid_mldof/collision/motion_kind.h"
 
 #include "humanoid_mldof/walking/footsteps.h"
 #include "humanoid_mldof/walking/pattern_generator.h"
@@ -37,6 +40,18 @@ SwayDeviation deviationFromPath(const std::vector<SolePose>& path, const SolePos
 /// The largest deviation over every frame of the motion.
 SwayDeviation measureSway(const WalkMotion& motion, const WalkCommands& commands,
                           const SolePose& start_base, double yaw_radius = 0.3);
+
+/// The walks the sway margins are measured on, per kind: the planner's inputs (0.05 m, 10°,
+/// 0.05 m of waist) and longer moves; Any gets the raw tree's alternation of inputs and arcs.
+std::vector<std::pair<collision::MotionKind, std::vector<WalkCommands>>> swayMeasurementWalks();
+
+/// The waist heights [m] the margins are measured at (the planner's range and the nominal).
+std::vector<double> swayMeasurementHeights(double nominal_waist);
+
+/// The largest deviation of the walks of `kind` at waist height z (waist steps that would leave
+/// [0.39, 0.67] m go the other way).
+SwayDeviation measureKind(const PatternGenerator& generator, const std::vector<WalkCommands>& walks,
+                          double z);
 
 }  // namespace walking
 }  // namespace humanoid_mldof

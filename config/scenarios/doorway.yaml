@@ -1,0 +1,12 @@
+# A 2 m high wall across the whole area with an ordinary 0.85 m doorway (y in [-0.425, 0.425]).
+# The robot is 0.70 m wide at the hands: it walks through facing forward (the model of a forward
+# walk is 0.85 m wide at most: lateral sway + margins, test_openings). Sideways it would pass too.
+# The wall extends 0.5 m beyond the bounds, so the doorway is the only way through.
+name: doorway
+bounds: {x: [-1.0, 4.0], y: [-2.0, 2.0]}
+resolution: 0.02
+start: {x: 0.0, y: 0.0, theta_deg: 0.0}
+goal: {x: 3.0, y: 0.0, theta_deg: 0.0}
+obstacles:
+  - {size: [0.1, 2.075, 2.0], center: [1.55, -1.4625, 1.0]}   # wall, y in [-2.5, -0.425]
+  - {size: [0.1, 2.075, 2.0], center: [1.55, 1.4625, 1.0]}    # wall, y in [0.425, 2.5]
