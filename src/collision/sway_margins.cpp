@@ -42,7 +42,9 @@ MotionKind motionKindFromName(const std::string& name) {
 }
 
 MotionKind motionKindOf(double dx, double dy, double dtheta, double dz) {
-  const bool x = dx != 0.0, y = dy != 0.0, t = dtheta != 0.0;
+  // Rounding of composed poses is no motion (a move computed from two states is never exact).
+  constexpr double kEps = 1e-9;
+  const bool x = std::abs(dx) > kEps, y = std::abs(dy) > kEps, t = std::abs(dtheta) > kEps;
   if (!x && !y && !t) return MotionKind::Waist;  // a waist change, or standing
   if (dz != 0.0) return MotionKind::Any;         // a waist change and a move in one input
   if (x && !y && !t) return dx > 0.0 ? MotionKind::Forward : MotionKind::Backward;

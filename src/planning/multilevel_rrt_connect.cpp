@@ -67,7 +67,9 @@ ob::PlannerStatus MultiLevelRRTConnect::solve(const ob::PlannerTerminationCondit
             std::hypot(s->state[kDofX] - g->state[kDofX], s->state[kDofY] - g->state[kDofY]) <
                 1e-9 &&
             std::fabs(wrapAngle(s->state[kDofTheta] - g->state[kDofTheta])) < 1e-9;
-        if ((same_z || same_pose) && motionFree(s->state, g->state)) {
+        // The goal tree's first edge after the bridge walks with the bridge's steps lagging.
+        if ((same_z || same_pose) && motionFree(s->state, g->state) &&
+            (!g->parent || motionFree(g->state, g->parent->state))) {
           join_start = s;
           join_goal = g;
         }

@@ -159,12 +159,24 @@ void expectValidPath(const Scene& s, const PlanResult& r) {
       ctx->nominalState(s.scenario.goal.x, s.scenario.goal.y, s.scenario.goal.theta);
   EXPECT_LT(m.distance(toGlobal(r.path.front()), start), 1e-9);
   EXPECT_LE(m.distance(toGlobal(r.path.back()), goal), ctx->config.near_enough + 1e-9);
+  // The kind of motion of each edge (walked as its command), and of the edge with the one before
+  // it (a foot may still stand where the previous edge put it): what the planners check.
+  auto edgeKind = [&](std::size_t i) {  // edge i-1 -> i
+    const auto c = relativeCommand(r.path[i - 1], r.path[i]);
+    return c.type == humanoid_mldof::common::WalkCommand::Type::WaistHeight
+               ? humanoid_mldof::collision::MotionKind::Waist
+               : humanoid_mldof::collision::motionKindOf(c.dx, c.dy, c.dtheta);
+  };
+  humanoid_mldof::collision::MotionKind kind = humanoid_mldof::collision::MotionKind::Any;
   for (std::size_t i = 0; i < r.path.size(); ++i) {
     const GlobalState a = toGlobal(r.path[i]);
     ASSERT_TRUE(ctx->inBounds(a)) << "state " << i;
     EXPECT_GE(a[kDofZ], ctx->config.waist_min - 1e-9);
     EXPECT_LE(a[kDofZ], ctx->config.waist_max + 1e-9);
-    ASSERT_TRUE(ctx->isFree(a)) << "state " << i << " collides";
+    if (i > 0)
+      kind = humanoid_mldof::collision::combine(
+          i > 1 ? edgeKind(i - 1) : humanoid_mldof::collision::MotionKind::Waist, edgeKind(i));
+    ASSERT_TRUE(ctx->isFree(a, 0.0, kind)) << "state " << i << " collides";
     if (i == 0) continue;
     const GlobalState b = toGlobal(r.path[i - 1]);
     const double trans = std::hypot(a[0] - b[0], a[1] - b[1]);
@@ -178,7 +190,8 @@ void expectValidPath(const Scene& s, const PlanResult& r) {
       GlobalState x = b;
       for (std::size_t d = 0; d < x.size(); ++d) x[d] = b[d] + (a[d] - b[d]) * t;
       x[kDofTheta] = wrapAngle(b[2] + wrapAngle(a[2] - b[2]) * t);
-      ASSERT_TRUE(ctx->isFree(x)) << "motion " << i - 1 << "->" << i << " collides at t=" << t;
+      ASSERT_TRUE(ctx->isFree(x, 0.0, kind))
+          << "motion " << i - 1 << "->" << i << " collides at t=" << t;
     }
   }
 }
@@ -436,18 +449,21 @@ TEST(Functions, GenStateKeepsTheFreeInputNearestToTheTarget) {
   TreeNode out;
   // Target straight ahead, far: forward is nearest but must not collide... find x where the
   // forward step collides and the sidestep doesn't.
-  double x = 0.0;
+  double x = 0.3;  // from close to the wall backwards (the model of a forward walk is short)
   GlobalState fwd;
   for (; x > -1.0; x -= 0.01) {
     near.state = ctx->nominalState(x, 0.0, 0.0);
     p->applyInput(near.state, 0, 0, false, fwd);
     // near clear by 3 cm (motion checks keep a clearance that covers their sub-step gaps).
-    if (ctx->isFree(near.state, 0.03) && !ctx->isFree(fwd)) break;
+    // Checked as GEN_STATE does from a root: each input with its own kind of motion.
+    if (ctx->isFree(near.state, 0.03, humanoid_mldof::collision::MotionKind::Forward) &&
+        !ctx->isFree(fwd, 0.0, humanoid_mldof::collision::MotionKind::Forward))
+      break;
   }
   ASSERT_GT(x, -1.0);
   ASSERT_TRUE(p->genState(near, ctx->nominalState(3.0, 0.3, 0.0), false, out));
   EXPECT_EQ(out.input, 1);  // +y sidestep: the free input nearest to a target ahead-left
-  EXPECT_TRUE(ctx->isFree(out.state));
+  EXPECT_TRUE(ctx->isFree(out.state, 0.0, humanoid_mldof::collision::MotionKind::Sideways));
   // Enclosed in the base level: every input collides → Trapped.
   const Scene box_scene =
       makeScene({box(0.1, 1.0, 2.0, 0.3, 0, 1), box(0.1, 1.0, 2.0, -0.3, 0, 1),
