@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "humanoid_mldof/collision/collision_error.h"
+#include "humanoid_mldof/common/share_directory.h"
 
 namespace humanoid_mldof {
 namespace collision {
@@ -69,7 +70,7 @@ bool SwayMargins::operator==(const SwayMargins& o) const {
 }
 
 std::string defaultSwayConfigPath() {
-  return std::string(HUMANOID_MLDOF_SHARE_DIR) + "/config/sway.yaml";
+  return common::shareDirectory() + "/config/sway.yaml";
 }
 
 SwayMargins parseSwayMargins(const std::string& text, const std::string& source) {

@@ -15,6 +15,14 @@ namespace {
 // End poses tried per shortcut from one pose.
 constexpr std::size_t kCandidates = 10;
 
+using collision::MotionKind;
+
+// The kind a leg a→b is checked with when the leg of kind `previous` was walked right before it
+// in the same walking segment (a foot may still stand where that one put it).
+MotionKind legKind(MotionKind previous, const GlobalState& a, const GlobalState& b) {
+  return collision::combine(previous, PlanningContext::moveKind(a, b));
+}
+
 // Waist height and planned joints: what stays constant during a move.
 struct Posture {
   double z = 0.0;
@@ -83,10 +91,15 @@ class Shortener {
     keepFreePostureChanges(tree);
   }
 
-  // A move from pose i to pose j at posture q, as the walker executes it.
-  bool moveFree(std::size_t i, std::size_t j, const Posture& q) const {
-    return ctx_.arcMotionFree(toGlobalState(withPosture(w_.poses[i], q)),
-                              toGlobalState(withPosture(w_.poses[j], q)));
+  // The tree's move k (pose k to k + 1) at posture q, as the walker executes it: with the tree's
+  // move k - 1 flowing into it when `flows` (same posture, one walking segment), else from
+  // standing. The final walk checks every leg again with the leg walked before it.
+  bool moveFree(std::size_t k, const Posture& q, bool flows) const {
+    const GlobalState a = toGlobalState(withPosture(w_.poses[k], q));
+    const GlobalState b = toGlobalState(withPosture(w_.poses[k + 1], q));
+    const MotionKind prev = flows ? PlanningContext::moveKind(toGlobalState(w_.poses[k - 1]), a)
+                                  : MotionKind::Waist;
+    return ctx_.arcMotionFree(a, b, legKind(prev, a, b));
   }
 
   // The short walk along the run of moves [r0, r1) at one posture, from the actual pose c
@@ -95,8 +108,10 @@ class Shortener {
   // Fewest estimated footsteps over the run's poses (dynamic programming in path order; from
   // each pose the next one and about kCandidates later ones are tried, pruned by a lower bound).
   // Headings in between are free (walking forward is faster than sideways); the run ends at the
-  // tree's heading when `exact_end` (the goal).
-  bool walkRun(std::size_t r0, std::size_t r1, bool exact_end, GlobalState& c,
+  // tree's heading when `exact_end` (the goal). The run starts standing (after a posture change
+  // or at the start); every leg, the tree's own moves included, is checked with the kind of the
+  // leg before it; `last` returns the kind of the run's last leg.
+  bool walkRun(std::size_t r0, std::size_t r1, bool exact_end, GlobalState& c, MotionKind& last,
                std::vector<GlobalState>& out) const {
     const Posture& q = w_.posture[r0];
     const std::size_t n = r1 - r0 + 1;
@@ -108,10 +123,12 @@ class Shortener {
       int pred_label = 0;
       std::vector<GlobalState> legs;
       GlobalState at;
+      MotionKind kind = MotionKind::Waist;  // of the last leg into this label
     };
     std::vector<std::array<Label, 2>> label(n);
     label[0][0].cost = 0.0;
     label[0][0].at = c;
+    label[0][0].kind = last;
     const bool c_exact = std::fabs(wrapAngle(c[kDofTheta] - w_.poses[r0].theta)) < 1e-9;
     if (c_exact) label[0][1] = label[0][0];
     // The poses tried as ends of a move: about kCandidates along the run, its end included.
@@ -120,7 +137,7 @@ class Shortener {
     for (std::size_t j = 0; j < n - 1; j += stride) ends.push_back(j);
     ends.push_back(n - 1);
     auto relax = [&](std::size_t i, int li, std::size_t j, std::vector<GlobalState> legs,
-                     double lc) {
+                     double lc, MotionKind kind) {
       const bool exact =
           std::fabs(wrapAngle(legs.back()[kDofTheta] - w_.poses[r0 + j].theta)) < 1e-9;
       const double total = label[i][li].cost + lc;
@@ -128,7 +145,7 @@ class Shortener {
         if (lj == 1 && !exact) continue;
         Label& l = label[j][lj];
         if (total >= l.cost) continue;
-        l = {total, i, li, legs, legs.back()};
+        l = {total, i, li, legs, legs.back(), kind};
       }
     };
     const double inf = std::numeric_limits<double>::infinity();
@@ -137,11 +154,18 @@ class Shortener {
       for (int li : {0, 1}) {
         const Label& from = label[i][li];
         if (from.cost == inf) continue;
-        if (li == 1) {  // the tree's own moves to the next end, as the planner checked them
+        if (li == 1) {  // the tree's own moves to the next end
           std::vector<GlobalState> tree;
-          for (std::size_t k = i + 1; k <= ends[a + 1]; ++k)
+          GlobalState at = from.at;
+          MotionKind kind = from.kind;
+          bool ok = true;
+          for (std::size_t k = i + 1; ok && k <= ends[a + 1]; ++k) {
             tree.push_back(toGlobalState(withPosture(w_.poses[r0 + k], q)));
-          relax(i, 1, ends[a + 1], tree, walkCost(from.at, tree));
+            ok = ctx_.arcMotionFree(at, tree.back(), legKind(kind, at, tree.back()));
+            kind = PlanningContext::moveKind(at, tree.back());
+            at = tree.back();
+          }
+          if (ok) relax(i, 1, ends[a + 1], tree, walkCost(from.at, tree), kind);
         }
         for (std::size_t b = ends.size() - 1; b > a; --b) {
           const std::size_t j = ends[b];
@@ -153,8 +177,9 @@ class Shortener {
           if (bound >= budget) continue;
           std::vector<GlobalState> l;
           double lc = 0.0;
-          if (!reach(from.at, r0 + j, q, want_exact, budget, l, lc)) continue;
-          relax(i, li, j, std::move(l), lc);
+          MotionKind kind = from.kind;
+          if (!reach(from.at, r0 + j, q, want_exact, budget, l, lc, kind)) continue;
+          relax(i, li, j, std::move(l), lc, kind);
         }
       }
     }
@@ -170,24 +195,32 @@ class Shortener {
     for (auto it = chain.rbegin(); it != chain.rend(); ++it)
       out.insert(out.end(), (*it)->legs.begin(), (*it)->legs.end());
     c = label[n - 1][end].at;
+    last = label[n - 1][end].kind;
     return true;
   }
 
-  // Turns in place at c to the tree's heading at pose i (checked); false when not free.
-  bool alignTo(std::size_t i, GlobalState& c, std::vector<GlobalState>& out) const {
+  // Turns in place at c to the tree's heading at pose i (checked after a leg of kind `last`);
+  // false when not free.
+  bool alignTo(std::size_t i, GlobalState& c, MotionKind& last,
+               std::vector<GlobalState>& out) const {
     GlobalState t = c;
     t[kDofTheta] = w_.poses[i].theta;
     if (std::fabs(wrapAngle(t[kDofTheta] - c[kDofTheta])) < 1e-9) return true;
-    if (!ctx_.arcMotionFree(c, t)) return false;
+    if (!ctx_.arcMotionFree(c, t, legKind(last, c, t))) return false;
     out.push_back(t);
+    last = MotionKind::Turn;
     c = t;
     return true;
   }
 
-  /// A posture change standing at c from posture a to b is free.
-  bool changeFreeAt(const GlobalState& c, const Posture& a, const Posture& b) const {
+  /// A posture change standing at c from posture a to b is free, after a leg of kind `last`
+  /// (the walker stops first; checked with that leg's kind, as the planner checks its waist
+  /// inputs).
+  bool changeFreeAt(const GlobalState& c, const Posture& a, const Posture& b,
+                    MotionKind last) const {
     if (a == b) return true;
-    return ctx_.motionFree(withPostureG(c, a), withPostureG(c, b));
+    return ctx_.motionFree(withPostureG(c, a), withPostureG(c, b),
+                           collision::combine(last, MotionKind::Waist));
   }
 
   static GlobalState withPostureG(GlobalState g, const Posture& q) {
@@ -206,8 +239,9 @@ class Shortener {
   //   turn-go  turn in place to face j, then straight forward;
   // the last two end at the heading they arrive with unless `exact` asks for j's heading
   // (then a turn in place follows). The walk from i to i + 1 the tree took is the fallback.
+  // `kind`: the kind of the leg walked before c on entry, of the last leg on success.
   bool reach(const GlobalState& c, std::size_t j, const Posture& q, bool exact, double budget,
-             std::vector<GlobalState>& legs, double& legs_cost) const {
+             std::vector<GlobalState>& legs, double& legs_cost, MotionKind& kind) const {
     const GlobalState target = toGlobalState(withPosture(w_.poses[j], q));
     std::vector<std::vector<GlobalState>> options;
     const bool turn = std::fabs(wrapAngle(target[kDofTheta] - c[kDofTheta])) > 1e-9;
@@ -249,14 +283,17 @@ class Shortener {
     for (const auto& [oc, k] : order) {
       if (oc >= budget) break;
       GlobalState from = c;
+      MotionKind prev = kind;
       bool ok = true;
       for (const GlobalState& leg : options[k]) {
-        ok = ok && ctx_.arcMotionFree(from, leg);
+        ok = ok && ctx_.arcMotionFree(from, leg, legKind(prev, from, leg));
+        prev = PlanningContext::moveKind(from, leg);
         from = leg;
       }
       if (ok) {
         legs = options[k];
         legs_cost = oc;
+        kind = prev;
         return true;
       }
     }
@@ -290,9 +327,16 @@ class Shortener {
     return steps;
   }
 
+  // Raised, move k flows from move k - 1 and into move k + 1 where those are at the nominal
+  // posture: both pairs are checked.
   void raiseToNominal() {
-    for (std::size_t k = 0; k < w_.posture.size(); ++k)
-      if (w_.posture[k] != nominal_ && moveFree(k, k + 1, nominal_)) w_.posture[k] = nominal_;
+    const std::size_t m = w_.posture.size();
+    for (std::size_t k = 0; k < m; ++k) {
+      if (w_.posture[k] == nominal_) continue;
+      if (!moveFree(k, nominal_, k > 0 && w_.posture[k - 1] == nominal_)) continue;
+      if (k + 1 < m && w_.posture[k + 1] == nominal_ && !moveFree(k + 1, nominal_, true)) continue;
+      w_.posture[k] = nominal_;
+    }
   }
 
   // A run of lowered moves at several heights is walked at its lowest, when that is free.
@@ -312,8 +356,9 @@ class Shortener {
       if (w_.posture[k].joints != low.joints) return;
       low.z = std::min(low.z, w_.posture[k].z);
     }
+    // One walking segment at `low` (the moves around the run stay at other postures).
     for (std::size_t k = r0; k < r1; ++k)
-      if (w_.posture[k] != low && !moveFree(k, k + 1, low)) return;
+      if (!moveFree(k, low, k > r0)) return;
     for (std::size_t k = r0; k < r1; ++k) w_.posture[k] = low;
   }
 
@@ -325,8 +370,11 @@ class Shortener {
 
   bool changeFree(std::size_t i) const {
     if (before(i) == after(i)) return true;
+    const MotionKind last = i == 0 ? MotionKind::Waist
+                                   : PlanningContext::moveKind(toGlobalState(w_.poses[i - 1]),
+                                                               toGlobalState(w_.poses[i]));
     return ctx_.motionFree(toGlobalState(withPosture(w_.poses[i], before(i))),
-                           toGlobalState(withPosture(w_.poses[i], after(i))));
+                           toGlobalState(withPosture(w_.poses[i], after(i))), last);
   }
 
   // A posture change that is not free standing where it now happens: both neighbouring moves go
@@ -370,20 +418,24 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
   GlobalState c = toGlobalState(path.front());
   std::vector<GlobalState> out = {c};
   Posture current = w.start;
+  collision::MotionKind last = collision::MotionKind::Waist;  // of the leg walked last
   for (std::size_t r0 = 0; r0 < m;) {
     std::size_t r1 = r0 + 1;
     while (r1 < m && w.posture[r1] == w.posture[r0]) ++r1;
     const Posture& q = sh.postureOfMove(r0);
     // The change to this run's posture, where the walk stands now, else at the tree's heading.
-    if (!sh.changeFreeAt(c, current, q) &&
-        !(sh.alignTo(r0, c, out) && sh.changeFreeAt(c, current, q)))
+    if (!sh.changeFreeAt(c, current, q, last) &&
+        !(sh.alignTo(r0, c, last, out) && sh.changeFreeAt(c, current, q, last)))
       return path;
-    if (current != q) out.push_back(c = Shortener::withPostureG(c, q));
+    if (current != q) {
+      out.push_back(c = Shortener::withPostureG(c, q));
+      last = collision::MotionKind::Waist;  // walking stopped for the change
+    }
     current = q;
-    if (!sh.walkRun(r0, r1, r1 == m, c, out)) return path;
+    if (!sh.walkRun(r0, r1, r1 == m, c, last, out)) return path;
     r0 = r1;
   }
-  if (!sh.changeFreeAt(c, current, w.end)) return path;
+  if (!sh.changeFreeAt(c, current, w.end, last)) return path;
   if (current != w.end) out.push_back(Shortener::withPostureG(c, w.end));
   // Back to path states; the level of each is that of the tree state it stands at or nearest.
   std::vector<PathState> result;

@@ -101,6 +101,11 @@ std::vector<std::pair<collision::MotionKind, std::vector<WalkCommands>>> swayMea
          C::move(0, 0, 10 * kDeg), C::move(0.05, 0, 0), C::move(0, 0, -10 * kDeg),
          C::move(0, 0.05, 0)},
         {C::move(0.6, 0.2, 30 * kDeg)},
+        // The short walk's legs: long arcs that translate and turn, and moves flowing into turns.
+        {C::move(1.0, 0.3, 60 * kDeg)},
+        {C::move(1.5, -0.4, -90 * kDeg)},
+        {C::move(0, 0, 45 * kDeg), C::move(1.0, 0, 0), C::move(0, 0, -60 * kDeg),
+         C::move(0, -0.3, 0)},
         {C::move(0.5, 0, 0), C::move(0, 0.3, 0), C::move(0, 0, 45 * kDeg)},
         {C::move(0.3, 0, 0), C::waist(-0.1), C::move(0, 0.2, 0)}}},
   };

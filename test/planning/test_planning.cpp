@@ -683,7 +683,12 @@ TEST(FreeSpaceInputs, UsedOnlyWhereTheWholeSweepIsClear) {
           // (either tree): nothing occupied there.
           const GlobalState& end = node->state;
           const GlobalState& from = node->parent->state;
-          const collision::PlacedShapes shapes = ctx.checker->worldShapes(ctx.toBodyState(end));
+          // With the kind GEN_STATE checked it with: this input after the parent's.
+          const collision::MotionKind kind =
+              collision::combine(ctx.inputKind(node->parent->input_level, node->parent->input),
+                                 ctx.inputKind(node->input_level, node->input));
+          const collision::PlacedShapes shapes =
+              ctx.checker->worldShapes(ctx.toBodyState(end), kind);
           const double sweep =
               PlanningContext::sweepBound(from, end, reachOf(shapes, end[kDofX], end[kDofY]));
           EXPECT_GT(sweep, 0.1);

@@ -142,25 +142,38 @@ TEST(ShortWalk, PaperScenePostProcessed) {
     ASSERT_FALSE(r.tree_path.empty());
     EXPECT_LT(r.path.size(), r.tree_path.size());
     bool lowered = false, needed = false;
+    // Each move is walked right after the move before it in one walking segment (a waist change
+    // stops the walk): checked with the kind that covers both.
+    collision::MotionKind last = collision::MotionKind::Waist;
+    // The move before, across waist changes: raised to the nominal waist, a lowered move would
+    // flow from it without the stop.
+    collision::MotionKind previous_move = collision::MotionKind::Waist;
     for (std::size_t i = 1; i < r.path.size(); ++i) {
       const GlobalState a = planning::toGlobalState(r.path[i - 1]);
       const GlobalState b = planning::toGlobalState(r.path[i]);
       if (std::fabs(a[3] - b[3]) > 1e-9) {  // standing waist change
         EXPECT_LT(std::hypot(a[0] - b[0], a[1] - b[1]), 1e-9);
-        EXPECT_TRUE(ctx->motionFree(a, b));
+        EXPECT_TRUE(ctx->motionFree(a, b, last));
+        last = collision::MotionKind::Waist;
         if (b[3] > a[3]) {  // back up: the lowered stretch had a move it needed to be low for
           EXPECT_TRUE(needed) << "seed " << seed << ": lowered where it need not, before " << i;
           needed = false;
         }
         continue;
       }
-      EXPECT_TRUE(ctx->arcMotionFree(a, b)) << "seed " << seed << " edge " << i;
+      const collision::MotionKind kind =
+          collision::combine(last, planning::PlanningContext::moveKind(a, b));
+      EXPECT_TRUE(ctx->arcMotionFree(a, b, kind)) << "seed " << seed << " edge " << i;
       if (a[3] < ctx->nominal_waist_height - 1e-9) {
         lowered = true;
         GlobalState an = a, bn = b;
         an[3] = bn[3] = ctx->nominal_waist_height;
-        needed = needed || !ctx->arcMotionFree(an, bn);
+        needed = needed ||
+                 !ctx->arcMotionFree(
+                     an, bn,
+                     collision::combine(previous_move, planning::PlanningContext::moveKind(a, b)));
       }
+      last = previous_move = planning::PlanningContext::moveKind(a, b);
     }
     EXPECT_TRUE(lowered) << "Obstacle 2 spans the width: the walk must pass under it";
     const walking::WalkFigures f = walking::walkFigures(
