@@ -10,7 +10,7 @@ double_support_ratio: 0.2      # share of the step in double support (0.16 s)
 initial_standing_time: 1.6     # still before the first ZMP transfer [s]; >= preview_time, so the
                                # controller starts at rest without a transient (2 cm with 1.0 s)
 final_standing_time: 1.0       # still after the last step, the CoM settles [s]
-stop_standing_time: 0.8        # still before and after a waist-height change [s]
+stop_standing_time: 0.8        # still before and after a waist change or a joint motion [s]
 start_stop_transfer_time: 0.8  # first/last ZMP transfer of a walking segment [s]
 
 # --- step limits: swing-foot landing relative to the support sole (per step) -----------------
@@ -30,6 +30,11 @@ joint_limit_margin_deg: 2      # leg joints this far inside their limits at ever
 swing_height: 0.05             # swing-foot apex [m]
 waist_change_speed: 0.1        # peak speed of a waist-height change (quintic profile) [m/s]
 min_waist_change_time: 0.5     # shortest waist-height change [s]
+
+# --- upper-body joint motions (a Joints command: walking stops, the joints move, walking goes on)
+joint_speed_ratio: 0.5         # peak speed of a joint motion (quintic profile) as a share of
+                               # each joint's URDF velocity limit (0 < r <= 1)
+min_joint_motion_time: 0.5     # shortest joint motion [s]
 
 # --- ZMP preview control (Kajita 2003), cart-table model per axis ----------------------------
 gravity: 9.80665               # [m/s^2]

@@ -9,6 +9,10 @@ float64 waist_height             # [m] base_link above the soles now
 # start pose a new plan must have.
 geometry_msgs/Pose2D stop_pose
 float64 stop_waist_height
+# The upper-body joints (URDF names) and their positions [rad] at stop_pose: the posture the next
+# walk starts with (joint positions persist from walk to walk until a JOINTS command moves them).
+string[] stop_joint_names
+float64[] stop_joint_positions
 int32 step                       # footsteps begun in the running walk
 int32 steps
 float64 time                     # [s] into the running walk

@@ -4,7 +4,8 @@
 // Action      ~execute      (humanoid_mldof/ExecuteWalk: a WalkPlan; feedback step and time)
 // Publishes   joint_states  (sensor_msgs/JointState, every tick: the 30 joints by URDF name)
 //             tf odom -> base_link (the generated base pose, every tick)
-//             walk_state    (humanoid_mldof/WalkState, latched, 10 Hz and on changes)
+//             walk_state    (humanoid_mldof/WalkState, latched, 10 Hz and on changes; with the
+//                              upper-body posture the next walk starts with)
 //             footsteps     (humanoid_mldof/Footsteps, latched: the running walk's)
 //             ~footstep_markers (visualization_msgs/MarkerArray, latched: one CUBE per sole)
 //             com, zmp_reference, zmp (geometry_msgs/PointStamped, 10 Hz: the whole-body CoM,
@@ -31,6 +32,9 @@
 //  - a plan that arrives while walking is queued and starts when the running walk ends (standing,
 //    feet together, at that start pose): the stream stays continuous. The planner plans new goals
 //    from that stop pose (walk_state.stop_pose).
+//  - the upper body persists: a walk starts with the posture the last one left (JOINTS commands
+//    set named joints to absolute targets; the rest keep theirs). A restarted walker stands at
+//    half-sitting (~standing_pose stores the base and the waist only).
 // The 200 Hz loop runs on its own thread on a steady clock with absolute deadlines, and copies
 // each frame into preallocated messages (no allocation in our code per tick).
 #include <pthread.h>
@@ -72,6 +76,7 @@ struct Walk {
   walking::WalkCommands commands;  // what it was generated from
   walking::SolePose start;
   double start_waist = 0.0;
+  model::JointVector start_posture;  // the upper body it starts with (the last walk's)
   walking::WalkResult result;
   std::vector<int> touchdown_tick;   // per footstep, for the step counter
   std::vector<Eigen::Vector2d> zmp;  // multibody ZMP per frame
@@ -91,6 +96,9 @@ using WalkPtr = std::shared_ptr<const Walk>;
 struct Pose {
   walking::SolePose base;
   double waist = 0.0;
+  // All joints (jointNames() order); the upper body persists from walk to walk, the legs'
+  // entries are not used.
+  model::JointVector posture;
 };
 
 class WalkingNode {
@@ -108,10 +116,13 @@ class WalkingNode {
     tol_waist_ = pnh_.param("start_tolerance_waist", 0.01);
     start_time_ = ros::Time::now();
 
-    Pose initial{{0.0, 0.0, 0.0}, robot_->halfSittingWaistHeight()};
+    Pose initial{{0.0, 0.0, 0.0}, robot_->halfSittingWaistHeight(), generator_->nominalPosture()};
+    for (int j = 0; j < static_cast<int>(robot_->numJoints()); ++j)
+      if (!isLegJoint(j)) upper_joints_.push_back(j);
     std::vector<double> saved;
     if (pnh_.getParam("standing_pose", saved) && saved.size() == 4) {
-      initial = {{saved[0], saved[1], saved[2]}, saved[3]};
+      initial.base = {saved[0], saved[1], saved[2]};
+      initial.waist = saved[3];
       ROS_INFO(
           "walking_node: standing where the last walk ended, ~standing_pose (%.3f, %.3f, "
           "%.1f deg)",
@@ -229,7 +240,8 @@ class WalkingNode {
     walk->commands = commands;
     walk->start = start.base;
     walk->start_waist = start.waist;
-    walk->result = generator_->walk(commands, start.base, start.waist);
+    walk->start_posture = start.posture;
+    walk->result = generator_->walk(commands, start.base, start.waist, start.posture);
     const double dt = walk->result.motion.dt;
     for (const auto& f : walk->result.plan.footsteps)
       walk->touchdown_tick.push_back(static_cast<int>(std::lround(f.t_touchdown / dt)));
@@ -258,7 +270,8 @@ class WalkingNode {
     auto w = makeWalk({}, p);
     try {
       const auto first =
-          generator_->walk({walking::WalkCommand::move(0.01, 0.0, 0.0)}, p.base, p.waist).motion;
+          generator_->walk({walking::WalkCommand::move(0.01, 0.0, 0.0)}, p.base, p.waist, p.posture)
+              .motion;
       walking::WalkMotion& m = w->result.motion;
       m.frames[0] = first.frames[0];
       m.q.col(0) = first.q.col(0);
@@ -271,7 +284,14 @@ class WalkingNode {
   }
 
   static Pose stopPose(const Walk& w) {
-    return {w.result.plan.final_base, w.result.plan.final_waist};
+    return {w.result.plan.final_base, w.result.plan.final_waist, w.result.plan.final_posture};
+  }
+
+  bool isLegJoint(int j) const {
+    for (model::Side side : {model::Side::Left, model::Side::Right})
+      for (int k : robot_->legJoints(side))
+        if (k == j) return true;
+    return false;
   }
 
   /// Validates and queues a plan; returns the walk, or null with `why`. Generation runs outside
@@ -302,7 +322,8 @@ class WalkingNode {
     Pose again;
     if (!startMatchesLocked(planned, why, again)) return nullptr;
     if (again.base.x != start.base.x || again.base.y != start.base.y ||
-        again.base.yaw != start.base.yaw || again.waist != start.waist) {
+        again.base.yaw != start.base.yaw || again.waist != start.waist ||
+        again.posture != start.posture) {
       why = "the robot's stop pose changed while the walk was generated";
       return nullptr;
     }
@@ -432,7 +453,7 @@ class WalkingNode {
         std::shared_ptr<Walk> early;
         const auto t0 = std::chrono::steady_clock::now();
         try {
-          early = generateWalk(cut, {w->start, w->start_waist});
+          early = generateWalk(cut, {w->start, w->start_waist, w->start_posture});
           early->id = w->id;  // the same walk, cut short
         } catch (const std::exception&) {
           continue;  // a prefix the footstep planner rejects
@@ -601,6 +622,11 @@ class WalkingNode {
     s.stop_pose.y = stop.base.y;
     s.stop_pose.theta = stop.base.yaw;
     s.stop_waist_height = stop.waist;
+    s.stop_joint_names.reserve(upper_joints_.size());
+    for (int j : upper_joints_) {
+      s.stop_joint_names.push_back(robot_->joints()[static_cast<std::size_t>(j)].name);
+      s.stop_joint_positions.push_back(stop.posture[j]);
+    }
     s.step = current->stepAt(tick);
     s.steps = static_cast<int>(current->result.plan.footsteps.size());
     s.time = f.t;
@@ -694,6 +720,7 @@ class WalkingNode {
   ros::WallTimer monitor_;
   model::RobotModelConstPtr robot_;
   std::unique_ptr<walking::PatternGenerator> generator_;  // const use only: thread-safe
+  std::vector<int> upper_joints_;                        // the joints walk_state reports
   double rate_ = 200.0;
   std::string odom_;
   double tol_xy_ = 0.02, tol_yaw_ = 0.035, tol_waist_ = 0.01;

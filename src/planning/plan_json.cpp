@@ -23,10 +23,19 @@ json pathJson(const std::vector<PathState>& path) {
 json commandsJson(const common::WalkCommands& commands) {
   json a = json::array();
   for (const auto& c : commands) {
-    if (c.type == common::WalkCommand::Type::Move)
+    if (c.type == common::WalkCommand::Type::Move) {
       a.push_back({{"type", "move"}, {"dx", c.dx}, {"dy", c.dy}, {"dtheta", c.dtheta}});
-    else
+    } else if (c.type == common::WalkCommand::Type::WaistHeight) {
       a.push_back({{"type", "waist"}, {"dz", c.dz}});
+    } else {
+      json joints = json::object();
+      for (const auto& [name, value] : c.joints) {
+        if (joints.contains(name))
+          throw std::runtime_error("plan JSON: a joints command names '" + name + "' twice");
+        joints[name] = value;
+      }
+      a.push_back({{"type", "joints"}, {"joints", joints}});
+    }
   }
   return a;
 }
@@ -85,8 +94,15 @@ common::WalkCommands readCommands(const json& j, const std::string& source) {
       commands.push_back(common::WalkCommand::move(dx, dy, dtheta));
     } else if (type == "waist") {
       commands.push_back(common::WalkCommand::waist(number(c, "dz", where)));
+    } else if (type == "joints") {
+      if (!c.contains("joints") || !c["joints"].is_object())
+        throw std::runtime_error(where + ": missing object 'joints' ({joint name: position [rad]})");
+      std::vector<std::pair<std::string, double>> targets;
+      for (const auto& [name, value] : c["joints"].items())
+        targets.emplace_back(name, number(c["joints"], name, where + ".joints"));
+      commands.push_back(common::WalkCommand::jointTargets(std::move(targets)));
     } else {
-      throw std::runtime_error(where + ": unknown type '" + type + "' (move or waist)");
+      throw std::runtime_error(where + ": unknown type '" + type + "' (move, waist or joints)");
     }
   }
   return commands;

@@ -214,8 +214,14 @@ void printResult(const planning::PlanResult& r) {
     if (c.type == common::WalkCommand::Type::Move)
       std::cout << "  move dx " << c.dx << " dy " << c.dy << " dtheta " << c.dtheta * 180.0 / M_PI
                 << " deg\n";
-    else
+    else if (c.type == common::WalkCommand::Type::WaistHeight)
       std::cout << "  waist dz " << c.dz << "\n";
+    else {
+      std::cout << "  joints";
+      for (const auto& [name, value] : c.joints)
+        std::cout << " " << name << " " << value * 180.0 / M_PI << " deg";
+      std::cout << "\n";
+    }
   }
 }
 

@@ -4,13 +4,16 @@
 //        [--json] [--csv OUT.csv] [--png OUT.png] [--repeat N]
 //
 // --plan-json reads what `plan --json` prints: "commands" ([{type: move, dx, dy, dtheta[rad]} |
-// {type: waist, dz}]) and "path"[0] (start x, y, theta[rad], z = waist height).
+// {type: waist, dz} | {type: joints, joints: {name: rad}}]) and "path"[0] (start x, y,
+// theta[rad], z = waist height).
 // --commands reads a YAML (or JSON) file: either a list of commands or a map
 //   start: {x: 0, y: 0, theta_deg: 0, z: 0.649}   # optional; default: the scenario's start (or
 //                                                 # the origin) at the half-sitting waist height
 //   commands:
 //     - {type: move, dx: 0.5, dy: 0.0, dtheta_deg: 10}   # or dtheta: <rad>
 //     - {type: waist, dz: -0.1}
+//     - {type: joints, joints_deg: {l_shoulder_roll_joint: 5, r_shoulder_roll_joint: -5}}
+//                                  # or joints: {<name>: <rad>}: ABSOLUTE upper-body targets
 // --scenario: the executed motion is collision-checked frame by frame against its map.
 // Plain C++ (no ROS master needed). Exit code 0 on success, 1 on any error (named on stderr).
 #include <algorithm>
@@ -142,7 +145,26 @@ hw::WalkCommand readCommand(const YamlReader& r, const YAML::Node& c, const std:
     r.checkKeys(c, key, {"type", "dz"});
     return hw::WalkCommand::waist(r.number(r.required(c, key, "dz"), YamlReader::join(key, "dz")));
   }
-  r.fail(YamlReader::join(key, "type"), "unknown type '" + type + "' (move or waist)", c["type"]);
+  if (type == "joints") {
+    r.checkKeys(c, key, {"type", "joints", "joints_deg"});
+    const bool deg = r.optional(c, key, "joints_deg").IsDefined();
+    if (deg == r.optional(c, key, "joints").IsDefined())
+      r.fail(key, "give joints [rad] or joints_deg, exactly one", c);
+    const std::string jkey = YamlReader::join(key, deg ? "joints_deg" : "joints");
+    const YAML::Node j = c[deg ? "joints_deg" : "joints"];
+    if (!j.IsMap()) r.fail(jkey, "expected a map {joint name: position}", j);
+    std::vector<std::pair<std::string, double>> targets;
+    for (const auto& kv : j) {
+      const std::string name = kv.first.as<std::string>();
+      for (const auto& t : targets)
+        if (t.first == name) r.fail(YamlReader::join(jkey, name), "joint named twice", kv.second);
+      const double v = r.number(kv.second, YamlReader::join(jkey, name));
+      targets.emplace_back(name, deg ? v * hm::common::kDegToRad : v);
+    }
+    return hw::WalkCommand::jointTargets(std::move(targets));
+  }
+  r.fail(YamlReader::join(key, "type"), "unknown type '" + type + "' (move, waist or joints)",
+         c["type"]);
 }
 
 Input readCommandsFile(const std::string& path) {

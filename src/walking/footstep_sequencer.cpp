@@ -30,8 +30,10 @@ std::string describe(const WalkCommands& commands, int i) {
   os << "command " << i;
   if (c.type == WalkCommand::Type::Move)
     os << " (move dx=" << c.dx << " dy=" << c.dy << " dtheta=" << c.dtheta << ")";
-  else
+  else if (c.type == WalkCommand::Type::WaistHeight)
     os << " (waist dz=" << c.dz << ")";
+  else
+    os << " (joints, " << c.joints.size() << " named)";
   return os.str();
 }
 
@@ -85,6 +87,7 @@ struct FootstepSequencer::Walk {
   std::vector<SequenceItem> items;
   bool check_joints = false;  // addStep checks the joint limits (a trial split)
   int last_command = -1;      // the last Move walked
+  model::JointVector posture;  // the upper body in force (all joints, jointNames() order)
 
   // A trial continuation of this walk: same stance, its own items, joint limits checked.
   Walk trial() const {
@@ -93,6 +96,7 @@ struct FootstepSequencer::Walk {
     t.stance = stance;
     t.check_joints = true;
     t.last_command = last_command;
+    t.posture = posture;
     return t;
   }
 };
@@ -110,6 +114,10 @@ FootstepSequencer::FootstepSequencer(const model::RobotModel& model, const Walki
     ik_[static_cast<int>(s)] = std::make_unique<model::LegIk>(model, s);
   t_ds_ = cfg.doubleSupportTime();
   t_ss_ = cfg.singleSupportTime();
+  half_sitting_ = model.halfSitting();
+  leg_joint_.assign(model.numJoints(), false);
+  for (Side s : {Side::Right, Side::Left})
+    for (int j : model.legJoints(s)) leg_joint_[static_cast<std::size_t>(j)] = true;
 }
 
 FootstepSequencer::~FootstepSequencer() = default;
@@ -153,6 +161,11 @@ FootstepSequencer::Failure FootstepSequencer::checkCommand(const Walk& walk, int
       !std::isfinite(c.dz))
     return failure(R::Input, i,
                    describe(commands, i) + ": values must be finite (NaN or inf given)");
+  if (c.type == WalkCommand::Type::Joints) return checkJoints(walk, i);
+  if (!c.joints.empty())
+    return failure(R::Input, i,
+                   describe(commands, i) + ": only a joints command names joints (" +
+                       std::to_string(c.joints.size()) + " given)");
   if (c.type == WalkCommand::Type::WaistHeight) {
     const double hmin = model_.minWaistHeight(), hmax = model_.maxWaistHeight();
     if (c.dx != 0.0 || c.dy != 0.0 || c.dtheta != 0.0)
@@ -173,6 +186,50 @@ FootstepSequencer::Failure FootstepSequencer::checkCommand(const Walk& walk, int
   if (std::abs(c.dtheta) >= 2.0 * M_PI)
     return failure(R::Input, i, describe(commands, i) + ": |dtheta| must be below 360 deg");
   return std::nullopt;
+}
+
+FootstepSequencer::Failure FootstepSequencer::checkJoints(const Walk& walk, int i) const {
+  using R = SequenceFailure::Reason;
+  const WalkCommands& commands = *walk.commands;
+  const WalkCommand& c = commands[i];
+  const std::string what = describe(commands, i);
+  if (c.dx != 0.0 || c.dy != 0.0 || c.dtheta != 0.0 || c.dz != 0.0)
+    return failure(R::Input, i, what + ": a joints command must have dx = dy = dtheta = dz = 0");
+  if (c.joints.empty()) return failure(R::Input, i, what + ": names no joint");
+  std::vector<bool> seen(model_.numJoints(), false);
+  for (const auto& [name, target] : c.joints) {
+    const int j = model_.jointIndex(name);
+    if (j < 0)
+      return failure(R::Input, i, what + ": unknown joint '" + name + "' (not in the URDF)", name);
+    const std::size_t u = static_cast<std::size_t>(j);
+    if (leg_joint_[u])
+      return failure(R::Input, i,
+                     what + ": joint '" + name +
+                         "' is a leg joint (the legs walk; only upper-body joints can be "
+                         "commanded)",
+                     name);
+    if (seen[u]) return failure(R::Input, i, what + ": joint '" + name + "' named twice", name);
+    seen[u] = true;
+    const model::JointInfo& info = model_.joints()[u];
+    if (!std::isfinite(target))
+      return failure(R::Input, i, what + ": joint '" + name + "': target must be finite", name);
+    if (target < info.lower - 1e-9 || target > info.upper + 1e-9)
+      return failure(R::Input, i,
+                     what + ": joint '" + name + "': target " + fmt(target) +
+                         " rad is outside its URDF limits [" + fmt(info.lower) + ", " +
+                         fmt(info.upper) + "] rad",
+                     name);
+  }
+  return std::nullopt;
+}
+
+// CoM shift (base_link x, y) of an upper-body posture against half-sitting: the upper body is
+// rigid on base_link, so the legs do not matter.
+Eigen::Vector2d FootstepSequencer::upperShift(const model::JointVector& posture) const {
+  model::JointVector q = half_sitting_;
+  for (std::size_t j = 0; j < leg_joint_.size(); ++j)
+    if (!leg_joint_[j]) q[static_cast<Eigen::Index>(j)] = posture[static_cast<Eigen::Index>(j)];
+  return (model_.centerOfMass(q) - model_.centerOfMass(half_sitting_)).head<2>();
 }
 
 // Whether the swing foot may land at `to` given the support sole (step limits, no crossing).
@@ -228,7 +285,7 @@ Eigen::Vector2d FootstepSequencer::comOffset(double waist) const {
     const double w = std::clamp(waist, model_.minWaistHeight(), model_.maxWaistHeight());
     it = com_offset_.emplace(waist, model_.centerOfMass(model_.standingPosture(w)).head<2>()).first;
   }
-  return it->second;
+  return it->second + upper_shift_;
 }
 
 // Estimated base_link (x, y, yaw) on the ground when the soles stand at l and r and the CoM is
@@ -484,14 +541,43 @@ FootstepSequencer::Failure FootstepSequencer::walkWithinJointLimits(Walk& walk, 
 }
 
 FootstepSequence FootstepSequencer::sequence(const WalkCommands& commands,
-                                             const SolePose& start_base, double start_waist) const {
+                                             const SolePose& start_base, double start_waist,
+                                             const model::JointVector* start_posture) const {
   FootstepSequence out;
+  // upper_shift_ follows the posture while this call runs, and is zero outside it.
+  struct ShiftReset {
+    Eigen::Vector2d& shift;
+    ~ShiftReset() { shift.setZero(); }
+  } reset{upper_shift_};
   auto fail = [&out](SequenceFailure f) {
     out.failure = std::move(f);
     return out;
   };
+  model::JointVector posture = half_sitting_;
+  if (start_posture && start_posture->size() > 0) {
+    if (start_posture->size() != half_sitting_.size())
+      return fail(failure(SequenceFailure::Reason::Input, -1,
+                          "start posture: " + std::to_string(start_posture->size()) +
+                              " joint positions, the model has " +
+                              std::to_string(half_sitting_.size())));
+    for (std::size_t j = 0; j < leg_joint_.size(); ++j) {
+      const auto k = static_cast<Eigen::Index>(j);
+      const model::JointInfo& info = model_.joints()[j];
+      if (leg_joint_[j]) continue;
+      const double v = (*start_posture)[k];
+      if (!std::isfinite(v) || v < info.lower - 1e-9 || v > info.upper + 1e-9)
+        return fail(failure(SequenceFailure::Reason::Input, -1,
+                            "start posture: joint '" + info.name + "' = " + fmt(v) +
+                                " rad is outside its URDF limits [" + fmt(info.lower) + ", " +
+                                fmt(info.upper) + "] rad",
+                            info.name));
+      posture[k] = v;
+    }
+  }
+  upper_shift_ = upperShift(posture);
   if (auto f = checkStart(start_base, start_waist)) return fail(*f);
   Walk walk;
+  walk.posture = posture;
   walk.commands = &commands;
   walk.stance.base = start_base;
   walk.stance.left = start_base.compose(footOffset(Side::Left));
@@ -511,6 +597,27 @@ FootstepSequence FootstepSequencer::sequence(const WalkCommands& commands,
       waist += c.dz;
       continue;
     }
+    if (c.type == WalkCommand::Type::Joints) {
+      SequenceItem it;
+      it.is_step = false;
+      it.is_joint_motion = true;
+      it.joints.command = i;
+      for (const auto& [name, target] : c.joints) {
+        const int j = model_.jointIndex(name);
+        if (walk.posture[j] == target) continue;
+        it.joints.joints.push_back(j);
+        it.joints.from.push_back(walk.posture[j]);
+        it.joints.to.push_back(target);
+      }
+      if (it.joints.joints.empty()) continue;  // already there: no stop
+      if (auto f = squareUp(walk, walk.last_command, waist)) return fail(*f);
+      for (std::size_t k = 0; k < it.joints.joints.size(); ++k)
+        walk.posture[it.joints.joints[k]] = it.joints.to[k];
+      upper_shift_ = upperShift(walk.posture);
+      walk.items.push_back(it);
+      walk.stance.after_step = false;
+      continue;
+    }
     if (c.dx == 0.0 && c.dy == 0.0 && c.dtheta == 0.0) continue;
     int n = 1;
     SolePose delta;
@@ -523,6 +630,7 @@ FootstepSequence FootstepSequencer::sequence(const WalkCommands& commands,
   out.final_left = walk.stance.left;
   out.final_right = walk.stance.right;
   out.final_waist = waist;
+  out.final_posture = walk.posture;
   return out;
 }
 

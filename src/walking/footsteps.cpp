@@ -129,6 +129,41 @@ Support FootstepPlan::supportAtTick(int tick) const {
   return phases[phaseIndexAtTick(tick)].support;
 }
 
+model::JointVector FootstepPlan::postureAtTick(int tick, model::JointVector* velocity) const {
+  model::JointVector q = start_posture;
+  if (velocity) velocity->setZero(q.size());
+  for (const Phase& ph : phases) {
+    if (ph.tick_begin > tick) break;
+    if (!ph.jointMotion()) continue;
+    const JointMotion& jm = joint_motions[static_cast<std::size_t>(ph.joint_motion)];
+    const int len = ph.tick_end - ph.tick_begin;
+    const double s = len > 0 ? static_cast<double>(std::min(tick, ph.tick_end) - ph.tick_begin) /
+                                   len
+                             : 1.0;
+    const Quintic p = quinticProfile(s);
+    const bool inside = tick < ph.tick_end && len > 0;
+    for (std::size_t k = 0; k < jm.joints.size(); ++k) {
+      const double d = jm.to[k] - jm.from[k];
+      q[jm.joints[k]] = jm.from[k] + d * p.p;
+      if (velocity && inside) (*velocity)[jm.joints[k]] = d * p.dp / ph.duration();
+    }
+  }
+  return q;
+}
+
+double jointMotionDuration(const JointMotion& motion, const model::RobotModel& model,
+                           const WalkingConfig& config) {
+  double T = config.min_joint_motion_time;
+  for (std::size_t k = 0; k < motion.joints.size(); ++k) {
+    const model::JointInfo& j = model.joints()[static_cast<std::size_t>(motion.joints[k])];
+    // The quintic's peak speed is 1.875 |d| / T; a joint without a velocity limit gets none.
+    if (j.velocity > 0.0)
+      T = std::max(T, 1.875 * std::abs(motion.to[k] - motion.from[k]) /
+                          (config.joint_speed_ratio * j.velocity));
+  }
+  return std::ceil(T / config.dt - 1e-9) * config.dt;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Timing
 
@@ -200,10 +235,11 @@ double lowestWalkingWaistHeight(const model::RobotModel& model, const WalkingCon
 
 FootstepPlan planFootsteps(const WalkCommands& commands, const SolePose& start_base,
                            double start_waist, const model::RobotModel& model,
-                           const WalkingConfig& config) {
+                           const WalkingConfig& config, const model::JointVector* start_posture) {
   config.validate("walking config");
   const FootstepSequencer sequencer(model, config);
-  const FootstepSequence sequence = sequencer.sequence(commands, start_base, start_waist);
+  const FootstepSequence sequence =
+      sequencer.sequence(commands, start_base, start_waist, start_posture);
   if (sequence.failure) throw WalkingError(sequence.failure->message, sequence.failure->command);
 
   FootstepPlan plan;
@@ -216,6 +252,11 @@ FootstepPlan planFootsteps(const WalkCommands& commands, const SolePose& start_b
   plan.final_right = sequence.final_right;
   plan.start_waist = start_waist;
   plan.final_waist = sequence.final_waist;
+  plan.start_posture = start_posture && start_posture->size() > 0 ? *start_posture
+                                                                   : model.halfSitting();
+  plan.final_posture = sequence.final_posture;
+  for (Side side : {Side::Left, Side::Right})  // the legs' entries: the standing posture's
+    for (int j : model.legJoints(side)) plan.start_posture[j] = plan.final_posture[j];
 
   Timeline tl(&plan, config);
   tl.left_ = plan.start_left;
@@ -239,6 +280,19 @@ FootstepPlan planFootsteps(const WalkCommands& commands, const SolePose& start_b
   tl.stand(config.initial_standing_time, waist);
   for (std::size_t k = 0; k < items.size(); ++k) {
     const SequenceItem& it = items[k];
+    if (it.is_joint_motion) {
+      // A stop like a waist change; at the start or right after another stop the robot already
+      // stands still.
+      const bool after_stop = k == 0 || !items[k - 1].is_step;
+      if (!after_stop) tl.stand(config.stop_standing_time, waist);
+      plan.joint_motions.push_back(it.joints);
+      const double T = jointMotionDuration(it.joints, model, config);
+      tl.add(Timeline::ticksOf(T, dt), Support::Double, tl.left_, tl.right_, waist, waist,
+             tl.midZmp(), -1, it.joints.command);
+      plan.phases.back().joint_motion = static_cast<int>(plan.joint_motions.size()) - 1;
+      tl.stand(config.stop_standing_time, waist);
+      continue;
+    }
     if (!it.is_step) {
       const double T = std::max(config.min_waist_change_time,
                                 1.875 * std::abs(it.waist.to - it.waist.from) /

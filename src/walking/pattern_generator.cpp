@@ -74,7 +74,8 @@ struct PatternGenerator::Legs {
     mutable std::vector<Eigen::Isometry3d> poses;  // scratch, in base_link
   };
   Leg leg[2];                             // indexed by model::Side
-  Eigen::Vector3d upper_moment{0, 0, 0};  // sum m_i c_i of the other links (base_link)
+  Eigen::Vector3d upper_moment{0, 0, 0};  // sum m_i c_i of the other links at nominal_ (base_link)
+  std::vector<int> upper_links;           // the other links (upper body, rigid on base_link)
   double total_mass = 0.0;
   // Inverse of d(CoM xy)/d(base xy) with the soles fixed, at the nominal stance: the base update
   // base += J^-1 (com_ref - com) then converges in one or two iterations.
@@ -98,12 +99,21 @@ struct PatternGenerator::Legs {
     return sum;
   }
 
-  // Legs by IK for the soles at `base`, then the whole-body CoM in the soles' frame. Throws for
-  // a sole out of reach; writes the leg joints into q.
+  // sum m_i c_i (base_link) of the upper-body links at joint positions q (legs ignored).
+  Eigen::Vector3d upperMoment(const model::RobotModel& m, const model::JointVector& q) const {
+    const model::LinkPoses poses = m.forwardKinematics(q);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int i : upper_links) sum += m.links()[i].mass * (poses[i] * m.links()[i].com);
+    return sum;
+  }
+
+  // Legs by IK for the soles at `base`, then the whole-body CoM in the soles' frame, the upper
+  // body contributing `upper` (its sum m_i c_i in base_link). Throws for a sole out of reach;
+  // writes the leg joints into q.
   Eigen::Vector3d com(const Eigen::Isometry3d& base, const Eigen::Isometry3d& l_sole,
-                      const Eigen::Isometry3d& r_sole, model::JointVector* q, int tick,
-                      double t) const {
-    Eigen::Vector3d moment = upper_moment;
+                      const Eigen::Isometry3d& r_sole, const Eigen::Vector3d& upper,
+                      model::JointVector* q, int tick, double t) const {
+    Eigen::Vector3d moment = upper;
     for (int s = 0; s < 2; ++s) {
       const model::LegIkResult r = leg[s].ik->solveSole(base, s == 1 ? l_sole : r_sole);
       if (r.status == model::LegIkResult::Status::OutOfReach) {
@@ -200,7 +210,10 @@ PatternGenerator::PatternGenerator(model::RobotModelConstPtr model, const Walkin
   const model::LinkPoses poses = m.forwardKinematics(nominal_);
   for (std::size_t i = 0; i < links.size(); ++i) {
     legs_->total_mass += links[i].mass;
-    if (leg_of[i] < 0) legs_->upper_moment += links[i].mass * (poses[i] * links[i].com);
+    if (leg_of[i] < 0 && links[i].mass > 0.0) {
+      legs_->upper_links.push_back(static_cast<int>(i));
+      legs_->upper_moment += links[i].mass * (poses[i] * links[i].com);
+    }
   }
   // d(CoM xy)/d(base xy) by central differences at the half-sitting stance, soles fixed.
   {
@@ -213,8 +226,8 @@ PatternGenerator::PatternGenerator(model::RobotModelConstPtr model, const Walkin
       Eigen::Isometry3d plus = Eigen::Isometry3d::Identity(), minus = plus;
       plus.translation()[a] = h;
       minus.translation()[a] = -h;
-      jac.col(a) = (legs_->com(plus, l_sole, r_sole, &q, 0, 0.0) -
-                    legs_->com(minus, l_sole, r_sole, &q, 0, 0.0))
+      jac.col(a) = (legs_->com(plus, l_sole, r_sole, legs_->upper_moment, &q, 0, 0.0) -
+                    legs_->com(minus, l_sole, r_sole, legs_->upper_moment, &q, 0, 0.0))
                        .head<2>() /
                    (2 * h);
     }
@@ -239,9 +252,29 @@ WalkMotion PatternGenerator::generate(const FootstepPlan& plan, const CoMTraject
   out.q.resize(m.numJoints(), n);
   out.qdot.resize(m.numJoints(), n);
 
+  // The upper body: the plan's start posture, moved by its joint motions (legs: IK per tick).
   model::JointVector q = nominal_;
+  if (plan.start_posture.size() > 0) {
+    if (plan.start_posture.size() != q.size())
+      throw WalkingError("PatternGenerator::generate: the plan's start posture has " +
+                         std::to_string(plan.start_posture.size()) + " joints, the model " +
+                         std::to_string(q.size()));
+    q = plan.start_posture;
+  }
   const auto& joints = m.joints();
   const Legs& legs = *legs_;
+  Eigen::Vector3d upper = legs.upperMoment(m, q);
+  // Moves the joints of joint-motion phase `p` to where its quintic is at `tick`.
+  auto applyMotion = [&](const Phase& p, int tick) {
+    const JointMotion& jm = plan.joint_motions.at(static_cast<std::size_t>(p.joint_motion));
+    const int len = p.tick_end - p.tick_begin;
+    const double s =
+        len > 0 ? std::clamp(static_cast<double>(tick - p.tick_begin) / len, 0.0, 1.0) : 1.0;
+    const double prof = quinticProfile(s).p;
+    for (std::size_t j = 0; j < jm.joints.size(); ++j)
+      q[jm.joints[j]] = jm.from[j] + (jm.to[j] - jm.from[j]) * prof;
+    upper = legs.upperMoment(m, q);
+  };
   const double inv_mass = 1.0 / legs.total_mass;  // first tick's guess only
   Eigen::Vector2d offset(0, 0);  // base xy - com xy of the previous tick (warm start)
   bool have_offset = false;
@@ -252,6 +285,11 @@ WalkMotion PatternGenerator::generate(const FootstepPlan& plan, const CoMTraject
     const int tick = static_cast<int>(k);
     while (phase_index + 1 < num_phases && tick >= plan.phases[phase_index].tick_end) ++phase_index;
     const Phase& ph = plan.phases[phase_index];
+    if (ph.jointMotion())
+      applyMotion(ph, tick);
+    else if (phase_index > 0 && plan.phases[phase_index - 1].jointMotion() &&
+             tick == plan.phases[phase_index - 1].tick_end)
+      applyMotion(plan.phases[phase_index - 1], tick);  // the motion's last sample: at its target
     WalkFrame& f = out.frames.emplace_back();
     f.t = tick * plan.dt;
     f.support = com.support[k];
@@ -282,7 +320,7 @@ WalkMotion PatternGenerator::generate(const FootstepPlan& plan, const CoMTraject
     f.base.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
     if (!have_offset) {
       // First tick: start from the nominal CoM offset of the upper body alone.
-      const Eigen::Vector3d c = f.base.linear() * (legs.upper_moment * inv_mass);
+      const Eigen::Vector3d c = f.base.linear() * (upper * inv_mass);
       offset = -c.head<2>();
       have_offset = true;
     }
@@ -293,11 +331,11 @@ WalkMotion PatternGenerator::generate(const FootstepPlan& plan, const CoMTraject
     const int iterations = k == 0 ? std::max(10, options_.com_iterations) : options_.com_iterations;
     const Eigen::Matrix2d yaw2 = f.base.linear().topLeftCorner<2, 2>();
     const Eigen::Matrix2d inv_jacobian = yaw2 * legs.inv_jacobian * yaw2.transpose();
-    Eigen::Vector3d c_world = legs.com(f.base, f.l_sole, f.r_sole, &q, tick, f.t);
+    Eigen::Vector3d c_world = legs.com(f.base, f.l_sole, f.r_sole, upper, &q, tick, f.t);
     for (int it = 0; it < iterations; ++it) {
       const Eigen::Vector2d e = f.com_ref.head<2>() - c_world.head<2>();
       f.base.translation().head<2>() += inv_jacobian * e;
-      c_world = legs.com(f.base, f.l_sole, f.r_sole, &q, tick, f.t);
+      c_world = legs.com(f.base, f.l_sole, f.r_sole, upper, &q, tick, f.t);
     }
     f.com = c_world;
     offset = f.base.translation().head<2>() - c_world.head<2>();
@@ -331,8 +369,14 @@ WalkMotion PatternGenerator::generate(const FootstepPlan& plan, const CoMTraject
 
 WalkResult PatternGenerator::walk(const WalkCommands& commands, const SolePose& start_base,
                                   double start_waist) const {
+  return walk(commands, start_base, start_waist, nominal_);
+}
+
+WalkResult PatternGenerator::walk(const WalkCommands& commands, const SolePose& start_base,
+                                  double start_waist,
+                                  const model::JointVector& start_posture) const {
   WalkResult r;
-  r.plan = planFootsteps(commands, start_base, start_waist, *model_, config_);
+  r.plan = planFootsteps(commands, start_base, start_waist, *model_, config_, &start_posture);
   r.com = generateCoM(r.plan, *model_, config_, gains_.get());
   r.motion = generate(r.plan, r.com);
   return r;

@@ -15,10 +15,10 @@ double waistChangeTime(double dz, const WalkingConfig& c) {
 }  // namespace
 
 double walkDurationLowerBound(const SolePose& start, const SolePose& goal, double waist_drop,
-                              const WalkingConfig& c) {
+                              const WalkingConfig& c, double joint_motion_s) {
   const double d = std::hypot(goal.x - start.x, goal.y - start.y);
   const double turn = std::fabs(wrapAngle(goal.yaw - start.yaw));
-  double t = c.initial_standing_time + c.final_standing_time;
+  double t = c.initial_standing_time + c.final_standing_time + std::max(0.0, joint_motion_s);
   if (waist_drop > 1e-9) t += 2.0 * waistChangeTime(waist_drop, c);
   const int n = static_cast<int>(std::max(std::ceil(d / c.max_forward - 1e-9),
                                           std::ceil(turn / c.max_turn - 1e-9)));
@@ -29,17 +29,52 @@ double walkDurationLowerBound(const SolePose& start, const SolePose& goal, doubl
          n * c.doubleSupportTime();
 }
 
+double jointMotionLowerBound(const WalkCommands& commands, const model::JointVector& start_posture,
+                             const model::RobotModel& model, const WalkingConfig& config) {
+  model::JointVector q = start_posture, far = start_posture;
+  for (const WalkCommand& cmd : commands) {
+    if (cmd.type != WalkCommand::Type::Joints) continue;
+    for (const auto& [name, target] : cmd.joints) {
+      const int j = model.jointIndex(name);
+      if (j < 0) continue;  // planFootsteps rejects it
+      q[j] = target;
+      if (std::fabs(target - start_posture[j]) > std::fabs(far[j] - start_posture[j]))
+        far[j] = target;
+    }
+  }
+  JointMotion out, back;
+  for (Eigen::Index j = 0; j < q.size(); ++j) {
+    if (far[j] != start_posture[j]) {
+      out.joints.push_back(static_cast<int>(j));
+      out.from.push_back(start_posture[j]);
+      out.to.push_back(far[j]);
+    }
+    if (q[j] != far[j]) {
+      back.joints.push_back(static_cast<int>(j));
+      back.from.push_back(far[j]);
+      back.to.push_back(q[j]);
+    }
+  }
+  double t = 0.0;
+  for (const JointMotion* m : {&out, &back})
+    if (!m->joints.empty()) t += jointMotionDuration(*m, model, config);
+  return t;
+}
+
 WalkFigures walkFigures(const WalkCommands& commands, const SolePose& start, double start_waist,
-                        const model::RobotModel& model, const WalkingConfig& config) {
-  const FootstepPlan plan = planFootsteps(commands, start, start_waist, model, config);
+                        const model::RobotModel& model, const WalkingConfig& config,
+                        const model::JointVector* start_posture) {
+  const FootstepPlan plan =
+      planFootsteps(commands, start, start_waist, model, config, start_posture);
   WalkFigures f;
   f.steps = static_cast<int>(plan.footsteps.size());
   f.duration_s = plan.duration;
   double lowest = start_waist, z = start_waist;
   for (const WalkCommand& cmd : commands)
     if (cmd.type == WalkCommand::Type::WaistHeight) lowest = std::min(lowest, z += cmd.dz);
-  f.lower_bound_s = walkDurationLowerBound(plan.start_base, plan.final_base, start_waist - lowest,
-                                           config);
+  f.lower_bound_s =
+      walkDurationLowerBound(plan.start_base, plan.final_base, start_waist - lowest, config,
+                             jointMotionLowerBound(commands, plan.start_posture, model, config));
   return f;
 }
 

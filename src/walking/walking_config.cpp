@@ -53,6 +53,12 @@ void WalkingConfig::validate(const std::string& source) const {
     common::checkStepLimits(*this, source);
     c.positive("waist_change_speed", waist_change_speed);
     c.positive("min_waist_change_time", min_waist_change_time);
+    c.positive("joint_speed_ratio", joint_speed_ratio);
+    if (joint_speed_ratio > 1.0)
+      c.fail("joint_speed_ratio",
+             "must be <= 1 (a share of the URDF velocity limit; got " +
+                 std::to_string(joint_speed_ratio) + ")");
+    c.positive("min_joint_motion_time", min_joint_motion_time);
     c.positive("gravity", gravity);
     c.nonNegative("Qe", Qe);
     if (Qe == 0.0) c.fail("Qe", "must be > 0 (the ZMP error must be weighted)");
@@ -84,6 +90,8 @@ WalkingConfig WalkingConfig::loadString(const std::string& yaml_text, const std:
         {"start_stop_transfer_time", &WalkingConfig::start_stop_transfer_time},
         {"waist_change_speed", &WalkingConfig::waist_change_speed},
         {"min_waist_change_time", &WalkingConfig::min_waist_change_time},
+        {"joint_speed_ratio", &WalkingConfig::joint_speed_ratio},
+        {"min_joint_motion_time", &WalkingConfig::min_joint_motion_time},
         {"gravity", &WalkingConfig::gravity},
         {"Qe", &WalkingConfig::Qe},
         {"Qx", &WalkingConfig::Qx},

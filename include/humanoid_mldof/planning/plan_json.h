@@ -3,7 +3,9 @@
 //   {"solved": bool, "planner": str, "seed": int, "time_s", "nodes", "collision_checks",
 //    "preview_checks", "level_switches", "path_length_m",
 //    "path": [{"x", "y", "theta" [rad], "z" [m, waist height], "level"}, ...],
-//    "commands": [{"type": "move", "dx", "dy", "dtheta" [rad]} | {"type": "waist", "dz"}, ...],
+//    "commands": [{"type": "move", "dx", "dy", "dtheta" [rad]} | {"type": "waist", "dz"} |
+//                 {"type": "joints", "joints": {URDF joint name: ABSOLUTE position [rad], ...}},
+//                 ...],
 //    "error": str | null,
 //    and, when the caller walked the commands: "steps", "walk_duration_s" [s],
 //    "walk_duration_bound_s" [s] (walking/walk_bound.h)}
@@ -24,6 +26,8 @@ struct WalkFiguresJson {
 };
 
 /// One line of JSON (no trailing newline). The trees and the path's joints are not written.
+/// A joints command's joints are written as an object, so they come back ordered by name (they
+/// all move at once: the order means nothing); a name given twice throws std::runtime_error.
 std::string writePlanJson(const PlanResult& result, const WalkFiguresJson* walk = nullptr);
 
 /// Parses writePlanJson's output. "commands" and "path" are required (each path state needs x, y,

@@ -15,6 +15,9 @@
 namespace humanoid_mldof {
 namespace ros_conversions {
 
+/// Throws std::invalid_argument naming the command for an unknown type, a JOINTS command whose
+/// joint_names and joint_positions differ in length, or joints on another type. Joint names and
+/// values are checked by the walker (planFootsteps).
 walking::WalkCommands fromMsg(const std::vector<humanoid_mldof::WalkCommand>& msgs);
 std::vector<humanoid_mldof::WalkCommand> toMsg(const walking::WalkCommands& commands);
 world::OctomapMessage fromMsg(const humanoid_mldof::Octomap& msg);

@@ -36,11 +36,14 @@ struct WaistChange {
   int command = -1;
 };
 
-/// A walking segment's step, or a waist change (which ends the segment).
+/// A walking segment's step, or a stop: a waist change or a joint motion (either ends the
+/// segment).
 struct SequenceItem {
   bool is_step = true;
-  SequencedStep step;  // when is_step
-  WaistChange waist;   // otherwise
+  bool is_joint_motion = false;  // a stop that moves upper-body joints (else a waist change)
+  SequencedStep step;            // when is_step
+  WaistChange waist;             // a waist change
+  JointMotion joints;            // a joint motion
 };
 
 /// Why the commands cannot be sequenced.
@@ -62,6 +65,7 @@ struct FootstepSequence {
   std::vector<SequenceItem> items;
   SolePose final_base, final_left, final_right;
   double final_waist = 0.0;
+  model::JointVector final_posture;        // the start posture with the joint motions applied
   std::optional<SequenceFailure> failure;  // set: the other fields are incomplete
 
   bool ok() const { return !failure; }
@@ -77,9 +81,11 @@ class FootstepSequencer {
   ~FootstepSequencer();
 
   /// The steps of the commands from a square stance at start_base (ground pose of base_link)
-  /// with the waist at start_waist [m].
+  /// with the waist at start_waist [m] and the upper body at start_posture (all joints; nullptr
+  /// or empty: half-sitting).
   FootstepSequence sequence(const WalkCommands& commands, const SolePose& start_base,
-                            double start_waist) const;
+                            double start_waist,
+                            const model::JointVector* start_posture = nullptr) const;
 
   /// Whether the legs can take a step in place (lift a foot and set it down) from a square
   /// stance at `base` at this waist height; no split of a move can do better. Else false and
@@ -102,11 +108,14 @@ class FootstepSequencer {
   Failure checkStart(const SolePose& start_base, double start_waist) const;
   /// Validates one command at the waist height before it.
   Failure checkCommand(const Walk& walk, int i, double waist) const;
+  Failure checkJoints(const Walk& walk, int i) const;
   bool landingOk(const SolePose& support, const SolePose& to, model::Side swing) const;
   std::array<model::Side, 2> preferredOrder(const SolePose& delta, model::Side alternate) const;
   double reachNeeded(const SolePose& left, const SolePose& right, double waist) const;
   double reachLimit() const;
+  /// CoM of the standing posture at this waist in base_link (x, y), the upper body in force.
   Eigen::Vector2d comOffset(double waist) const;
+  Eigen::Vector2d upperShift(const model::JointVector& posture) const;
   SolePose stanceBase(const SolePose& l, const SolePose& r, double waist) const;
   std::optional<LimitViolation> legsOutsideLimits(const SolePose& base, double yaw, double waist,
                                                   const Eigen::Isometry3d& l_sole,
@@ -135,6 +144,11 @@ class FootstepSequencer {
   std::array<std::unique_ptr<model::LegIk>, 2> ik_;  // by model::Side
   double t_ds_ = 0.0, t_ss_ = 0.0;
   mutable std::map<double, Eigen::Vector2d> com_offset_;  // comOffset's cache, by waist height
+  // The CoM shift (base_link x, y) of the upper-body posture in force against half-sitting; set
+  // by sequence() while it runs (so a sequencer is not shared between threads), else zero.
+  mutable Eigen::Vector2d upper_shift_{0, 0};
+  model::JointVector half_sitting_;
+  std::vector<bool> leg_joint_;  // by joint index
 };
 
 }  // namespace walking

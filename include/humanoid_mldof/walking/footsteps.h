@@ -10,7 +10,12 @@
 // lateral or turning sub-move (its landing violates the inward limits), it first steps beside
 // the support foot instead, so the outer foot always leads (no leg crossing). A segment ends
 // with the feet side by side. A WaistHeight command stops walking (both feet down), changes the
-// height with a quintic profile (peak speed <= waist_change_speed) and walking continues.
+// height with a quintic profile (peak speed <= waist_change_speed) and walking continues. A
+// Joints command stops walking the same way and moves the named upper-body joints to their
+// ABSOLUTE targets, all at once on one quintic profile (zero velocity and acceleration at both
+// ends) whose duration keeps every joint's peak speed <= joint_speed_ratio times its URDF
+// velocity limit; joints not named keep their positions, and the posture persists through the
+// moves after it (the robot walks with its arms tucked until a later Joints command moves them).
 #pragma once
 
 #include <vector>
@@ -75,10 +80,28 @@ struct Phase {
   Eigen::Vector2d zmp_begin{0, 0}, zmp_end{0, 0};
   int footstep = -1;  // index into FootstepPlan::footsteps for single support, else -1
   int command = -1;   // command that produced this phase, -1 for standing/transfer phases
+  // Index into FootstepPlan::joint_motions for a joint-motion phase (double support, walking
+  // stopped, ZMP reference constant), else -1.
+  int joint_motion = -1;
 
   double duration() const { return t_end - t_begin; }
   bool waistChange() const { return waist_begin != waist_end; }
+  bool jointMotion() const { return joint_motion >= 0; }
 };
+
+/// The upper-body joint motion of one Joints command: each joint moves from `from` to `to`
+/// along quinticProfile() over its phase (only the joints whose position changes are listed).
+struct JointMotion {
+  std::vector<int> joints;       // indices into RobotModel::jointNames()
+  std::vector<double> from, to;  // [rad]
+  int command = -1;              // the Joints command
+};
+
+/// The quintic joint-motion duration that keeps every joint's peak speed (1.875 |to - from| / T)
+/// <= config.joint_speed_ratio times its URDF velocity limit, at least
+/// config.min_joint_motion_time, rounded up to whole ticks [s].
+double jointMotionDuration(const JointMotion& motion, const model::RobotModel& model,
+                           const WalkingConfig& config);
 
 /// Quintic 0 -> 1 profile with zero velocity and acceleration at both ends; s in [0, 1].
 /// Returns value, first and second derivative with respect to s.
@@ -97,6 +120,11 @@ struct FootstepPlan {
   SolePose start_left, start_right;  // feet side by side under the hips
   SolePose final_left, final_right;
   double start_waist = 0.0, final_waist = 0.0;
+  // Joint motions (Phase::joint_motion indexes them) and the whole posture (all joints,
+  // RobotModel::jointNames() order) at the start and at the end: only the upper-body entries are
+  // meaningful (the pattern generator solves the legs). Filled by planFootsteps.
+  std::vector<JointMotion> joint_motions;
+  model::JointVector start_posture, final_posture;
 
   /// True when the commands produce no motion (empty list, or only zero moves/changes).
   bool empty() const { return num_ticks == 0; }
@@ -108,6 +136,10 @@ struct FootstepPlan {
   /// ZMP reference at tick i (the final value after the end).
   Eigen::Vector2d zmpReferenceAtTick(int tick) const;
   Support supportAtTick(int tick) const;
+  /// The posture at tick i: start_posture with every joint motion up to tick i applied (on its
+  /// quintic profile inside one); *velocity, if given, gets the joint velocities [rad/s].
+  /// Only the upper-body entries change.
+  model::JointVector postureAtTick(int tick, model::JointVector* velocity = nullptr) const;
 };
 
 /// Nominal offset of a sole from base_link on the ground (the hip's x, y): the stance of
@@ -116,7 +148,8 @@ SolePose nominalFootOffset(const model::RobotModel& model, model::Side side);
 
 /// Checks every command, then builds the plan. Throws WalkingError naming the command index and
 /// the reason for: NaN/inf values, a waist height leaving [model.minWaistHeight(),
-/// model.maxWaistHeight()], a step whose hip-ankle distance in double support exceeds
+/// model.maxWaistHeight()], a Joints command naming no joint, an unknown joint, a leg joint, a
+/// joint twice, or a target outside the joint's URDF limits (the message names the joint), a step whose hip-ankle distance in double support exceeds
 /// thigh + shank - reach_margin at that waist height, a move no split can walk within the leg
 /// joints' limits at that waist height (names the joint); also for a bad start state or config.
 ///
@@ -125,10 +158,14 @@ SolePose nominalFootOffset(const model::RobotModel& model, model::Side side);
 /// double-support stances and at samples of its swing (swingFoot(), lifted), with base_link
 /// estimated from the stances (the standing posture's CoM offset, CoM midway between the soles
 /// in double support, advancing uniformly in time). Low waists thus take more, shorter steps.
-/// start_base: base_link on the ground (x, y, yaw) in odom; start_waist: its height [m].
+/// start_base: base_link on the ground (x, y, yaw) in odom; start_waist: its height [m];
+/// start_posture: the upper body at the start (all joints, jointNames() order; the legs' entries
+/// are ignored), nullptr or empty: half-sitting. The base estimate accounts for the upper body's
+/// CoM shift of the posture in force.
 FootstepPlan planFootsteps(const WalkCommands& commands, const SolePose& start_base,
                            double start_waist, const model::RobotModel& model,
-                           const WalkingConfig& config);
+                           const WalkingConfig& config,
+                           const model::JointVector* start_posture = nullptr);
 
 /// Lowest waist height [m] at which the legs can step in place within their limits (the joint
 /// margin of planFootsteps): below it every Move is rejected. >= model.minWaistHeight().

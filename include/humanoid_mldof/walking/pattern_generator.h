@@ -9,10 +9,14 @@
 //    below) equals the preview-control CoM: iterations base += J^-1 (com_ref - com(q)), J the
 //    CoM-to-base Jacobian with the soles fixed (computed once at the nominal stance), warm-started
 //    from the previous tick's base-CoM offset (com_iterations, default 1: residual ~2e-6 m);
-//  - legs: closed-form LegIk for both soles; the upper body holds half-sitting (or the joint
-//    overrides of a planned joint group, constant over the walk).
-// Cost per tick: the upper body's CoM contribution is constant in base_link and computed once;
-// per iteration only the leg links are composed from their KDL segments' joint origin, axis and
+//  - legs: closed-form LegIk for both soles; the upper body starts at the plan's start posture
+//    (walk(): nominalPosture() unless a start posture is given) and moves only in the plan's
+//    joint-motion phases (Joints commands: walking stopped, quintic, within the velocity
+//    limits), holding every posture through the walking after it; the base fixed point above
+//    uses the upper body's CoM at its posture of the tick, so the whole-body CoM stays on the
+//    preview-control CoM with the arms and chest off nominal.
+// Cost per tick: the upper body's CoM contribution is rigid in base_link and recomputed (one FK)
+// only on ticks where upper-body joints move; per iteration only the leg links are composed from their KDL segments' joint origin, axis and
 // tip frame (no full FK, no allocation). Joint velocities are central differences of the joint
 // positions.
 #pragma once
@@ -150,7 +154,9 @@ class PatternGenerator {
   PatternGenerator(const PatternGenerator&) = delete;
   PatternGenerator& operator=(const PatternGenerator&) = delete;
 
-  /// Whole-body motion of a plan and its CoM trajectory (generateCoM(plan, ...)). Throws
+  /// Whole-body motion of a plan and its CoM trajectory (generateCoM(plan, ...)); the upper body
+  /// follows the plan (start_posture and joint motions; a plan without a start posture starts
+  /// at nominalPosture()). Throws
   /// WalkingError naming the tick when a sole is out of the leg's reach (the plan's checks make
   /// that a bug, not an input error).
   WalkMotion generate(const FootstepPlan& plan, const CoMTrajectory& com) const;
@@ -161,10 +167,15 @@ class PatternGenerator {
   /// start_waist: its height above the soles [m].
   WalkResult walk(const WalkCommands& commands, const SolePose& start_base,
                   double start_waist) const;
+  /// Same from an upper-body posture (all joints, jointNames() order; leg entries ignored): a
+  /// walk that continues another starts where that one's plan.final_posture left the arms.
+  WalkResult walk(const WalkCommands& commands, const SolePose& start_base, double start_waist,
+                  const model::JointVector& start_posture) const;
 
   const model::RobotModel& model() const { return *model_; }
   const WalkingConfig& config() const { return config_; }
-  /// Joint positions of the upper body (half-sitting + overrides); legs are overwritten per tick.
+  /// Joint positions of the upper body (half-sitting + overrides), walk()'s default start
+  /// posture; legs are overwritten per tick.
   const model::JointVector& nominalPosture() const { return nominal_; }
 
  private:

@@ -25,15 +25,27 @@ struct WalkFigures {
 /// fewest steps that cover the straight-line distance at max_forward AND the heading change at
 /// max_turn (walked at the same time), and, for a waist drop, the two changes (stopped, with
 /// their standing time before and after, at the configured peak speed on the quintic profile).
-/// Obstacles are ignored, so the true shortest walk is at least this long.
+/// Obstacles are ignored, so the true shortest walk is at least this long. joint_motion_s: the
+/// least time the walk spends moving upper-body joints (standing: this walker moves them only
+/// while stopped), added as it is.
 double walkDurationLowerBound(const SolePose& start, const SolePose& goal, double waist_drop,
-                              const WalkingConfig& config);
+                              const WalkingConfig& config, double joint_motion_s = 0.0);
 
-/// Steps and duration of the walk `commands` make from start (base pose, waist height), and
-/// the lower bound for its start, its end and the drop from start_waist to the lowest waist
-/// height the commands reach. Throws WalkingError as planFootsteps does.
+/// The least joint-motion time of any walk that takes the upper body from start_posture through
+/// the joint motions of `commands` (every joint reaching the farthest position from its start
+/// that the commands give it) to their final posture: the motion out, if any, and the motion
+/// back from the farthest positions to the final ones, if any, each at least as long as
+/// jointMotionDuration() of its largest joint excursion (joints move together). [s]
+double jointMotionLowerBound(const WalkCommands& commands, const model::JointVector& start_posture,
+                             const model::RobotModel& model, const WalkingConfig& config);
+
+/// Steps and duration of the walk `commands` make from start (base pose, waist height, upper
+/// body: nullptr is half-sitting), and the lower bound for its start, its end, the drop from
+/// start_waist to the lowest waist height the commands reach and their joint motions
+/// (jointMotionLowerBound). Throws WalkingError as planFootsteps does.
 WalkFigures walkFigures(const WalkCommands& commands, const SolePose& start, double start_waist,
-                        const model::RobotModel& model, const WalkingConfig& config);
+                        const model::RobotModel& model, const WalkingConfig& config,
+                        const model::JointVector* start_posture = nullptr);
 
 }  // namespace walking
 }  // namespace humanoid_mldof

@@ -33,6 +33,12 @@ struct WalkingConfig : common::StepLimits {
   double waist_change_speed = 0.1;     // peak speed of a waist-height change [m/s]
   double min_waist_change_time = 0.5;  // shortest waist-height change [s]
 
+  // --- upper-body joint motions (Joints commands) -------------------------------------------
+  // Peak joint speed of a joint motion (quintic profile) as a share of each joint's URDF
+  // velocity limit: the margin that keeps the 5 ms samples inside the limit.
+  double joint_speed_ratio = 0.5;
+  double min_joint_motion_time = 0.5;  // shortest joint motion [s]
+
   // --- preview control (Kajita 2003) --------------------------------------------------------
   double gravity = 9.80665;  // [m/s^2]
   double Qe = 1.0;           // weight on the ZMP error
