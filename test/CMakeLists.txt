@@ -35,6 +35,8 @@ add_dependencies(test_bench bench)
 # The whole chain: plan -> walk -> the executed motion checked against the map.
 humanoid_mldof_gtest(test_plan_and_walk integration/test_plan_and_walk.cpp
                      LINK humanoid_mldof_planning humanoid_mldof_walking)
+humanoid_mldof_gtest(test_walk_joints integration/test_walk_joints.cpp
+                     LINK humanoid_mldof_planning humanoid_mldof_walking humanoid_mldof_world)
 
 # rostests: test nodes are built here, launched by the .test files.
 add_subdirectory(rostest)

@@ -95,8 +95,11 @@ WalkCommands mergeCommands(const WalkCommands& out) {
   while (i < out.size()) {
     WalkCommand run = out[i];
     const WalkCommand unit = out[i];
-    const bool summable = unit.type == WalkCommand::Type::WaistHeight || unit.dtheta == 0.0 ||
-                          (unit.dx == 0.0 && unit.dy == 0.0);
+    // Joint commands are absolute targets: never merged (summing would drop the later one).
+    const bool summable =
+        unit.type != WalkCommand::Type::Joints &&
+        (unit.type == WalkCommand::Type::WaistHeight || unit.dtheta == 0.0 ||
+         (unit.dx == 0.0 && unit.dy == 0.0));
     std::size_t j = i + 1;
     while (summable && j < out.size() && out[j].type == unit.type && out[j].dx == unit.dx &&
            out[j].dy == unit.dy && out[j].dtheta == unit.dtheta && out[j].dz == unit.dz) {

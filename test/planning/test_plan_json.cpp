@@ -1,5 +1,6 @@
 // The plan JSON schema: what `plan --json` writes, `walk --plan-json` reads back.
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -102,9 +103,49 @@ TEST(PlanJson, ErrorsNameTheSourceAndTheFirstBadKey) {
   EXPECT_EQ(message("{\"commands\": [{\"type\": \"move\", \"dx\": 1}], \"path\": []}"),
             "f.json: commands[0]: missing key 'dy'");
   EXPECT_EQ(message("{\"commands\": [{\"type\": \"jump\"}], \"path\": []}"),
-            "f.json: commands[0]: unknown type 'jump' (move or waist)");
+            "f.json: commands[0]: unknown type 'jump' (move, waist or joints)");
+  EXPECT_EQ(message("{\"commands\": [{\"type\": \"joints\"}], \"path\": []}"),
+            "f.json: commands[0]: missing object 'joints' ({joint name: position [rad]})");
+  EXPECT_EQ(message("{\"commands\": [{\"type\": \"joints\", \"joints\": [1]}], \"path\": []}"),
+            "f.json: commands[0]: missing object 'joints' ({joint name: position [rad]})");
+  EXPECT_EQ(message("{\"commands\": [{\"type\": \"joints\", \"joints\": {\"chest_pitch_joint\": "
+                    "\"a\"}}], \"path\": []}"),
+            "f.json: commands[0].joints.chest_pitch_joint: expected a number");
   EXPECT_EQ(message("{\"commands\": [], \"path\": [{\"x\": 0, \"y\": \"a\"}]}"),
             "f.json: path[0].y: expected a number");
   EXPECT_EQ(message("[1, 2]"), "f.json: expected the JSON object `plan --json` prints");
   EXPECT_EQ(message("{").rfind("f.json: not valid JSON", 0), 0u);
+}
+
+TEST(PlanJson, JointsCommandsRoundTripAsAnObjectOfNames) {
+  PlanResult in = samplePlan();
+  in.commands.push_back(common::WalkCommand::jointTargets(
+      {{"r_shoulder_roll_joint", -0.05}, {"l_shoulder_roll_joint", 0.05}, {"chest_pitch_joint", 0.4}}));
+  in.commands.push_back(common::WalkCommand::move(0.2, 0.0, 0.0));
+  const std::string text = planning::writePlanJson(in);
+  EXPECT_NE(text.find("{\"joints\":{\"chest_pitch_joint\":0.4,\"l_shoulder_roll_joint\":0.05,"
+                      "\"r_shoulder_roll_joint\":-0.05},\"type\":\"joints\"}"),
+            std::string::npos)
+      << text;
+  const PlanResult out = planning::readPlanJson(text, "mem");
+  ASSERT_EQ(out.commands.size(), 4u);
+  const common::WalkCommand& c = out.commands[2];
+  EXPECT_EQ(c.type, common::WalkCommand::Type::Joints);
+  EXPECT_EQ(c.dx, 0.0);
+  EXPECT_EQ(c.dz, 0.0);
+  // The same targets (ordered by name: they move at once, the order means nothing).
+  std::map<std::string, double> want(in.commands[2].joints.begin(), in.commands[2].joints.end());
+  std::map<std::string, double> got(c.joints.begin(), c.joints.end());
+  EXPECT_EQ(got, want);
+  EXPECT_EQ(out.commands[3].type, common::WalkCommand::Type::Move);
+  EXPECT_DOUBLE_EQ(out.commands[3].dx, 0.2);
+  // A NaN target survives as NaN (the walker rejects it, naming the joint).
+  in.commands[2].joints[0].second = std::nan("");
+  EXPECT_TRUE(std::isnan(planning::readPlanJson(planning::writePlanJson(in), "mem")
+                             .commands[2]
+                             .joints.back()
+                             .second));
+  // A name given twice cannot be written as an object.
+  in.commands[2].joints.push_back({"chest_pitch_joint", 0.1});
+  EXPECT_THROW(planning::writePlanJson(in), std::runtime_error);
 }

@@ -1,5 +1,6 @@
 // rostest: the node suite as a robot runs it: the walk_to action end to end, error codes,
-// cancel while planning, a new goal while walking (continuity), a restarted walker (no replay).
+// cancel while planning, a new goal while walking (continuity), a restarted walker (no replay),
+// upper-body JOINTS commands (executed, persisting into the next walk, bad joints rejected).
 // The cases run in order in one launch (the robot's pose carries over).
 #include <gtest/gtest.h>
 
@@ -15,6 +16,7 @@
 #include <cstdlib>
 #include <mutex>
 
+#include "humanoid_mldof/ExecuteWalkAction.h"
 #include "humanoid_mldof/Octomap.h"
 #include "humanoid_mldof/PlanToGoal.h"
 #include "humanoid_mldof/WalkState.h"
@@ -411,6 +413,107 @@ TEST_F(Nodes, CancelWhilePlanningAndMapUpdates) {
   g.time_limit = 0.3;
   const WalkToResult t = run(g);
   EXPECT_EQ(t.error_code, WalkToResult::TIMEOUT) << t.message;
+}
+
+
+TEST_F(Nodes, JointCommandsMoveTheArmsAndPersistIntoTheNextWalk) {
+  using Exec = actionlib::SimpleActionClient<ExecuteWalkAction>;
+  Exec exec(*nh_, "walking_node/execute", true);
+  ASSERT_TRUE(exec.waitForServer(ros::Duration(30.0)));
+  std::mutex js_mutex;
+  sensor_msgs::JointState last;
+  double worst_roll = 0.0;  // |l_shoulder_roll| seen while the arms should stay tucked
+  bool watch = false;
+  ros::Subscriber js = nh_->subscribe<sensor_msgs::JointState>(
+      "joint_states", 100, [&](const sensor_msgs::JointState::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(js_mutex);
+        last = *m;
+        for (std::size_t j = 0; j < m->name.size(); ++j)
+          if (watch && m->name[j] == "l_shoulder_roll_joint")
+            worst_roll = std::max(worst_roll, std::fabs(m->position[j]));
+      });
+  auto position = [&](const std::string& name) {
+    std::lock_guard<std::mutex> lock(js_mutex);
+    for (std::size_t j = 0; j < last.name.size(); ++j)
+      if (last.name[j] == name) return last.position[j];
+    return std::nan("");
+  };
+  auto planFromHere = [&](std::vector<humanoid_mldof::WalkCommand> commands) {
+    const auto s = state();
+    ExecuteWalkGoal g;
+    g.plan.header.frame_id = "odom";
+    g.plan.header.stamp = ros::Time::now();
+    g.plan.start = s->stop_pose;
+    g.plan.start_waist_height = s->stop_waist_height;
+    g.plan.commands = std::move(commands);
+    return g;
+  };
+  auto joints = [](std::vector<std::string> names, std::vector<double> values) {
+    humanoid_mldof::WalkCommand c;
+    c.type = c.JOINTS;
+    c.joint_names = std::move(names);
+    c.joint_positions = std::move(values);
+    return c;
+  };
+  auto move = [](double dx) {
+    humanoid_mldof::WalkCommand c;
+    c.type = c.MOVE;
+    c.dx = dx;
+    return c;
+  };
+  for (int i = 0; i < 600 && state()->state != WalkState::STANDING; ++i) ros::Duration(0.1).sleep();
+  monitor_->reset();
+
+  // Tuck the arms, walk 0.2 m: the walker streams the tucked arms and reports the posture.
+  exec.sendGoal(planFromHere(
+      {joints({"l_shoulder_roll_joint", "r_shoulder_roll_joint"}, {0.0, 0.0}), move(0.2)}));
+  ASSERT_TRUE(exec.waitForResult(ros::Duration(60.0)));
+  EXPECT_EQ(exec.getResult()->error_code, ExecuteWalkResult::SUCCESS) << exec.getResult()->message;
+  ros::Duration(0.3).sleep();
+  EXPECT_EQ(position("l_shoulder_roll_joint"), 0.0);
+  EXPECT_EQ(position("r_shoulder_roll_joint"), 0.0);
+  const auto s = state();
+  bool reported = false;
+  ASSERT_EQ(s->stop_joint_names.size(), s->stop_joint_positions.size());
+  for (std::size_t j = 0; j < s->stop_joint_names.size(); ++j)
+    if (s->stop_joint_names[j] == "l_shoulder_roll_joint") {
+      EXPECT_EQ(s->stop_joint_positions[j], 0.0);
+      reported = true;
+    }
+  EXPECT_TRUE(reported);
+
+  // The next walk starts with the arms tucked and keeps them so.
+  {
+    std::lock_guard<std::mutex> lock(js_mutex);
+    watch = true;
+  }
+  exec.sendGoal(planFromHere({move(0.2)}));
+  ASSERT_TRUE(exec.waitForResult(ros::Duration(60.0)));
+  EXPECT_EQ(exec.getResult()->error_code, ExecuteWalkResult::SUCCESS) << exec.getResult()->message;
+  {
+    std::lock_guard<std::mutex> lock(js_mutex);
+    watch = false;
+    EXPECT_EQ(worst_roll, 0.0);
+  }
+
+  // A leg joint, an unknown joint and a target beyond the limits are rejected, naming the joint;
+  // nothing moves.
+  for (const auto& [name, value] : std::vector<std::pair<std::string, double>>{
+           {"l_knee_joint", 0.5}, {"left_wing_joint", 0.1}, {"chest_pitch_joint", 2.0}}) {
+    exec.sendGoal(planFromHere({joints({name}, {value})}));
+    ASSERT_TRUE(exec.waitForResult(ros::Duration(10.0)));
+    EXPECT_EQ(exec.getResult()->error_code, ExecuteWalkResult::REJECTED);
+    EXPECT_NE(exec.getResult()->message.find("'" + name + "'"), std::string::npos)
+        << exec.getResult()->message;
+  }
+  // Arms back to half-sitting.
+  exec.sendGoal(planFromHere({joints({"l_shoulder_roll_joint", "r_shoulder_roll_joint"},
+                                     {10 * M_PI / 180, -10 * M_PI / 180})}));
+  ASSERT_TRUE(exec.waitForResult(ros::Duration(60.0)));
+  EXPECT_EQ(exec.getResult()->error_code, ExecuteWalkResult::SUCCESS) << exec.getResult()->message;
+  ros::Duration(0.3).sleep();
+  EXPECT_NEAR(position("l_shoulder_roll_joint"), 10 * M_PI / 180, 1e-9);
+  EXPECT_EQ(monitor_->violations(), 0) << monitor_->worst();
 }
 
 }  // namespace

@@ -448,6 +448,8 @@ TEST_F(FootstepsTest, ConfigLoadsAndRejectsBadValues) {
                                            &WalkingConfig::swing_height,
                                            &WalkingConfig::waist_change_speed,
                                            &WalkingConfig::min_waist_change_time,
+                                           &WalkingConfig::joint_speed_ratio,
+                                           &WalkingConfig::min_joint_motion_time,
                                            &WalkingConfig::gravity,
                                            &WalkingConfig::Qe,
                                            &WalkingConfig::Qx,
@@ -568,4 +570,138 @@ TEST_F(FootstepsTest, SequencerFailureNamesTheCommandAndTheJoint) {
   EXPECT_EQ(nan.failure->reason, SequenceFailure::Reason::Input);
   EXPECT_EQ(nan.failure->command, 0);
   EXPECT_TRUE(nan.failure->joint.empty());
+}
+
+// --- joint motions (Joints commands) -----------------------------------------------------------
+
+TEST_F(FootstepsTest, JointsCommandStopsMovesTheJointsAndThePosturePersists) {
+  const model::RobotModel& m = *model_;
+  const int chest = m.jointIndex("chest_pitch_joint");
+  const int lsr = m.jointIndex("l_shoulder_roll_joint");
+  const model::JointVector hs = m.halfSitting();
+  const WalkCommands cmds = {
+      WalkCommand::move(0.4, 0.0, 0.0),
+      WalkCommand::jointTargets({{"chest_pitch_joint", 0.5}, {"l_shoulder_roll_joint", 0.0}}),
+      WalkCommand::move(0.4, 0.0, 0.0)};
+  const FootstepPlan p = plan(cmds);
+  checkInvariants(p);
+  ASSERT_EQ(p.joint_motions.size(), 1u);
+  const JointMotion& jm = p.joint_motions[0];
+  EXPECT_EQ(jm.command, 1);
+  ASSERT_EQ(jm.joints.size(), 2u);
+  EXPECT_EQ(jm.joints[0], chest);
+  EXPECT_DOUBLE_EQ(jm.from[0], hs[chest]);
+  EXPECT_DOUBLE_EQ(jm.to[0], 0.5);
+  EXPECT_EQ(jm.joints[1], lsr);
+  int motion_phases = 0;
+  for (std::size_t k = 0; k < p.phases.size(); ++k) {
+    const Phase& ph = p.phases[k];
+    if (!ph.jointMotion()) continue;
+    ++motion_phases;
+    // Walking stopped: both feet down side by side, nothing but the joints moves.
+    EXPECT_EQ(ph.support, Support::Double);
+    EXPECT_EQ(ph.command, 1);
+    expectPoseNear(ph.left_begin, ph.left_end, 0.0);
+    expectPoseNear(ph.right_begin, ph.right_end, 0.0);
+    expectPoseNear(ph.left_begin.relative(ph.right_begin),
+                   nominalFootOffset(m, Side::Left).relative(nominalFootOffset(m, Side::Right)),
+                   1e-9);
+    EXPECT_EQ(ph.zmp_begin, ph.zmp_end);
+    EXPECT_FALSE(ph.waistChange());
+    // Standing still before and after it.
+    ASSERT_GT(k, 0u);
+    ASSERT_LT(k + 1, p.phases.size());
+    EXPECT_EQ(p.phases[k - 1].support, Support::Double);
+    EXPECT_EQ(p.phases[k - 1].zmp_begin, p.phases[k - 1].zmp_end);
+    EXPECT_NEAR(p.phases[k + 1].duration(), cfg_.stop_standing_time, 1e-9);
+    // Its duration: the chest's 0.5 - hs rad at joint_speed_ratio of its 2 rad/s limit.
+    const double v = m.joints()[chest].velocity;
+    const double expect = std::max(cfg_.min_joint_motion_time,
+                                   1.875 * std::abs(0.5 - hs[chest]) / (cfg_.joint_speed_ratio * v));
+    EXPECT_GE(ph.duration(), expect - 1e-9);
+    EXPECT_LT(ph.duration(), expect + cfg_.dt + 1e-9);
+    EXPECT_NEAR(ph.duration(), jointMotionDuration(jm, m, cfg_), 1e-9);
+    // The posture: the start before, the quintic in between, the targets after (persisting).
+    const model::JointVector before = p.postureAtTick(ph.tick_begin);
+    const model::JointVector mid = p.postureAtTick((ph.tick_begin + ph.tick_end) / 2);
+    const model::JointVector after = p.postureAtTick(ph.tick_end);
+    EXPECT_DOUBLE_EQ(before[chest], hs[chest]);
+    EXPECT_NEAR(mid[chest], 0.5 * (hs[chest] + 0.5), 0.01);
+    EXPECT_DOUBLE_EQ(after[chest], 0.5);
+    EXPECT_DOUBLE_EQ(after[lsr], 0.0);
+    EXPECT_DOUBLE_EQ(p.postureAtTick(p.num_ticks)[chest], 0.5);
+  }
+  EXPECT_EQ(motion_phases, 1);
+  // Walking goes on after it, and the plan ends with the posture.
+  int after_motion = 0;
+  for (const Footstep& f : p.footsteps) after_motion += f.command == 2;
+  EXPECT_GT(after_motion, 0);
+  EXPECT_DOUBLE_EQ(p.final_posture[chest], 0.5);
+  EXPECT_DOUBLE_EQ(p.final_posture[lsr], 0.0);
+  EXPECT_DOUBLE_EQ(p.start_posture[chest], hs[chest]);
+  for (int j = 0; j < static_cast<int>(m.numJoints()); ++j)
+    if (j != chest && j != lsr && j >= 12) EXPECT_EQ(p.final_posture[j], hs[j]) << j;
+}
+
+TEST_F(FootstepsTest, JointsAlreadyAtTheirTargetsDoNotStop) {
+  const model::JointVector hs = model_->halfSitting();
+  const int chest = model_->jointIndex("chest_pitch_joint");
+  EXPECT_TRUE(plan({WalkCommand::jointTargets({{"chest_pitch_joint", hs[chest]}})}).empty());
+  // From a given start posture, the same: only a change moves.
+  model::JointVector bent = hs;
+  bent[chest] = 0.3;
+  const FootstepPlan p =
+      planFootsteps({WalkCommand::jointTargets({{"chest_pitch_joint", 0.3}})}, {},
+                    model_->halfSittingWaistHeight(), *model_, cfg_, &bent);
+  EXPECT_TRUE(p.empty());
+  EXPECT_DOUBLE_EQ(p.final_posture[chest], 0.3);
+  const FootstepPlan back =
+      planFootsteps({WalkCommand::jointTargets({{"chest_pitch_joint", hs[chest]}})}, {},
+                    model_->halfSittingWaistHeight(), *model_, cfg_, &bent);
+  ASSERT_EQ(back.joint_motions.size(), 1u);
+  EXPECT_DOUBLE_EQ(back.joint_motions[0].from[0], 0.3);
+  EXPECT_DOUBLE_EQ(back.final_posture[chest], hs[chest]);
+}
+
+TEST_F(FootstepsTest, RejectsBadJointsNamingTheJoint) {
+  struct Case {
+    WalkCommand command;
+    std::string joint, reason;
+  };
+  WalkCommand moving = WalkCommand::jointTargets({{"chest_pitch_joint", 0.2}});
+  moving.dx = 0.1;
+  WalkCommand move_with_joints = WalkCommand::move(0.1, 0, 0);
+  move_with_joints.joints = {{"chest_pitch_joint", 0.2}};
+  const std::vector<Case> cases = {
+      {WalkCommand::jointTargets({{"elbow_of_nobody", 0.2}}), "elbow_of_nobody", "unknown joint"},
+      {WalkCommand::jointTargets({{"l_knee_joint", 0.5}}), "l_knee_joint", "is a leg joint"},
+      {WalkCommand::jointTargets({{"chest_pitch_joint", 2.0}}), "chest_pitch_joint",
+       "outside its URDF limits [-0.087, 1.047] rad"},
+      {WalkCommand::jointTargets({{"l_shoulder_roll_joint", -0.5}}), "l_shoulder_roll_joint",
+       "outside its URDF limits"},
+      {WalkCommand::jointTargets({{"head_pitch_joint", std::nan("")}}), "head_pitch_joint",
+       "must be finite"},
+      {WalkCommand::jointTargets({{"chest_yaw_joint", 0.1}, {"chest_yaw_joint", 0.2}}),
+       "chest_yaw_joint", "named twice"},
+      {WalkCommand::jointTargets({}), "", "names no joint"},
+      {moving, "", "dx = dy = dtheta = dz = 0"},
+      {move_with_joints, "", "only a joints command names joints"},
+  };
+  for (const Case& c : cases) {
+    int index = -2;
+    const std::string msg = error({WalkCommand::move(0.2, 0, 0), c.command}, &index);
+    EXPECT_EQ(index, 1) << msg;
+    EXPECT_NE(msg.find("command 1"), std::string::npos) << msg;
+    if (!c.joint.empty()) EXPECT_NE(msg.find("'" + c.joint + "'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(c.reason), std::string::npos) << msg;
+  }
+  // A bad start posture is named too.
+  model::JointVector q = model_->halfSitting();
+  q[model_->jointIndex("r_elbow_joint")] = 1.0;
+  try {
+    planFootsteps({}, {}, model_->halfSittingWaistHeight(), *model_, cfg_, &q);
+    ADD_FAILURE() << "bad start posture accepted";
+  } catch (const WalkingError& e) {
+    EXPECT_NE(std::string(e.what()).find("'r_elbow_joint'"), std::string::npos) << e.what();
+  }
 }

@@ -487,3 +487,143 @@ TEST(MotionCheck, AKneeHighBlockHitsALeg) {
                                                robot()->halfSittingWaistHeight());
   EXPECT_FALSE(hw::checkMotion(checker, away.motion).has_value());
 }
+
+// --- upper-body joint motions (Joints commands) ---------------------------------------------------
+
+namespace {
+
+using Targets = std::vector<std::pair<std::string, double>>;
+// Arms straight down at the sides (the hands' span shrinks from 0.70 m to the shoulders' width).
+const Targets kTucked = {{"l_shoulder_roll_joint", 0.0}, {"r_shoulder_roll_joint", 0.0}};
+// Arms raised forward, chest bent: the upper body's CoM moves forward by centimetres.
+const Targets kArmsForward = {{"l_shoulder_pitch_joint", -1.4},
+                              {"r_shoulder_pitch_joint", -1.4},
+                              {"chest_pitch_joint", 0.4}};
+const Targets kNominal = {{"l_shoulder_roll_joint", 10 * kDeg},  {"r_shoulder_roll_joint", -10 * kDeg},
+                          {"l_shoulder_pitch_joint", 15 * kDeg}, {"r_shoulder_pitch_joint", 15 * kDeg},
+                          {"chest_pitch_joint", 0.0}};
+
+bool isLeg(int j) { return j < 12; }  // requiredJoints(): the legs come first
+
+}  // namespace
+
+TEST(PatternGeneratorJoints, JointsReachTheTargetsWithinTheVelocityLimitsEveryTick) {
+  const RobotModel& m = *robot();
+  const hw::WalkingConfig& cfg = generator().config();
+  const JointVector hs = m.halfSitting();
+  const WalkCommands cmds = {WalkCommand::move(0.3, 0, 0), WalkCommand::jointTargets(kArmsForward),
+                             WalkCommand::move(0.3, 0, 0)};
+  const hw::WalkResult r = generator().walk(cmds, kOrigin, m.halfSittingWaistHeight());
+  const hw::WalkMotion& mo = r.motion;
+  ASSERT_EQ(r.plan.joint_motions.size(), 1u);
+  const hw::Phase* motion = nullptr;
+  for (const hw::Phase& ph : r.plan.phases)
+    if (ph.jointMotion()) motion = &ph;
+  ASSERT_NE(motion, nullptr);
+  const int b = motion->tick_begin, e = motion->tick_end;
+  for (const auto& [name, target] : kArmsForward) {
+    const int j = m.jointIndex(name);
+    const double limit = m.joints()[j].velocity;
+    for (int k = 0; k < static_cast<int>(mo.size()); ++k) {
+      const double q = mo.q(j, k);
+      if (k <= b) ASSERT_EQ(q, hs[j]) << name << " tick " << k;       // before: half-sitting
+      if (k >= e) ASSERT_EQ(q, target) << name << " tick " << k;      // after: held, walking too
+      if (k > 0)  // per 5 ms tick within joint_speed_ratio of the URDF limit
+        ASSERT_LE(std::fabs(q - mo.q(j, k - 1)), cfg.joint_speed_ratio * limit * mo.dt + 1e-12)
+            << name << " tick " << k;
+    }
+    // It moves, and starts and ends at rest (quintic): the first and last tick move O(s^3).
+    EXPECT_GT(std::fabs(mo.q(j, (b + e) / 2) - hs[j]), 0.1) << name;
+    EXPECT_LT(std::fabs(mo.qdot(j, b)), 0.01 * limit) << name;
+    EXPECT_LT(std::fabs(mo.qdot(j, e)), 0.01 * limit) << name;
+    // The plan's posture query is what the generator streams.
+    EXPECT_EQ(r.plan.postureAtTick((b + e) / 2)[j], mo.q(j, (b + e) / 2)) << name;
+  }
+  EXPECT_LE(mo.maxJointVelocityRatio(m), 1.0);
+  EXPECT_EQ(mo.joint_limit_violations, 0) << mo.first_limit_violation;
+  // The feet stand still while the joints move; the CoM stays on the preview-control CoM.
+  for (int k = b; k <= e; ++k) {
+    ASSERT_EQ(mo.frames[k].support, Support::Double) << k;
+    ASSERT_EQ(mo.frames[k].l_sole.translation(), mo.frames[b].l_sole.translation()) << k;
+  }
+  EXPECT_LT(mo.max_com_residual, 1e-4);
+}
+
+TEST(PatternGeneratorJoints, ContinuousAcrossMoveWaistAndJointsBoundaries) {
+  // checkWalk: multibody ZMP >= 1 cm inside the support polygon at every tick, no jumps of CoM,
+  // base, soles or joints per tick, joint limits and velocities, final pose, CoM tracking.
+  checkWalk({WalkCommand::move(0.3, 0, 0), WalkCommand::waist(-0.1),
+             WalkCommand::jointTargets(kArmsForward), WalkCommand::move(0.3, 0.1, 0.2),
+             WalkCommand::jointTargets(kTucked), WalkCommand::move(0.3, 0, 0),
+             WalkCommand::jointTargets(kNominal), WalkCommand::waist(0.1),
+             WalkCommand::move(0.2, 0, -0.2), WalkCommand::jointTargets(kTucked)},
+            kOrigin, robot()->halfSittingWaistHeight());
+}
+
+TEST(PatternGeneratorJoints, WholeBodyCoMFollowsThePreviewCoMWithArmsForwardOrTucked) {
+  const RobotModel& m = *robot();
+  for (const Targets* t : {&kArmsForward, &kTucked}) {
+    const hw::WalkResult r =
+        generator().walk({WalkCommand::jointTargets(*t), WalkCommand::move(0.6, 0.1, 0.3)},
+                         kOrigin, m.halfSittingWaistHeight());
+    const hw::WalkMotion& mo = r.motion;
+    double worst = 0.0;
+    for (std::size_t k = 0; k < mo.size(); ++k) {
+      // Independently: the CoM of the streamed posture (every link by FK) at the streamed base.
+      const Eigen::Vector3d c = mo.frames[k].base * m.centerOfMass(mo.jointPositions(k));
+      worst = std::max(worst, (c - mo.frames[k].com_ref).head<2>().norm());
+    }
+    EXPECT_LT(worst, 1e-4);
+    // Not vacuous: with the upper body taken at half-sitting, the same legs and base would put
+    // the CoM centimetres off (arms forward); the base sits further back on the feet instead.
+    const JointVector hs = m.halfSitting();
+    const auto& first = mo.frames.front();
+    const auto& last = mo.frames.back();
+    JointVector q = mo.jointPositions(mo.size() - 1);
+    for (int j = 12; j < 30; ++j) q[j] = hs[j];
+    const double naive = (last.base * m.centerOfMass(q) - last.com_ref).head<2>().norm();
+    auto baseOnFeet = [](const hw::WalkFrame& f) {
+      const Eigen::Vector3d p = f.base.translation();
+      return hw::midPose(f.left, f.right).relative({p.x(), p.y(), yawOf(f.base)});
+    };
+    const double back = baseOnFeet(last).x - baseOnFeet(first).x;
+    if (t == &kArmsForward) {
+      EXPECT_GT(naive, 0.01);
+      EXPECT_LT(back, -0.01);
+    } else {
+      EXPECT_LT(std::fabs(back), 0.005);  // the arms come in sideways, symmetrically
+    }
+  }
+}
+
+TEST(PatternGeneratorJoints, ThePosturePersistsIntoTheNextWalk) {
+  const RobotModel& m = *robot();
+  const hw::WalkResult a = generator().walk(
+      {WalkCommand::jointTargets(kTucked), WalkCommand::move(0.2, 0, 0)}, kOrigin,
+      m.halfSittingWaistHeight());
+  const hw::WalkResult b = generator().walk({WalkCommand::move(0.3, 0, 0)}, a.plan.final_base,
+                                            a.plan.final_waist, a.plan.final_posture);
+  const int l = m.jointIndex("l_shoulder_roll_joint");
+  for (std::size_t k = 0; k < b.motion.size(); ++k) ASSERT_EQ(b.motion.q(l, k), 0.0) << k;
+  // The second walk starts where the first stopped, upper body and legs alike.
+  const auto qa = a.motion.jointPositions(a.motion.size() - 1);
+  const auto qb = b.motion.jointPositions(0);
+  for (int j = 0; j < static_cast<int>(m.numJoints()); ++j)
+    EXPECT_NEAR(qa[j], qb[j], isLeg(j) ? 1e-4 : 0.0) << m.joints()[j].name;
+  EXPECT_LT((a.motion.frames.back().base.translation() - b.motion.frames[0].base.translation())
+                .norm(),
+            1e-4);
+}
+
+TEST(PatternGeneratorJoints, BadJointsAreRejectedBeforeAnyMotion) {
+  try {
+    generator().walk({WalkCommand::move(0.2, 0, 0),
+                      WalkCommand::jointTargets({{"r_shoulder_pitch_joint", -4.0}})},
+                     kOrigin, robot()->halfSittingWaistHeight());
+    FAIL() << "accepted";
+  } catch (const hw::WalkingError& e) {
+    EXPECT_EQ(e.commandIndex(), 1);
+    EXPECT_NE(std::string(e.what()).find("'r_shoulder_pitch_joint'"), std::string::npos)
+        << e.what();
+  }
+}
