@@ -128,7 +128,9 @@ TEST(WalkJoints, TuckedArmsPassAnOpeningNarrowerThanTheHandsThatNominalArmsHit) 
   EXPECT_TRUE(link.find("arm") != std::string::npos || link.find("wrist") != std::string::npos ||
               link.find("gripper") != std::string::npos || link.find("hand") != std::string::npos)
       << link;
-  // Tucking back out inside the opening collides too: the check sees the streamed arms.
+  // Stopping inside the opening (to put the arms back out there) collides even tucked, before
+  // the arms move: the last step brings the CoM over one foot and the body sways 8 cm sideways.
+  // The check sees the executed motion, not the planned poses.
   const Walked early = walkThroughJson({WalkCommand::jointTargets(kTucked),
                                         WalkCommand::move(1.0, 0, 0),
                                         WalkCommand::jointTargets(out)},
@@ -138,8 +140,10 @@ TEST(WalkJoints, TuckedArmsPassAnOpeningNarrowerThanTheHandsThatNominalArmsHit) 
   for (const walking::Phase& ph : early.result.plan.phases)
     if (ph.jointMotion()) spread = &ph;
   ASSERT_NE(spread, nullptr);
-  EXPECT_GE(early.hit->time_s, spread->t_begin);  // while the arms move out, not before
-  EXPECT_LE(early.hit->time_s, spread->t_end);
+  EXPECT_LT(early.hit->time_s, spread->t_begin);
+  EXPECT_NE(early.hit->link.find("arm"), std::string::npos) << early.hit->link;
+  const auto& at = early.result.motion.frames[early.hit->frame];
+  EXPECT_GT(std::fabs(at.base.translation().y()), 0.03);
 }
 
 TEST(WalkJoints, ConsecutiveJointCommandsAreNotMerged) {

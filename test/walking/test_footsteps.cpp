@@ -7,6 +7,7 @@
 
 #include "humanoid_mldof/walking/footstep_sequencer.h"
 #include "humanoid_mldof/walking/footsteps.h"
+#include "humanoid_mldof/walking/walk_bound.h"
 #include "humanoid_mldof/walking/walking_config.h"
 
 using namespace humanoid_mldof;
@@ -704,4 +705,30 @@ TEST_F(FootstepsTest, RejectsBadJointsNamingTheJoint) {
   } catch (const WalkingError& e) {
     EXPECT_NE(std::string(e.what()).find("'r_elbow_joint'"), std::string::npos) << e.what();
   }
+}
+
+TEST_F(FootstepsTest, WalkBoundCountsTheJointMotionsOutAndBack) {
+  const model::RobotModel& m = *model_;
+  const model::JointVector hs = m.halfSitting();
+  const int chest = m.jointIndex("chest_pitch_joint");
+  const WalkCommands cmds = {WalkCommand::jointTargets({{"chest_pitch_joint", 0.3}}),
+                             WalkCommand::move(0.5, 0, 0),
+                             WalkCommand::jointTargets({{"chest_pitch_joint", 0.9}}),
+                             WalkCommand::move(0.5, 0, 0),
+                             WalkCommand::jointTargets({{"chest_pitch_joint", hs[chest]}})};
+  const WalkFigures f = walkFigures(cmds, {}, m.halfSittingWaistHeight(), m, cfg_);
+  const FootstepPlan p = plan(cmds);
+  EXPECT_NEAR(f.duration_s, p.duration, 1e-12);
+  // Out to the farthest position (0.9) and back, each one quintic at the speed limit.
+  JointMotion out;
+  out.joints = {chest};
+  out.from = {hs[chest]};
+  out.to = {0.9};
+  const double t_out = jointMotionDuration(out, m, cfg_);
+  EXPECT_NEAR(jointMotionLowerBound(cmds, hs, m, cfg_), 2.0 * t_out, 1e-12);
+  EXPECT_NEAR(f.lower_bound_s,
+              walkDurationLowerBound(p.start_base, p.final_base, 0.0, cfg_) + 2.0 * t_out, 1e-9);
+  EXPECT_LE(f.lower_bound_s, f.duration_s);
+  // Moves only: no joint time.
+  EXPECT_EQ(jointMotionLowerBound({WalkCommand::move(0.5, 0, 0)}, hs, m, cfg_), 0.0);
 }
