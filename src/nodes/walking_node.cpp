@@ -720,7 +720,7 @@ class WalkingNode {
   ros::WallTimer monitor_;
   model::RobotModelConstPtr robot_;
   std::unique_ptr<walking::PatternGenerator> generator_;  // const use only: thread-safe
-  std::vector<int> upper_joints_;                        // the joints walk_state reports
+  std::vector<int> upper_joints_;                         // the joints walk_state reports
   double rate_ = 200.0;
   std::string odom_;
   double tol_xy_ = 0.02, tol_yaw_ = 0.035, tol_waist_ = 0.01;

@@ -96,10 +96,9 @@ WalkCommands mergeCommands(const WalkCommands& out) {
     WalkCommand run = out[i];
     const WalkCommand unit = out[i];
     // Joint commands are absolute targets: never merged (summing would drop the later one).
-    const bool summable =
-        unit.type != WalkCommand::Type::Joints &&
-        (unit.type == WalkCommand::Type::WaistHeight || unit.dtheta == 0.0 ||
-         (unit.dx == 0.0 && unit.dy == 0.0));
+    const bool summable = unit.type != WalkCommand::Type::Joints &&
+                          (unit.type == WalkCommand::Type::WaistHeight || unit.dtheta == 0.0 ||
+                           (unit.dx == 0.0 && unit.dy == 0.0));
     std::size_t j = i + 1;
     while (summable && j < out.size() && out[j].type == unit.type && out[j].dx == unit.dx &&
            out[j].dy == unit.dy && out[j].dtheta == unit.dtheta && out[j].dz == unit.dz) {

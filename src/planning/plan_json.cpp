@@ -96,7 +96,8 @@ common::WalkCommands readCommands(const json& j, const std::string& source) {
       commands.push_back(common::WalkCommand::waist(number(c, "dz", where)));
     } else if (type == "joints") {
       if (!c.contains("joints") || !c["joints"].is_object())
-        throw std::runtime_error(where + ": missing object 'joints' ({joint name: position [rad]})");
+        throw std::runtime_error(where +
+                                 ": missing object 'joints' ({joint name: position [rad]})");
       std::vector<std::pair<std::string, double>> targets;
       for (const auto& [name, value] : c["joints"].items())
         targets.emplace_back(name, number(c["joints"], name, where + ".joints"));

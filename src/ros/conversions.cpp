@@ -25,10 +25,9 @@ walking::WalkCommands fromMsg(const std::vector<humanoid_mldof::WalkCommand>& ms
         break;
       case Msg::JOINTS: {
         if (m.joint_names.size() != m.joint_positions.size())
-          throw std::invalid_argument(where + ": " + std::to_string(m.joint_names.size()) +
-                                      " joint_names but " +
-                                      std::to_string(m.joint_positions.size()) +
-                                      " joint_positions");
+          throw std::invalid_argument(
+              where + ": " + std::to_string(m.joint_names.size()) + " joint_names but " +
+              std::to_string(m.joint_positions.size()) + " joint_positions");
         std::vector<std::pair<std::string, double>> targets;
         for (std::size_t k = 0; k < m.joint_names.size(); ++k)
           targets.emplace_back(m.joint_names[k], m.joint_positions[k]);

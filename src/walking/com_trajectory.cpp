@@ -18,6 +18,41 @@ double comHeight(const model::RobotModel& model, double waist_height) {
   return model.centerOfMass(model.standingPosture(waist_height)).z() + waist_height;
 }
 
+namespace {
+
+// The upper body's posture moves the CoM height off that of the half-sitting upper body (a bent
+// chest lowers it by centimetres): adds the shift at each tick's posture (start_posture and
+// the joint motions; the upper body is rigid on base_link, so the legs do not matter).
+void addUpperBodyHeight(const FootstepPlan& plan, const model::RobotModel& model,
+                        std::vector<double>* zc) {
+  if (plan.start_posture.size() != static_cast<Eigen::Index>(model.numJoints())) return;
+  const model::JointVector hs = model.halfSitting();
+  std::vector<bool> leg(model.numJoints(), false);
+  for (model::Side side : {model::Side::Left, model::Side::Right})
+    for (int j : model.legJoints(side)) leg[static_cast<std::size_t>(j)] = true;
+  const double hs_z = model.centerOfMass(hs).z();
+  auto shift = [&](const model::JointVector& posture) {
+    model::JointVector q = hs;
+    for (std::size_t j = 0; j < leg.size(); ++j)
+      if (!leg[j]) q[static_cast<Eigen::Index>(j)] = posture[static_cast<Eigen::Index>(j)];
+    return model.centerOfMass(q).z() - hs_z;
+  };
+  double dz = shift(plan.start_posture);
+  if (dz == 0.0 && plan.joint_motions.empty()) return;
+  const int n = static_cast<int>(zc->size());
+  int p = 0;
+  const int num_phases = static_cast<int>(plan.phases.size());
+  for (int i = 0; i < n; ++i) {
+    while (p + 1 < num_phases && i >= plan.phases[p].tick_end) ++p;
+    const bool moving = plan.phases[p].jointMotion() ||
+                        (p > 0 && plan.phases[p - 1].jointMotion() && i == plan.phases[p].tick_begin);
+    if (moving) dz = shift(plan.postureAtTick(i));
+    (*zc)[i] += dz;
+  }
+}
+
+}  // namespace
+
 CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& model,
                           const WalkingConfig& config) {
   PreviewGainCache cache(config);
@@ -83,6 +118,7 @@ CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& mod
     }
     last_h = std::nan("");
   }
+  addUpperBodyHeight(plan, model, &zc);
   for (int i = 1; i + 1 < n; ++i) {
     zd[i] = (zc[i + 1] - zc[i - 1]) / (2.0 * dt);
     zdd[i] = (zc[i + 1] - 2.0 * zc[i] + zc[i - 1]) / (dt * dt);

@@ -137,9 +137,8 @@ model::JointVector FootstepPlan::postureAtTick(int tick, model::JointVector* vel
     if (!ph.jointMotion()) continue;
     const JointMotion& jm = joint_motions[static_cast<std::size_t>(ph.joint_motion)];
     const int len = ph.tick_end - ph.tick_begin;
-    const double s = len > 0 ? static_cast<double>(std::min(tick, ph.tick_end) - ph.tick_begin) /
-                                   len
-                             : 1.0;
+    const double s =
+        len > 0 ? static_cast<double>(std::min(tick, ph.tick_end) - ph.tick_begin) / len : 1.0;
     const Quintic p = quinticProfile(s);
     const bool inside = tick < ph.tick_end && len > 0;
     for (std::size_t k = 0; k < jm.joints.size(); ++k) {
@@ -252,8 +251,8 @@ FootstepPlan planFootsteps(const WalkCommands& commands, const SolePose& start_b
   plan.final_right = sequence.final_right;
   plan.start_waist = start_waist;
   plan.final_waist = sequence.final_waist;
-  plan.start_posture = start_posture && start_posture->size() > 0 ? *start_posture
-                                                                   : model.halfSitting();
+  plan.start_posture =
+      start_posture && start_posture->size() > 0 ? *start_posture : model.halfSitting();
   plan.final_posture = sequence.final_posture;
   for (Side side : {Side::Left, Side::Right})  // the legs' entries: the standing posture's
     for (int j : model.legJoints(side)) plan.start_posture[j] = plan.final_posture[j];

@@ -55,9 +55,8 @@ void WalkingConfig::validate(const std::string& source) const {
     c.positive("min_waist_change_time", min_waist_change_time);
     c.positive("joint_speed_ratio", joint_speed_ratio);
     if (joint_speed_ratio > 1.0)
-      c.fail("joint_speed_ratio",
-             "must be <= 1 (a share of the URDF velocity limit; got " +
-                 std::to_string(joint_speed_ratio) + ")");
+      c.fail("joint_speed_ratio", "must be <= 1 (a share of the URDF velocity limit; got " +
+                                      std::to_string(joint_speed_ratio) + ")");
     c.positive("min_joint_motion_time", min_joint_motion_time);
     c.positive("gravity", gravity);
     c.nonNegative("Qe", Qe);

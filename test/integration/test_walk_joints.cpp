@@ -69,10 +69,10 @@ Walked walkThroughJson(const WalkCommands& commands, const world::Scenario& scen
   const walking::WalkMotion& mo = w.result.motion;
   const auto zmp = walking::multibodyZmp(*robot(), mo);
   for (std::size_t k = 0; k < mo.size(); ++k)
-    w.min_zmp_margin = std::min(
-        w.min_zmp_margin, walking::supportPolygon(mo.frames[k].support, mo.frames[k].l_sole,
-                                                  mo.frames[k].r_sole, *robot())
-                              .signedMargin(zmp[k]));
+    w.min_zmp_margin = std::min(w.min_zmp_margin,
+                                walking::supportPolygon(mo.frames[k].support, mo.frames[k].l_sole,
+                                                        mo.frames[k].r_sole, *robot())
+                                    .signedMargin(zmp[k]));
   return w;
 }
 
@@ -101,12 +101,12 @@ TEST(WalkJoints, TuckedArmsPassAnOpeningNarrowerThanTheHandsThatNominalArmsHit) 
   // Tuck, walk through, arms back out: free at every 5 ms frame, balanced.
   const Targets out = {{"l_shoulder_roll_joint", 10 * M_PI / 180},
                        {"r_shoulder_roll_joint", -10 * M_PI / 180}};
-  const Walked tuck = walkThroughJson({WalkCommand::jointTargets(kTucked),
-                                       WalkCommand::move(2.2, 0, 0),
-                                       WalkCommand::jointTargets(out)},
-                                      scene);
-  EXPECT_FALSE(tuck.hit.has_value()) << "collision at t = " << tuck.hit->time_s << " s: "
-                                     << tuck.hit->link;
+  const Walked tuck =
+      walkThroughJson({WalkCommand::jointTargets(kTucked), WalkCommand::move(2.2, 0, 0),
+                       WalkCommand::jointTargets(out)},
+                      scene);
+  EXPECT_FALSE(tuck.hit.has_value())
+      << "collision at t = " << tuck.hit->time_s << " s: " << tuck.hit->link;
   EXPECT_GT(tuck.min_zmp_margin, 0.01);
   // The arms really were tucked while the body was in the opening, and came out after.
   const walking::WalkMotion& mo = tuck.result.motion;
@@ -131,10 +131,10 @@ TEST(WalkJoints, TuckedArmsPassAnOpeningNarrowerThanTheHandsThatNominalArmsHit) 
   // Stopping inside the opening (to put the arms back out there) collides even tucked, before
   // the arms move: the last step brings the CoM over one foot and the body sways 8 cm sideways.
   // The check sees the executed motion, not the planned poses.
-  const Walked early = walkThroughJson({WalkCommand::jointTargets(kTucked),
-                                        WalkCommand::move(1.0, 0, 0),
-                                        WalkCommand::jointTargets(out)},
-                                       scene);
+  const Walked early =
+      walkThroughJson({WalkCommand::jointTargets(kTucked), WalkCommand::move(1.0, 0, 0),
+                       WalkCommand::jointTargets(out)},
+                      scene);
   ASSERT_TRUE(early.hit.has_value());
   const walking::Phase* spread = nullptr;
   for (const walking::Phase& ph : early.result.plan.phases)
@@ -148,10 +148,10 @@ TEST(WalkJoints, TuckedArmsPassAnOpeningNarrowerThanTheHandsThatNominalArmsHit) 
 
 TEST(WalkJoints, ConsecutiveJointCommandsAreNotMerged) {
   // The planner merges runs of equal relative inputs; joint targets are absolute and distinct.
-  const WalkCommands merged = planning::mergeCommands(
-      {WalkCommand::jointTargets({{"chest_pitch_joint", 0.2}}),
-       WalkCommand::jointTargets({{"chest_pitch_joint", 0.4}}), WalkCommand::move(0.1, 0, 0),
-       WalkCommand::move(0.1, 0, 0)});
+  const WalkCommands merged =
+      planning::mergeCommands({WalkCommand::jointTargets({{"chest_pitch_joint", 0.2}}),
+                               WalkCommand::jointTargets({{"chest_pitch_joint", 0.4}}),
+                               WalkCommand::move(0.1, 0, 0), WalkCommand::move(0.1, 0, 0)});
   ASSERT_EQ(merged.size(), 3u);
   EXPECT_EQ(merged[0].joints.at(0).second, 0.2);
   EXPECT_EQ(merged[1].joints.at(0).second, 0.4);

@@ -119,8 +119,9 @@ TEST(PlanJson, ErrorsNameTheSourceAndTheFirstBadKey) {
 
 TEST(PlanJson, JointsCommandsRoundTripAsAnObjectOfNames) {
   PlanResult in = samplePlan();
-  in.commands.push_back(common::WalkCommand::jointTargets(
-      {{"r_shoulder_roll_joint", -0.05}, {"l_shoulder_roll_joint", 0.05}, {"chest_pitch_joint", 0.4}}));
+  in.commands.push_back(common::WalkCommand::jointTargets({{"r_shoulder_roll_joint", -0.05},
+                                                           {"l_shoulder_roll_joint", 0.05},
+                                                           {"chest_pitch_joint", 0.4}}));
   in.commands.push_back(common::WalkCommand::move(0.2, 0.0, 0.0));
   const std::string text = planning::writePlanJson(in);
   EXPECT_NE(text.find("{\"joints\":{\"chest_pitch_joint\":0.4,\"l_shoulder_roll_joint\":0.05,"
@@ -141,10 +142,8 @@ TEST(PlanJson, JointsCommandsRoundTripAsAnObjectOfNames) {
   EXPECT_DOUBLE_EQ(out.commands[3].dx, 0.2);
   // A NaN target survives as NaN (the walker rejects it, naming the joint).
   in.commands[2].joints[0].second = std::nan("");
-  EXPECT_TRUE(std::isnan(planning::readPlanJson(planning::writePlanJson(in), "mem")
-                             .commands[2]
-                             .joints.back()
-                             .second));
+  EXPECT_TRUE(std::isnan(
+      planning::readPlanJson(planning::writePlanJson(in), "mem").commands[2].joints.back().second));
   // A name given twice cannot be written as an object.
   in.commands[2].joints.push_back({"chest_pitch_joint", 0.1});
   EXPECT_THROW(planning::writePlanJson(in), std::runtime_error);

@@ -415,7 +415,6 @@ TEST_F(Nodes, CancelWhilePlanningAndMapUpdates) {
   EXPECT_EQ(t.error_code, WalkToResult::TIMEOUT) << t.message;
 }
 
-
 TEST_F(Nodes, JointCommandsMoveTheArmsAndPersistIntoTheNextWalk) {
   using Exec = actionlib::SimpleActionClient<ExecuteWalkAction>;
   Exec exec(*nh_, "walking_node/execute", true);

@@ -617,8 +617,8 @@ TEST_F(FootstepsTest, JointsCommandStopsMovesTheJointsAndThePosturePersists) {
     EXPECT_NEAR(p.phases[k + 1].duration(), cfg_.stop_standing_time, 1e-9);
     // Its duration: the chest's 0.5 - hs rad at joint_speed_ratio of its 2 rad/s limit.
     const double v = m.joints()[chest].velocity;
-    const double expect = std::max(cfg_.min_joint_motion_time,
-                                   1.875 * std::abs(0.5 - hs[chest]) / (cfg_.joint_speed_ratio * v));
+    const double expect = std::max(cfg_.min_joint_motion_time, 1.875 * std::abs(0.5 - hs[chest]) /
+                                                                   (cfg_.joint_speed_ratio * v));
     EXPECT_GE(ph.duration(), expect - 1e-9);
     EXPECT_LT(ph.duration(), expect + cfg_.dt + 1e-9);
     EXPECT_NEAR(ph.duration(), jointMotionDuration(jm, m, cfg_), 1e-9);
@@ -651,9 +651,8 @@ TEST_F(FootstepsTest, JointsAlreadyAtTheirTargetsDoNotStop) {
   // From a given start posture, the same: only a change moves.
   model::JointVector bent = hs;
   bent[chest] = 0.3;
-  const FootstepPlan p =
-      planFootsteps({WalkCommand::jointTargets({{"chest_pitch_joint", 0.3}})}, {},
-                    model_->halfSittingWaistHeight(), *model_, cfg_, &bent);
+  const FootstepPlan p = planFootsteps({WalkCommand::jointTargets({{"chest_pitch_joint", 0.3}})},
+                                       {}, model_->halfSittingWaistHeight(), *model_, cfg_, &bent);
   EXPECT_TRUE(p.empty());
   EXPECT_DOUBLE_EQ(p.final_posture[chest], 0.3);
   const FootstepPlan back =
@@ -711,11 +710,10 @@ TEST_F(FootstepsTest, WalkBoundCountsTheJointMotionsOutAndBack) {
   const model::RobotModel& m = *model_;
   const model::JointVector hs = m.halfSitting();
   const int chest = m.jointIndex("chest_pitch_joint");
-  const WalkCommands cmds = {WalkCommand::jointTargets({{"chest_pitch_joint", 0.3}}),
-                             WalkCommand::move(0.5, 0, 0),
-                             WalkCommand::jointTargets({{"chest_pitch_joint", 0.9}}),
-                             WalkCommand::move(0.5, 0, 0),
-                             WalkCommand::jointTargets({{"chest_pitch_joint", hs[chest]}})};
+  const WalkCommands cmds = {
+      WalkCommand::jointTargets({{"chest_pitch_joint", 0.3}}), WalkCommand::move(0.5, 0, 0),
+      WalkCommand::jointTargets({{"chest_pitch_joint", 0.9}}), WalkCommand::move(0.5, 0, 0),
+      WalkCommand::jointTargets({{"chest_pitch_joint", hs[chest]}})};
   const WalkFigures f = walkFigures(cmds, {}, m.halfSittingWaistHeight(), m, cfg_);
   const FootstepPlan p = plan(cmds);
   EXPECT_NEAR(f.duration_s, p.duration, 1e-12);

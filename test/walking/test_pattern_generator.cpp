@@ -488,7 +488,8 @@ TEST(MotionCheck, AKneeHighBlockHitsALeg) {
   EXPECT_FALSE(hw::checkMotion(checker, away.motion).has_value());
 }
 
-// --- upper-body joint motions (Joints commands) ---------------------------------------------------
+// --- upper-body joint motions (Joints commands)
+// ---------------------------------------------------
 
 namespace {
 
@@ -496,11 +497,12 @@ using Targets = std::vector<std::pair<std::string, double>>;
 // Arms straight down at the sides (the hands' span shrinks from 0.70 m to the shoulders' width).
 const Targets kTucked = {{"l_shoulder_roll_joint", 0.0}, {"r_shoulder_roll_joint", 0.0}};
 // Arms raised forward, chest bent: the upper body's CoM moves forward by centimetres.
-const Targets kArmsForward = {{"l_shoulder_pitch_joint", -1.4},
-                              {"r_shoulder_pitch_joint", -1.4},
-                              {"chest_pitch_joint", 0.4}};
-const Targets kNominal = {{"l_shoulder_roll_joint", 10 * kDeg},  {"r_shoulder_roll_joint", -10 * kDeg},
-                          {"l_shoulder_pitch_joint", 15 * kDeg}, {"r_shoulder_pitch_joint", 15 * kDeg},
+const Targets kArmsForward = {
+    {"l_shoulder_pitch_joint", -1.4}, {"r_shoulder_pitch_joint", -1.4}, {"chest_pitch_joint", 0.4}};
+const Targets kNominal = {{"l_shoulder_roll_joint", 10 * kDeg},
+                          {"r_shoulder_roll_joint", -10 * kDeg},
+                          {"l_shoulder_pitch_joint", 15 * kDeg},
+                          {"r_shoulder_pitch_joint", 15 * kDeg},
                           {"chest_pitch_joint", 0.0}};
 
 bool isLeg(int j) { return j < 12; }  // requiredJoints(): the legs come first
@@ -526,8 +528,8 @@ TEST(PatternGeneratorJoints, JointsReachTheTargetsWithinTheVelocityLimitsEveryTi
     const double limit = m.joints()[j].velocity;
     for (int k = 0; k < static_cast<int>(mo.size()); ++k) {
       const double q = mo.q(j, k);
-      if (k <= b) ASSERT_EQ(q, hs[j]) << name << " tick " << k;       // before: half-sitting
-      if (k >= e) ASSERT_EQ(q, target) << name << " tick " << k;      // after: held, walking too
+      if (k <= b) ASSERT_EQ(q, hs[j]) << name << " tick " << k;   // before: half-sitting
+      if (k >= e) ASSERT_EQ(q, target) << name << " tick " << k;  // after: held, walking too
       if (k > 0)  // per 5 ms tick within joint_speed_ratio of the URDF limit
         ASSERT_LE(std::fabs(q - mo.q(j, k - 1)), cfg.joint_speed_ratio * limit * mo.dt + 1e-12)
             << name << " tick " << k;
@@ -564,8 +566,8 @@ TEST(PatternGeneratorJoints, WholeBodyCoMFollowsThePreviewCoMWithArmsForwardOrTu
   const RobotModel& m = *robot();
   for (const Targets* t : {&kArmsForward, &kTucked}) {
     const hw::WalkResult r =
-        generator().walk({WalkCommand::jointTargets(*t), WalkCommand::move(0.6, 0.1, 0.3)},
-                         kOrigin, m.halfSittingWaistHeight());
+        generator().walk({WalkCommand::jointTargets(*t), WalkCommand::move(0.6, 0.1, 0.3)}, kOrigin,
+                         m.halfSittingWaistHeight());
     const hw::WalkMotion& mo = r.motion;
     double worst = 0.0;
     for (std::size_t k = 0; k < mo.size(); ++k) {
@@ -598,9 +600,9 @@ TEST(PatternGeneratorJoints, WholeBodyCoMFollowsThePreviewCoMWithArmsForwardOrTu
 
 TEST(PatternGeneratorJoints, ThePosturePersistsIntoTheNextWalk) {
   const RobotModel& m = *robot();
-  const hw::WalkResult a = generator().walk(
-      {WalkCommand::jointTargets(kTucked), WalkCommand::move(0.2, 0, 0)}, kOrigin,
-      m.halfSittingWaistHeight());
+  const hw::WalkResult a =
+      generator().walk({WalkCommand::jointTargets(kTucked), WalkCommand::move(0.2, 0, 0)}, kOrigin,
+                       m.halfSittingWaistHeight());
   const hw::WalkResult b = generator().walk({WalkCommand::move(0.3, 0, 0)}, a.plan.final_base,
                                             a.plan.final_waist, a.plan.final_posture);
   const int l = m.jointIndex("l_shoulder_roll_joint");
@@ -611,9 +613,9 @@ TEST(PatternGeneratorJoints, ThePosturePersistsIntoTheNextWalk) {
   const auto qb = b.motion.jointPositions(0);
   for (int j = 0; j < static_cast<int>(m.numJoints()); ++j)
     EXPECT_NEAR(qa[j], qb[j], isLeg(j) ? 3e-3 : 0.0) << m.joints()[j].name;
-  EXPECT_LT((a.motion.frames.back().base.translation() - b.motion.frames[0].base.translation())
-                .norm(),
-            2e-3);
+  EXPECT_LT(
+      (a.motion.frames.back().base.translation() - b.motion.frames[0].base.translation()).norm(),
+      2e-3);
 }
 
 TEST(PatternGeneratorJoints, BadJointsAreRejectedBeforeAnyMotion) {
@@ -627,4 +629,24 @@ TEST(PatternGeneratorJoints, BadJointsAreRejectedBeforeAnyMotion) {
     EXPECT_NE(std::string(e.what()).find("'r_shoulder_pitch_joint'"), std::string::npos)
         << e.what();
   }
+}
+
+TEST(PatternGeneratorJoints, PreviewCoMHeightFollowsTheBentChest) {
+  // A chest bent by 0.7 rad lowers the whole-body CoM by about 3 cm: the cart-table model's CoM
+  // height follows it (the true CoM height of the streamed posture), before and after the bend.
+  const RobotModel& m = *robot();
+  const hw::WalkResult r = generator().walk(
+      {WalkCommand::move(0.3, 0, 0), WalkCommand::jointTargets({{"chest_pitch_joint", 0.7}}),
+       WalkCommand::move(0.3, 0, 0)},
+      kOrigin, m.halfSittingWaistHeight());
+  const hw::WalkMotion& mo = r.motion;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < mo.size(); ++k)
+    worst = std::max(worst, std::fabs(mo.frames[k].com.z() - mo.frames[k].com_ref.z()));
+  // Within what the swing leg (4 mm when walking upright) and the legs leaning under the base
+  // that moved back (2 mm) account for; without the posture's shift it would be 3.3 cm.
+  EXPECT_LT(worst, 8e-3);
+  const double drop = mo.frames.front().com_ref.z() - mo.frames.back().com_ref.z();
+  EXPECT_GT(drop, 0.025);
+  EXPECT_LT(mo.max_com_residual, 1e-4);
 }

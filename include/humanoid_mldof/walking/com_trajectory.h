@@ -3,7 +3,8 @@
 // ZMP reference: FootstepPlan's phases (support-sole centre in single support, linear transfer
 // in double support), extended beyond the end by the preview horizon with its final value.
 // CoM height z_c(t) = waist height + CoM height of RobotModel::standingPosture(waist) in
-// base_link. The cart-table ZMP uses the effective height z_c g / (g + z_c''), so a waist
+// base_link, plus the shift of the plan's upper-body posture at t (start_posture, joint
+// motions) against half-sitting. The cart-table ZMP uses the effective height z_c g / (g + z_c''), so a waist
 // change is modelled too. Gain scheduling: the gains are those of the current z_c (quantised,
 // PreviewGainCache); when they switch, the integral of the error is re-initialised so that the
 // jerk is continuous (bumpless transfer). Heights only change while standing still.

@@ -149,9 +149,10 @@ SolePose nominalFootOffset(const model::RobotModel& model, model::Side side);
 /// Checks every command, then builds the plan. Throws WalkingError naming the command index and
 /// the reason for: NaN/inf values, a waist height leaving [model.minWaistHeight(),
 /// model.maxWaistHeight()], a Joints command naming no joint, an unknown joint, a leg joint, a
-/// joint twice, or a target outside the joint's URDF limits (the message names the joint), a step whose hip-ankle distance in double support exceeds
-/// thigh + shank - reach_margin at that waist height, a move no split can walk within the leg
-/// joints' limits at that waist height (names the joint); also for a bad start state or config.
+/// joint twice, or a target outside the joint's URDF limits (the message names the joint), a step
+/// whose hip-ankle distance in double support exceeds thigh + shank - reach_margin at that waist
+/// height, a move no split can walk within the leg joints' limits at that waist height (names the
+/// joint); also for a bad start state or config.
 ///
 /// Joint limits: a Move is split into the smallest n whose steps all meet the step limits AND
 /// keep every leg joint joint_limit_margin inside its URDF limits (LegIk) at each step's

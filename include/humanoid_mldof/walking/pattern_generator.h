@@ -16,9 +16,9 @@
 //    uses the upper body's CoM at its posture of the tick, so the whole-body CoM stays on the
 //    preview-control CoM with the arms and chest off nominal.
 // Cost per tick: the upper body's CoM contribution is rigid in base_link and recomputed (one FK)
-// only on ticks where upper-body joints move; per iteration only the leg links are composed from their KDL segments' joint origin, axis and
-// tip frame (no full FK, no allocation). Joint velocities are central differences of the joint
-// positions.
+// only on ticks where upper-body joints move; per iteration only the leg links are composed from
+// their KDL segments' joint origin, axis and tip frame (no full FK, no allocation). Joint
+// velocities are central differences of the joint positions.
 #pragma once
 
 #include <cstddef>
