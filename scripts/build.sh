@@ -41,5 +41,6 @@ fi
 echo "build.sh: building in $WS (Release)"
 catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 "${launcher[@]}" \
   -j"$(nproc)" "$@" > "$WS/build.log" 2>&1 || { tail -n 60 "$WS/build.log"; echo "build.sh: build failed (full log: $WS/build.log)"; exit 1; }
-grep -E "warning:" "$WS/build.log" | grep "humanoid_mldof/" | sort -u || true
+# Our warnings: every compiler warning not in a system header (ccache makes our paths relative).
+grep -E "warning:" "$WS/build.log" | grep -v -E "^/usr/" | sort -u || true
 echo "build.sh: ok"
