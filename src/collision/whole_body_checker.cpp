@@ -394,20 +394,27 @@ bool WholeBodyChecker::anyOccupiedNear(const PlacedShapes& world_shapes, double 
 
 namespace {
 // The upper body sways with the CoM while walking: base_link strays from the planned path by up
-// to the kind's margins, lateral and fore-aft in the robot frame, plus a yaw that moves a point
-// at horizontal distance r from the base axis by at most r·yaw. So in base_link every shape
-// moves by at most g = (fore_aft + r·yaw, lateral + r·yaw) per horizontal axis, r the shape's
-// farthest reach. Two supersets of the swept shape: `boxSwayed` (the shape's box in its own
-// axes, each half extent grown by g's component along that axis: exact for boxes), and
-// `roundSwayed` for cylinders and spheres (radius and length grown by |g|). A shape collides only
-// if both do.
+// to the kind's margins, lateral and fore-aft in the robot frame, plus a yaw ψ (|ψ| <= yaw).
+// Turning by ψ about the base axis moves a point (x, y) of base_link by
+// (x(cos ψ - 1) - y sin ψ, x sin ψ + y(cos ψ - 1)), so along x by at most
+// |y| sin(yaw) + |x|(1 - cos(yaw)) and along y by at most |x| sin(yaw) + |y|(1 - cos(yaw)).
+// With |x|, |y| bounded over the shape's AABB, every point of the shape moves by at most g per
+// horizontal axis of base_link. Two supersets of the swept shape: `boxSwayed` (the shape's box
+// in its own axes, each half extent grown by g's component along that axis: exact for boxes),
+// and `roundSwayed` for cylinders and spheres (radius and length grown by |g|). A shape
+// collides only if both do.
 Eigen::Vector2d swayGrowth(const PlacedShape& s, const Sway& w) {
   if (w.yaw <= 0.0) return {w.fore_aft, w.lateral};
   Eigen::Vector3d lo, hi;
   shapeAabb(s, &lo, &hi);
-  const double r = std::hypot(std::max(std::abs(lo.x()), std::abs(hi.x())),
-                              std::max(std::abs(lo.y()), std::abs(hi.y())));
-  return {w.fore_aft + r * w.yaw, w.lateral + r * w.yaw};
+  const double rx = std::max(std::abs(lo.x()), std::abs(hi.x()));
+  const double ry = std::max(std::abs(lo.y()), std::abs(hi.y()));
+  if (w.yaw >= M_PI / 2) {  // the bounds above are monotone up to a quarter turn only
+    const double r = 2.0 * std::hypot(rx, ry);
+    return {w.fore_aft + r, w.lateral + r};
+  }
+  const double sn = std::sin(w.yaw), vc = 1.0 - std::cos(w.yaw);
+  return {w.fore_aft + ry * sn + rx * vc, w.lateral + rx * sn + ry * vc};
 }
 
 // `s` in base_link.

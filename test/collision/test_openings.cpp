@@ -5,6 +5,7 @@
 // are the model's own limits and the test cannot pass vacuously.
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
@@ -115,4 +116,67 @@ TEST(Openings, TheConservativeModelNeedsWiderOpenings) {
   std::printf("default margins, any motion: forward %.3f m, sideways %.3f m\n",
               narrowestOpening(o, 0.0, hc::MotionKind::Any),
               narrowestOpening(o, M_PI / 2, hc::MotionKind::Any));
+}
+
+// What the swayed upper body stands for: free for a kind at a state, the exact upper body is free
+// at every base pose within that kind's margins of it (lateral and fore-aft in the state's frame,
+// and yaw). Random states next to a pillar and random displacements, many of them close calls.
+TEST(Openings, SwayedBodyCoversEveryDisplacementWithinTheMargins) {
+  hw::Scenario sc;
+  sc.bounds = {-1.0, 1.0, -1.0, 1.0};
+  sc.resolution = 0.02;
+  hw::Box pillar;
+  pillar.size = {0.2, 0.2, 2.0};
+  pillar.center = {0.0, 0.0, 1.0};
+  sc.obstacles = {pillar};
+  const hc::CheckerOptions o = plannerOptions();
+  hc::WholeBodyChecker checker(robot(), hc::MapSnapshot::create(hw::buildOctree(sc)), o);
+  const std::vector<bool>& legs = checker.stepEnvelope().legLinks();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int free_states = 0, close_calls = 0, hits_twice_as_far = 0;
+  for (hc::MotionKind kind : hc::kAllMotionKinds) {
+    const hc::Sway& m = o.step_limits.sway[kind];
+    for (int i = 0; i < 400; ++i) {
+      hm::BodyState s;
+      const double r = 0.45 + 0.25 * (u(rng) + 1.0), a = M_PI * u(rng);
+      s.x = r * std::cos(a);
+      s.y = r * std::sin(a);
+      s.theta = M_PI * u(rng);
+      s.waist_height = robot()->halfSittingWaistHeight() - 0.1 * (u(rng) + 1.0);
+      if (!checker.isFree(s, 0.0, kind)) continue;
+      ++free_states;
+      for (int k = 0; k < 40; ++k) {
+        // Half of them at the corners of the margins, where the growth is tightest.
+        auto pick = [&](double v) { return k % 2 ? v * u(rng) : (u(rng) < 0 ? -v : v); };
+        const double df = pick(m.fore_aft), dl = pick(m.lateral), dy = pick(m.yaw);
+        hm::BodyState d = s;
+        d.x += std::cos(s.theta) * df - std::sin(s.theta) * dl;
+        d.y += std::sin(s.theta) * df + std::cos(s.theta) * dl;
+        d.theta += dy;
+        hc::PlacedShapes upper;
+        for (const hc::PlacedShape& p : checker.exactWorldShapes(d))
+          if (!legs[p.link]) upper.push_back(p);
+        ASSERT_FALSE(checker.anyOccupiedNear(upper, 0.0))
+            << hc::toString(kind) << " at (" << s.x << ", " << s.y << ", " << s.theta
+            << "), displaced by fore-aft " << df << ", lateral " << dl << ", yaw " << dy;
+        if (checker.anyOccupiedNear(upper, 0.03)) ++close_calls;
+        // Twice as far, the body does hit the pillar at times: the margins are what is tested.
+        hm::BodyState far = s;
+        far.x += 2.0 * (d.x - s.x);
+        far.y += 2.0 * (d.y - s.y);
+        far.theta += 2.0 * dy;
+        upper.clear();
+        for (const hc::PlacedShape& p : checker.exactWorldShapes(far))
+          if (!legs[p.link]) upper.push_back(p);
+        if (checker.anyOccupiedNear(upper, 0.0)) ++hits_twice_as_far;
+      }
+    }
+  }
+  EXPECT_GT(free_states, 300);
+  EXPECT_GT(close_calls, 50);
+  EXPECT_GT(hits_twice_as_far, 0);
+  std::printf("%d free states, %d displacements within 3 cm of the pillar, %d hit it at twice "
+              "the displacement\n",
+              free_states, close_calls, hits_twice_as_far);
 }
