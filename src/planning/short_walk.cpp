@@ -87,6 +87,7 @@ class Shortener {
   void run() {
     const std::vector<Posture> tree = w_.posture;
     raiseToNominal();
+    fillShortGaps();
     lowestOfRuns();
     keepFreePostureChanges(tree);
   }
@@ -130,7 +131,16 @@ class Shortener {
     label[0][0].at = c;
     label[0][0].kind = last;
     const bool c_exact = std::fabs(wrapAngle(c[kDofTheta] - w_.poses[r0].theta)) < 1e-9;
-    if (c_exact) label[0][1] = label[0][0];
+    if (c_exact) {
+      label[0][1] = label[0][0];
+    } else {
+      // At another heading (where the previous run ended): a turn in place to the tree's heading
+      // lets the tree's own moves be followed.
+      GlobalState t = c;
+      t[kDofTheta] = w_.poses[r0].theta;
+      if (ctx_.arcMotionFree(c, t, legKind(last, c, t)))
+        label[0][1] = {walkCost(c, {t}), 0, 0, {t}, t, MotionKind::Turn};
+    }
     // The poses tried as ends of a move: about kCandidates along the run, its end included.
     const std::size_t stride = (n - 1 + kCandidates - 1) / kCandidates;
     std::vector<std::size_t> ends;
@@ -186,12 +196,14 @@ class Shortener {
     const int end = exact_end ? 1 : 0;
     if (label[n - 1][end].cost == std::numeric_limits<double>::infinity()) return false;
     std::vector<const Label*> chain;
-    for (std::size_t j = n - 1, lj = end; j != 0;) {
+    std::size_t lj = end;
+    for (std::size_t j = n - 1; j != 0;) {
       const Label& l = label[j][lj];
       chain.push_back(&l);
       lj = l.pred_label;
       j = l.pred;
     }
+    chain.push_back(&label[0][lj]);  // the turn to the tree's heading, if it starts the run
     for (auto it = chain.rbegin(); it != chain.rend(); ++it)
       out.insert(out.end(), (*it)->legs.begin(), (*it)->legs.end());
     c = label[n - 1][end].at;
@@ -213,14 +225,11 @@ class Shortener {
     return true;
   }
 
-  /// A posture change standing at c from posture a to b is free, after a leg of kind `last`
-  /// (the walker stops first; checked with that leg's kind, as the planner checks its waist
-  /// inputs).
-  bool changeFreeAt(const GlobalState& c, const Posture& a, const Posture& b,
-                    MotionKind last) const {
+  /// A posture change standing at c from posture a to b is free: the walker has stopped with
+  /// its feet side by side (the walk's last steps are its last leg's), so the waist kind.
+  bool changeFreeAt(const GlobalState& c, const Posture& a, const Posture& b) const {
     if (a == b) return true;
-    return ctx_.motionFree(withPostureG(c, a), withPostureG(c, b),
-                           collision::combine(last, MotionKind::Waist));
+    return ctx_.motionFree(withPostureG(c, a), withPostureG(c, b), MotionKind::Waist);
   }
 
   static GlobalState withPostureG(GlobalState g, const Posture& q) {
@@ -230,6 +239,47 @@ class Shortener {
   }
 
   const Posture& postureOfMove(std::size_t k) const { return w_.posture[k]; }
+
+  // Estimated footsteps of a chain of states; a posture change stops the walk and costs about
+  // kPostureChangeSteps step periods (transfers, standing, the change itself).
+  double chainCost(const std::vector<GlobalState>& chain) const {
+    constexpr double kPostureChangeSteps = 5.0;
+    double steps = 0.0;
+    for (std::size_t i = 1; i < chain.size(); ++i) {
+      const GlobalState& a = chain[i - 1];
+      const GlobalState& b = chain[i];
+      if (std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]) > 1e-9 ||
+          std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta])) > 1e-9)
+        steps += walkCost(a, {b});
+      else
+        steps += kPostureChangeSteps;
+    }
+    return steps;
+  }
+
+  // The same for the tree's path as plan() hands it over: consecutive equal moves merged.
+  double treeCost(const std::vector<PathState>& path) const {
+    std::vector<GlobalState> merged = {toGlobalState(path.front())};
+    std::array<double, 3> run{};  // the relative move of the last merged leg
+    bool in_run = false;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const GlobalState a = toGlobalState(path[i - 1]), b = toGlobalState(path[i]);
+      const double c = std::cos(a[kDofTheta]), sn = std::sin(a[kDofTheta]);
+      const double ex = b[kDofX] - a[kDofX], ey = b[kDofY] - a[kDofY];
+      const std::array<double, 3> rel = {c * ex + sn * ey, -sn * ex + c * ey,
+                                         wrapAngle(b[kDofTheta] - a[kDofTheta])};
+      const bool same = in_run && std::fabs(rel[0] - run[0]) < 1e-9 &&
+                        std::fabs(rel[1] - run[1]) < 1e-9 && std::fabs(rel[2] - run[2]) < 1e-9 &&
+                        std::fabs(b[kDofZ] - a[kDofZ]) < 1e-9;
+      if (same)
+        merged.back() = b;
+      else
+        merged.push_back(b);
+      run = rel;
+      in_run = std::fabs(b[kDofZ] - a[kDofZ]) < 1e-9;
+    }
+    return chainCost(merged);
+  }
   const Posture& endPosture() const { return w_.end; }
 
  private:
@@ -339,6 +389,26 @@ class Shortener {
     }
   }
 
+  // A few moves at the nominal posture between two lowered ones cost two posture changes (each a
+  // stop): walked lowered like their neighbours instead, when that is free.
+  void fillShortGaps() {
+    constexpr std::size_t kMaxGap = 3;
+    const std::size_t m = w_.posture.size();
+    for (std::size_t g0 = 1; g0 < m; ++g0) {
+      if (w_.posture[g0] != nominal_ || w_.posture[g0 - 1] == nominal_) continue;
+      std::size_t g1 = g0;
+      while (g1 < m && w_.posture[g1] == nominal_) ++g1;
+      if (g1 == m || g1 - g0 > kMaxGap) continue;
+      const Posture& low = w_.posture[g0 - 1];
+      if (w_.posture[g1] != low) continue;
+      bool ok = true;
+      for (std::size_t k = g0; ok && k < g1; ++k) ok = moveFree(k, low, true);
+      ok = ok && moveFree(g1, low, true);
+      if (ok)
+        for (std::size_t k = g0; k < g1; ++k) w_.posture[k] = low;
+    }
+  }
+
   // A run of lowered moves at several heights is walked at its lowest, when that is free.
   void lowestOfRuns() {
     const std::size_t m = w_.posture.size();
@@ -370,11 +440,8 @@ class Shortener {
 
   bool changeFree(std::size_t i) const {
     if (before(i) == after(i)) return true;
-    const MotionKind last = i == 0 ? MotionKind::Waist
-                                   : PlanningContext::moveKind(toGlobalState(w_.poses[i - 1]),
-                                                               toGlobalState(w_.poses[i]));
     return ctx_.motionFree(toGlobalState(withPosture(w_.poses[i], before(i))),
-                           toGlobalState(withPosture(w_.poses[i], after(i))), last);
+                           toGlobalState(withPosture(w_.poses[i], after(i))), MotionKind::Waist);
   }
 
   // A posture change that is not free standing where it now happens: both neighbouring moves go
@@ -415,28 +482,39 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
   Shortener sh(context, w, limits);
   sh.run();
   const std::size_t m = w.posture.size();
-  GlobalState c = toGlobalState(path.front());
-  std::vector<GlobalState> out = {c};
-  Posture current = w.start;
-  collision::MotionKind last = collision::MotionKind::Waist;  // of the leg walked last
-  for (std::size_t r0 = 0; r0 < m;) {
-    std::size_t r1 = r0 + 1;
-    while (r1 < m && w.posture[r1] == w.posture[r0]) ++r1;
-    const Posture& q = sh.postureOfMove(r0);
-    // The change to this run's posture, where the walk stands now, else at the tree's heading.
-    if (!sh.changeFreeAt(c, current, q, last) &&
-        !(sh.alignTo(r0, c, last, out) && sh.changeFreeAt(c, current, q, last)))
-      return path;
-    if (current != q) {
-      out.push_back(c = Shortener::withPostureG(c, q));
-      last = collision::MotionKind::Waist;  // walking stopped for the change
+  // The walk run by run; `exact_ends`: every run ends at the tree's heading, where the tree
+  // changed its posture (else only the last one, at the goal).
+  auto assemble = [&](bool exact_ends, std::vector<GlobalState>& out) {
+    GlobalState c = toGlobalState(path.front());
+    out = {c};
+    Posture current = w.start;
+    collision::MotionKind last = collision::MotionKind::Waist;  // of the leg walked last
+    for (std::size_t r0 = 0; r0 < m;) {
+      std::size_t r1 = r0 + 1;
+      while (r1 < m && w.posture[r1] == w.posture[r0]) ++r1;
+      const Posture& q = sh.postureOfMove(r0);
+      // The change to this run's posture, where the walk stands now, else at the tree's heading.
+      if (!sh.changeFreeAt(c, current, q) &&
+          !(sh.alignTo(r0, c, last, out) && sh.changeFreeAt(c, current, q)))
+        return false;
+      if (current != q) {
+        out.push_back(c = Shortener::withPostureG(c, q));
+        last = collision::MotionKind::Waist;  // walking stopped for the change
+      }
+      current = q;
+      if (!sh.walkRun(r0, r1, r1 == m || exact_ends, c, last, out)) return false;
+      r0 = r1;
     }
-    current = q;
-    if (!sh.walkRun(r0, r1, r1 == m, c, last, out)) return path;
-    r0 = r1;
-  }
-  if (!sh.changeFreeAt(c, current, w.end, last)) return path;
-  if (current != w.end) out.push_back(Shortener::withPostureG(c, w.end));
+    if (!sh.changeFreeAt(c, current, w.end)) return false;
+    if (current != w.end) out.push_back(Shortener::withPostureG(c, w.end));
+    return true;
+  };
+  // A run that ends at a free heading may leave the next one no way on: then every run ends at
+  // the tree's heading.
+  std::vector<GlobalState> out;
+  if (!assemble(false, out) && !assemble(true, out)) return path;
+  // Never more estimated footsteps than the tree's own moves.
+  if (sh.chainCost(out) >= sh.treeCost(path)) return path;
   // Back to path states; the level of each is that of the tree state it stands at or nearest.
   std::vector<PathState> result;
   for (const GlobalState& g : out) {

@@ -159,39 +159,47 @@ void expectValidPath(const Scene& s, const PlanResult& r) {
       ctx->nominalState(s.scenario.goal.x, s.scenario.goal.y, s.scenario.goal.theta);
   EXPECT_LT(m.distance(toGlobal(r.path.front()), start), 1e-9);
   EXPECT_LE(m.distance(toGlobal(r.path.back()), goal), ctx->config.near_enough + 1e-9);
-  // The kind of motion of each edge (walked as its command), and of the edge with the one before
-  // it (a foot may still stand where the previous edge put it): what the planners check.
-  auto edgeKind = [&](std::size_t i) {  // edge i-1 -> i
-    const auto c = relativeCommand(r.path[i - 1], r.path[i]);
-    return c.type == humanoid_mldof::common::WalkCommand::Type::WaistHeight
-               ? humanoid_mldof::collision::MotionKind::Waist
-               : humanoid_mldof::collision::motionKindOf(c.dx, c.dy, c.dtheta);
-  };
-  humanoid_mldof::collision::MotionKind kind = humanoid_mldof::collision::MotionKind::Any;
+  // Each edge as the walker executes it: a move along its constant-curvature arc, checked with
+  // the kind that covers it right after the move before it (a foot may still stand where that
+  // one put it); a standing change (waist, joints) stops the walk and is of the waist kind.
+  namespace hcol = humanoid_mldof::collision;
+  hcol::MotionKind previous = hcol::MotionKind::Waist;
   for (std::size_t i = 0; i < r.path.size(); ++i) {
     const GlobalState a = toGlobal(r.path[i]);
     ASSERT_TRUE(ctx->inBounds(a)) << "state " << i;
     EXPECT_GE(a[kDofZ], ctx->config.waist_min - 1e-9);
     EXPECT_LE(a[kDofZ], ctx->config.waist_max + 1e-9);
-    if (i > 0)
-      kind = humanoid_mldof::collision::combine(
-          i > 1 ? edgeKind(i - 1) : humanoid_mldof::collision::MotionKind::Waist, edgeKind(i));
-    ASSERT_TRUE(ctx->isFree(a, 0.0, kind)) << "state " << i << " collides";
     if (i == 0) continue;
     const GlobalState b = toGlobal(r.path[i - 1]);
     const double trans = std::hypot(a[0] - b[0], a[1] - b[1]);
     const double rot = std::fabs(wrapAngle(a[2] - b[2]));
-    const double dz = std::fabs(a[3] - b[3]);
+    double other = 0.0;  // waist and joints
+    for (std::size_t d = kDofZ; d < a.size(); ++d) other = std::max(other, std::fabs(a[d] - b[d]));
+    const bool move = trans > 1e-9 || rot > 1e-9;
+    hcol::MotionKind kind = hcol::MotionKind::Waist;
+    if (move) {
+      kind = hcol::combine(previous, PlanningContext::moveKind(b, a));
+      previous = PlanningContext::moveKind(b, a);
+    } else {
+      previous = hcol::MotionKind::Waist;
+    }
+    // A move that also changes the posture is no walker motion: the straight interpolation.
+    const bool arc = move && other < 1e-9;
     // Finer than the planners' own motion checks (1 cm / 1 deg, config/planner.yaml).
-    const int n =
-        static_cast<int>(std::ceil(std::max({trans / 0.004, rot / (0.4 * kDeg), dz / 0.004, 1.0})));
-    for (int k = 1; k < n; ++k) {
+    const int n = static_cast<int>(
+        std::ceil(std::max({trans / 0.004, rot / (0.4 * kDeg), other / 0.004, 1.0})));
+    for (int k = 0; k <= n; ++k) {
       const double t = static_cast<double>(k) / n;
       GlobalState x = b;
-      for (std::size_t d = 0; d < x.size(); ++d) x[d] = b[d] + (a[d] - b[d]) * t;
-      x[kDofTheta] = wrapAngle(b[2] + wrapAngle(a[2] - b[2]) * t);
+      if (arc) {
+        x = arcState(b, a, t);
+      } else {
+        for (std::size_t d = 0; d < x.size(); ++d) x[d] = b[d] + (a[d] - b[d]) * t;
+        x[kDofTheta] = wrapAngle(b[2] + wrapAngle(a[2] - b[2]) * t);
+      }
       ASSERT_TRUE(ctx->isFree(x, 0.0, kind))
-          << "motion " << i - 1 << "->" << i << " collides at t=" << t;
+          << "motion " << i - 1 << "->" << i << " (" << hcol::toString(kind)
+          << ") collides at t=" << t;
     }
   }
 }

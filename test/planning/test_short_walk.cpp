@@ -153,7 +153,7 @@ TEST(ShortWalk, PaperScenePostProcessed) {
       const GlobalState b = planning::toGlobalState(r.path[i]);
       if (std::fabs(a[3] - b[3]) > 1e-9) {  // standing waist change
         EXPECT_LT(std::hypot(a[0] - b[0], a[1] - b[1]), 1e-9);
-        EXPECT_TRUE(ctx->motionFree(a, b, last));
+        EXPECT_TRUE(ctx->motionFree(a, b, collision::MotionKind::Waist));  // walking stopped
         last = collision::MotionKind::Waist;
         if (b[3] > a[3]) {  // back up: the lowered stretch had a move it needed to be low for
           EXPECT_TRUE(needed) << "seed " << seed << ": lowered where it need not, before " << i;
