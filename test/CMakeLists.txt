@@ -19,6 +19,7 @@ humanoid_mldof_gtest(test_floor collision/test_floor.cpp LINK humanoid_mldof_pla
 humanoid_mldof_gtest(test_step_envelope collision/test_step_envelope.cpp LINK humanoid_mldof_collision humanoid_mldof_walking)
 humanoid_mldof_gtest(test_planning planning/test_planning.cpp LINK humanoid_mldof_planning)
 humanoid_mldof_gtest(test_plan_json planning/test_plan_json.cpp LINK humanoid_mldof_planning)
+humanoid_mldof_gtest(test_upper_body planning/test_upper_body.cpp LINK humanoid_mldof_planning)
 humanoid_mldof_gtest(test_short_walk planning/test_short_walk.cpp LINK humanoid_mldof_planning humanoid_mldof_walking)
 humanoid_mldof_gtest(test_footsteps walking/test_footsteps.cpp LINK humanoid_mldof_walking)
 humanoid_mldof_gtest(test_leg_ik model/test_leg_ik.cpp LINK humanoid_mldof_model)

@@ -657,6 +657,8 @@ void writeText(const fs::path& path, const std::string& text) {
 
 }  // namespace
 
+std::string benchMachineDescription() { return machineDescription(); }
+
 ob::PlannerPtr makeBenchPlanner(const BenchScene& scene, const std::string& name, double range,
                                 double time_limit_s) {
   return makeLabelled(scene, name, name, range, time_limit_s);

@@ -174,6 +174,8 @@ WholeBodyChecker::WholeBodyChecker(model::RobotModelConstPtr robot, MapSnapshotC
   mark_subtree("head", BodyPart::Head);
   mark_subtree("l_wrist", BodyPart::LeftHand);
   mark_subtree("r_wrist", BodyPart::RightHand);
+  mark_subtree("l_forearm", BodyPart::LeftElbow);
+  mark_subtree("r_forearm", BodyPart::RightElbow);
   for (const char* name : {"torso", "base_link"}) {
     const int r = robot_->linkIndex(name);
     if (r < 0)
@@ -455,13 +457,17 @@ bool WholeBodyChecker::isFree(const model::BodyState& s, double clearance) {
 }
 
 bool WholeBodyChecker::previewFires(const model::BodyState& s, BodyPart part) {
+  return previewFires(s, part, options_.preview_distance);
+}
+
+bool WholeBodyChecker::previewFires(const model::BodyState& s, BodyPart part, double distance) {
   ++preview_checks_;
   validate(s);
   const int pi = static_cast<int>(part);
   // The parts are upper-body links: the envelope-mode posture holds them exactly.
   const Posture& p = posture(s, true);
   if (!p.has_part[pi]) return false;
-  const double D = options_.preview_distance;
+  const double D = distance;
   const Eigen::Isometry3d T = stateTransform(s);
   if (map_->hasGrid()) {
     Eigen::Vector3d wlo, whi;

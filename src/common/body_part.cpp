@@ -13,6 +13,10 @@ std::string toString(BodyPart part) {
       return "left_hand";
     case BodyPart::RightHand:
       return "right_hand";
+    case BodyPart::LeftElbow:
+      return "left_elbow";
+    case BodyPart::RightElbow:
+      return "right_elbow";
   }
   return "?";
 }

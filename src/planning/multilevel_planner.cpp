@@ -27,13 +27,6 @@ collision::BodyPart partOf(const std::string& trigger) {
 
 using collision::horizontalReach;
 
-// The motion of one input as a displacement per global DOF.
-std::vector<double> inputMotion(const DofLevel& lv, const std::vector<double>& u, int dim) {
-  std::vector<double> m(dim, 0.0);
-  for (std::size_t k = 0; k < u.size(); ++k) m[lv.dof_indices[k]] = u[k];
-  return m;
-}
-
 }  // namespace
 
 MultiLevelPlannerBase::MultiLevelPlannerBase(const ob::SpaceInformationPtr& si,
@@ -49,28 +42,16 @@ MultiLevelPlannerBase::MultiLevelPlannerBase(const ob::SpaceInformationPtr& si,
   for (std::size_t i = 0; i < c.levels.size(); ++i) {
     if (c.levels[i].inputs.empty())
       throw PlanningError(c.source + ": levels[" + std::to_string(i) + "].inputs: empty input set");
-    if (!c.levels[i].trigger.empty())
-      parts_.push_back(partOf(c.levels[i].trigger));
-    else
-      parts_.push_back(collision::BodyPart::Head);  // unused: the base level has no trigger
+    std::vector<collision::BodyPart> parts;
+    for (const std::string& t : c.levels[i].triggers) parts.push_back(partOf(t));
+    parts_.push_back(parts);  // empty for the base level: it has no trigger
     max_inputs = std::max(max_inputs, c.levels[i].inputs.size());
+    max_preview_ = std::max(max_preview_, c.levels[i].preview_distance);
   }
+  max_preview_ = std::max(max_preview_, c.preview_distance);
+  if (!context_->levels) throw PlanningError(name + ": the planning context has no level set");
+  if (full_dof_) full_level_ = context_->levels->full();
   candidates_.assign(max_inputs, GlobalState(context_->dimension(), 0.0));
-  const int n_levels = static_cast<int>(c.levels.size());
-  input_map_.resize(n_levels);
-  for (int from = 0; from < n_levels; ++from) {
-    const DofLevel& lf = c.levels[from];
-    input_map_[from].assign(lf.inputs.size(), std::vector<int>(n_levels, -1));
-    for (std::size_t i = 0; i < lf.inputs.size(); ++i) {
-      const std::vector<double> mi = inputMotion(lf, lf.inputs[i], context_->dimension());
-      for (int to = 0; to < n_levels; ++to) {
-        const DofLevel& lt = c.levels[to];
-        for (std::size_t j = 0; j < lt.inputs.size() && input_map_[from][i][to] < 0; ++j)
-          if (inputMotion(lt, lt.inputs[j], context_->dimension()) == mi)
-            input_map_[from][i][to] = static_cast<int>(j);
-      }
-    }
-  }
   order_.reserve(max_inputs);
   specs_.approximateSolutions = false;
   specs_.directed = true;
@@ -97,29 +78,50 @@ void MultiLevelPlannerBase::clear() {
   freePlannerDataStates();
 }
 
+bool MultiLevelPlannerBase::triggered(const model::BodyState& body, int level) {
+  const double d = context_->config.levels[level].preview_distance;
+  for (collision::BodyPart part : parts_[level])
+    if (context_->checker->previewFires(body, part, d)) return true;
+  return false;
+}
+
 int MultiLevelPlannerBase::levelAt(const GlobalState& x, double clearance) {
   const auto& levels = context_->config.levels;
+  LevelSet& set = *context_->levels;
+  if (full_dof_) return full_level_;
   const int last = static_cast<int>(levels.size()) - 1;
-  if (full_dof_) return last;
   if (last == 0) return 0;
+  // Returning levels: joint groups off nominal whose trigger does not fire (no preview needed
+  // to know they are off nominal).
+  std::uint32_t off = 0;
+  for (int j : set.jointLevels())
+    if (set.offNominal(x, j)) off |= 1u << j;
   // The trigger parts are upper-body shapes, which the checked body contains (grown by the
-  // sway): nothing within D of it, so nothing within D of any trigger part.
-  if (clearance >= context_->checker->options().preview_distance) {
+  // sway): nothing within the largest D of it, so nothing within D of any trigger part.
+  if (clearance >= max_preview_) {
     ++stats_.previews_reused;
-    return 0;
+    return set.hasJointLevels() ? set.index(0, 0, off) : 0;
   }
   const model::BodyState body = context_->toBodyState(x);
-  for (int li = last; li >= 1; --li)
-    if (context_->checker->previewFires(body, parts_[li])) return li;
-  return 0;
+  int base = 0;
+  for (auto it = set.baseLevels().rbegin(); it != set.baseLevels().rend() && *it > 0; ++it)
+    if (triggered(body, *it)) {
+      base = *it;
+      break;
+    }
+  if (!set.hasJointLevels()) return base;
+  std::uint32_t active = 0;
+  for (int j : set.jointLevels())
+    if (triggered(body, j)) active |= 1u << j;
+  return set.index(base, active, off & ~active);
 }
 
 const std::vector<std::vector<double>>& MultiLevelPlannerBase::getInputs(int level) const {
-  return context_->config.levels.at(level).inputs;
+  return context_->levels->level(level).inputs;
 }
 
 std::vector<double> MultiLevelPlannerBase::convertState(const GlobalState& x, int level) const {
-  const DofLevel& lv = context_->config.levels.at(level);
+  const DofLevel& lv = context_->levels->level(level);
   std::vector<double> xc(lv.dof_indices.size());
   for (std::size_t k = 0; k < xc.size(); ++k) xc[k] = x[lv.dof_indices[k]];
   return xc;
@@ -127,7 +129,7 @@ std::vector<double> MultiLevelPlannerBase::convertState(const GlobalState& x, in
 
 GlobalState MultiLevelPlannerBase::globalState(const std::vector<double>& xc, int level,
                                                const GlobalState& base) const {
-  const DofLevel& lv = context_->config.levels.at(level);
+  const DofLevel& lv = context_->levels->level(level);
   if (xc.size() != lv.dof_indices.size())
     throw PlanningError("globalState: x^c has " + std::to_string(xc.size()) + " values, level '" +
                         lv.name + "' controls " + std::to_string(lv.dof_indices.size()));
@@ -141,7 +143,7 @@ void MultiLevelPlannerBase::applyInput(const GlobalState& x, int level, int inpu
                                        GlobalState& out) const {
   // Works on the controlled components x^c of the level, in place on a copy of x^G: the
   // uncontrolled ones keep their values (GLOBAL_STATE).
-  const DofLevel& lv = context_->config.levels[level];
+  const DofLevel& lv = context_->levels->level(level);
   const std::vector<double>& u = lv.inputs[input];
   const double scale = context_->config.step_scale;
   out = x;
@@ -178,13 +180,20 @@ void MultiLevelPlannerBase::applyInput(const GlobalState& x, int level, int inpu
 bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& target, bool reversed,
                                      TreeNode& out, double max_distance) {
   const Metric& m = context_->space->metric();
-  const DofLevel& lv = context_->config.levels[near.level];
+  const LevelSet& set = *context_->levels;
+  const LevelCombo& combo = set.combo(near.level);
+  const DofLevel& lv = combo.level;
   const int n_inputs = static_cast<int>(lv.inputs.size());
+  if (candidates_.size() < lv.inputs.size())
+    candidates_.resize(lv.inputs.size(), GlobalState(context_->dimension(), 0.0));
   order_.clear();
   for (int i = 0; i < n_inputs; ++i) {
     GlobalState& cand = candidates_[i];
     applyInput(near.state, near.level, i, reversed, cand);
     if (!context_->inBounds(cand)) continue;
+    // A returning level's inputs only bring its joints back toward nominal.
+    if (!reversed && combo.returning_input[i] && !set.towardNominal(near.state, cand, combo, i))
+      continue;
     // Stepping straight back onto the parent adds nothing to the tree.
     if (near.parent && m.distance(cand, near.parent->state) < 1e-9) continue;
     const double d = m.distance(cand, target);
@@ -203,6 +212,8 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
       // Walked forward, this input runs at cand: it must be an input of cand's level.
       input = inputAtLevel(near.level, di.second, level);
       if (input < 0) continue;
+      const LevelCombo& at = set.combo(level);
+      if (at.returning_input[input] && !set.towardNominal(cand, near.state, at, input)) continue;
       input_level = level;
     }
     out.state = cand;

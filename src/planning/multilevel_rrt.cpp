@@ -27,8 +27,9 @@ MultiLevelRRT::MultiLevelRRT(const ob::SpaceInformationPtr& si, PlanningContextP
 
 bool MultiLevelRRT::bridgeToGoal(const TreeNode& n, const GlobalState& goal,
                                  std::vector<GlobalState>& bridge) {
-  // One move at the node's waist height onto the goal pose, then (if the tree arrived crouched)
-  // one waist change back to the goal's; each collision-checked.
+  // One move at the node's posture onto the goal pose, then (if the tree arrived crouched or
+  // with joints off nominal) one waist change and one joint motion back to the goal's; each
+  // collision-checked.
   const Metric& m = context_->space->metric();
   bridge.clear();
   GlobalState at_goal = n.state;
@@ -39,9 +40,17 @@ bool MultiLevelRRT::bridgeToGoal(const TreeNode& n, const GlobalState& goal,
     if (!context_->isFree(at_goal) || !motionFree(n.state, at_goal)) return false;
     bridge.push_back(at_goal);
   }
-  if (m.distance(at_goal, goal) > 1e-12) {
-    if (!motionFree(at_goal, goal)) return false;
-    bridge.push_back(goal);
+  // The waist first, then the joints (the walker makes them one command after the other).
+  const GlobalState waist = [&] {
+    GlobalState w = at_goal;
+    w[kDofZ] = goal[kDofZ];
+    return w;
+  }();
+
+  for (const GlobalState* next : {&waist, &goal}) {
+    if (m.distance(bridge.empty() ? n.state : bridge.back(), *next) <= 1e-12) continue;
+    if (!motionFree(bridge.empty() ? n.state : bridge.back(), *next)) return false;
+    bridge.push_back(*next);
   }
   return true;
 }

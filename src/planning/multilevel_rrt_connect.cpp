@@ -61,13 +61,18 @@ ob::PlannerStatus MultiLevelRRTConnect::solve(const ob::PlannerTerminationCondit
       if (connect(*tb, a_new->state, &b_last, ptc) == ExtendResult::Reached) {
         const TreeNode* s = ta->goalTree() ? b_last : a_new;
         const TreeNode* g = ta->goalTree() ? a_new : b_last;
-        // The gap is bridged by one command: a move (same z) or a waist change (same pose).
-        const bool same_z = std::fabs(s->state[kDofZ] - g->state[kDofZ]) < 1e-9;
-        const bool same_pose =
-            std::hypot(s->state[kDofX] - g->state[kDofX], s->state[kDofY] - g->state[kDofY]) <
-                1e-9 &&
-            std::fabs(wrapAngle(s->state[kDofTheta] - g->state[kDofTheta])) < 1e-9;
-        if ((same_z || same_pose) && motionFree(s->state, g->state)) {
+        // The gap is bridged by one command: a move (same posture), a waist change or a joint
+        // motion (same pose and the rest of the posture).
+        const GlobalState& sa = s->state;
+        const GlobalState& gb = g->state;
+        const bool same_z = std::fabs(sa[kDofZ] - gb[kDofZ]) < 1e-9;
+        bool same_joints = true;
+        for (std::size_t k = kNumBaseDofs; k < sa.size(); ++k)
+          same_joints = same_joints && std::fabs(sa[k] - gb[k]) < 1e-9;
+        const bool same_pose = std::hypot(sa[kDofX] - gb[kDofX], sa[kDofY] - gb[kDofY]) < 1e-9 &&
+                               std::fabs(wrapAngle(sa[kDofTheta] - gb[kDofTheta])) < 1e-9;
+        if (((same_z && same_joints) || (same_pose && (same_z || same_joints))) &&
+            motionFree(sa, gb)) {
           join_start = s;
           join_goal = g;
         }

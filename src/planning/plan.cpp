@@ -33,7 +33,7 @@ bool finitePose(const world::Pose2D& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
 }
 
-PathState toPathState(const TreeNode& n, const PlannerConfig& c) {
+PathState toPathState(const TreeNode& n, const LevelSet& levels) {
   PathState p;
   p.x = n.state[kDofX];
   p.y = n.state[kDofY];
@@ -41,19 +41,22 @@ PathState toPathState(const TreeNode& n, const PlannerConfig& c) {
   p.z = n.state[kDofZ];
   p.joints.assign(n.state.begin() + kNumBaseDofs, n.state.end());
   p.level = n.level;
-  p.level_name = c.levels[n.level].name;
+  p.level_name = levels.level(n.level).name;
   return p;
 }
 
 // The commands of one input of a level (Table I inputs are a single move or a single waist
-// step; a mixed input becomes the waist change, then the move). Joint steps have no command.
-void inputCommands(const PlannerConfig& c, int level, int input, WalkCommands& out) {
-  const DofLevel& lv = c.levels[level];
+// step; a mixed input becomes the waist change, then the joint motion, then the move). `to`: the
+// state the input leads to (a joint motion's targets are absolute).
+void inputCommands(const PlannerConfig& c, const DofLevel& lv, int input, const PathState& to,
+                   const std::vector<std::string>& joint_names, WalkCommands& out) {
   const std::vector<double>& u = lv.inputs[input];
   double dx = 0, dy = 0, dth = 0, dz = 0;
+  std::vector<std::pair<std::string, double>> targets;
   for (std::size_t k = 0; k < u.size(); ++k) {
     const double v = u[k] * c.step_scale;
-    switch (lv.dof_indices[k]) {
+    const int d = lv.dof_indices[k];
+    switch (d) {
       case kDofX:
         dx = v;
         break;
@@ -67,10 +70,12 @@ void inputCommands(const PlannerConfig& c, int level, int input, WalkCommands& o
         dz = v;
         break;
       default:
+        if (v != 0.0) targets.emplace_back(joint_names[d - kNumBaseDofs], to.joints[d - kNumBaseDofs]);
         break;
     }
   }
   if (dz != 0.0) out.push_back(WalkCommand::waist(dz));
+  if (!targets.empty()) out.push_back(WalkCommand::jointTargets(targets));
   if (dx != 0.0 || dy != 0.0 || dth != 0.0) out.push_back(WalkCommand::move(dx, dy, dth));
 }
 
@@ -87,6 +92,35 @@ WalkCommand relativeCommand(const PathState& a, const PathState& b) {
   return WalkCommand::move(d.x, d.y, d.theta);
 }
 
+std::vector<std::string> plannedJointNames(const PlannerConfig& config) {
+  std::vector<std::string> names;
+  for (const auto& g : config.joint_groups) names.insert(names.end(), g.second.begin(), g.second.end());
+  return names;
+}
+
+WalkCommands relativeCommands(const PathState& a, const PathState& b,
+                              const std::vector<std::string>& joint_names) {
+  const common::PlanarPose d = common::relative({a.x, a.y, a.theta}, {b.x, b.y, b.theta});
+  const bool moves = std::hypot(d.x, d.y) > 1e-9 || std::fabs(d.theta) > 1e-9;
+  bool posture = std::fabs(b.z - a.z) > 1e-9;
+  for (std::size_t k = 0; k < a.joints.size() && k < b.joints.size(); ++k)
+    posture = posture || std::fabs(b.joints[k] - a.joints[k]) > 1e-9;
+  if (moves && posture)
+    throw PlanningError("relativeCommands: a move and a posture change at once");
+  WalkCommands out;
+  if (!moves) {
+    if (std::fabs(b.z - a.z) > 1e-9) out.push_back(WalkCommand::waist(b.z - a.z));
+    std::vector<std::pair<std::string, double>> targets;
+    for (std::size_t k = 0; k < a.joints.size() && k < b.joints.size(); ++k)
+      if (std::fabs(b.joints[k] - a.joints[k]) > 1e-9)
+        targets.emplace_back(k < joint_names.size() ? joint_names[k] : "?", b.joints[k]);
+    if (!targets.empty()) out.push_back(WalkCommand::jointTargets(targets));
+  } else {
+    out.push_back(WalkCommand::move(d.x, d.y, d.theta));
+  }
+  return out;
+}
+
 WalkCommands mergeCommands(const WalkCommands& out) {
   // Runs of identical commands compose by summation when they are pure translations, pure
   // turns or waist changes; a translate-and-turn does not, so those stay separate.
@@ -95,6 +129,26 @@ WalkCommands mergeCommands(const WalkCommands& out) {
   while (i < out.size()) {
     WalkCommand run = out[i];
     const WalkCommand unit = out[i];
+    if (unit.type == WalkCommand::Type::Joints) {
+      // Consecutive motions of the same single joint are one monotonic motion when they keep
+      // going the same way (each a straight segment in joint space).
+      std::size_t j = i + 1;
+      double last = unit.joints.size() == 1 ? unit.joints[0].second : 0.0;
+      double dir = 0.0;
+      while (unit.joints.size() == 1 && j < out.size() && out[j].type == WalkCommand::Type::Joints &&
+             out[j].joints.size() == 1 && out[j].joints[0].first == unit.joints[0].first) {
+        const double step = out[j].joints[0].second - last;
+        if (dir != 0.0 && step * dir <= 0.0) break;
+        dir = step;
+        last = out[j].joints[0].second;
+        ++j;
+      }
+      run.joints = {{unit.joints.empty() ? std::string() : unit.joints[0].first, last}};
+      if (unit.joints.size() != 1) run = unit;
+      merged.push_back(run);
+      i = j;
+      continue;
+    }
     const bool summable = unit.type == WalkCommand::Type::WaistHeight || unit.dtheta == 0.0 ||
                           (unit.dx == 0.0 && unit.dy == 0.0);
     std::size_t j = i + 1;
@@ -185,23 +239,24 @@ PlanResult plan(const PlanRequest& req) {
       return r;
     }
     const auto& nodes = planner->solutionNodes();
+    const std::vector<std::string> joint_names = plannedJointNames(ctx->config);
     // Per path state: the commands that lead to it from the previous one.
     std::vector<WalkCommands> steps(nodes.size());
     for (std::size_t i = 0; i < nodes.size(); ++i) {
-      r.path.push_back(toPathState(*nodes[i], ctx->config));
+      r.path.push_back(toPathState(*nodes[i], *ctx->levels));
       if (i == 0) continue;
       const TreeNode* a = nodes[i - 1];
       const TreeNode* b = nodes[i];
-      if (!b->goal_tree && b->parent == a && b->input >= 0) {
-        inputCommands(ctx->config, b->input_level, b->input, steps[i]);  // start tree: a → b
-      } else if (a->goal_tree && a->parent == b && a->input >= 0) {
-        inputCommands(ctx->config, a->input_level, a->input, steps[i]);  // goal tree, forward
+      if (!b->goal_tree && b->parent == a && b->input >= 0) {  // start tree: a → b
+        inputCommands(ctx->config, ctx->levels->level(b->input_level), b->input, r.path[i],
+                      joint_names, steps[i]);
+      } else if (a->goal_tree && a->parent == b && a->input >= 0) {  // goal tree, forward
+        inputCommands(ctx->config, ctx->levels->level(a->input_level), a->input, r.path[i],
+                      joint_names, steps[i]);
       } else {
-        const WalkCommand c = relativeCommand(r.path[i - 1], r.path[i]);  // a bridge
-        if (c.type == WalkCommand::Type::WaistHeight
-                ? c.dz != 0.0
-                : (c.dx != 0.0 || c.dy != 0.0 || c.dtheta != 0.0))
-          steps[i].push_back(c);
+        for (const WalkCommand& c : relativeCommands(r.path[i - 1], r.path[i], joint_names))  // a bridge
+          if (c.type != WalkCommand::Type::Move || c.dx != 0.0 || c.dy != 0.0 || c.dtheta != 0.0)
+            steps[i].push_back(c);
       }
     }
     WalkCommands commands;
@@ -211,10 +266,9 @@ PlanResult plan(const PlanRequest& req) {
       r.path = shortenWalk(*ctx, r.tree_path);
       r.collision_checks += ctx->checker->collisionChecks() - before;
       for (std::size_t i = 1; i < r.path.size(); ++i) {
-        const WalkCommand c = relativeCommand(r.path[i - 1], r.path[i]);
-        if (c.type == WalkCommand::Type::WaistHeight ? c.dz != 0.0
-                                                     : (c.dx != 0.0 || c.dy != 0.0 || c.dtheta != 0.0))
-          commands.push_back(c);
+        for (const WalkCommand& c : relativeCommands(r.path[i - 1], r.path[i], joint_names))
+          if (c.type != WalkCommand::Type::Move || c.dx != 0.0 || c.dy != 0.0 || c.dtheta != 0.0)
+            commands.push_back(c);
       }
     } else {
       for (std::size_t i = 1; i < r.path.size(); ++i)

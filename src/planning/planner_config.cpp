@@ -106,22 +106,38 @@ void readInputs(const YamlReader& r, const YAML::Node& inputs, const std::string
 DofLevel readLevel(const YamlReader& r, const YAML::Node& ln, std::size_t li,
                    const JointGroups& groups, std::set<std::string>* used_groups) {
   const std::string key = YamlReader::index("levels", li);
-  r.checkKeys(ln, key, {"name", "trigger", "dofs", "inputs", "free_space_inputs"});
+  r.checkKeys(ln, key,
+              {"name", "trigger", "preview_distance", "dofs", "inputs", "free_space_inputs"});
   DofLevel level;
   level.name = r.string(r.required(ln, key, "name"), key + ".name");
+  // trigger: one body part, a list of them (any previews), or none (the base level only).
   const YAML::Node trigger_node = r.required(ln, key, "trigger");
-  std::string trigger = r.string(trigger_node, key + ".trigger");
-  if (trigger == "none") trigger.clear();
-  if (li == 0 && !trigger.empty())
+  std::vector<std::string> triggers;
+  if (trigger_node.IsSequence()) {
+    if (trigger_node.size() == 0) r.fail(key + ".trigger", "empty list of body parts", trigger_node);
+    for (std::size_t i = 0; i < trigger_node.size(); ++i)
+      triggers.push_back(r.string(trigger_node[i], YamlReader::index(key + ".trigger", i)));
+  } else {
+    const std::string t = r.string(trigger_node, key + ".trigger");
+    if (t != "none") triggers.push_back(t);
+  }
+  if (li == 0 && !triggers.empty())
     r.fail(key + ".trigger", "the base level (first) must have trigger: none", trigger_node);
-  if (li > 0 && trigger.empty())
+  if (li > 0 && triggers.empty())
     r.fail(key + ".trigger", "only the first level may have trigger: none", trigger_node);
-  common::BodyPart part;
-  if (!trigger.empty() && !common::bodyPartFromName(trigger, &part))
-    r.fail(key + ".trigger",
-           "unknown body part '" + trigger + "' (" + common::bodyPartNames() + ", none)",
-           trigger_node);
-  level.trigger = trigger;
+  for (const std::string& t : triggers) {
+    common::BodyPart part;
+    if (!common::bodyPartFromName(t, &part))
+      r.fail(key + ".trigger",
+             "unknown body part '" + t + "' (" + common::bodyPartNames() + ", none)",
+             trigger_node);
+  }
+  level.triggers = triggers;
+  level.trigger = triggers.empty() ? std::string() : triggers.front();
+  // preview_distance (optional): this level's own D, default the config's.
+  level.preview_distance = -1.0;
+  if (const YAML::Node pd = r.optional(ln, key, "preview_distance"); pd.IsDefined())
+    level.preview_distance = r.positive(pd, key + ".preview_distance");
 
   const YAML::Node dofs = r.required(ln, key, "dofs");
   if (!dofs.IsSequence() || dofs.size() == 0)
@@ -136,6 +152,7 @@ DofLevel readLevel(const YamlReader& r, const YAML::Node& ln, std::size_t li,
     if (!isBaseDof(d) && !group)
       r.fail(dkey, "unknown DOF '" + d + "' (x, y, theta, z or a joint_groups name)", dofs[i]);
     if (group) used_groups->insert(d);
+    level.joint_level = level.joint_level || group;
     level.dofs.push_back(d);
   }
   const YAML::Node inputs = r.required(ln, key, "inputs");
@@ -208,9 +225,14 @@ void expandLevels(const YamlReader& r, const YAML::Node& levels_node, const Join
       if (!nonzero) r.fail(ikey, "all-zero input", in_node);
     }
   }
-  // Levels are nested: a later level controls (at least) the DOFs of the base level, so a
-  // preview never takes away walking.
+  // Base-type levels are nested: a later one controls (at least) the DOFs of the base level, so
+  // a preview never takes away walking. Joint-group levels add to the base-type level in force.
+  if (c->levels[0].joint_level)
+    r.fail("levels[0].dofs", "the base level cannot control a joint group", levels_node[0]["dofs"]);
+  for (DofLevel& level : c->levels)
+    if (level.preview_distance < 0.0) level.preview_distance = c->preview_distance;
   for (std::size_t li = 1; li < c->levels.size(); ++li) {
+    if (c->levels[li].joint_level) continue;
     for (int d : c->levels[0].dof_indices) {
       bool found = false;
       for (int e : c->levels[li].dof_indices) found = found || e == d;

@@ -184,11 +184,19 @@ class Shortener {
     return true;
   }
 
-  /// A posture change standing at c from posture a to b is free.
+  /// A posture change standing at c from posture a to b is free: the waist first, then the
+  /// joints (the walker makes them one command after the other).
   bool changeFreeAt(const GlobalState& c, const Posture& a, const Posture& b) const {
     if (a == b) return true;
+    const Posture mid = midPosture(a, b);
+    if (mid != a && mid != b)
+      return ctx_.motionFree(withPostureG(c, a), withPostureG(c, mid)) &&
+             ctx_.motionFree(withPostureG(c, mid), withPostureG(c, b));
     return ctx_.motionFree(withPostureG(c, a), withPostureG(c, b));
   }
+
+  /// After the waist change of a posture change a → b, before its joint motion.
+  static Posture midPosture(const Posture& a, const Posture& b) { return {b.z, a.joints}; }
 
   static GlobalState withPostureG(GlobalState g, const Posture& q) {
     g[kDofZ] = q.z;
@@ -324,9 +332,7 @@ class Shortener {
   }
 
   bool changeFree(std::size_t i) const {
-    if (before(i) == after(i)) return true;
-    return ctx_.motionFree(toGlobalState(withPosture(w_.poses[i], before(i))),
-                           toGlobalState(withPosture(w_.poses[i], after(i))));
+    return changeFreeAt(toGlobalState(w_.poses[i]), before(i), after(i));
   }
 
   // A posture change that is not free standing where it now happens: both neighbouring moves go
@@ -378,13 +384,21 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
     if (!sh.changeFreeAt(c, current, q) &&
         !(sh.alignTo(r0, c, out) && sh.changeFreeAt(c, current, q)))
       return path;
-    if (current != q) out.push_back(c = Shortener::withPostureG(c, q));
+    if (current != q) {
+      const Posture mid = Shortener::midPosture(current, q);
+      if (mid != current && mid != q) out.push_back(Shortener::withPostureG(c, mid));
+      out.push_back(c = Shortener::withPostureG(c, q));
+    }
     current = q;
     if (!sh.walkRun(r0, r1, r1 == m, c, out)) return path;
     r0 = r1;
   }
   if (!sh.changeFreeAt(c, current, w.end)) return path;
-  if (current != w.end) out.push_back(Shortener::withPostureG(c, w.end));
+  if (current != w.end) {
+    const Posture mid = Shortener::midPosture(current, w.end);
+    if (mid != current && mid != w.end) out.push_back(Shortener::withPostureG(c, mid));
+    out.push_back(Shortener::withPostureG(c, w.end));
+  }
   // Back to path states; the level of each is that of the tree state it stands at or nearest.
   std::vector<PathState> result;
   for (const GlobalState& g : out) {

@@ -300,13 +300,19 @@ PlanningContextPtr makePlanningContext(model::RobotModelConstPtr robot,
       std::make_shared<GlobalStateSpace>(n, Metric{config.w_z, config.w_q, config.w_joint});
   ctx->space->setBounds(b);
   collision::CheckerOptions options;
+  // The checker's D is the largest of the levels' (what a clearance must reach for no preview).
   options.preview_distance = config.preview_distance;
+  for (const DofLevel& lv : config.levels)
+    options.preview_distance = std::max(options.preview_distance, lv.preview_distance);
   static_cast<common::StepLimits&>(options.step_limits) = config.step_limits;
   ctx->checker = std::make_shared<collision::WholeBodyChecker>(robot, map, options);
   ctx->si = std::make_shared<ob::SpaceInformation>(ctx->space);
   ctx->si->setStateValidityChecker(
       std::make_shared<BodyStateValidityChecker>(ctx->si.get(), ctx.get()));
   ctx->si->setup();
+  const GlobalState nominal = ctx->nominalState(0.0, 0.0, 0.0);
+  ctx->levels = std::make_shared<LevelSet>(
+      ctx->config, n, std::vector<double>(nominal.begin() + kNumBaseDofs, nominal.end()));
   return ctx;
 }
 

@@ -54,7 +54,7 @@ visualization_msgs::MarkerArray treeMarkers(const planning::PlanResult& result,
   ompl::base::PlannerData data(result.planner_object->getSpaceInformation());
   result.planner_object->getPlannerData(data);
   const auto& space = result.planner_object->context().space;
-  const auto& levels = result.planner_object->context().config.levels;
+  const planning::LevelSet& levels = *result.planner_object->context().levels;
   std::map<int, visualization_msgs::Marker> by_level;
   std::vector<unsigned int> edges;
   for (unsigned int i = 0; i < data.numVertices(); ++i) {
@@ -67,9 +67,8 @@ visualization_msgs::MarkerArray treeMarkers(const planning::PlanResult& result,
       const int level = to.getTag();
       auto it = by_level.find(level);
       if (it == by_level.end()) {
-        const std::string name = level < static_cast<int>(levels.size())
-                                     ? levels[level].name
-                                     : "level" + std::to_string(level);
+        const std::string name = level < levels.size() ? levels.level(level).name
+                                                       : "level" + std::to_string(level);
         it = by_level.emplace(level, base(frame, "tree/" + name,
                                           visualization_msgs::Marker::LINE_LIST)).first;
         it->second.scale.x = 0.01;

@@ -12,6 +12,7 @@
 #include <ompl/util/Console.h>
 
 #include "humanoid_mldof/benchmark/bench.h"
+#include "humanoid_mldof/benchmark/dof_scaling.h"
 
 namespace {
 
@@ -36,7 +37,15 @@ const char* kUsage =
     "  --calibration-seed N  seed of calibration run 0 (default 1000001)\n"
     "  --report FILE         also write a Markdown report (machine, date, command, tables)\n"
     "  --merge               the arguments are output directories of earlier runs with the\n"
-    "                        same settings (e.g. one per scene): merge them into --out\n";
+    "                        same settings (e.g. one per scene): merge them into --out\n"
+    "  --study dof-scaling   instead: the DOF-scaling study (benchmark/dof_scaling.h): scenes of\n"
+    "                        3, 4, 6, 8, 10 plannable DOFs, multilevel-connect, full-connect,\n"
+    "                        ompl-rrtconnect, ompl-qrrt; writes DIR/dof_scaling.json,\n"
+    "                        DIR/dof_scaling.png and the report (--report, default\n"
+    "                        DIR/results.md). Defaults there: --runs 100, --time-limit 2,\n"
+    "                        --calibration-runs 5, --ranges 0.25,0.5,1, --config\n"
+    "                        config/planner_upper_body.yaml; --quick: 3 runs, 1 calibration\n"
+    "                        run at OMPL's default range, 0.5 s\n";
 
 [[noreturn]] void fail(const std::string& msg) {
   std::cerr << "bench: " << msg << "\n" << kUsage;
@@ -72,6 +81,8 @@ double parseDouble(const std::string& opt, const std::string& v) {
 int main(int argc, char** argv) {
   humanoid_mldof::benchmark::BenchOptions options;
   bool runs_given = false, quick = false, calibration_given = false, merge = false;
+  bool time_given = false, ranges_given = false;
+  std::string study;
   std::string command = "rosrun humanoid_mldof bench";
   for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
   for (int i = 1; i < argc; ++i) {
@@ -93,6 +104,7 @@ int main(int argc, char** argv) {
     } else if (a == "--time-limit") {
       options.time_limit_s = parseDouble(a, value());
       if (!(options.time_limit_s > 0)) fail("--time-limit: must be > 0 seconds");
+      time_given = true;
     } else if (a == "--seed") {
       const long n = parseInt(a, value());
       if (n <= 0 || n > 4000000000L) fail("--seed: must be in 1..4000000000");
@@ -103,7 +115,11 @@ int main(int argc, char** argv) {
       while (std::getline(ss, name, ',')) {
         if (!name.empty()) options.planners.push_back(name);
       }
+    } else if (a == "--study") {
+      study = value();
+      if (study != "dof-scaling") fail("--study: unknown study '" + study + "' (dof-scaling)");
     } else if (a == "--ranges") {
+      ranges_given = true;
       options.sweep_ranges.clear();
       const std::string list = value();
       std::stringstream ss(list);
@@ -136,6 +152,34 @@ int main(int argc, char** argv) {
     } else {
       options.scenarios.push_back(a);
     }
+  }
+  if (!study.empty()) {
+    namespace hb = humanoid_mldof::benchmark;
+    if (options.out_dir.empty()) fail("--out DIR is required");
+    if (merge || !options.scenarios.empty()) fail("--study: takes no scenarios and no --merge");
+    hb::DofScalingOptions so;
+    so.out_dir = options.out_dir;
+    so.runs = runs_given ? options.runs : (quick ? 3 : 100);
+    so.calibration_runs = calibration_given ? options.calibration_runs : (quick ? 1 : 5);
+    so.time_limit_s = time_given ? options.time_limit_s : (quick ? 0.5 : 2.0);
+    so.base_seed = options.base_seed;
+    so.calibration_seed = options.calibration_seed;
+    if (ranges_given) so.sweep_ranges = options.sweep_ranges;
+    else if (quick) so.sweep_ranges.clear();
+    if (!options.planners.empty()) so.planners = options.planners;
+    so.config = options.planner_config;
+    so.command = command;
+    so.docs_file = options.report_file.empty() ? options.out_dir + "/results.md" : options.report_file;
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    try {
+      const auto rows = hb::runDofScaling(so);
+      std::cout << "wrote " << so.out_dir << "/dof_scaling.json (" << rows.size() << " rows), "
+                << so.out_dir << "/dof_scaling.png, " << so.docs_file << "\n";
+    } catch (const std::exception& e) {
+      std::cerr << "bench: " << e.what() << "\n";
+      return 1;
+    }
+    return 0;
   }
   if (quick && !runs_given) options.runs = 3;
   if (quick && !calibration_given) options.calibration_runs = 1;

@@ -50,9 +50,12 @@ std::optional<planning::WalkFiguresJson> walkOf(const planning::PlanResult& r) {
 }
 
 viz::Color levelColor(int level) {
-  static const viz::Color colors[] = {viz::Color::blue(), viz::Color::red(), viz::Color::green(),
-                                      viz::Color::orange()};
-  return colors[level % 4];
+  static const viz::Color colors[] = {
+      viz::Color::blue(),        viz::Color::red(),         viz::Color::green(),
+      viz::Color::orange(),      viz::Color::hex(0x9467bd), viz::Color::hex(0x8c564b),
+      viz::Color::hex(0xe377c2), viz::Color::hex(0x17becf), viz::Color::hex(0xbcbd22),
+      viz::Color::hex(0x7f7f7f)};
+  return colors[level % 10];
 }
 
 // The paper's Fig. 9: the explored trees from above (x-y) and from the side (x-z), nodes
@@ -85,15 +88,18 @@ void drawPng(const world::Scenario& sc, const planning::PlanResult& r, const std
               b.center.z() + 0.5 * b.size.z(), obstacle, viz::Color::black());
   }
   if (r.planner_object) {
-    const auto& cfg = r.planner_object->context().config;
-    std::vector<std::vector<std::array<double, 4>>> top_edges(cfg.levels.size()),
-        side_edges(cfg.levels.size());
-    std::vector<viz::Points2> top_pts(cfg.levels.size()), side_pts(cfg.levels.size());
+    // Colour = the level combination the node used (its inputs; level_set.h).
+    const planning::LevelSet& levels = *r.planner_object->context().levels;
+    const std::size_t n_levels = static_cast<std::size_t>(levels.size());
+    std::vector<std::vector<std::array<double, 4>>> top_edges(n_levels), side_edges(n_levels);
+    std::vector<viz::Points2> top_pts(n_levels), side_pts(n_levels);
+    std::vector<std::size_t> used(n_levels, 0);
     for (const planning::SearchTree* t :
          {r.planner_object->startTree(), r.planner_object->goalTree()}) {
       if (!t) continue;
       for (const auto& n : t->nodes()) {
         const auto& s = n->state;
+        ++used[n->level];
         top_pts[n->level].emplace_back(s[planning::kDofX], s[planning::kDofY]);
         side_pts[n->level].emplace_back(s[planning::kDofX], s[planning::kDofZ]);
         if (!n->parent) continue;
@@ -104,13 +110,16 @@ void drawPng(const world::Scenario& sc, const planning::PlanResult& r, const std
             {p[planning::kDofX], p[planning::kDofZ], s[planning::kDofX], s[planning::kDofZ]});
       }
     }
-    for (std::size_t l = 0; l < cfg.levels.size(); ++l) {
+    for (std::size_t l = 0; l < n_levels; ++l) {
+      if (!used[l] && l >= r.planner_object->context().config.levels.size()) continue;
       const viz::Color c = levelColor(static_cast<int>(l));
       top.segments(top_edges[l], c.withAlpha(0.5), 0.8);
       side.segments(side_edges[l], c.withAlpha(0.5), 0.8);
       top.points(top_pts[l], c, 1.5);
       side.points(side_pts[l], c, 1.5);
-      top.legend("level " + cfg.levels[l].name, c, viz::Marker::Circle);
+      top.legend("level " + levels.level(static_cast<int>(l)).name + " (" +
+                     std::to_string(used[l]) + " nodes)",
+                 c, viz::Marker::Circle);
     }
   }
   // A path from above and from the side, with its legend entry.

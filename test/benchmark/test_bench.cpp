@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -312,6 +313,36 @@ TEST(Bench, QuickRunOfTheToolIsASmokeTest) {
   EXPECT_EQ(j["runs"].get<int>(), 3);
   EXPECT_EQ(j["scenarios"]["paper_table1"]["planners"].size(), 3u);
   EXPECT_TRUE(fs::exists(dir + "/report.md"));
+  fs::remove_all(dir);
+  fs::remove(dir + ".out");
+}
+
+// `bench --study dof-scaling --quick`, the tool itself (no timing assertions): one row per case
+// and planner, the DOF ladder 3, 4, 6, 8, 10, and the PNG and the report written.
+TEST(Bench, DofScalingStudyQuickRun) {
+  const std::string dir = "/tmp/test_bench_dof_scaling_" + std::to_string(getpid());
+  const std::string cmd = std::string(HUMANOID_MLDOF_BENCH_TOOL) +
+                          " --study dof-scaling --quick --runs 2 --out " + dir + " > " + dir +
+                          ".out 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream jf(dir + "/dof_scaling.json");
+  ASSERT_TRUE(jf.good());
+  const nlohmann::json j = nlohmann::json::parse(jf);
+  ASSERT_EQ(j["rows"].size(), 20u);  // 5 scenes x 4 planners
+  std::map<int, std::set<std::string>> planners_by_dofs;
+  for (const auto& r : j["rows"]) {
+    for (const char* key : {"scenario", "dofs", "planner", "success_rate", "time_median_s",
+                            "collision_checks_median", "nodes_median"})
+      EXPECT_TRUE(r.contains(key)) << key;
+    EXPECT_GE(r["success_rate"].get<double>(), 0.0);
+    EXPECT_LE(r["success_rate"].get<double>(), 1.0);
+    EXPECT_EQ(r["runs"].get<int>(), 2);
+    planners_by_dofs[r["dofs"].get<int>()].insert(r["planner"].get<std::string>());
+  }
+  EXPECT_EQ(planners_by_dofs.size(), 5u);
+  for (int d : {3, 4, 6, 8, 10}) EXPECT_EQ(planners_by_dofs[d].size(), 4u) << d << " DOFs";
+  EXPECT_TRUE(fs::exists(dir + "/dof_scaling.png"));
+  EXPECT_TRUE(fs::exists(dir + "/results.md"));
   fs::remove_all(dir);
   fs::remove(dir + ".out");
 }

@@ -148,6 +148,9 @@ struct ScenarioResult {
   std::vector<PlannerSummary> planners;
 };
 
+/// Kernel, CPU model, logical CPUs and the load average now (for reports).
+std::string benchMachineDescription();
+
 /// "multilevel-connect", "multilevel-rrt", "full-connect", "full-rrt", then OMPL's peers.
 std::vector<std::string> allPlannerNames();
 /// config/scenarios/*.yaml of this package, sorted.

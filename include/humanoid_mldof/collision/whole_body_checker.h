@@ -44,7 +44,7 @@ namespace collision {
 using common::BodyPart;
 using common::kNumBodyParts;
 using common::toString;
-/// "head", "torso", "left_hand", "right_hand". Throws CollisionError naming an unknown name.
+/// "head", "torso", "left_hand", "right_hand", "left_elbow", "right_elbow". Throws CollisionError naming an unknown name.
 BodyPart bodyPartFromName(const std::string& name);
 
 struct CheckerOptions {
@@ -88,6 +88,8 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
   bool isFree(const model::BodyState& s, double clearance = 0.0);
   /// Is an occupied voxel within D of body part p (at the exact posture)? Counts one preview.
   bool previewFires(const model::BodyState& s, BodyPart p);
+  /// The same with another preview distance [m] (a level's own D).
+  bool previewFires(const model::BodyState& s, BodyPart p, double distance);
   /// The exact posture at one instant (walking generator's frames): world pose of base_link and
   /// all 30 joints. Returns the name of the first colliding link, or empty if free. Counts one
   /// collision check.

@@ -74,7 +74,9 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   enum class ProblemError { None, NoStart, GoalNotAState, BadStart, BadGoal };
 
   // --- the paper's functions (Fig. 5) -------------------------------------------------------
-  /// Level active at x^G: the last level whose trigger preview fires, else 0 (full_dof: last).
+  /// Level active at x^G, an index into context().levels: the last base-type level whose
+  /// trigger previews, else 0, with every joint-group level whose trigger previews, and the
+  /// returning ones (level_set.h); full_dof: every level.
   /// clearance: nothing occupied within it of x's checked body (which holds every trigger part);
   /// at least D means no preview can fire, so no query is made.
   int levelAt(const GlobalState& x, double clearance = 0.0);
@@ -150,7 +152,11 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   TreeNode rootAt(const GlobalState& x, bool goal_tree);
   /// The index of input `input` of level `from` among the inputs of level `to` (the same motion),
   /// or -1 when that level has no such input.
-  int inputAtLevel(int from, int input, int to) const { return input_map_[from][input][to]; }
+  int inputAtLevel(int from, int input, int to) const {
+    return context_->levels->sameInput(from, input, to);
+  }
+  /// Any trigger part of config level `level` previews an obstacle within the level's D.
+  bool triggered(const model::BodyState& body, int level);
 
   PlanningContextPtr context_;
   bool full_dof_;
@@ -165,8 +171,9 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   // Scratch buffers of GEN_STATE (no allocation in the hot loop).
   std::vector<GlobalState> candidates_;
   std::vector<std::pair<double, int>> order_;
-  std::vector<collision::BodyPart> parts_;                // trigger of each level
-  std::vector<std::vector<std::vector<int>>> input_map_;  // [from][input][to], see inputAtLevel
+  std::vector<std::vector<collision::BodyPart>> parts_;  // triggers of each config level
+  double max_preview_ = 0.0;  // the largest D of any level
+  int full_level_ = 0;        // full_dof: the combination of every level
   collision::PlacedShapes shapes_;                        // checkStep's scratch
   std::string last_error_;
   mutable std::vector<ompl::base::State*> pd_states_;  // states handed out by getPlannerData

@@ -81,6 +81,13 @@ PlanResult plan(const PlanRequest& request);
 /// The relative command taking the robot from state a to state b (robot frame of a): a waist
 /// command when only z differs, else a move (z must be equal).
 common::WalkCommand relativeCommand(const PathState& a, const PathState& b);
+/// The commands taking the robot from a to b: one move, or standing a waist change and/or a joint
+/// motion (Joints: absolute targets of the joints that change, named by joint_names, x^G order).
+/// Throws PlanningError when a and b differ in pose and posture at once.
+common::WalkCommands relativeCommands(const PathState& a, const PathState& b,
+                                      const std::vector<std::string>& joint_names);
+/// The planned joints' URDF names in x^G order (the joint groups expanded).
+std::vector<std::string> plannedJointNames(const PlannerConfig& config);
 /// Merges equal consecutive commands (pure translations and pure turns sum exactly).
 common::WalkCommands mergeCommands(const common::WalkCommands& commands);
 

@@ -28,8 +28,16 @@ enum GlobalDof : int { kDofX = 0, kDofY = 1, kDofTheta = 2, kDofZ = 3, kNumBaseD
 struct DofLevel {
   std::string name;
   /// Body part whose collision preview activates this level ("head", "torso", "left_hand",
-  /// "right_hand"), or empty for the base level (levels[0], always active).
+  /// "right_hand", "left_elbow", "right_elbow"), or empty for the base level (levels[0], always
+  /// active). The first of `triggers`.
   std::string trigger;
+  /// Every trigger part: the level is active where ANY of them previews an obstacle.
+  std::vector<std::string> triggers;
+  /// This level's preview distance D [m] (the config's preview_distance unless given).
+  double preview_distance = 0.2;
+  /// A joint-group level (its dofs name a joint group): ADDITIVE. Several can be active at once;
+  /// each adds its DOFs and inputs to the base-type level in force (see PlannerConfig::levels).
+  bool joint_level = false;
   /// The controlled DOFs as written in the config: "x", "y", "theta", "z" or a joint-group name.
   std::vector<std::string> dofs;
   /// The same DOFs as global-state indices (joint groups expanded to their joints).
@@ -44,8 +52,10 @@ struct DofLevel {
 
 struct PlannerConfig {
   std::string source;  // file it came from (for messages)
-  /// Ordered levels. Rule: the active level at a state is the LAST level whose trigger's preview
-  /// fires there, else levels[0]. Later levels are therefore configuration, not code.
+  /// Ordered levels. Rule: among the base-type levels (DOFs x, y, theta, z only) the active one at
+  /// a state is the LAST whose trigger previews an obstacle there, else levels[0]; every
+  /// joint-group level whose trigger previews is active too (the union: planning/level_set.h).
+  /// Later levels are therefore configuration, not code.
   std::vector<DofLevel> levels;
   /// Planned joint groups {name, joint names}, those referenced by some level's dofs.
   std::vector<std::pair<std::string, std::vector<std::string>>> joint_groups;

@@ -13,6 +13,7 @@
 #include "humanoid_mldof/common/angles.h"
 #include "humanoid_mldof/model/body_state.h"
 #include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/planning/level_set.h"
 #include "humanoid_mldof/planning/planner_config.h"
 
 namespace humanoid_mldof {
@@ -80,6 +81,8 @@ struct PlanningContext {
   double nominal_waist_height = 0.0;  // resolved (config or half-sitting)
   std::shared_ptr<GlobalStateSpace> space;
   ompl::base::SpaceInformationPtr si;  // validity checker = checker->isFree, set up
+  /// The active-level combinations the planners use (tree nodes' `level` indexes them).
+  std::shared_ptr<LevelSet> levels;
 
   int dimension() const { return space->getDimension(); }
   model::BodyState toBodyState(const GlobalState& g) const;
