@@ -100,6 +100,7 @@ levels:
       - [-15.0]
   - name: left_arm
     trigger: [left_hand, left_elbow]  # tuck the arm in through an opening, lift it past an edge
+    preview_distance: 0.1           # only close to an obstacle (arms are near walls in doorways)
     dofs: [left_arm]
     inputs:                         # [shoulder pitch, shoulder roll]
       - [10.0, 0.0]
@@ -108,6 +109,7 @@ levels:
       - [0.0, -10.0]
   - name: right_arm
     trigger: [right_hand, right_elbow]
+    preview_distance: 0.1
     dofs: [right_arm]
     inputs:
       - [10.0, 0.0]

@@ -11,9 +11,9 @@ obstacles:
   - {size: [0.3, 4.0, 0.2], center: [2.0, 0.0, 1.3]}     # beam, underside 1.20 m
   - {size: [0.2, 2.0, 1.8], center: [5.5, -1.4, 0.9]}    # slit wall
   - {size: [0.2, 2.0, 1.8], center: [5.5, 1.4, 0.9]}     # slit wall
-  - {size: [0.2, 2.2, 2.0], center: [9.0, -1.6, 1.0]}    # doorway wall, y in [-2.7, -0.5]
-  - {size: [0.2, 2.2, 2.0], center: [9.0, 1.6, 1.0]}     # doorway wall, y in [0.5, 2.7]
-  - {size: [0.2, 1.0, 0.8], center: [9.0, 0.0, 1.6]}     # lintel, underside 1.20 m
+  - {size: [0.2, 2.2, 2.0], center: [9.0, -1.7, 1.0]}    # doorway wall, y in [-2.8, -0.6]
+  - {size: [0.2, 2.2, 2.0], center: [9.0, 1.7, 1.0]}     # doorway wall, y in [0.6, 2.8]
+  - {size: [0.2, 1.2, 0.8], center: [9.0, 0.0, 1.6]}     # lintel, underside 1.20 m
   - {size: [0.4, 0.4, 0.6], center: [8.2, 0.9, 0.3]}     # crate
   - {size: [0.3, 0.3, 0.8], center: [8.0, -0.9, 0.4]}    # bin
   - {size: [0.4, 0.6, 1.2], center: [10.0, 1.0, 0.6]}    # cabinet
