@@ -61,11 +61,40 @@ viz::Color levelColor(int level) {
 // The paper's Fig. 9: the explored trees from above (x-y) and from the side (x-z), nodes
 // coloured by DOF level, the obstacles and the path.
 void drawPng(const world::Scenario& sc, const planning::PlanResult& r, const std::string& path) {
-  viz::Canvas canvas(1400, 1000);
+  // With joint-group levels, a strip below: which DOF groups are active where along the path.
+  const planning::LevelSet* level_set =
+      r.planner_object ? r.planner_object->context().levels.get() : nullptr;
+  const bool strip = level_set && level_set->hasJointLevels();
+  viz::Canvas canvas(1400, strip ? 1250 : 1000);
   canvas.setTitle(sc.name + ": " + r.planner + " seed " + std::to_string(r.seed) +
                   (r.solved ? "" : " (not solved)"));
-  viz::Panel& top = canvas.addPanel(0.0, 0.0, 1.0, 0.62);
-  viz::Panel& side = canvas.addPanel(0.0, 0.62, 1.0, 0.38);
+  const double f = strip ? 0.8 : 1.0;
+  viz::Panel& top = canvas.addPanel(0.0, 0.0, 1.0, 0.62 * f);
+  viz::Panel& side = canvas.addPanel(0.0, 0.62 * f, 1.0, 0.38 * f);
+  if (strip) {
+    viz::Panel& st = canvas.addPanel(0.0, 0.8, 1.0, 0.2);
+    st.setTitle("active DOF groups along the tree's path (by x), z = the waist level");
+    st.setXLabel("x [m]");
+    st.setLimits(sc.bounds.x_min, sc.bounds.x_max, -0.5, level_set->jointLevels().size() + 0.5);
+    const auto& cfg = r.planner_object->context().config;
+    const std::vector<planning::PathState>& path = r.tree_path.empty() ? r.path : r.tree_path;
+    // Row 0: the base-type level beyond levels[0] (waist); rows 1..: the joint-group levels.
+    std::vector<int> rows = {-1};
+    for (int j : level_set->jointLevels()) rows.push_back(j);
+    for (std::size_t row = 0; row < rows.size(); ++row) {
+      const viz::Color c = levelColor(static_cast<int>(row) + 1);
+      std::vector<std::array<double, 4>> segs;
+      for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+        const planning::LevelCombo& k = level_set->combo(path[i].level);
+        const bool on = rows[row] < 0 ? k.base > 0 : ((k.active >> rows[row]) & 1u) != 0;
+        if (on) segs.push_back({path[i].x, static_cast<double>(row), path[i + 1].x,
+                                static_cast<double>(row)});
+      }
+      st.segments(segs, c, 10.0);
+      st.text(sc.bounds.x_min + 0.05, static_cast<double>(row) + 0.25,
+              rows[row] < 0 ? std::string("waist (z level)") : cfg.levels[rows[row]].name, c);
+    }
+  }
   top.setTitle("from above");
   top.setXLabel("x [m]");
   top.setYLabel("y [m]");

@@ -13,6 +13,7 @@
 #include "humanoid_mldof/planning/level_set.h"
 #include "humanoid_mldof/planning/multilevel_planner.h"
 #include "humanoid_mldof/planning/plan.h"
+#include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/world/scenario.h"
 
 namespace hm = humanoid_mldof;
@@ -135,8 +136,11 @@ TEST(LevelSet, UnionOfActiveLevelsAndReturningInputs) {
   const int chest = levelIndex(c, "chest"), left = levelIndex(c, "left_arm");
   const int i = set.index(1, (1u << chest) | (1u << left), 0);
   const LevelCombo& k = set.combo(i);
-  // z level (7 inputs) + chest (2) + left arm (4); the base level's moves are the z level's.
-  EXPECT_EQ(k.level.inputs.size(), 7u + 2u + 4u + 6u /* free-space moves of levels[0] */);
+  // z level (7 inputs) + chest (2) + left arm (4); free-space inputs only from levels[0].
+  EXPECT_EQ(k.level.inputs.size(), 7u + 2u + 4u);
+  EXPECT_EQ(set.combo(set.index(0, 1u << chest, 0)).level.inputs.size(), 5u + 2u + 6u);
+  EXPECT_TRUE(set.combo(set.index(0, 1u << chest, 0)).level.freeSpaceOnly(7));
+  EXPECT_FALSE(set.combo(set.index(0, 1u << chest, 0)).level.freeSpaceOnly(6));
   EXPECT_EQ(set.activeGroups(i), (std::vector<std::string>{"chest", "left_arm"}));
   // Returning: the left arm's inputs are there, marked toward-nominal-only.
   const int r = set.index(0, 0, 1u << left);
@@ -202,7 +206,9 @@ TEST_P(UpperBodyScene, SolvedGroupsActiveExactlyWhereTheirTriggerPreviews) {
         }
       }
     }
-    EXPECT_FALSE(used_groups.empty()) << GetParam();
+    // The slit is passed sideways, hands farther than the arms' D from the wall (README: no
+    // opening requires tucking in this collision model); elsewhere some group is used.
+    if (GetParam() != "arm_slit") EXPECT_FALSE(used_groups.empty()) << GetParam();
   }
 }
 
