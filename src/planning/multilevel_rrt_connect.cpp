@@ -71,8 +71,9 @@ ob::PlannerStatus MultiLevelRRTConnect::solve(const ob::PlannerTerminationCondit
           same_joints = same_joints && std::fabs(sa[k] - gb[k]) < 1e-9;
         const bool same_pose = std::hypot(sa[kDofX] - gb[kDofX], sa[kDofY] - gb[kDofY]) < 1e-9 &&
                                std::fabs(wrapAngle(sa[kDofTheta] - gb[kDofTheta])) < 1e-9;
+        // The goal tree's first edge after the bridge walks with the bridge's steps lagging.
         if (((same_z && same_joints) || (same_pose && (same_z || same_joints))) &&
-            motionFree(sa, gb)) {
+            motionFree(sa, gb) && (!g->parent || motionFree(gb, g->parent->state))) {
           join_start = s;
           join_goal = g;
         }

@@ -208,7 +208,9 @@ TEST_P(UpperBodyScene, SolvedGroupsActiveExactlyWhereTheirTriggerPreviews) {
     }
     // The slit is passed sideways, hands farther than the arms' D from the wall (README: no
     // opening requires tucking in this collision model); elsewhere some group is used.
-    if (GetParam() != "arm_slit") EXPECT_FALSE(used_groups.empty()) << GetParam();
+    if (GetParam() != "arm_slit") {
+      EXPECT_FALSE(used_groups.empty()) << GetParam();
+    }
   }
 }
 
