@@ -17,6 +17,7 @@
 //                              when ~standing_pose is not set [m, m, rad, m]
 //             ~standing_pose   [x, y, theta, waist]: written at the end of every walk, read at
 //                              start, so a restarted walker stands where the robot stopped
+//             ~standing_joints {name: rad} of the upper body, written and read with it
 //             ~start_tolerance, ~start_tolerance_yaw, ~start_tolerance_waist [m, rad, m]
 //                              (0.02, 0.035, 0.01): how far a plan's start may be from the pose
 //                              it must start at
@@ -33,8 +34,8 @@
 //    feet together, at that start pose): the stream stays continuous. The planner plans new goals
 //    from that stop pose (walk_state.stop_pose).
 //  - the upper body persists: a walk starts with the posture the last one left (JOINTS commands
-//    set named joints to absolute targets; the rest keep theirs). A restarted walker stands at
-//    half-sitting (~standing_pose stores the base and the waist only).
+//    set named joints to absolute targets; the rest keep theirs), and a restarted walker takes
+//    it from ~standing_joints.
 // The 200 Hz loop runs on its own thread on a steady clock with absolute deadlines, and copies
 // each frame into preallocated messages (no allocation in our code per tick).
 #include <pthread.h>
@@ -45,6 +46,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -133,6 +135,7 @@ class WalkingNode {
       pnh_.param("start_theta", initial.base.yaw, initial.base.yaw);
       pnh_.param("start_waist_height", initial.waist, initial.waist);
     }
+    readStandingJoints(&initial.posture);
     current_ = standing(initial);
     done_pose_ = initial;
 
@@ -285,6 +288,32 @@ class WalkingNode {
 
   static Pose stopPose(const Walk& w) {
     return {w.result.plan.final_base, w.result.plan.final_waist, w.result.plan.final_posture};
+  }
+
+  /// ~standing_joints {name: rad}: the upper body where the robot stands, beside
+  /// ~standing_pose, so a restarted walker keeps the arms and chest where they were.
+  void saveStandingJoints(const model::JointVector& q) {
+    std::map<std::string, double> joints;
+    for (int j : upper_joints_) joints[robot_->joints()[static_cast<std::size_t>(j)].name] = q[j];
+    pnh_.setParam("standing_joints", joints);
+  }
+
+  void readStandingJoints(model::JointVector* posture) const {
+    std::map<std::string, double> joints;
+    if (!pnh_.getParam("standing_joints", joints)) return;
+    for (const auto& [name, value] : joints) {
+      const int j = robot_->jointIndex(name);
+      if (j < 0 || isLegJoint(j) || !std::isfinite(value) ||
+          value < robot_->joints()[static_cast<std::size_t>(j)].lower ||
+          value > robot_->joints()[static_cast<std::size_t>(j)].upper) {
+        ROS_WARN("walking_node: ~standing_joints: ignoring '%s' = %g (not an upper-body joint "
+                 "within its limits)",
+                 name.c_str(), value);
+        continue;
+      }
+      (*posture)[j] = value;
+    }
+    ROS_INFO("walking_node: upper body from ~standing_joints (%zu joints)", joints.size());
   }
 
   bool isLegJoint(int j) const {
@@ -597,6 +626,7 @@ class WalkingNode {
           "standing_pose",
           std::vector<double>{mid.x, mid.y, mid.yaw,
                               current->result.plan.waistHeightAtTick(static_cast<int>(tick))});
+      saveStandingJoints(m.q.col(static_cast<Eigen::Index>(tick)));
     }
     if (finished && current->id != saved_walk_) {
       saved_walk_ = current->id;
@@ -607,6 +637,7 @@ class WalkingNode {
         if (!current->result.plan.empty()) ++walks_done_;
       }
       pnh_.setParam("standing_pose", std::vector<double>{p.base.x, p.base.y, p.base.yaw, p.waist});
+      saveStandingJoints(p.posture);
     }
 
     humanoid_mldof::WalkState s;

@@ -505,6 +505,21 @@ TEST_F(Nodes, JointCommandsMoveTheArmsAndPersistIntoTheNextWalk) {
     EXPECT_NE(exec.getResult()->message.find("'" + name + "'"), std::string::npos)
         << exec.getResult()->message;
   }
+  // A restarted walker keeps the arms tucked (~standing_joints): no jump in joint_states.
+  ros::Duration(0.3).sleep();
+  ASSERT_EQ(std::system("rosnode kill /walking_node > /dev/null"), 0);
+  bool restarted = false;
+  for (int i = 0; i < 300 && !restarted; ++i) {
+    ros::Duration(0.1).sleep();
+    const auto st = state();
+    restarted = st && st->walks_done == 0;
+  }
+  ASSERT_TRUE(restarted);
+  ros::Duration(1.0).sleep();
+  EXPECT_NEAR(position("l_shoulder_roll_joint"), 0.0, 1e-9);
+  EXPECT_NEAR(position("r_shoulder_roll_joint"), 0.0, 1e-9);
+  ASSERT_TRUE(exec.waitForServer(ros::Duration(30.0)));
+
   // Arms back to half-sitting.
   exec.sendGoal(planFromHere({joints({"l_shoulder_roll_joint", "r_shoulder_roll_joint"},
                                      {10 * M_PI / 180, -10 * M_PI / 180})}));
