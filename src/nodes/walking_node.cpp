@@ -306,9 +306,10 @@ class WalkingNode {
       if (j < 0 || isLegJoint(j) || !std::isfinite(value) ||
           value < robot_->joints()[static_cast<std::size_t>(j)].lower ||
           value > robot_->joints()[static_cast<std::size_t>(j)].upper) {
-        ROS_WARN("walking_node: ~standing_joints: ignoring '%s' = %g (not an upper-body joint "
-                 "within its limits)",
-                 name.c_str(), value);
+        ROS_WARN(
+            "walking_node: ~standing_joints: ignoring '%s' = %g (not an upper-body joint "
+            "within its limits)",
+            name.c_str(), value);
         continue;
       }
       (*posture)[j] = value;
