@@ -226,11 +226,19 @@ class Shortener {
   }
 
   /// A posture change standing at c from posture a to b is free: the walker has stopped with
-  /// its feet side by side (the walk's last steps are its last leg's), so the waist kind.
+  /// its feet side by side (the walk's last steps are its last leg's), so the waist kind; the
+  /// waist first, then the joints (the walker makes them one command after the other).
   bool changeFreeAt(const GlobalState& c, const Posture& a, const Posture& b) const {
     if (a == b) return true;
+    const Posture mid = midPosture(a, b);
+    if (mid != a && mid != b)
+      return ctx_.motionFree(withPostureG(c, a), withPostureG(c, mid), MotionKind::Waist) &&
+             ctx_.motionFree(withPostureG(c, mid), withPostureG(c, b), MotionKind::Waist);
     return ctx_.motionFree(withPostureG(c, a), withPostureG(c, b), MotionKind::Waist);
   }
+
+  /// After the waist change of a posture change a → b, before its joint motion.
+  static Posture midPosture(const Posture& a, const Posture& b) { return {b.z, a.joints}; }
 
   static GlobalState withPostureG(GlobalState g, const Posture& q) {
     g[kDofZ] = q.z;
@@ -439,9 +447,7 @@ class Shortener {
   }
 
   bool changeFree(std::size_t i) const {
-    if (before(i) == after(i)) return true;
-    return ctx_.motionFree(toGlobalState(withPosture(w_.poses[i], before(i))),
-                           toGlobalState(withPosture(w_.poses[i], after(i))), MotionKind::Waist);
+    return changeFreeAt(toGlobalState(w_.poses[i]), before(i), after(i));
   }
 
   // A posture change that is not free standing where it now happens: both neighbouring moves go
@@ -498,6 +504,8 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
           !(sh.alignTo(r0, c, last, out) && sh.changeFreeAt(c, current, q)))
         return false;
       if (current != q) {
+        const Posture mid = Shortener::midPosture(current, q);
+        if (mid != current && mid != q) out.push_back(Shortener::withPostureG(c, mid));
         out.push_back(c = Shortener::withPostureG(c, q));
         last = collision::MotionKind::Waist;  // walking stopped for the change
       }
@@ -506,7 +514,11 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
       r0 = r1;
     }
     if (!sh.changeFreeAt(c, current, w.end)) return false;
-    if (current != w.end) out.push_back(Shortener::withPostureG(c, w.end));
+    if (current != w.end) {
+      const Posture mid = Shortener::midPosture(current, w.end);
+      if (mid != current && mid != w.end) out.push_back(Shortener::withPostureG(c, mid));
+      out.push_back(Shortener::withPostureG(c, w.end));
+    }
     return true;
   };
   // A run that ends at a free heading may leave the next one no way on: then every run ends at

@@ -128,7 +128,7 @@ bool PlanningContext::isFree(const GlobalState& g, double clearance,
 
 collision::MotionKind PlanningContext::inputKind(int level, int input) const {
   if (input < 0) return collision::MotionKind::Waist;
-  const DofLevel& lv = config.levels.at(level);
+  const DofLevel& lv = levels ? levels->level(level) : config.levels.at(level);
   const std::vector<double>& u = lv.inputs.at(input);
   double d[kNumBaseDofs] = {0.0, 0.0, 0.0, 0.0};
   bool joints = false;
@@ -139,7 +139,11 @@ collision::MotionKind PlanningContext::inputKind(int level, int input) const {
     else
       joints = joints || u[k] != 0.0;
   }
-  if (joints) return collision::MotionKind::Any;
+  // A joint motion alone happens standing (the walker stops for it, as for a waist change).
+  if (joints)
+    return d[kDofX] == 0.0 && d[kDofY] == 0.0 && d[kDofTheta] == 0.0 && d[kDofZ] == 0.0
+               ? collision::MotionKind::Waist
+               : collision::MotionKind::Any;
   return collision::motionKindOf(d[kDofX], d[kDofY], d[kDofTheta], d[kDofZ]);
 }
 
@@ -328,7 +332,10 @@ PlanningContextPtr makePlanningContext(model::RobotModelConstPtr robot,
       std::make_shared<GlobalStateSpace>(n, Metric{config.w_z, config.w_q, config.w_joint});
   ctx->space->setBounds(b);
   collision::CheckerOptions options;
+  // The checker's D is the largest of the levels' (what a clearance must reach for no preview).
   options.preview_distance = config.preview_distance;
+  for (const DofLevel& lv : config.levels)
+    options.preview_distance = std::max(options.preview_distance, lv.preview_distance);
   static_cast<common::StepLimits&>(options.step_limits) = config.step_limits;
   options.step_limits.sway = config.sway;
   ctx->checker = std::make_shared<collision::WholeBodyChecker>(robot, map, options);
@@ -336,6 +343,9 @@ PlanningContextPtr makePlanningContext(model::RobotModelConstPtr robot,
   ctx->si->setStateValidityChecker(
       std::make_shared<BodyStateValidityChecker>(ctx->si.get(), ctx.get()));
   ctx->si->setup();
+  const GlobalState nominal = ctx->nominalState(0.0, 0.0, 0.0);
+  ctx->levels = std::make_shared<LevelSet>(
+      ctx->config, n, std::vector<double>(nominal.begin() + kNumBaseDofs, nominal.end()));
   return ctx;
 }
 
