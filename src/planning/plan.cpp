@@ -129,28 +129,10 @@ WalkCommands mergeCommands(const WalkCommands& out) {
   while (i < out.size()) {
     WalkCommand run = out[i];
     const WalkCommand unit = out[i];
-    if (unit.type == WalkCommand::Type::Joints) {
-      // Consecutive motions of the same single joint are one monotonic motion when they keep
-      // going the same way (each a straight segment in joint space).
-      std::size_t j = i + 1;
-      double last = unit.joints.size() == 1 ? unit.joints[0].second : 0.0;
-      double dir = 0.0;
-      while (unit.joints.size() == 1 && j < out.size() && out[j].type == WalkCommand::Type::Joints &&
-             out[j].joints.size() == 1 && out[j].joints[0].first == unit.joints[0].first) {
-        const double step = out[j].joints[0].second - last;
-        if (dir != 0.0 && step * dir <= 0.0) break;
-        dir = step;
-        last = out[j].joints[0].second;
-        ++j;
-      }
-      run.joints = {{unit.joints.empty() ? std::string() : unit.joints[0].first, last}};
-      if (unit.joints.size() != 1) run = unit;
-      merged.push_back(run);
-      i = j;
-      continue;
-    }
-    const bool summable = unit.type == WalkCommand::Type::WaistHeight || unit.dtheta == 0.0 ||
-                          (unit.dx == 0.0 && unit.dy == 0.0);
+    // Joint commands are absolute targets: never merged (summing would drop the later one).
+    const bool summable = unit.type != WalkCommand::Type::Joints &&
+                          (unit.type == WalkCommand::Type::WaistHeight || unit.dtheta == 0.0 ||
+                           (unit.dx == 0.0 && unit.dy == 0.0));
     std::size_t j = i + 1;
     while (summable && j < out.size() && out[j].type == unit.type && out[j].dx == unit.dx &&
            out[j].dy == unit.dy && out[j].dtheta == unit.dtheta && out[j].dz == unit.dz) {

@@ -157,3 +157,53 @@ TEST(WalkJoints, ConsecutiveJointCommandsAreNotMerged) {
   EXPECT_EQ(merged[1].joints.at(0).second, 0.4);
   EXPECT_DOUBLE_EQ(merged[2].dx, 0.2);
 }
+
+// Each upper-body scene planned by the multi-level planner with config/planner_upper_body.yaml
+// (fixed seeds), walked, the executed motion checked frame by frame (arms and chest where the
+// walker streams them) and the multibody ZMP inside the support polygon.
+class UpperBodyPlanAndWalk
+    : public ::testing::TestWithParam<std::pair<std::string, std::uint32_t>> {};
+
+TEST_P(UpperBodyPlanAndWalk, ExecutedMotionFreeAndZmpInside) {
+  const auto& [name, seed] = GetParam();
+  planning::PlanRequest req;
+  req.scenario = world::loadScenario("config/scenarios/upper_body/" + name + ".yaml");
+  const auto map = collision::MapSnapshot::create(world::buildOctree(req.scenario),
+                                                  {req.scenario.floor_band});
+  req.map = map;
+  req.robot = robot();
+  req.config = planning::loadPlannerConfig("config/planner_upper_body.yaml");
+  req.seed = seed;
+  req.time_limit_s = 20.0;
+  const planning::PlanResult plan = planning::plan(req);
+  ASSERT_TRUE(plan.solved) << name << ": " << plan.error;
+  const walking::PatternGenerator generator(robot(), walking::WalkingConfig::defaults());
+  const auto& start = plan.path.front();
+  const walking::WalkResult walk =
+      generator.walk(plan.commands, {start.x, start.y, start.theta}, start.z);
+  const walking::WalkMotion& mo = walk.motion;
+  ASSERT_GT(mo.size(), 1u);
+  collision::WholeBodyChecker checker(robot(), map);
+  const auto hit = walking::checkMotion(checker, mo);
+  EXPECT_FALSE(hit.has_value()) << name << ": " << hit->link << " collides at t = " << hit->time_s
+                                << " s";
+  const auto zmp = walking::multibodyZmp(*robot(), mo);
+  double margin = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < mo.size(); ++k)
+    margin = std::min(margin, walking::supportPolygon(mo.frames[k].support, mo.frames[k].l_sole,
+                                                      mo.frames[k].r_sole, *robot())
+                                  .signedMargin(zmp[k]));
+  EXPECT_GT(margin, 0.0) << name << ": multibody ZMP leaves the support polygon";
+  EXPECT_EQ(mo.joint_limit_violations, 0) << mo.first_limit_violation;
+  int joints = 0;
+  for (const auto& c : plan.commands) joints += c.type == WalkCommand::Type::Joints;
+  if (name != "arm_slit") {
+    EXPECT_GT(joints, 0) << name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, UpperBodyPlanAndWalk,
+                         ::testing::Values(std::make_pair(std::string("chest_beam"), 1u),
+                                           std::make_pair(std::string("arm_slit"), 1u),
+                                           std::make_pair(std::string("lintel_doorway"), 4u),
+                                           std::make_pair(std::string("upper_body_course"), 1u)));
