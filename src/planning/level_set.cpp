@@ -78,7 +78,8 @@ int LevelSet::index(int base, std::uint32_t active, std::uint32_t returning) {
   for (int li : members)
     for (const std::string& d : levels_[li].dofs)
       if (std::find(lv.dofs.begin(), lv.dofs.end(), d) == lv.dofs.end()) lv.dofs.push_back(d);
-  // Inputs: the members' ordinary inputs, then the base level's free-space ones.
+  // Inputs: the joint-group members' ordinary inputs (so levels[i] alone keeps its input order),
+  // the base level's, then the base level's free-space ones.
   c->input_of_motion.assign(motions_.size(), -1);
   auto add = [&](int li, std::size_t k) {
     const int m = level_motion_[li][k];
@@ -90,7 +91,9 @@ int LevelSet::index(int base, std::uint32_t active, std::uint32_t returning) {
     c->motion.push_back(m);
     c->returning_input.push_back(li != base && (returning & (1u << li)) != 0);
   };
-  for (int li : members)
+  std::vector<int> order(members.begin() + 1, members.end());
+  order.push_back(base);
+  for (int li : order)
     for (std::size_t k = 0; k < levels_[li].inputs.size(); ++k)
       if (!levels_[li].freeSpaceOnly(k)) add(li, k);
   const std::size_t fs_begin = lv.inputs.size();

@@ -2,6 +2,7 @@
 // triggered joint-group levels, returning to nominal, joint commands, the scenes that need them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
@@ -141,6 +142,12 @@ TEST(LevelSet, UnionOfActiveLevelsAndReturningInputs) {
   EXPECT_EQ(set.combo(set.index(0, 1u << chest, 0)).level.inputs.size(), 5u + 2u + 6u);
   EXPECT_TRUE(set.combo(set.index(0, 1u << chest, 0)).level.freeSpaceOnly(7));
   EXPECT_FALSE(set.combo(set.index(0, 1u << chest, 0)).level.freeSpaceOnly(6));
+  // levels[i] alone keeps its own inputs first, in order.
+  const DofLevel& alone = set.level(chest);
+  const int chest_dof = c.levels[chest].dof_indices[0];
+  const auto at = std::find(alone.dof_indices.begin(), alone.dof_indices.end(), chest_dof);
+  ASSERT_NE(at, alone.dof_indices.end());
+  EXPECT_NEAR(alone.inputs[0][at - alone.dof_indices.begin()], 10.0 * M_PI / 180.0, 1e-12);
   EXPECT_EQ(set.activeGroups(i), (std::vector<std::string>{"chest", "left_arm"}));
   // Returning: the left arm's inputs are there, marked toward-nominal-only.
   const int r = set.index(0, 0, 1u << left);
@@ -150,7 +157,7 @@ TEST(LevelSet, UnionOfActiveLevelsAndReturningInputs) {
   // Same motion, same input across combinations.
   const int move = 0;  // (0.05, 0, 0) is input 0 of levels[0]
   EXPECT_GE(set.sameInput(0, move, i), 0);
-  EXPECT_EQ(set.sameInput(i, 7, 0), -1);  // a chest input has no counterpart at levels[0]
+  EXPECT_EQ(set.sameInput(i, 0, 0), -1);  // a chest input (first) has no counterpart at levels[0]
 }
 
 // Each new scene is solved by the multi-level planner for fixed seeds, with joint commands where
