@@ -1,5 +1,6 @@
 # Upper-body DOF levels on top of config/planner.yaml (the same base levels, Table I plus the
-# free-space inputs): chest pitch, each arm's shoulder pitch and roll, head pitch. Multi-level DOF RRT parameters: Table I of Yoshida 2005 ("Humanoid Motion Planning using
+# free-space inputs): chest pitch, each arm's shoulder pitch and roll, head pitch.
+# Multi-level DOF RRT parameters: Table I of Yoshida 2005 ("Humanoid Motion Planning using
 # Multi-Level DOF Exploitation based on Randomized Method") plus longer inputs in free space (one
 # departure from Table I, see levels below; config/planner_table1.yaml is the paper's set
 # exactly). Units: metres; angles in DEGREES (converted to radians at load).
