@@ -6,12 +6,13 @@
 # 0.67 m. The collision model uses each value + safety_margin (yaw: + safety_margin / 0.3 m).
 # test_sway re-measures and fails if the walker strays farther than these margins.
 safety_margin: 0.01   # [m]
-# Measured (sway, 2026-12-15): lateral 0.080-0.090 m for every walking kind (largest at the
+# Measured (sway, 2026-12-15; any re-measured 2026-12-17 with the short walk's long arcs and
+# turn-then-walk sequences): lateral 0.080-0.090 m for every walking kind (largest at the
 # lowest waist: the CoM moves nearly over the support foot at the first step of a walk);
-# fore-aft 0.009-0.036 m (mostly the standing offset that puts the CoM over the feet); yaw 0.5 deg
+# fore-aft 0.009-0.045 m (mostly the standing offset that puts the CoM over the feet); yaw 0.5 deg
 # for turns, 9.9 deg for mixed moves (the base yaw is the feet's mean, which lags a turn by up
 # to a step's toe-out).
-any:      {lateral: 0.0906, fore_aft: 0.0387, yaw_deg: 9.851}
+any:      {lateral: 0.0906, fore_aft: 0.0448, yaw_deg: 9.851}
 forward:  {lateral: 0.0897, fore_aft: 0.0261, yaw_deg: 0.0}
 backward: {lateral: 0.0898, fore_aft: 0.0261, yaw_deg: 0.0}
 sideways: {lateral: 0.0874, fore_aft: 0.0264, yaw_deg: 0.0}

@@ -116,8 +116,10 @@ class Shortener {
                std::vector<GlobalState>& out) const {
     const Posture& q = w_.posture[r0];
     const std::size_t n = r1 - r0 + 1;
-    // Two labels per pose: the cheapest arrival at any heading, and the cheapest at the tree's
-    // heading (from which the tree's own next move always continues).
+    // Three labels per pose: the cheapest arrival at any heading, the cheapest at the tree's
+    // heading, and the arrival along the tree's own moves only (from which the tree's next move
+    // continues with the kinds the planner checked: a cheaper arrival at the tree's heading may
+    // come with a leg of another kind before it).
     struct Label {
       double cost = std::numeric_limits<double>::infinity();
       std::size_t pred = 0;
@@ -126,13 +128,13 @@ class Shortener {
       GlobalState at;
       MotionKind kind = MotionKind::Waist;  // of the last leg into this label
     };
-    std::vector<std::array<Label, 2>> label(n);
+    std::vector<std::array<Label, 3>> label(n);
     label[0][0].cost = 0.0;
     label[0][0].at = c;
     label[0][0].kind = last;
     const bool c_exact = std::fabs(wrapAngle(c[kDofTheta] - w_.poses[r0].theta)) < 1e-9;
     if (c_exact) {
-      label[0][1] = label[0][0];
+      label[0][1] = label[0][2] = label[0][0];
     } else {
       // At another heading (where the previous run ended): a turn in place to the tree's heading
       // lets the tree's own moves be followed.
@@ -147,12 +149,13 @@ class Shortener {
     for (std::size_t j = 0; j < n - 1; j += stride) ends.push_back(j);
     ends.push_back(n - 1);
     auto relax = [&](std::size_t i, int li, std::size_t j, std::vector<GlobalState> legs,
-                     double lc, MotionKind kind) {
+                     double lc, MotionKind kind, bool tree_only) {
       const bool exact =
           std::fabs(wrapAngle(legs.back()[kDofTheta] - w_.poses[r0 + j].theta)) < 1e-9;
       const double total = label[i][li].cost + lc;
-      for (int lj : {0, 1}) {
+      for (int lj : {0, 1, 2}) {
         if (lj == 1 && !exact) continue;
+        if (lj == 2 && !tree_only) continue;
         Label& l = label[j][lj];
         if (total >= l.cost) continue;
         l = {total, i, li, legs, legs.back(), kind};
@@ -161,10 +164,10 @@ class Shortener {
     const double inf = std::numeric_limits<double>::infinity();
     for (std::size_t a = 0; a + 1 < ends.size(); ++a) {
       const std::size_t i = ends[a];
-      for (int li : {0, 1}) {
+      for (int li : {0, 1, 2}) {
         const Label& from = label[i][li];
         if (from.cost == inf) continue;
-        if (li == 1) {  // the tree's own moves to the next end
+        if (li >= 1) {  // the tree's own moves to the next end
           std::vector<GlobalState> tree;
           GlobalState at = from.at;
           MotionKind kind = from.kind;
@@ -175,7 +178,7 @@ class Shortener {
             kind = PlanningContext::moveKind(at, tree.back());
             at = tree.back();
           }
-          if (ok) relax(i, 1, ends[a + 1], tree, walkCost(from.at, tree), kind);
+          if (ok) relax(i, li, ends[a + 1], tree, walkCost(from.at, tree), kind, li == 2);
         }
         for (std::size_t b = ends.size() - 1; b > a; --b) {
           const std::size_t j = ends[b];
@@ -189,7 +192,7 @@ class Shortener {
           double lc = 0.0;
           MotionKind kind = from.kind;
           if (!reach(from.at, r0 + j, q, want_exact, budget, l, lc, kind)) continue;
-          relax(i, li, j, std::move(l), lc, kind);
+          relax(i, li, j, std::move(l), lc, kind, false);
         }
       }
     }
