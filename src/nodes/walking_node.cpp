@@ -338,7 +338,8 @@ class WalkingNode {
       why = "the plan is in frame '" + plan.header.frame_id + "', not " + odom_;
       return nullptr;
     }
-    const Pose planned{{plan.start.x, plan.start.y, plan.start.theta}, plan.start_waist_height};
+    // The plan carries no upper body: the walk starts with the robot's (the stop pose's).
+    const Pose planned{{plan.start.x, plan.start.y, plan.start.theta}, plan.start_waist_height, {}};
     Pose start;  // where the robot will stand: the walk starts exactly there (no jump)
     if (!startMatches(planned, why, start)) return nullptr;
     WalkPtr walk;
