@@ -641,7 +641,9 @@ TEST_F(FootstepsTest, JointsCommandStopsMovesTheJointsAndThePosturePersists) {
   EXPECT_DOUBLE_EQ(p.final_posture[lsr], 0.0);
   EXPECT_DOUBLE_EQ(p.start_posture[chest], hs[chest]);
   for (int j = 0; j < static_cast<int>(m.numJoints()); ++j)
-    if (j != chest && j != lsr && j >= 12) EXPECT_EQ(p.final_posture[j], hs[j]) << j;
+    if (j != chest && j != lsr && j >= 12) {
+      EXPECT_EQ(p.final_posture[j], hs[j]) << j;
+    }
 }
 
 TEST_F(FootstepsTest, JointsAlreadyAtTheirTargetsDoNotStop) {
@@ -692,7 +694,9 @@ TEST_F(FootstepsTest, RejectsBadJointsNamingTheJoint) {
     const std::string msg = error({WalkCommand::move(0.2, 0, 0), c.command}, &index);
     EXPECT_EQ(index, 1) << msg;
     EXPECT_NE(msg.find("command 1"), std::string::npos) << msg;
-    if (!c.joint.empty()) EXPECT_NE(msg.find("'" + c.joint + "'"), std::string::npos) << msg;
+    if (!c.joint.empty()) {
+      EXPECT_NE(msg.find("'" + c.joint + "'"), std::string::npos) << msg;
+    }
     EXPECT_NE(msg.find(c.reason), std::string::npos) << msg;
   }
   // A bad start posture is named too.

@@ -528,11 +528,16 @@ TEST(PatternGeneratorJoints, JointsReachTheTargetsWithinTheVelocityLimitsEveryTi
     const double limit = m.joints()[j].velocity;
     for (int k = 0; k < static_cast<int>(mo.size()); ++k) {
       const double q = mo.q(j, k);
-      if (k <= b) ASSERT_EQ(q, hs[j]) << name << " tick " << k;   // before: half-sitting
-      if (k >= e) ASSERT_EQ(q, target) << name << " tick " << k;  // after: held, walking too
-      if (k > 0)  // per 5 ms tick within joint_speed_ratio of the URDF limit
+      if (k <= b) {  // before: half-sitting
+        ASSERT_EQ(q, hs[j]) << name << " tick " << k;
+      }
+      if (k >= e) {  // after: held, walking too
+        ASSERT_EQ(q, target) << name << " tick " << k;
+      }
+      if (k > 0) {  // per 5 ms tick within joint_speed_ratio of the URDF limit
         ASSERT_LE(std::fabs(q - mo.q(j, k - 1)), cfg.joint_speed_ratio * limit * mo.dt + 1e-12)
             << name << " tick " << k;
+      }
     }
     // It moves, and starts and ends at rest (quintic): the first and last tick move O(s^3).
     EXPECT_GT(std::fabs(mo.q(j, (b + e) / 2) - hs[j]), 0.1) << name;
