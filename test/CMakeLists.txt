@@ -24,6 +24,7 @@ humanoid_mldof_gtest(test_footsteps walking/test_footsteps.cpp LINK humanoid_mld
 humanoid_mldof_gtest(test_leg_ik model/test_leg_ik.cpp LINK humanoid_mldof_model)
 humanoid_mldof_gtest(test_pattern_generator walking/test_pattern_generator.cpp LINK humanoid_mldof_walking humanoid_mldof_world)
 humanoid_mldof_gtest(test_preview_control walking/test_preview_control.cpp LINK humanoid_mldof_walking)
+humanoid_mldof_gtest(test_walk_splice walking/test_walk_splice.cpp LINK humanoid_mldof_walking)
 humanoid_mldof_gtest(test_canvas viz/test_canvas.cpp LINK humanoid_mldof_viz)
 humanoid_mldof_gtest(test_bench benchmark/test_bench.cpp LINK humanoid_mldof_benchmark)
 humanoid_mldof_gtest(test_ompl_peers benchmark/test_ompl_peers.cpp LINK humanoid_mldof_benchmark)

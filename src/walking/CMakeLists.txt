@@ -9,6 +9,7 @@ humanoid_mldof_core_library(walking
     com_trajectory.cpp
     swing_trajectory.cpp
     pattern_generator.cpp
+    walk_splice.cpp
     multibody_zmp.cpp
     motion_check.cpp
     walk_bound.cpp

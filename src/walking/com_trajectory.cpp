@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <string>
+
+#include "humanoid_mldof/walking/walking_error.h"
 
 namespace humanoid_mldof {
 namespace walking {
@@ -24,8 +27,12 @@ CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& mod
   return generateCoM(plan, model, config, &cache);
 }
 
-CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& model,
-                          const WalkingConfig& config, PreviewGainCache* cache) {
+namespace {
+
+// generateCoM, or with `prefix` its continuation from tick `from` (continueCoM).
+CoMTrajectory runPreview(const FootstepPlan& plan, const model::RobotModel& model,
+                         const WalkingConfig& config, PreviewGainCache* cache,
+                         const CoMTrajectory* prefix, int from) {
   config.validate("walking config");
   const int K = plan.num_ticks;
   const int n = K + 1;
@@ -96,6 +103,7 @@ CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& mod
   out.zmp_ref.assign(ref.begin(), ref.begin() + n);
   out.zmp_cart.resize(n);
   out.support.resize(n);
+  out.error_sum.resize(n);
   out.waist_height = waist;
 
   Eigen::Matrix3d A;
@@ -119,7 +127,28 @@ CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& mod
   auto control = [&](const PreviewGains& G, const Eigen::Vector2d& pre, int axis, double S) {
     return -G.Gi * S - G.Gx.dot(x[axis]) + pre[axis];
   };
-  for (int i = 0; i < n; ++i) {
+  int first = 0;
+  if (prefix) {
+    // Samples before `from` are the prefix's; the state at `from` is where it was going.
+    for (int i = 0; i < from; ++i) {
+      out.com[i] = prefix->com[i];
+      out.com_vel[i] = prefix->com_vel[i];
+      out.com_acc[i] = prefix->com_acc[i];
+      out.zmp_ref[i] = prefix->zmp_ref[i];
+      out.zmp_cart[i] = prefix->zmp_cart[i];
+      out.support[i] = prefix->support[i];
+      out.error_sum[i] = prefix->error_sum[i];
+      out.waist_height[i] = prefix->waist_height[i];
+    }
+    for (int a = 0; a < 2; ++a) {
+      x[a] = Eigen::Vector3d(prefix->com[from][a], prefix->com_vel[from][a],
+                             prefix->com_acc[from][a]);
+      sum_e[a] = prefix->error_sum[from - 1][a];
+    }
+    gains = &cache->get(zc[from - 1] * g / (g + zdd[from - 1]));
+    first = from;
+  }
+  for (int i = first; i < n; ++i) {
     const double z_eff = zc[i] * g / (g + zdd[i]);
     const PreviewGains& G = cache->get(z_eff);
     const Eigen::Vector2d pre = preview(G, i);
@@ -150,10 +179,30 @@ CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& mod
     out.com_vel[i] = Eigen::Vector3d(x[0](1), x[1](1), zd[i]);
     out.com_acc[i] = Eigen::Vector3d(x[0](2), x[1](2), zdd[i]);
     out.support[i] = plan.supportAtTick(i);
+    out.error_sum[i] = Eigen::Vector2d(sum_e[0], sum_e[1]);
     for (int a = 0; a < 2; ++a) x[a] = A * x[a] + b * u[a];
   }
-  out.gain_sets = used.size();
+  out.gain_sets = prefix ? std::max(prefix->gain_sets, used.size()) : used.size();
   return out;
+}
+
+}  // namespace
+
+CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& model,
+                          const WalkingConfig& config, PreviewGainCache* cache) {
+  return runPreview(plan, model, config, cache, nullptr, 0);
+}
+
+CoMTrajectory continueCoM(const FootstepPlan& plan, const CoMTrajectory& prefix, int from,
+                          const model::RobotModel& model, const WalkingConfig& config,
+                          PreviewGainCache* cache) {
+  const int n = plan.num_ticks + 1;
+  if (from < 1 || static_cast<std::size_t>(from) >= prefix.size() || from >= n ||
+      prefix.error_sum.size() != prefix.size())
+    throw WalkingError("continueCoM: tick " + std::to_string(from) +
+                       " is not inside both trajectories (" + std::to_string(prefix.size()) +
+                       " and " + std::to_string(n) + " samples)");
+  return runPreview(plan, model, config, cache, &prefix, from);
 }
 
 }  // namespace walking

@@ -180,21 +180,38 @@ std::vector<Eigen::Vector2d> multibodyZmp(const model::RobotModel& model,
 
 std::vector<Eigen::Vector2d> multibodyZmp(const model::RobotModel& model, const WalkMotion& motion,
                                           bool angular_momentum) {
+  return multibodyZmpFrom(model, motion, 0, angular_momentum);
+}
+
+std::vector<Eigen::Vector2d> multibodyZmpFrom(const model::RobotModel& model,
+                                              const WalkMotion& motion, std::size_t first,
+                                              bool angular_momentum) {
   if (!(motion.dt > 0.0)) throw WalkingError("multibodyZmp: dt must be positive");
+  const std::size_t n = motion.frames.size();
+  if (first > n)
+    throw WalkingError("multibodyZmp: frame " + std::to_string(first) + " of a motion of " +
+                       std::to_string(n) + " frames");
+  // The pass over frames w0 .. n-1 treats w0 as the motion's first frame; from its third frame
+  // on (acceleration: one neighbour, angular-momentum rate: two) it equals the whole pass.
+  const std::size_t w0 = first >= 3 ? first - 3 : 0;
   // Forward kinematics on demand into a ring of 4 ticks (the pass's window), not the whole
   // motion's link poses (tens of MB for a long walk).
   std::array<model::LinkPoses, 4> ring;
   std::array<long, 4> ring_tick{-1, -1, -1, -1};
-  return zmpPass(model, motion.frames.size(), motion.dt, angular_momentum,
-                 [&](std::size_t j) -> const model::LinkPoses& {
-                   model::LinkPoses& slot = ring[j % 4];
-                   if (ring_tick[j % 4] != static_cast<long>(j)) {
-                     ring_tick[j % 4] = static_cast<long>(j);
-                     slot = model.forwardKinematics(motion.jointPositions(j));
-                     for (auto& p : slot) p = motion.frames[j].base * p;
-                   }
-                   return slot;
-                 });
+  std::vector<Eigen::Vector2d> zmp =
+      zmpPass(model, n - w0, motion.dt, angular_momentum,
+              [&](std::size_t i) -> const model::LinkPoses& {
+                const std::size_t j = i + w0;
+                model::LinkPoses& slot = ring[j % 4];
+                if (ring_tick[j % 4] != static_cast<long>(j)) {
+                  ring_tick[j % 4] = static_cast<long>(j);
+                  slot = model.forwardKinematics(motion.jointPositions(j));
+                  for (auto& p : slot) p = motion.frames[j].base * p;
+                }
+                return slot;
+              });
+  zmp.erase(zmp.begin(), zmp.begin() + static_cast<std::ptrdiff_t>(first - w0));
+  return zmp;
 }
 
 }  // namespace walking

@@ -226,12 +226,21 @@ PatternGenerator::PatternGenerator(model::RobotModelConstPtr model, const Walkin
 PatternGenerator::~PatternGenerator() = default;
 
 WalkMotion PatternGenerator::generate(const FootstepPlan& plan, const CoMTrajectory& com) const {
+  return generateFrom(plan, com, nullptr, 0);
+}
+
+WalkMotion PatternGenerator::generateFrom(const FootstepPlan& plan, const CoMTrajectory& com,
+                                          const WalkMotion* prefix, std::size_t from) const {
   const model::RobotModel& m = *model_;
   const std::size_t n = com.size();
   if (n != static_cast<std::size_t>(plan.num_ticks) + 1 || com.waist_height.size() != n ||
       com.zmp_ref.size() != n || com.zmp_cart.size() != n || com.support.size() != n)
     throw WalkingError("PatternGenerator::generate: CoM trajectory has " + std::to_string(n) +
                        " samples, the plan needs " + std::to_string(plan.num_ticks + 1));
+  if (prefix && (from < 1 || from > prefix->size() || from > n))
+    throw WalkingError("PatternGenerator: cannot continue a motion of " +
+                       std::to_string(prefix->size()) + " frames from frame " +
+                       std::to_string(from));
   WalkMotion out;
   out.dt = plan.dt;
   out.joint_names = m.jointNames();
@@ -245,10 +254,24 @@ WalkMotion PatternGenerator::generate(const FootstepPlan& plan, const CoMTraject
   const double inv_mass = 1.0 / legs.total_mass;  // first tick's guess only
   Eigen::Vector2d offset(0, 0);  // base xy - com xy of the previous tick (warm start)
   bool have_offset = false;
+  if (prefix) {
+    // The frames so far, and the warm start and posture of the last one: the same tick as
+    // an unbroken generation would make.
+    out.frames.assign(prefix->frames.begin(), prefix->frames.begin() + from);
+    for (std::size_t k = 0; k < from; ++k) {
+      const auto c = static_cast<Eigen::Index>(k);
+      out.q.col(c) = prefix->q.col(c);
+      out.qdot.col(c) = prefix->qdot.col(c);
+    }
+    const WalkFrame& last = prefix->frames[from - 1];
+    offset = last.base.translation().head<2>() - last.com.head<2>();
+    have_offset = true;
+    q = prefix->q.col(static_cast<Eigen::Index>(from - 1));
+  }
   int phase_index = 0;
   const int num_phases = static_cast<int>(plan.phases.size());
 
-  for (std::size_t k = 0; k < n; ++k) {
+  for (std::size_t k = from; k < n; ++k) {
     const int tick = static_cast<int>(k);
     while (phase_index + 1 < num_phases && tick >= plan.phases[phase_index].tick_end) ++phase_index;
     const Phase& ph = plan.phases[phase_index];
@@ -301,29 +324,34 @@ WalkMotion PatternGenerator::generate(const FootstepPlan& plan, const CoMTraject
     }
     f.com = c_world;
     offset = f.base.translation().head<2>() - c_world.head<2>();
-    out.max_com_residual =
-        std::max(out.max_com_residual, (f.com_ref.head<2>() - c_world.head<2>()).norm());
     out.q.col(k) = q;
-
+  }
+  // Limits and the CoM residual over every frame (a continued motion's prefix included).
+  for (std::size_t k = 0; k < n; ++k) {
+    const WalkFrame& f = out.frames[k];
+    out.max_com_residual =
+        std::max(out.max_com_residual, (f.com_ref.head<2>() - f.com.head<2>()).norm());
+    const auto qk = out.q.col(static_cast<Eigen::Index>(k));
     for (std::size_t j = 0; j < m.numJoints(); ++j) {
-      if (q[j] < joints[j].lower || q[j] > joints[j].upper) {
+      if (qk[j] < joints[j].lower || qk[j] > joints[j].upper) {
         if (out.joint_limit_violations == 0) {
           char buf[200];
           std::snprintf(buf, sizeof(buf), "t = %.3f s: %s = %.4f rad outside [%.4f, %.4f]", f.t,
-                        joints[j].name.c_str(), q[j], joints[j].lower, joints[j].upper);
+                        joints[j].name.c_str(), qk[j], joints[j].lower, joints[j].upper);
           out.first_limit_violation = buf;
         }
         ++out.joint_limit_violations;
       }
     }
   }
-  // Joint velocities: central differences (one-sided at the ends).
+  // Joint velocities: central differences (one-sided at the ends); a continued motion from the
+  // frame before the first new one.
   if (n == 1) out.qdot.col(0).setZero();
   if (n >= 2) {
     const double dt = plan.dt;
-    out.qdot.col(0) = (out.q.col(1) - out.q.col(0)) / dt;
+    if (from == 0) out.qdot.col(0) = (out.q.col(1) - out.q.col(0)) / dt;
     out.qdot.col(n - 1) = (out.q.col(n - 1) - out.q.col(n - 2)) / dt;
-    for (std::size_t k = 1; k + 1 < n; ++k)
+    for (std::size_t k = std::max<std::size_t>(1, from == 0 ? 1 : from - 1); k + 1 < n; ++k)
       out.qdot.col(k) = (out.q.col(k + 1) - out.q.col(k - 1)) / (2.0 * dt);
   }
   return out;

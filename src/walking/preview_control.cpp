@@ -108,8 +108,14 @@ double closedLoopSpectralRadius(const PreviewGains& g) {
   return Ac.eigenvalues().cwiseAbs().maxCoeff();
 }
 
+std::size_t PreviewGainCache::size() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return cache_.size();
+}
+
 const PreviewGains& PreviewGainCache::get(double zc) {
   const long key = std::lround(zc / config_.gain_height_quantum);
+  std::lock_guard<std::mutex> lock(mutex_);
   auto it = cache_.find(key);
   if (it == cache_.end()) {
     auto g = std::make_unique<PreviewGains>(

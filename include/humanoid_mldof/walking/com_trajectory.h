@@ -30,7 +30,10 @@ struct CoMTrajectory {
   std::vector<Eigen::Vector2d> zmp_cart;               // ZMP of the cart-table model
   std::vector<Support> support;
   std::vector<double> waist_height;  // base_link above the soles [m]
-  std::size_t gain_sets = 0;         // distinct gain sets used (gain scheduling)
+  // The preview controller's integral of the ZMP error per axis after tick i (with com, com_vel
+  // and com_acc its whole state: what continueCoM continues from).
+  std::vector<Eigen::Vector2d> error_sum;
+  std::size_t gain_sets = 0;  // distinct gain sets used (gain scheduling)
 
   std::size_t size() const { return com.size(); }
   /// max_i |zmp_cart - zmp_ref| [m].
@@ -45,6 +48,17 @@ CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& mod
 /// Same with a caller-owned gain cache (reuse it across plans to skip the DARE).
 CoMTrajectory generateCoM(const FootstepPlan& plan, const model::RobotModel& model,
                           const WalkingConfig& config, PreviewGainCache* cache);
+
+/// The CoM trajectory of `plan` that continues `prefix` (the trajectory of another plan) from
+/// tick `from` on: samples [0, from) are prefix's, and the controller continues from prefix's
+/// state at `from` (CoM position, velocity, acceleration, error integral), now previewing plan's
+/// ZMP reference. So the CoM's position, velocity and acceleration stay continuous; only the
+/// jerk changes at `from`. The two plans must agree (phases, waist) up to tick `from`: the caller
+/// changes only the future. Throws WalkingError when 1 <= from < prefix.size() does not hold or
+/// plan is too short.
+CoMTrajectory continueCoM(const FootstepPlan& plan, const CoMTrajectory& prefix, int from,
+                          const model::RobotModel& model, const WalkingConfig& config,
+                          PreviewGainCache* cache);
 
 }  // namespace walking
 }  // namespace humanoid_mldof

@@ -46,6 +46,14 @@ SupportPolygon supportPolygon(Support support, const Eigen::Isometry3d& l_sole,
 std::vector<Eigen::Vector2d> multibodyZmp(const model::RobotModel& model, const WalkMotion& motion,
                                           bool angular_momentum = true);
 
+/// The multibody ZMP of frames first .. motion.size() - 1 only (element k is frame first + k),
+/// equal to those of multibodyZmp(model, motion): the finite differences read the frames
+/// before `first`. For a walk changed from a frame on (PatternGenerator::stopWalk), whose
+/// earlier frames' ZMP is known. Throws WalkingError for first > motion.size().
+std::vector<Eigen::Vector2d> multibodyZmpFrom(const model::RobotModel& model,
+                                              const WalkMotion& motion, std::size_t first,
+                                              bool angular_momentum = true);
+
 /// Same from raw data: per tick the odom pose of every link of RobotModel::links() (as
 /// base_in_odom * forwardKinematics(q)), at a fixed time step dt.
 std::vector<Eigen::Vector2d> multibodyZmp(const model::RobotModel& model,

@@ -13,6 +13,7 @@
 
 #include <map>
 #include <memory>
+#include <mutex>
 
 #include <Eigen/Core>
 
@@ -49,16 +50,18 @@ double dareResidual(const PreviewGains& gains);
 double closedLoopSpectralRadius(const PreviewGains& gains);
 
 /// Gain schedule over the CoM height: gains for each distinct height (rounded to
-/// config.gain_height_quantum) are computed once and cached by value.
+/// config.gain_height_quantum) are computed once and cached by value. Thread-safe (a node
+/// generates walks on several threads with one generator); the references stay valid.
 class PreviewGainCache {
  public:
   explicit PreviewGainCache(const WalkingConfig& config) : config_(config) {}
   /// Gains for the quantised zc (computed on first use).
   const PreviewGains& get(double zc);
-  std::size_t size() const { return cache_.size(); }
+  std::size_t size() const;
 
  private:
   WalkingConfig config_;
+  mutable std::mutex mutex_;
   std::map<long, std::unique_ptr<PreviewGains>> cache_;
 };
 

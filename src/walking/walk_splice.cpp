@@ -1,0 +1,336 @@
+// PatternGenerator::stopWalk and continueWalk: a running walk changed from a frame on
+// (pattern_generator.h, WalkSplice).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "humanoid_mldof/walking/multibody_zmp.h"
+#include "humanoid_mldof/walking/pattern_generator.h"
+#include "humanoid_mldof/walking/walking_error.h"
+
+namespace humanoid_mldof {
+namespace walking {
+namespace {
+
+using model::Side;
+
+int ticksOf(double t, double dt) { return static_cast<int>(std::lround(t / dt)); }
+
+int touchdownTick(const Footstep& f, double dt) { return ticksOf(f.t_touchdown, dt); }
+
+bool samePose(const SolePose& a, const SolePose& b) {
+  return std::hypot(a.x - b.x, a.y - b.y) < 1e-9 && std::fabs(wrapAngle(a.yaw - b.yaw)) < 1e-9;
+}
+
+// The running plan up to tick `anchor`, then phases appended like planFootsteps' timeline.
+class SplicedPlan {
+ public:
+  // Keeps `old`'s phases before `anchor` (a double-support phase under way there is cut at
+  // it) and the footsteps that have landed by then.
+  SplicedPlan(const FootstepPlan& old, int anchor) {
+    plan_.dt = old.dt;
+    plan_.start_base = old.start_base;
+    plan_.start_left = old.start_left;
+    plan_.start_right = old.start_right;
+    plan_.start_waist = old.start_waist;
+    for (const Phase& ph : old.phases) {
+      if (ph.tick_begin >= anchor) break;
+      Phase p = ph;
+      if (p.tick_end > anchor) {
+        if (p.support != Support::Double || p.waistChange())
+          throw WalkingError("walk splice: cannot cut a swing or a waist change (a bug)");
+        p.zmp_end = old.zmpReferenceAtTick(anchor);
+        p.tick_end = anchor;
+        p.t_end = anchor * old.dt;
+      }
+      plan_.phases.push_back(p);
+    }
+    for (const Footstep& f : old.footsteps)
+      if (touchdownTick(f, old.dt) <= anchor) plan_.footsteps.push_back(f);
+    const Phase& last = plan_.phases.back();
+    tick_ = last.tick_end;
+    left_ = last.left_end;
+    right_ = last.right_end;
+    zmp_ = last.zmp_end;
+    waist_ = last.waist_end;
+    // An anchor after the running walk's end: standing until then.
+    add(anchor - tick_, Support::Double, left_, right_, zmp_, -1);
+  }
+
+  void add(int ticks, Support support, const SolePose& l1, const SolePose& r1,
+           const Eigen::Vector2d& zmp1, int footstep) {
+    if (ticks <= 0) return;
+    Phase ph;
+    ph.tick_begin = tick_;
+    ph.tick_end = tick_ + ticks;
+    ph.t_begin = ph.tick_begin * plan_.dt;
+    ph.t_end = ph.tick_end * plan_.dt;
+    ph.support = support;
+    ph.left_begin = left_;
+    ph.right_begin = right_;
+    ph.left_end = l1;
+    ph.right_end = r1;
+    ph.waist_begin = ph.waist_end = waist_;
+    ph.zmp_begin = zmp_;
+    ph.zmp_end = zmp1;
+    ph.footstep = footstep;
+    plan_.phases.push_back(ph);
+    tick_ += ticks;
+    left_ = l1;
+    right_ = r1;
+    zmp_ = zmp1;
+  }
+
+  // A swing of `swing` to `to`, the other foot supporting, for `ticks` ticks.
+  void step(Side swing, const SolePose& to, int ticks) {
+    Footstep f;
+    f.swing = swing;
+    f.from = swing == Side::Left ? left_ : right_;
+    f.to = to;
+    f.t_liftoff = tick_ * plan_.dt;
+    f.t_touchdown = (tick_ + ticks) * plan_.dt;
+    f.squaring = true;  // it steps beside the support foot
+    plan_.footsteps.push_back(f);
+    const int idx = static_cast<int>(plan_.footsteps.size()) - 1;
+    if (swing == Side::Left)
+      add(ticks, Support::Right, to, right_, zmp_, idx);
+    else
+      add(ticks, Support::Left, left_, to, zmp_, idx);
+  }
+
+  // The phases of `fresh` (a plan from the current stance) after its initial standing, the
+  // first one's ZMP transfer starting from the current reference.
+  void append(const FootstepPlan& fresh) {
+    const int shift = tick_ - fresh.phases[1].tick_begin;
+    const int step_offset = static_cast<int>(plan_.footsteps.size());
+    for (Footstep f : fresh.footsteps) {
+      f.t_liftoff += shift * plan_.dt;
+      f.t_touchdown += shift * plan_.dt;
+      plan_.footsteps.push_back(f);
+    }
+    for (std::size_t i = 1; i < fresh.phases.size(); ++i) {
+      Phase ph = fresh.phases[i];
+      ph.tick_begin += shift;
+      ph.tick_end += shift;
+      ph.t_begin = ph.tick_begin * plan_.dt;
+      ph.t_end = ph.tick_end * plan_.dt;
+      if (ph.footstep >= 0) ph.footstep += step_offset;
+      if (i == 1) ph.zmp_begin = zmp_;
+      plan_.phases.push_back(ph);
+    }
+    const Phase& last = plan_.phases.back();
+    tick_ = last.tick_end;
+    left_ = last.left_end;
+    right_ = last.right_end;
+    zmp_ = last.zmp_end;
+    waist_ = last.waist_end;
+  }
+
+  FootstepPlan finish(const SolePose& final_base) {
+    plan_.num_ticks = tick_;
+    plan_.duration = tick_ * plan_.dt;
+    plan_.final_base = final_base;
+    plan_.final_left = left_;
+    plan_.final_right = right_;
+    plan_.final_waist = waist_;
+    return std::move(plan_);
+  }
+
+  const SolePose& foot(Side s) const { return s == Side::Left ? left_ : right_; }
+  const Eigen::Vector2d& zmp() const { return zmp_; }
+  double waist() const { return waist_; }
+  int tick() const { return tick_; }
+
+ private:
+  FootstepPlan plan_;
+  int tick_ = 0;
+  SolePose left_, right_;
+  Eigen::Vector2d zmp_{0, 0};
+  double waist_ = 0.0;
+};
+
+// The least margin of the multibody ZMP in the support polygon over frames [from, end) of a
+// motion whose frames before `from` are known to be balanced.
+double zmpMargin(const model::RobotModel& model, const WalkMotion& motion, std::size_t from,
+                 std::size_t end) {
+  const std::vector<Eigen::Vector2d> zmp = multibodyZmpFrom(model, motion, from);
+  double worst = std::numeric_limits<double>::infinity();
+  for (std::size_t k = from; k < end && k < motion.size(); ++k) {
+    const WalkFrame& f = motion.frames[k];
+    worst = std::min(worst, supportPolygon(f.support, f.l_sole, f.r_sole, model)
+                                .signedMargin(zmp[k - from]));
+  }
+  return worst;
+}
+
+void checkFromTick(const WalkResult& running, int from, const char* what) {
+  const int last = running.plan.num_ticks;
+  if (from < 1 || from > last || running.motion.size() != static_cast<std::size_t>(last) + 1 ||
+      running.com.size() != running.motion.size())
+    throw WalkingError(std::string(what) + ": frame " + std::to_string(from) +
+                       " is not inside the running walk (frames 1 .. " + std::to_string(last) +
+                       ")");
+}
+
+}  // namespace
+
+WalkResult PatternGenerator::spliced(const WalkResult& running, FootstepPlan plan,
+                                     int from) const {
+  WalkResult r;
+  r.plan = std::move(plan);
+  r.com = continueCoM(r.plan, running.com, from, *model_, config_, gains_.get());
+  r.motion = generateFrom(r.plan, r.com, &running.motion, static_cast<std::size_t>(from));
+  return r;
+}
+
+bool PatternGenerator::balanced(WalkSplice& s, double min_margin) const {
+  // The splice's transient: the preview horizon after the anchor, and as long again.
+  const std::size_t end = static_cast<std::size_t>(
+      s.anchor_tick + 2 * config_.previewSamples() + 1);
+  const std::size_t n = s.walk.motion.size();
+  // A window ending inside the motion: its last frames' finite differences are one-sided.
+  s.min_zmp_margin = zmpMargin(*model_, s.walk.motion, static_cast<std::size_t>(s.from_tick),
+                               end >= n ? n : end - 3);
+  return s.min_zmp_margin >= min_margin;
+}
+
+WalkSplice PatternGenerator::stopAt(const WalkResult& running, int from_tick,
+                                    std::size_t phase) const {
+  const FootstepPlan& old = running.plan;
+  const Phase& ph = old.phases[phase];
+  WalkSplice out;
+  out.from_tick = from_tick;
+  out.anchor_tick = ph.tick_end;  // this phase completes
+  // The foot that supports the closing step: the one landing at the anchor, or the support
+  // foot of the swing that would begin there (the ZMP is on it already); standing, the feet
+  // are side by side.
+  Side support = Side::Left;
+  bool transfer = true;  // the ZMP moves onto the support foot first
+  if (ph.support != Support::Double) {
+    support = ph.support == Support::Right ? Side::Left : Side::Right;  // the swing foot
+  } else if (phase + 1 < old.phases.size() && old.phases[phase + 1].support != Support::Double) {
+    support = old.phases[phase + 1].support == Support::Left ? Side::Left : Side::Right;
+    transfer = false;
+  }
+  const Side closing = support == Side::Left ? Side::Right : Side::Left;
+  const SolePose& l = ph.left_end;
+  const SolePose& r = ph.right_end;
+  const SolePose& s = support == Side::Left ? l : r;
+  const SolePose& c = support == Side::Left ? r : l;
+  out.stance = s.compose(nominalFootOffset(*model_, support).inverse());
+  out.waist = ph.waist_end;
+  const SolePose beside = out.stance.compose(nominalFootOffset(*model_, closing));
+  out.closing_step = !samePose(c, beside);
+
+  bool more = false;  // does the walk move after the anchor?
+  for (const Footstep& f : old.footsteps) more |= touchdownTick(f, old.dt) > out.anchor_tick;
+  for (std::size_t i = phase + 1; i < old.phases.size(); ++i) more |= old.phases[i].waistChange();
+  if (!out.closing_step && !more) {
+    out.stance = old.final_base;
+    out.waist = old.final_waist;
+    return out;  // it stops there anyway
+  }
+  SplicedPlan plan(old, out.anchor_tick);
+  if (out.closing_step) {
+    // Like planFootsteps' squaring step: the foot steps beside the support foot.
+    if (transfer)
+      plan.add(ticksOf(config_.doubleSupportTime(), config_.dt), Support::Double, l, r,
+               s.position(), -1);
+    plan.step(closing, beside, ticksOf(config_.singleSupportTime(), config_.dt));
+  }
+  const Eigen::Vector2d mid =
+      0.5 * (plan.foot(Side::Left).position() + plan.foot(Side::Right).position());
+  if ((plan.zmp() - mid).norm() > 1e-12)
+    plan.add(ticksOf(config_.start_stop_transfer_time, config_.dt), Support::Double,
+             plan.foot(Side::Left), plan.foot(Side::Right), mid, -1);
+  plan.add(ticksOf(config_.final_standing_time, config_.dt), Support::Double,
+           plan.foot(Side::Left), plan.foot(Side::Right), mid, -1);
+  out.walk = spliced(running, plan.finish(out.stance), from_tick);
+  out.changed = true;
+  return out;
+}
+
+WalkSplice PatternGenerator::stopWalk(const WalkResult& running, int from_tick,
+                                      double min_zmp_margin) const {
+  checkFromTick(running, from_tick, "stopWalk");
+  const FootstepPlan& old = running.plan;
+  // Candidates: the ends of the phases from the one under way on, within the preview horizon
+  // and a step beyond it (later, the running walk's own future is all the controller sees).
+  const int horizon = from_tick + config_.previewSamples() + ticksOf(config_.step_period, config_.dt);
+  WalkSplice best;
+  bool have = false;
+  for (std::size_t p = static_cast<std::size_t>(old.phaseIndexAtTick(from_tick));
+       p < old.phases.size(); ++p) {
+    if (old.phases[p].waistChange()) continue;  // it completes; the next phase end is a candidate
+    WalkSplice s = stopAt(running, from_tick, p);
+    if (!s.changed) return s;  // the walk stops here anyway, balanced as it was made
+    if (balanced(s, min_zmp_margin)) return s;
+    if (!have || s.min_zmp_margin > best.min_zmp_margin) {
+      best = std::move(s);
+      have = true;
+    }
+    if (old.phases[p].tick_end >= horizon) break;
+  }
+  return best;  // none balanced within the horizon: the best one (min_zmp_margin says how far)
+}
+
+WalkSplice PatternGenerator::continueWalk(const WalkResult& running, int from_tick,
+                                          const WalkCommands& commands,
+                                          double min_zmp_margin) const {
+  checkFromTick(running, from_tick, "continueWalk");
+  const FootstepPlan& old = running.plan;
+  const FootstepPlan fresh =
+      planFootsteps(commands, old.final_base, old.final_waist, *model_, config_);
+  WalkSplice best;
+  best.from_tick = from_tick;
+  best.stance = old.final_base;
+  best.waist = old.final_waist;
+  if (fresh.empty()) {
+    best.anchor_tick = old.num_ticks;
+    return best;
+  }
+  if (fresh.phases.size() < 2 || fresh.phases[0].support != Support::Double ||
+      fresh.phases[0].footstep >= 0 || fresh.phases[0].waistChange())
+    throw WalkingError("continueWalk: the new walk does not begin standing (a bug)");
+  // The running walk has done its moves once its last footstep has landed and its last waist
+  // change is over: from then on it only centres the ZMP and stands. The new walk begins there,
+  // or later by steps of a quarter step period while the controller has too little preview of
+  // it to stay balanced (a walk from standing previews its start initial_standing_time ahead).
+  int settled = 0;
+  for (const Footstep& f : old.footsteps) settled = std::max(settled, touchdownTick(f, old.dt));
+  for (const Phase& ph : old.phases)
+    if (ph.waistChange()) settled = std::max(settled, ph.tick_end);
+  const int first = std::max(settled, from_tick);
+  const int delay = std::max(1, ticksOf(0.25 * config_.step_period, config_.dt));
+  const int latest = from_tick + ticksOf(config_.initial_standing_time, config_.dt);
+  bool have = false;
+  for (int anchor = first;; anchor += delay) {
+    anchor = std::min(anchor, std::max(first, latest));
+    WalkSplice s;
+    s.from_tick = from_tick;
+    s.stance = old.final_base;
+    s.waist = old.final_waist;
+    s.anchor_tick = anchor;
+    SplicedPlan plan(old, anchor);
+    if (!samePose(plan.foot(Side::Left), fresh.start_left) ||
+        !samePose(plan.foot(Side::Right), fresh.start_right) ||
+        std::fabs(plan.waist() - fresh.start_waist) > 1e-9)
+      throw WalkingError(
+          "continueWalk: the running walk does not end with the feet side by side at its final "
+          "pose (a bug)");
+    plan.append(fresh);
+    s.walk = spliced(running, plan.finish(fresh.final_base), from_tick);
+    s.changed = true;
+    if (balanced(s, min_zmp_margin)) return s;
+    if (!have || s.min_zmp_margin > best.min_zmp_margin) {
+      best = std::move(s);
+      have = true;
+    }
+    if (anchor >= latest) break;
+  }
+  return best;
+}
+
+}  // namespace walking
+}  // namespace humanoid_mldof
