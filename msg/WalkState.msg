@@ -5,15 +5,15 @@ Header header                    # frame_id: odom
 uint8 state
 geometry_msgs/Pose2D pose        # base_link on the ground now
 float64 waist_height             # [m] base_link above the soles now
-# Where the robot will stand when the running and queued walks end (= pose when standing): the
-# start pose a new plan must have.
+# Where the robot will stand when the running walk ends (= pose when standing; after a cancel,
+# where it stops early): the start pose a new plan must have.
 geometry_msgs/Pose2D stop_pose
 float64 stop_waist_height
-int32 step                       # footsteps begun in the running walk
+int32 step                       # footsteps landed in the plan under way
 int32 steps
-float64 time                     # [s] into the running walk
-float64 duration                 # [s] of the running walk
-int32 queued                     # walks waiting behind it
+float64 time                     # [s] into the plan under way
+float64 duration                 # [s] of the plan under way
+int32 queued                     # accepted plans continuing it that have not begun
 uint8 support                    # 0 double, 1 left, 2 right
 uint64 walks_done                # since start
 float64 min_zmp_margin           # [m] the running walk's multibody ZMP, least margin inside

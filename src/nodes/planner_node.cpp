@@ -26,10 +26,14 @@
 //  - walking_node standing (walk_state STANDING): walk_state.stop_pose, the stance the walker
 //    stands in (its tf base_link, the body, sits about 1 cm off it where the whole-body CoM
 //    balances; the walker starts every walk exactly at its stance);
-//  - walking_node walking: walk_state.stop_pose, where the running and queued walks end (the
-//    walker queues the new walk behind them). A new walk_to goal first cancels the running
-//    walk_to goal: its walk is cut short at the earliest footstep the stream allows (walking_node
-//    ~execute), so the new walk takes over there, continuously;
+//  - walking_node walking: walk_state.stop_pose, where the running walk stops. A new walk_to
+//    goal first cancels the running walk_to goal: walking_node stops that walk at its next
+//    double support it can stop balanced at (the foot in the air lands, at most one more step,
+//    a closing step brings the feet side by side) and publishes that stance as stop_pose before
+//    it answers; the new plan starts there, and the walker continues the cut walk with it
+//    without standing still. So the plan always starts where the robot will stand, and the
+//    takeover comes a step or two after the goal. (plan_to_goal with execute while walking plans
+//    from the end of the running walk, and its walk continues that one there.);
 //  - no walk_state: tf frame_id -> base_link if some node publishes it, else ~start_* and then the
 //    goal of the last plan (planning without a walker).
 // Concurrency: one plan at a time. A new action goal preempts a planning or walking one

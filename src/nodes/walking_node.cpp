@@ -28,9 +28,16 @@
 //  - a plan must start where the robot will stand when what it is doing ends: the current pose
 //    when standing, else the stop pose of the running (and queued) walks; otherwise rejected with
 //    the reason logged and on walk_state.last_error;
-//  - a plan that arrives while walking is queued and starts when the running walk ends (standing,
-//    feet together, at that start pose): the stream stays continuous. The planner plans new goals
-//    from that stop pose (walk_state.stop_pose).
+//  - a plan that arrives while walking starts where the running walk stops (its stop pose) and
+//    continues it without standing still (PatternGenerator::continueWalk): its footsteps begin
+//    once the running walk's last footstep has landed;
+//  - cancelling ~execute while walking stops the walk at the first double support from which it
+//    can stop balanced (PatternGenerator::stopWalk: the foot in the air lands, at most one more
+//    step, a closing step brings the feet side by side); the stop pose becomes the new stop pose.
+//    A new walk_to goal thus takes over a running walk there: planner_node cancels the running
+//    goal, plans from the new stop pose, and the new walk continues the cut one.
+// Every change keeps the frames streamed so far and the preview controller's state, so the
+// stream stays continuous.
 // The 200 Hz loop runs on its own thread on a steady clock with absolute deadlines, and copies
 // each frame into preallocated messages (no allocation in our code per tick).
 #include <pthread.h>
@@ -39,7 +46,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -66,32 +72,48 @@ using namespace humanoid_mldof;
 
 namespace {
 
-/// One generated walk and what the node reports about it.
-struct Walk {
-  std::uint64_t id = 0;
-  walking::WalkCommands commands;  // what it was generated from
-  walking::SolePose start;
-  double start_waist = 0.0;
-  walking::WalkResult result;
-  std::vector<int> touchdown_tick;   // per footstep, for the step counter
-  std::vector<Eigen::Vector2d> zmp;  // multibody ZMP per frame
-  double min_zmp_margin = 0.0;       // min over frames of the ZMP's margin in the support polygon
-  const walking::WalkMotion& motion() const { return result.motion; }
-  /// Footsteps completed (landed) by frame `tick`.
-  int stepAt(std::size_t tick) const {
-    int k = 0;
-    while (k < static_cast<int>(touchdown_tick.size()) &&
-           touchdown_tick[static_cast<std::size_t>(k)] <= static_cast<int>(tick))
-      ++k;
-    return k;
-  }
-};
-using WalkPtr = std::shared_ptr<const Walk>;
-
 struct Pose {
   walking::SolePose base;
   double waist = 0.0;
 };
+
+/// The frames of one accepted plan within a (possibly spliced) walk.
+struct Segment {
+  std::uint64_t plan = 0;   // the accepted plan's id
+  std::size_t begin = 0;    // its first frame
+  std::size_t end = 0;      // its last frame (where it stands, or where the next plan begins)
+  Pose stop;                // where it stops
+};
+
+/// One generated walk and what the node reports about it.
+struct Walk {
+  std::uint64_t serial = 0;  // distinct for every walk object the node makes
+  walking::WalkResult result;
+  std::vector<Segment> segments;     // in order, contiguous
+  std::vector<std::size_t> touchdown_tick;  // per footstep, for the step counter
+  std::vector<Eigen::Vector2d> zmp;  // multibody ZMP per frame
+  double min_zmp_margin = 0.0;       // min over frames of the ZMP's margin in the support polygon
+  double generation_s = 0.0;         // how long making it took (the next change's latency)
+  const walking::WalkMotion& motion() const { return result.motion; }
+  /// Footsteps landed in (begin, tick].
+  int landed(std::size_t begin, std::size_t tick) const {
+    int k = 0;
+    for (std::size_t t : touchdown_tick) k += t > begin && t <= tick;
+    return k;
+  }
+  const Segment* segment(std::uint64_t plan) const {
+    for (const Segment& s : segments)
+      if (s.plan == plan) return &s;
+    return nullptr;
+  }
+  /// The segment under way at `tick`.
+  const Segment& segmentAt(std::size_t tick) const {
+    for (const Segment& s : segments)
+      if (tick <= s.end) return s;
+    return segments.back();
+  }
+};
+using WalkPtr = std::shared_ptr<const Walk>;
 
 class WalkingNode {
  public:
@@ -123,6 +145,7 @@ class WalkingNode {
       pnh_.param("start_waist_height", initial.waist, initial.waist);
     }
     current_ = standing(initial);
+    saved_walk_ = current_->serial;
     done_pose_ = initial;
 
     joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
@@ -178,13 +201,8 @@ class WalkingNode {
       std::size_t i = 0;
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        // The next walk starts once this one's last frame is out.
-        if (published_ + 1 >= current_->motion().size() && !queue_.empty()) {
-          retired_ = std::move(current_);  // freed by the monitor, off this thread
-          current_ = std::move(queue_.front());
-          queue_.pop_front();
-          tick_ = published_ = 0;
-        }
+        // A replaced walk stays referenced in retired_ until the monitor frees it, off this
+        // thread; a spliced walk has the same frames up to here, so the tick carries on.
         if (walk != current_) walk = current_;
         i = published_ = tick_;
         if (tick_ + 1 < current_->motion().size()) ++tick_;
@@ -217,45 +235,59 @@ class WalkingNode {
   }
 
   // ---- plans in -----------------------------------------------------------------------------
-  std::shared_ptr<Walk> makeWalk(const walking::WalkCommands& commands, const Pose& start) {
-    auto walk = generateWalk(commands, start);
-    addZmp(*walk);
-    return walk;
-  }
-
-  std::shared_ptr<Walk> generateWalk(const walking::WalkCommands& commands, const Pose& start) {
+  /// A walk from standing, with its ZMP and one segment.
+  std::shared_ptr<Walk> makeWalk(const walking::WalkCommands& commands, const Pose& start,
+                                 std::uint64_t plan) {
+    const auto t0 = std::chrono::steady_clock::now();
     auto walk = std::make_shared<Walk>();
-    walk->id = next_id_++;
-    walk->commands = commands;
-    walk->start = start.base;
-    walk->start_waist = start.waist;
     walk->result = generator_->walk(commands, start.base, start.waist);
-    const double dt = walk->result.motion.dt;
-    for (const auto& f : walk->result.plan.footsteps)
-      walk->touchdown_tick.push_back(static_cast<int>(std::lround(f.t_touchdown / dt)));
+    walk->zmp = zmpOf(walk->motion(), 0);
+    finish(*walk, t0);
+    walk->segments.push_back({plan, 0, walk->motion().size() - 1, stopPose(*walk)});
     return walk;
   }
 
-  /// The multibody ZMP of every frame and its least margin in the support polygon.
-  void addZmp(Walk& w) const {
-    const walking::WalkMotion& m = w.result.motion;
-    if (m.size() >= 8) {
-      w.zmp = walking::multibodyZmp(*robot_, m);
-    } else {  // standing (too short for the ZMP's finite differences): the ZMP is under the CoM
-      for (const auto& f : m.frames) w.zmp.push_back(f.com.head<2>());
-    }
+  /// The multibody ZMP of frames `from` on.
+  std::vector<Eigen::Vector2d> zmpOf(const walking::WalkMotion& m, std::size_t from) const {
+    if (m.size() >= 8) return walking::multibodyZmpFrom(*robot_, m, from);
+    // standing (too short for the ZMP's finite differences): the ZMP is under the CoM
+    std::vector<Eigen::Vector2d> z;
+    for (std::size_t i = from; i < m.size(); ++i) z.push_back(m.frames[i].com.head<2>());
+    return z;
+  }
+
+  /// Serial, step counter, least ZMP margin, generation time.
+  void finish(Walk& w, std::chrono::steady_clock::time_point t0) {
+    w.serial = next_serial_++;
+    const walking::WalkMotion& m = w.motion();
+    const double dt = m.dt;
+    for (const auto& f : w.result.plan.footsteps)
+      w.touchdown_tick.push_back(static_cast<std::size_t>(std::lround(f.t_touchdown / dt)));
     w.min_zmp_margin = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < m.size(); ++i)
       w.min_zmp_margin = std::min(w.min_zmp_margin,
                                   walking::supportPolygon(m.frames[i].support, m.frames[i].l_sole,
                                                           m.frames[i].r_sole, *robot_)
                                       .signedMargin(w.zmp[i]));
+    w.generation_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  /// The walk of a splice of `old`: its ZMP (the old one's before the change) and segments.
+  std::shared_ptr<Walk> fromSplice(const Walk& old, walking::WalkSplice& s,
+                                   std::chrono::steady_clock::time_point t0) {
+    auto walk = std::make_shared<Walk>();
+    walk->result = std::move(s.walk);
+    const auto from = static_cast<std::size_t>(s.from_tick);
+    walk->zmp.assign(old.zmp.begin(), old.zmp.begin() + static_cast<std::ptrdiff_t>(from));
+    for (const auto& z : zmpOf(walk->motion(), from)) walk->zmp.push_back(z);
+    finish(*walk, t0);
+    return walk;
   }
 
   /// Standing at `p`: one frame, the first frame of any walk from there (so that a walk starts
   /// without a jump: the base is where the whole-body CoM is balanced, not the stance pose).
   std::shared_ptr<Walk> standing(const Pose& p) {
-    auto w = makeWalk({}, p);
+    auto w = makeWalk({}, p, 0);
     try {
       const auto first =
           generator_->walk({walking::WalkCommand::move(0.01, 0.0, 0.0)}, p.base, p.waist).motion;
@@ -274,50 +306,98 @@ class WalkingNode {
     return {w.result.plan.final_base, w.result.plan.final_waist};
   }
 
-  /// Validates and queues a plan; returns the walk, or null with `why`. Generation runs outside
-  /// the lock; the start pose is checked again under it (nothing was queued meanwhile).
-  WalkPtr accept(const humanoid_mldof::WalkPlan& plan, bool from_topic, std::string& why) {
+  /// Frames that may still change: the loop's next one plus the time a change takes (3x the
+  /// last generation, measured) and 0.1 s, doubled on every retry.
+  std::size_t latencyTicks(const Walk& w, int attempt) const {
+    const double s = (0.1 + 3.0 * std::max(0.01, w.generation_s)) * (1 << attempt);
+    return static_cast<std::size_t>(std::ceil(s / w.motion().dt));
+  }
+
+  /// Replaces the walk while the stream has not passed `from`: false when it has (or another
+  /// change came first).
+  bool swapIn(const WalkPtr& old, std::shared_ptr<Walk> walk, std::size_t from) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (current_ != old || published_ > from) return false;
+    retired_.push_back(current_);
+    current_ = std::move(walk);
+    return true;
+  }
+
+  /// Validates a plan and starts it (standing) or splices it into the running walk (walking);
+  /// returns its id, or 0 with `why`. `nothing` is set for a plan without motion.
+  std::uint64_t accept(const humanoid_mldof::WalkPlan& plan, bool from_topic, std::string& why,
+                       bool* nothing = nullptr) {
     if (from_topic && plan.header.stamp < start_time_) {
       why = plan.header.stamp.isZero()
                 ? "the plan has no stamp (set header.stamp; rostopic pub: header: auto)"
                 : "the plan is stamped before this walker started (a latched plan of an "
                   "earlier run?)";
-      return nullptr;
+      return 0;
     }
     if (!plan.header.frame_id.empty() && plan.header.frame_id != odom_) {
       why = "the plan is in frame '" + plan.header.frame_id + "', not " + odom_;
-      return nullptr;
+      return 0;
     }
     const Pose planned{{plan.start.x, plan.start.y, plan.start.theta}, plan.start_waist_height};
-    Pose start;  // where the robot will stand: the walk starts exactly there (no jump)
-    if (!startMatches(planned, why, start)) return nullptr;
-    WalkPtr walk;
-    try {
-      walk = makeWalk(ros_conversions::fromMsg(plan.commands), start);
-    } catch (const std::exception& e) {
-      why = std::string("the walk cannot be generated: ") + e.what();
-      return nullptr;
+    const walking::WalkCommands commands = ros_conversions::fromMsg(plan.commands);
+    const std::uint64_t id = next_id_++;
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      WalkPtr old;
+      std::size_t tick = 0;
+      Pose start;  // where the robot will stand: the walk starts exactly there (no jump)
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!startMatchesLocked(planned, why, start)) return 0;
+        old = current_;
+        tick = tick_;
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      std::shared_ptr<Walk> walk;
+      std::size_t from = 0;
+      try {
+        if (tick + 1 >= old->motion().size()) {  // standing: a walk from standing
+          walk = makeWalk(commands, start, id);
+          if (walk->result.plan.empty() && nothing) *nothing = true;
+          if (walk->result.plan.empty()) return id;
+        } else {
+          from = std::min(tick + latencyTicks(*old, attempt), old->motion().size() - 1);
+          walking::WalkSplice sp =
+              generator_->continueWalk(old->result, static_cast<int>(from), commands);
+          if (!sp.changed) {
+            if (nothing) *nothing = true;
+            return id;
+          }
+          if (sp.min_zmp_margin < 0.01)
+            ROS_WARN("walking_node: the new walk continues the running one with a ZMP margin "
+                     "of only %.1f mm",
+                     sp.min_zmp_margin * 1e3);
+          walk = fromSplice(*old, sp, t0);
+          walk->segments = old->segments;
+          const auto anchor = static_cast<std::size_t>(sp.anchor_tick);
+          walk->segments.back().end = anchor;
+          walk->segments.push_back({id, anchor, walk->motion().size() - 1, stopPose(*walk)});
+        }
+      } catch (const std::exception& e) {
+        why = std::string("the walk cannot be generated: ") + e.what();
+        return 0;
+      }
+      if (from == 0) {  // from standing: the loop starts the new walk at its first frame
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (current_ != old || tick_ + 1 < old->motion().size()) continue;
+        retired_.push_back(current_);
+        current_ = walk;
+        tick_ = published_ = 0;
+        return id;
+      }
+      if (swapIn(old, walk, from)) return id;
     }
-    std::lock_guard<std::mutex> lock(mutex_);
-    Pose again;
-    if (!startMatchesLocked(planned, why, again)) return nullptr;
-    if (again.base.x != start.base.x || again.base.y != start.base.y ||
-        again.base.yaw != start.base.yaw || again.waist != start.waist) {
-      why = "the robot's stop pose changed while the walk was generated";
-      return nullptr;
-    }
-    queue_.push_back(walk);
-    return walk;
-  }
-
-  bool startMatches(const Pose& start, std::string& why, Pose& stop) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return startMatchesLocked(start, why, stop);
+    why = "the robot's stop pose kept changing while the walk was generated";
+    return 0;
   }
 
   /// Whether `start` is within the tolerances of the pose the next walk starts at (`stop`).
   bool startMatchesLocked(const Pose& start, std::string& why, Pose& stop) const {
-    stop = stopPose(queue_.empty() ? *current_ : *queue_.back());
+    stop = stopPose(*current_);
     const double dxy = std::hypot(start.base.x - stop.base.x, start.base.y - stop.base.y);
     const double dyaw = std::fabs(walking::wrapAngle(start.base.yaw - stop.base.yaw));
     const double dz = std::fabs(start.waist - stop.waist);
@@ -330,16 +410,24 @@ class WalkingNode {
         "the plan starts at (%.3f, %.3f, %.1f deg, waist %.3f) but the robot %s at "
         "(%.3f, %.3f, %.1f deg, waist %.3f)",
         start.base.x, start.base.y, start.base.yaw * 180 / M_PI, start.waist,
-        (queue_.empty() && tick_ + 1 >= current_->motion().size()) ? "stands" : "will stop",
-        stop.base.x, stop.base.y, stop.base.yaw * 180 / M_PI, stop.waist);
+        tick_ + 1 >= current_->motion().size() ? "stands" : "will stop", stop.base.x,
+        stop.base.y, stop.base.yaw * 180 / M_PI, stop.waist);
     why = buf;
     return false;
   }
 
-  void logAccepted(const Walk& w, const char* via, double gen_ms) {
-    ROS_INFO("walking_node: walk %lu (%s): %zu steps, %.2f s of walking (generated in %.1f ms)",
-             static_cast<unsigned long>(w.id), via, w.result.plan.footsteps.size(),
-             w.motion().duration(), gen_ms);
+  void logAccepted(std::uint64_t id, const char* via) {
+    WalkPtr w;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      w = current_;
+    }
+    const Segment* s = w->segment(id);
+    if (!s) return;
+    ROS_INFO("walking_node: walk %lu (%s): %d steps, %.2f s%s (generated in %.1f ms)",
+             static_cast<unsigned long>(id), via, w->landed(s->begin, s->end),
+             static_cast<double>(s->end - s->begin) * w->motion().dt,
+             s->begin > 0 ? ", continuing the running walk" : "", w->generation_s * 1e3);
   }
 
   void reject(const std::string& why, const char* via) {
@@ -349,175 +437,116 @@ class WalkingNode {
   }
 
   void onPlan(const humanoid_mldof::WalkPlan::ConstPtr& plan) {
-    const ros::WallTime t0 = ros::WallTime::now();
     std::string why;
-    if (WalkPtr w = accept(*plan, true, why))
-      logAccepted(*w, "walk_plan", (ros::WallTime::now() - t0).toSec() * 1e3);
+    if (const std::uint64_t id = accept(*plan, true, why))
+      logAccepted(id, "walk_plan");
     else
       reject(why, "walk_plan");
   }
 
   // ---- stopping early ------------------------------------------------------------------------
-  /// The first `t` (0..1) of a move along its constant-curvature arc (the split planFootsteps
-  /// walks: delta^n = g).
-  static walking::WalkCommand movePrefix(const walking::WalkCommand& g, double t) {
-    if (std::fabs(g.dtheta) < 1e-12) return walking::WalkCommand::move(t * g.dx, t * g.dy, 0.0);
-    // g = exp(xi), xi = (v, w): translation V(w) v with V(a) = [sin a, cos a - 1; 1 - cos a,
-    // sin a] / w; the prefix is exp(t xi).
-    const double w = g.dtheta;
-    auto V = [w](double a) {
-      Eigen::Matrix2d m;
-      m << std::sin(a), std::cos(a) - 1.0, 1.0 - std::cos(a), std::sin(a);
-      return Eigen::Matrix2d(m / w);
-    };
-    const Eigen::Vector2d v = V(w).inverse() * Eigen::Vector2d(g.dx, g.dy);
-    const Eigen::Vector2d p = V(t * w) * v;
-    return walking::WalkCommand::move(p.x(), p.y(), t * w);
-  }
-
-  /// First frame where two motions differ (joint positions or base), or the shorter's size.
-  static std::size_t firstDifference(const walking::WalkMotion& a, const walking::WalkMotion& b) {
-    const std::size_t n = std::min(a.size(), b.size());
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto k = static_cast<Eigen::Index>(i);
-      if ((a.q.col(k) - b.q.col(k)).cwiseAbs().maxCoeff() > 1e-9 ||
-          (a.frames[i].base.translation() - b.frames[i].base.translation()).norm() > 1e-9)
-        return i;
-    }
-    return n;
-  }
-
-  /// Replaces the running walk by one that stops as early as the stream allows: the same start
-  /// and commands cut at the earliest footstep whose walk is identical to the running one up to
-  /// past the current frame (preview control sees the stop only preview_time ahead, so the frames
-  /// so far do not change and the switch has no jump: in practice the stop comes about two steps
-  /// later). Queued walks are dropped (they start where the old walk stopped). Returns false
-  /// when no earlier stop exists (the walk runs to its end).
+  /// Stops the running walk at the first double support from which it can stop balanced
+  /// (PatternGenerator::stopWalk); plans that had not begun by then are dropped. Returns false
+  /// when the walk stops no earlier that way (it runs to its end).
   bool stopEarly(std::string& how) {
-    WalkPtr w;
-    std::size_t tick = 0;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      w = current_;
-      tick = tick_;
-    }
-    if (w->result.plan.empty() || tick + 1 >= w->motion().size()) {
-      how = "not walking";
-      return false;
-    }
-    // Candidate stops, earliest first: within each command from the one under way, fractions of
-    // the move by its number of footsteps, then the whole command.
-    const auto& steps = w->result.plan.footsteps;
-    const double t_now = static_cast<double>(tick) * w->motion().dt;
-    int k0 = 0;
-    for (const auto& f : steps)
-      if (f.t_liftoff <= t_now && f.command >= 0) k0 = f.command;
-    const double dt = w->motion().dt;
-    double took = 0.0;  // the last candidate's generation time [s]
-    for (int k = k0; k < static_cast<int>(w->commands.size()); ++k) {
-      const walking::WalkCommand& c = w->commands[static_cast<std::size_t>(k)];
-      int n = 0;
-      for (const auto& f : steps) n += f.command == k && !f.squaring;
-      std::vector<double> fractions;
-      if (c.type == walking::WalkCommand::Type::Move)
-        for (int m = 1; m < n; ++m) fractions.push_back(static_cast<double>(m) / n);
-      fractions.push_back(1.0);
-      for (double t : fractions) {
-        walking::WalkCommands cut(w->commands.begin(), w->commands.begin() + k);
-        cut.push_back(t < 1.0 ? movePrefix(c, t) : c);
-        if (k + 1 == static_cast<int>(w->commands.size()) && t == 1.0) {
-          how = "no earlier stop than the walk's end";
-          return false;
-        }
-        std::shared_ptr<Walk> early;
-        const auto t0 = std::chrono::steady_clock::now();
-        try {
-          early = generateWalk(cut, {w->start, w->start_waist});
-          early->id = w->id;  // the same walk, cut short
-        } catch (const std::exception&) {
-          continue;  // a prefix the footstep planner rejects
-        }
-        took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const std::size_t same = firstDifference(w->motion(), early->motion());
-        {
-          std::lock_guard<std::mutex> lock(mutex_);
-          tick = tick_;
-        }
-        // Frames keep streaming meanwhile: the cut must leave room for finishing it.
-        if (same <= tick + static_cast<std::size_t>((0.1 + 3.0 * took) / dt)) continue;
-        addZmp(*early);
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      WalkPtr old;
+      std::size_t tick = 0;
+      {
         std::lock_guard<std::mutex> lock(mutex_);
-        if (current_ != w || tick_ + 2 >= same) {
-          how = "the walk moved on meanwhile";
-          return false;
-        }
-        current_ = early;  // same frames up to `same`: the loop continues at tick_
-        retired_ = w;
-        queue_.clear();
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "stops after %zu of %zu steps, %.2f s from now",
-                      early->result.plan.footsteps.size(), steps.size(),
-                      early->motion().duration() - static_cast<double>(tick_) * dt);
-        how = buf;
-        return true;
+        old = current_;
+        tick = tick_;
       }
+      const walking::WalkMotion& m = old->motion();
+      if (old->result.plan.empty() || tick + 1 >= m.size()) {
+        how = "not walking";
+        return false;
+      }
+      const std::size_t from = std::min(tick + latencyTicks(*old, attempt), m.size() - 1);
+      const auto t0 = std::chrono::steady_clock::now();
+      walking::WalkSplice sp;
+      try {
+        sp = generator_->stopWalk(old->result, static_cast<int>(from));
+      } catch (const std::exception& e) {
+        how = std::string("no early stop: ") + e.what();
+        return false;
+      }
+      if (!sp.changed) {
+        how = "no earlier stop than the walk's end";
+        return false;
+      }
+      auto walk = fromSplice(*old, sp, t0);
+      const auto anchor = static_cast<std::size_t>(sp.anchor_tick);
+      for (const Segment& s : old->segments)
+        if (s.begin < anchor || walk->segments.empty()) walk->segments.push_back(s);
+      walk->segments.back().end = walk->motion().size() - 1;
+      walk->segments.back().stop = stopPose(*walk);
+      if (!swapIn(old, walk, from)) continue;
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "stops at the next balanced double support: %d more steps%s, standing "
+                    "%.2f s from now (min ZMP margin %.1f mm)",
+                    walk->landed(tick, walk->motion().size()),
+                    sp.closing_step ? " (one closing)" : "",
+                    static_cast<double>(walk->motion().size() - 1 - tick) * m.dt,
+                    sp.min_zmp_margin * 1e3);
+      how = buf;
+      return true;
     }
-    how = "no earlier stop";
+    how = "the walk moved on meanwhile";
     return false;
   }
 
   // ---- the action ----------------------------------------------------------------------------
-  // SimpleActionServer: a new goal replaces the active one. A replaced or cancelled goal whose
-  // walk is still queued is removed from the queue (if nothing queued after it depends on its
-  // stop pose); a walk that runs, runs to its end (both feet down, standing) and the goal ends
-  // PREEMPTED then.
+  // SimpleActionServer: a new goal replaces the active one, which ends PREEMPTED; its walk goes
+  // on (the new goal's plan starts where it stops and continues it). Cancelling the active goal
+  // stops its walk early (stopEarly) and answers at once with the pose where it will stop.
   void onGoal() {
     const auto goal = server_.acceptNewGoal();
-    const ros::WallTime t0 = ros::WallTime::now();
     std::string why;
-    WalkPtr w = accept(goal->plan, false, why);
+    bool nothing = false;
+    const std::uint64_t id = accept(goal->plan, false, why, &nothing);
     humanoid_mldof::ExecuteWalkResult result;
-    if (!w) {
-      reject(why, "execute");
-      result.error_code = result.REJECTED;
-      result.message = why;
+    if (!id || nothing) {
+      if (!id) reject(why, "execute");
+      result.error_code = id ? result.SUCCESS : result.REJECTED;
+      result.message = id ? "the plan has no motion" : why;
       fillPose(result);
-      server_.setAborted(result, why);
+      if (id)
+        server_.setSucceeded(result, result.message);
+      else
+        server_.setAborted(result, why);
       return;
     }
-    logAccepted(*w, "execute", (ros::WallTime::now() - t0).toSec() * 1e3);
+    logAccepted(id, "execute");
     std::lock_guard<std::mutex> lock(mutex_);
-    action_walk_ = w->id;
-    action_preempted_ = action_cancelled_before_start_ = false;
+    action_walk_ = id;
+    action_preempted_ = false;
   }
 
   void onPreempt() {
-    // Replaced by a new goal: that goal may start where this walk stops, so this one stays.
+    // Replaced by a new goal: that goal starts where this walk stops, so this one goes on.
     if (server_.isNewGoalAvailable()) return;
-    bool running = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (!queue_.empty() && queue_.back()->id == action_walk_) {
-        queue_.pop_back();  // not started: dropped
-        action_cancelled_before_start_ = true;
-      } else {
-        running = current_->id == action_walk_;
-      }
       action_preempted_ = true;
+      if (!current_->segment(action_walk_)) return;  // done already: the monitor answers
     }
-    if (!running) return;
-    // Running: cut it short and answer now, with the pose where it will stop (the next goal
-    // starts there; the planner reads walk_state.stop_pose, published first).
+    // Under way or about to begin: stop early and answer now, with the pose where it will
+    // stop (the next goal starts there; the planner reads walk_state.stop_pose, published
+    // first).
     std::string how;
     const bool cut = stopEarly(how);
     ROS_INFO("walking_node: walk cancelled: %s", how.c_str());
     humanoid_mldof::ExecuteWalkResult result;
     WalkPtr w;
+    std::size_t tick = 0;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       w = current_;
+      tick = published_;
       action_walk_ = 0;
-      action_preempted_ = action_cancelled_before_start_ = false;
+      action_preempted_ = false;
     }
     monitor();
     const Pose stop = stopPose(*w);
@@ -526,8 +555,9 @@ class WalkingNode {
     result.final_pose.x = stop.base.x, result.final_pose.y = stop.base.y;
     result.final_pose.theta = stop.base.yaw;
     result.waist_height = stop.waist;
-    result.steps = static_cast<int>(w->result.plan.footsteps.size());
-    result.duration = w->motion().duration();
+    const Segment& seg = w->segmentAt(tick);
+    result.steps = w->landed(seg.begin, seg.end);
+    result.duration = static_cast<double>(seg.end - seg.begin) * w->motion().dt;
     server_.setPreempted(result, result.message);
   }
 
@@ -543,28 +573,26 @@ class WalkingNode {
   // ---- 10 Hz: walk state, feedback, results, the saved pose ----------------------------------
   void monitor() {
     std::lock_guard<std::mutex> serial(monitor_mutex_);  // the timer and onPreempt
-    WalkPtr retired, current;
-    std::size_t tick = 0, queued = 0;
-    Pose stop;
+    std::vector<WalkPtr> retired;
+    WalkPtr current;
+    std::size_t tick = 0;
     std::string last_error;
-    bool preempted = false, dropped = false;
+    bool preempted = false;
     std::uint64_t action_walk = 0;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      retired = std::move(retired_);
+      retired.swap(retired_);  // freed here, off the 200 Hz loop
       current = current_;
       tick = std::min(published_, current_->motion().size() - 1);
-      queued = queue_.size();
-      stop = stopPose(queue_.empty() ? *current_ : *queue_.back());
       last_error = last_error_;
       preempted = action_preempted_;
-      dropped = action_cancelled_before_start_;
       action_walk = action_walk_;
     }
+    retired.clear();
     const walking::WalkMotion& m = current->motion();
     const bool finished = tick + 1 >= m.size();
-    if (current.get() != shown_walk_) {  // identity only (a cut-short walk keeps its id)
-      shown_walk_ = current.get();
+    if (current->serial != shown_walk_) {
+      shown_walk_ = current->serial;
       publishFootsteps(*current);
     }
     // While walking, the stance under the robot once a second: a walker killed mid-walk
@@ -577,13 +605,13 @@ class WalkingNode {
           std::vector<double>{mid.x, mid.y, mid.yaw,
                               current->result.plan.waistHeightAtTick(static_cast<int>(tick))});
     }
-    if (finished && current->id != saved_walk_) {
-      saved_walk_ = current->id;
+    if (finished && current->serial != saved_walk_) {
+      saved_walk_ = current->serial;
       const Pose p = stopPose(*current);
       {
         std::lock_guard<std::mutex> lock(mutex_);
         done_pose_ = p;
-        if (!current->result.plan.empty()) ++walks_done_;
+        if (!current->result.plan.empty()) walks_done_ += current->segments.size();
       }
       pnh_.setParam("standing_pose", std::vector<double>{p.base.x, p.base.y, p.base.yaw, p.waist});
     }
@@ -591,21 +619,24 @@ class WalkingNode {
     humanoid_mldof::WalkState s;
     s.header.stamp = ros::Time::now();
     s.header.frame_id = odom_;
-    s.state = finished && queued == 0 ? s.STANDING : s.WALKING;
+    s.state = finished ? s.STANDING : s.WALKING;
     const walking::WalkFrame& f = m.frames[tick];
     s.pose.x = f.base.translation().x();
     s.pose.y = f.base.translation().y();
     s.pose.theta = std::atan2(f.base.linear()(1, 0), f.base.linear()(0, 0));
     s.waist_height = current->result.plan.waistHeightAtTick(static_cast<int>(tick));
+    const Pose stop = stopPose(*current);
     s.stop_pose.x = stop.base.x;
     s.stop_pose.y = stop.base.y;
     s.stop_pose.theta = stop.base.yaw;
     s.stop_waist_height = stop.waist;
-    s.step = current->stepAt(tick);
-    s.steps = static_cast<int>(current->result.plan.footsteps.size());
-    s.time = f.t;
-    s.duration = m.duration();
-    s.queued = static_cast<int>(queued);
+    const Segment& seg = current->segmentAt(tick);
+    s.step = current->landed(seg.begin, tick);
+    s.steps = current->landed(seg.begin, seg.end);
+    s.time = static_cast<double>(tick - std::min(tick, seg.begin)) * m.dt;
+    s.duration = static_cast<double>(seg.end - seg.begin) * m.dt;
+    s.queued = 0;
+    for (const Segment& g : current->segments) s.queued += g.begin > tick;
     s.support = static_cast<std::uint8_t>(f.support);
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -620,35 +651,33 @@ class WalkingNode {
 
     if (!server_.isActive() || action_walk == 0) return;
     humanoid_mldof::ExecuteWalkResult result;
-    if (dropped) {
+    const Segment* mine = current->segment(action_walk);
+    if (!mine) {  // dropped by an early stop before it began
       result.error_code = result.PREEMPTED;
       result.message = "cancelled before the walk started";
-    } else if (current->id == action_walk) {
+      fillPose(result);
+    } else {
       humanoid_mldof::ExecuteWalkFeedback fb;
-      fb.started = true;
-      fb.step = s.step;
-      fb.steps = s.steps;
-      fb.time = s.time;
-      fb.duration = s.duration;
+      fb.started = tick >= mine->begin;
+      fb.step = current->landed(mine->begin, std::min(tick, mine->end));
+      fb.steps = current->landed(mine->begin, mine->end);
+      fb.time = static_cast<double>(std::min(tick, mine->end) - std::min(tick, mine->begin)) * m.dt;
+      fb.duration = static_cast<double>(mine->end - mine->begin) * m.dt;
       server_.publishFeedback(fb);
-      if (!finished) return;
+      if (tick < mine->end) return;
       result.error_code = preempted ? result.PREEMPTED : result.SUCCESS;
       result.message = preempted ? "cancelled while walking: the walk ran to its end" : "";
-      result.steps = s.steps;
-      result.duration = s.duration;
-    } else if (current->id < action_walk) {
-      humanoid_mldof::ExecuteWalkFeedback fb;
-      fb.started = false;
-      server_.publishFeedback(fb);
-      return;
-    } else {  // already past it (a short walk between two monitor ticks)
-      result.error_code = preempted ? result.PREEMPTED : result.SUCCESS;
+      result.steps = fb.steps;
+      result.duration = fb.duration;
+      result.final_pose.x = mine->stop.base.x;
+      result.final_pose.y = mine->stop.base.y;
+      result.final_pose.theta = mine->stop.base.yaw;
+      result.waist_height = mine->stop.waist;
     }
-    fillPose(result);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       action_walk_ = 0;
-      action_preempted_ = action_cancelled_before_start_ = false;
+      action_preempted_ = false;
     }
     if (result.error_code == result.SUCCESS)
       server_.setSucceeded(result);
@@ -698,25 +727,25 @@ class WalkingNode {
   std::string odom_;
   double tol_xy_ = 0.02, tol_yaw_ = 0.035, tol_waist_ = 0.01;
   ros::Time start_time_;
-  std::atomic<std::uint64_t> next_id_{1};
+  std::atomic<std::uint64_t> next_id_{1}, next_serial_{1};
   std::thread loop_;
   std::atomic<bool> stop_{false};
 
   std::mutex mutex_;  // guards everything below
-  WalkPtr current_, retired_;
-  std::deque<WalkPtr> queue_;
+  WalkPtr current_;
+  std::vector<WalkPtr> retired_;  // replaced walks, freed by the monitor
   std::size_t tick_ = 0;       // next frame of current_ to publish
   std::size_t published_ = 0;  // the frame published last
   Pose done_pose_;             // where the last finished walk stopped
   std::uint64_t walks_done_ = 0;
   std::string last_error_;
-  std::uint64_t action_walk_ = 0;
-  bool action_preempted_ = false, action_cancelled_before_start_ = false;
+  std::uint64_t action_walk_ = 0;  // the active ~execute goal's plan id
+  bool action_preempted_ = false;
 
   // monitor-thread only
   std::mutex monitor_mutex_;
-  const Walk* shown_walk_ = nullptr;  // compared, never dereferenced
-  std::uint64_t saved_walk_ = 0, walk_saves_ = 0;
+  std::uint64_t shown_walk_ = 0, saved_walk_ = 0;  // Walk::serial
+  std::uint64_t walk_saves_ = 0;
 };
 
 }  // namespace

@@ -273,9 +273,9 @@ TEST_F(Nodes, WalkToGoalWithFeedback) {
            first_step.load(), planning.load(), walking.load());
 }
 
-TEST_F(Nodes, NewGoalWhileWalkingIsContinuous) {
+TEST_F(Nodes, NewGoalWhileWalkingTakesOverContinuously) {
   monitor_->reset();
-  client_->sendGoal(goal(1.2, -0.4, 0.0));
+  client_->sendGoal(goal(2.2, -0.6, 0.0));  // a long walk
   // Wait until the first walk is under way, then send the next goal (preempts the first goal).
   for (int i = 0; i < 300; ++i) {
     const auto s = state();
@@ -284,41 +284,72 @@ TEST_F(Nodes, NewGoalWhileWalkingIsContinuous) {
   }
   const auto s = state();
   ASSERT_TRUE(s && s->state == s->WALKING);
-  const WalkToResult r = run(goal(1.3, 0.0, 0.2), 90.0);
-  EXPECT_EQ(r.error_code, WalkToResult::SUCCESS) << r.message;
-  expectAt(1.3, 0.0, 0.2);
+  const double x_then = base().transform.translation.x;
+  // Track how far the robot goes meanwhile and when the new walk's first footstep lands.
+  std::atomic<double> max_x{x_then};
+  std::atomic<double> first_step{-1.0};
+  const auto t0 = std::chrono::steady_clock::now();
+  // A goal beside the robot: the furthest it gets forward is where it took over.
+  client_->sendGoal(goal(0.6, 0.3, 0.3), {}, {}, [&](const WalkToFeedbackConstPtr& f) {
+    if (f->phase == f->WALKING && f->step > 0 && first_step < 0)
+      first_step = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double x = base().transform.translation.x;
+    if (x > max_x) max_x = x;
+  });
+  ASSERT_TRUE(client_->waitForResult(ros::Duration(90.0)));
+  const auto r = client_->getResult();
+  EXPECT_EQ(r->error_code, WalkToResult::SUCCESS) << r->message;
+  expectAt(0.6, 0.3, 0.3);
+  // It took over within a few steps (the first walk would have gone on to x = 2.2): the foot in
+  // the air, at most one more step and a closing step, about 0.15 m each.
+  EXPECT_LT(max_x.load(), x_then + 0.5);
+  EXPECT_GT(first_step.load(), 0.0);
+  EXPECT_LT(first_step.load(), 6.0);
   EXPECT_EQ(monitor_->violations(), 0) << monitor_->worst();
+  EXPECT_GT(monitor_->checked(), 100);
+  ROS_INFO("nodes_tester: new goal while walking -> its first step %.2f s later, %ld frames "
+           "checked for jumps",
+           first_step.load(), monitor_->checked());
 }
 
-TEST_F(Nodes, CancelWhileWalkingStopsEarly) {
+TEST_F(Nodes, CancelWhileWalkingStopsAtTheNextDoubleSupport) {
   monitor_->reset();
   client_->sendGoal(goal(3.0, -0.5, 0.0));  // a long walk
   WalkState::ConstPtr s;
   for (int i = 0; i < 300; ++i) {
     s = state();
-    if (s && s->state == s->WALKING && s->step > 0) break;
+    if (s && s->state == s->WALKING && s->step > 1) break;
     ros::Duration(0.05).sleep();
   }
   ASSERT_TRUE(s && s->state == s->WALKING);
   const int planned = s->steps;
+  const int landed = s->step;
+  const auto t0 = ros::WallTime::now();
   client_->cancelGoal();
   ASSERT_TRUE(client_->waitForResult(ros::Duration(10.0)));
+  const double answered = (ros::WallTime::now() - t0).toSec();
   const auto r = client_->getResult();
   EXPECT_EQ(r->error_code, WalkToResult::PREEMPTED) << r->message;
-  // It stops (standing, both feet down) well before the end of the planned walk.
+  // It stops (standing, both feet down) at the next double support it can stop balanced at:
+  // the foot in the air lands, at most one more step, then a closing step.
   bool standing = false;
   for (int i = 0; i < 200 && !standing; ++i) {
     ros::Duration(0.05).sleep();
     s = state();
     standing = s && s->state == s->STANDING;
   }
+  const double stopped = (ros::WallTime::now() - t0).toSec();
   ASSERT_TRUE(standing);
   EXPECT_LT(s->steps, planned) << r->message;
+  EXPECT_LE(s->steps - landed, 3) << r->message;
   EXPECT_EQ(s->support, 0);
+  // Standing within the steps above, the ZMP centring and the final standing (~5.7 s).
+  EXPECT_LT(stopped, 7.0);
   expectAt(r->final_pose.x, r->final_pose.y, r->final_pose.theta);
   EXPECT_EQ(monitor_->violations(), 0) << monitor_->worst();
-  ROS_INFO("nodes_tester: cancelled walk: %s (%d of %d steps)", r->message.c_str(), s->steps,
-           planned);
+  ROS_INFO("nodes_tester: cancelled walk: %s (%d of %d steps, %d after the cancel; answered in "
+           "%.0f ms, standing %.1f s after it)",
+           r->message.c_str(), s->steps, planned, s->steps - landed, answered * 1e3, stopped);
 }
 
 TEST_F(Nodes, RestartedWalkerDoesNotReplay) {
