@@ -26,7 +26,7 @@
 //    earlier run (or one without a stamp) is rejected, so a restart never replays an old walk
 //    (rostopic pub users: `header: auto`);
 //  - a plan must start where the robot will stand when what it is doing ends: the current pose
-//    when standing, else the stop pose of the running (and queued) walks; otherwise rejected with
+//    when standing, else the stop pose of the running walk; otherwise rejected with
 //    the reason logged and on walk_state.last_error;
 //  - a plan that arrives while walking starts where the running walk stops (its stop pose) and
 //    continues it without standing still (PatternGenerator::continueWalk): its footsteps begin
@@ -306,10 +306,10 @@ class WalkingNode {
     return {w.result.plan.final_base, w.result.plan.final_waist};
   }
 
-  /// Frames that may still change: the loop's next one plus the time a change takes (3x the
-  /// last generation, measured) and 0.1 s, doubled on every retry.
-  std::size_t latencyTicks(const Walk& w, int attempt) const {
-    const double s = (0.1 + 3.0 * std::max(0.01, w.generation_s)) * (1 << attempt);
+  /// Frames that may still change: the loop's next one plus 0.1 s and three times what the
+  /// change is expected to take (`expected`, measured before), doubled on every retry.
+  static std::size_t latencyTicks(const Walk& w, double expected, int attempt) {
+    const double s = (0.1 + 3.0 * std::max(0.01, expected)) * (1 << attempt);
     return static_cast<std::size_t>(std::ceil(s / w.motion().dt));
   }
 
@@ -360,7 +360,10 @@ class WalkingNode {
           if (walk->result.plan.empty() && nothing) *nothing = true;
           if (walk->result.plan.empty()) return id;
         } else {
-          from = std::min(tick + latencyTicks(*old, attempt), old->motion().size() - 1);
+          // Continuing costs about what the running walk cost (the new part is generated,
+          // the old part copied).
+          from = std::min(tick + latencyTicks(*old, old->generation_s, attempt),
+                          old->motion().size() - 1);
           walking::WalkSplice sp =
               generator_->continueWalk(old->result, static_cast<int>(from), commands);
           if (!sp.changed) {
@@ -462,7 +465,8 @@ class WalkingNode {
         how = "not walking";
         return false;
       }
-      const std::size_t from = std::min(tick + latencyTicks(*old, attempt), m.size() - 1);
+      // A stop generates a few seconds of frames: its cost is that of the last stop.
+      const std::size_t from = std::min(tick + latencyTicks(*old, stop_s_, attempt), m.size() - 1);
       const auto t0 = std::chrono::steady_clock::now();
       walking::WalkSplice sp;
       try {
@@ -476,6 +480,7 @@ class WalkingNode {
         return false;
       }
       auto walk = fromSplice(*old, sp, t0);
+      stop_s_ = walk->generation_s;
       const auto anchor = static_cast<std::size_t>(sp.anchor_tick);
       for (const Segment& s : old->segments)
         if (s.begin < anchor || walk->segments.empty()) walk->segments.push_back(s);
@@ -728,6 +733,7 @@ class WalkingNode {
   double tol_xy_ = 0.02, tol_yaw_ = 0.035, tol_waist_ = 0.01;
   ros::Time start_time_;
   std::atomic<std::uint64_t> next_id_{1}, next_serial_{1};
+  std::atomic<double> stop_s_{0.05};  // [s] what the last early stop took to make
   std::thread loop_;
   std::atomic<bool> stop_{false};
 
