@@ -79,21 +79,21 @@ struct Pose {
 
 /// The frames of one accepted plan within a (possibly spliced) walk.
 struct Segment {
-  std::uint64_t plan = 0;   // the accepted plan's id
-  std::size_t begin = 0;    // its first frame
-  std::size_t end = 0;      // its last frame (where it stands, or where the next plan begins)
-  Pose stop;                // where it stops
+  std::uint64_t plan = 0;  // the accepted plan's id
+  std::size_t begin = 0;   // its first frame
+  std::size_t end = 0;     // its last frame (where it stands, or where the next plan begins)
+  Pose stop;               // where it stops
 };
 
 /// One generated walk and what the node reports about it.
 struct Walk {
   std::uint64_t serial = 0;  // distinct for every walk object the node makes
   walking::WalkResult result;
-  std::vector<Segment> segments;     // in order, contiguous
+  std::vector<Segment> segments;            // in order, contiguous
   std::vector<std::size_t> touchdown_tick;  // per footstep, for the step counter
-  std::vector<Eigen::Vector2d> zmp;  // multibody ZMP per frame
-  double min_zmp_margin = 0.0;       // min over frames of the ZMP's margin in the support polygon
-  double generation_s = 0.0;         // how long making it took (the next change's latency)
+  std::vector<Eigen::Vector2d> zmp;         // multibody ZMP per frame
+  double min_zmp_margin = 0.0;  // min over frames of the ZMP's margin in the support polygon
+  double generation_s = 0.0;    // how long making it took (the next change's latency)
   const walking::WalkMotion& motion() const { return result.motion; }
   /// Footsteps landed in (begin, tick].
   int landed(std::size_t begin, std::size_t tick) const {
@@ -371,9 +371,10 @@ class WalkingNode {
             return id;
           }
           if (sp.min_zmp_margin < 0.01)
-            ROS_WARN("walking_node: the new walk continues the running one with a ZMP margin "
-                     "of only %.1f mm",
-                     sp.min_zmp_margin * 1e3);
+            ROS_WARN(
+                "walking_node: the new walk continues the running one with a ZMP margin "
+                "of only %.1f mm",
+                sp.min_zmp_margin * 1e3);
           walk = fromSplice(*old, sp, t0);
           walk->segments = old->segments;
           const auto anchor = static_cast<std::size_t>(sp.anchor_tick);
@@ -408,13 +409,12 @@ class WalkingNode {
         dyaw <= tol_yaw_ && dz <= tol_waist_)
       return true;
     char buf[320];
-    std::snprintf(
-        buf, sizeof buf,
-        "the plan starts at (%.3f, %.3f, %.1f deg, waist %.3f) but the robot %s at "
-        "(%.3f, %.3f, %.1f deg, waist %.3f)",
-        start.base.x, start.base.y, start.base.yaw * 180 / M_PI, start.waist,
-        tick_ + 1 >= current_->motion().size() ? "stands" : "will stop", stop.base.x,
-        stop.base.y, stop.base.yaw * 180 / M_PI, stop.waist);
+    std::snprintf(buf, sizeof buf,
+                  "the plan starts at (%.3f, %.3f, %.1f deg, waist %.3f) but the robot %s at "
+                  "(%.3f, %.3f, %.1f deg, waist %.3f)",
+                  start.base.x, start.base.y, start.base.yaw * 180 / M_PI, start.waist,
+                  tick_ + 1 >= current_->motion().size() ? "stands" : "will stop", stop.base.x,
+                  stop.base.y, stop.base.yaw * 180 / M_PI, stop.waist);
     why = buf;
     return false;
   }
@@ -488,13 +488,12 @@ class WalkingNode {
       walk->segments.back().stop = stopPose(*walk);
       if (!swapIn(old, walk, from)) continue;
       char buf[200];
-      std::snprintf(buf, sizeof buf,
-                    "stops at the next balanced double support: %d more steps%s, standing "
-                    "%.2f s from now (min ZMP margin %.1f mm)",
-                    walk->landed(tick, walk->motion().size()),
-                    sp.closing_step ? " (one closing)" : "",
-                    static_cast<double>(walk->motion().size() - 1 - tick) * m.dt,
-                    sp.min_zmp_margin * 1e3);
+      std::snprintf(
+          buf, sizeof buf,
+          "stops at the next balanced double support: %d more steps%s, standing "
+          "%.2f s from now (min ZMP margin %.1f mm)",
+          walk->landed(tick, walk->motion().size()), sp.closing_step ? " (one closing)" : "",
+          static_cast<double>(walk->motion().size() - 1 - tick) * m.dt, sp.min_zmp_margin * 1e3);
       how = buf;
       return true;
     }
@@ -740,9 +739,9 @@ class WalkingNode {
   std::mutex mutex_;  // guards everything below
   WalkPtr current_;
   std::vector<WalkPtr> retired_;  // replaced walks, freed by the monitor
-  std::size_t tick_ = 0;       // next frame of current_ to publish
-  std::size_t published_ = 0;  // the frame published last
-  Pose done_pose_;             // where the last finished walk stopped
+  std::size_t tick_ = 0;          // next frame of current_ to publish
+  std::size_t published_ = 0;     // the frame published last
+  Pose done_pose_;                // where the last finished walk stopped
   std::uint64_t walks_done_ = 0;
   std::string last_error_;
   std::uint64_t action_walk_ = 0;  // the active ~execute goal's plan id

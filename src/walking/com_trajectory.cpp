@@ -141,8 +141,8 @@ CoMTrajectory runPreview(const FootstepPlan& plan, const model::RobotModel& mode
       out.waist_height[i] = prefix->waist_height[i];
     }
     for (int a = 0; a < 2; ++a) {
-      x[a] = Eigen::Vector3d(prefix->com[from][a], prefix->com_vel[from][a],
-                             prefix->com_acc[from][a]);
+      x[a] =
+          Eigen::Vector3d(prefix->com[from][a], prefix->com_vel[from][a], prefix->com_acc[from][a]);
       sum_e[a] = prefix->error_sum[from - 1][a];
     }
     gains = &cache->get(zc[from - 1] * g / (g + zdd[from - 1]));

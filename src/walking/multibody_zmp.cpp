@@ -198,18 +198,17 @@ std::vector<Eigen::Vector2d> multibodyZmpFrom(const model::RobotModel& model,
   // motion's link poses (tens of MB for a long walk).
   std::array<model::LinkPoses, 4> ring;
   std::array<long, 4> ring_tick{-1, -1, -1, -1};
-  std::vector<Eigen::Vector2d> zmp =
-      zmpPass(model, n - w0, motion.dt, angular_momentum,
-              [&](std::size_t i) -> const model::LinkPoses& {
-                const std::size_t j = i + w0;
-                model::LinkPoses& slot = ring[j % 4];
-                if (ring_tick[j % 4] != static_cast<long>(j)) {
-                  ring_tick[j % 4] = static_cast<long>(j);
-                  slot = model.forwardKinematics(motion.jointPositions(j));
-                  for (auto& p : slot) p = motion.frames[j].base * p;
-                }
-                return slot;
-              });
+  std::vector<Eigen::Vector2d> zmp = zmpPass(
+      model, n - w0, motion.dt, angular_momentum, [&](std::size_t i) -> const model::LinkPoses& {
+        const std::size_t j = i + w0;
+        model::LinkPoses& slot = ring[j % 4];
+        if (ring_tick[j % 4] != static_cast<long>(j)) {
+          ring_tick[j % 4] = static_cast<long>(j);
+          slot = model.forwardKinematics(motion.jointPositions(j));
+          for (auto& p : slot) p = motion.frames[j].base * p;
+        }
+        return slot;
+      });
   zmp.erase(zmp.begin(), zmp.begin() + static_cast<std::ptrdiff_t>(first - w0));
   return zmp;
 }

@@ -158,8 +158,8 @@ double zmpMargin(const model::RobotModel& model, const WalkMotion& motion, std::
   double worst = std::numeric_limits<double>::infinity();
   for (std::size_t k = from; k < end && k < motion.size(); ++k) {
     const WalkFrame& f = motion.frames[k];
-    worst = std::min(worst, supportPolygon(f.support, f.l_sole, f.r_sole, model)
-                                .signedMargin(zmp[k - from]));
+    worst = std::min(
+        worst, supportPolygon(f.support, f.l_sole, f.r_sole, model).signedMargin(zmp[k - from]));
   }
   return worst;
 }
@@ -175,8 +175,7 @@ void checkFromTick(const WalkResult& running, int from, const char* what) {
 
 }  // namespace
 
-WalkResult PatternGenerator::spliced(const WalkResult& running, FootstepPlan plan,
-                                     int from) const {
+WalkResult PatternGenerator::spliced(const WalkResult& running, FootstepPlan plan, int from) const {
   WalkResult r;
   r.plan = std::move(plan);
   r.com = continueCoM(r.plan, running.com, from, *model_, config_, gains_.get());
@@ -186,8 +185,8 @@ WalkResult PatternGenerator::spliced(const WalkResult& running, FootstepPlan pla
 
 bool PatternGenerator::balanced(WalkSplice& s, double min_margin) const {
   // The splice's transient: the preview horizon after the anchor, and as long again.
-  const std::size_t end = static_cast<std::size_t>(
-      s.anchor_tick + 2 * config_.previewSamples() + 1);
+  const std::size_t end =
+      static_cast<std::size_t>(s.anchor_tick + 2 * config_.previewSamples() + 1);
   const std::size_t n = s.walk.motion.size();
   // A window ending inside the motion: its last frames' finite differences are one-sided.
   s.min_zmp_margin = zmpMargin(*model_, s.walk.motion, static_cast<std::size_t>(s.from_tick),
@@ -244,8 +243,8 @@ WalkSplice PatternGenerator::stopAt(const WalkResult& running, int from_tick,
   if ((plan.zmp() - mid).norm() > 1e-12)
     plan.add(ticksOf(config_.start_stop_transfer_time, config_.dt), Support::Double,
              plan.foot(Side::Left), plan.foot(Side::Right), mid, -1);
-  plan.add(ticksOf(config_.final_standing_time, config_.dt), Support::Double,
-           plan.foot(Side::Left), plan.foot(Side::Right), mid, -1);
+  plan.add(ticksOf(config_.final_standing_time, config_.dt), Support::Double, plan.foot(Side::Left),
+           plan.foot(Side::Right), mid, -1);
   out.walk = spliced(running, plan.finish(out.stance), from_tick);
   out.changed = true;
   return out;
@@ -257,7 +256,8 @@ WalkSplice PatternGenerator::stopWalk(const WalkResult& running, int from_tick,
   const FootstepPlan& old = running.plan;
   // Candidates: the ends of the phases from the one under way on, within the preview horizon
   // and a step beyond it (later, the running walk's own future is all the controller sees).
-  const int horizon = from_tick + config_.previewSamples() + ticksOf(config_.step_period, config_.dt);
+  const int horizon =
+      from_tick + config_.previewSamples() + ticksOf(config_.step_period, config_.dt);
   WalkSplice best;
   bool have = false;
   for (std::size_t p = static_cast<std::size_t>(old.phaseIndexAtTick(from_tick));

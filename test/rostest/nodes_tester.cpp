@@ -307,9 +307,10 @@ TEST_F(Nodes, NewGoalWhileWalkingTakesOverContinuously) {
   EXPECT_LT(first_step.load(), 6.0);
   EXPECT_EQ(monitor_->violations(), 0) << monitor_->worst();
   EXPECT_GT(monitor_->checked(), 100);
-  ROS_INFO("nodes_tester: new goal while walking -> its first step %.2f s later, %ld frames "
-           "checked for jumps",
-           first_step.load(), monitor_->checked());
+  ROS_INFO(
+      "nodes_tester: new goal while walking -> its first step %.2f s later, %ld frames "
+      "checked for jumps",
+      first_step.load(), monitor_->checked());
 }
 
 TEST_F(Nodes, CancelWhileWalkingStopsAtTheNextDoubleSupport) {
@@ -347,9 +348,10 @@ TEST_F(Nodes, CancelWhileWalkingStopsAtTheNextDoubleSupport) {
   EXPECT_LT(stopped, 7.0);
   expectAt(r->final_pose.x, r->final_pose.y, r->final_pose.theta);
   EXPECT_EQ(monitor_->violations(), 0) << monitor_->worst();
-  ROS_INFO("nodes_tester: cancelled walk: %s (%d of %d steps, %d after the cancel; answered in "
-           "%.0f ms, standing %.1f s after it)",
-           r->message.c_str(), s->steps, planned, s->steps - landed, answered * 1e3, stopped);
+  ROS_INFO(
+      "nodes_tester: cancelled walk: %s (%d of %d steps, %d after the cancel; answered in "
+      "%.0f ms, standing %.1f s after it)",
+      r->message.c_str(), s->steps, planned, s->steps - landed, answered * 1e3, stopped);
 }
 
 TEST_F(Nodes, RestartedWalkerDoesNotReplay) {

@@ -112,7 +112,8 @@ void checkContinuousAndBalanced(const hw::WalkResult& r, const std::string& what
   double worst = 1e9;
   for (std::size_t k = 0; k < n; ++k) {
     const auto& f = mo.frames[k];
-    worst = std::min(worst, hw::supportPolygon(f.support, f.l_sole, f.r_sole, m).signedMargin(zmp[k]));
+    worst =
+        std::min(worst, hw::supportPolygon(f.support, f.l_sole, f.r_sole, m).signedMargin(zmp[k]));
   }
   EXPECT_GE(worst, 0.01);
 }
@@ -150,9 +151,9 @@ TEST(ContinueCoM, ContinuingWithTheSamePlanIsTheSameTrajectory) {
     }
   }
   EXPECT_THROW(hw::continueCoM(r.plan, r.com, 0, *robot(), config(), &cache), hw::WalkingError);
-  EXPECT_THROW(hw::continueCoM(r.plan, r.com, static_cast<int>(r.com.size()), *robot(), config(),
-                               &cache),
-               hw::WalkingError);
+  EXPECT_THROW(
+      hw::continueCoM(r.plan, r.com, static_cast<int>(r.com.size()), *robot(), config(), &cache),
+      hw::WalkingError);
 }
 
 TEST(MultibodyZmpFrom, EqualsTheWholeMotionsTail) {
@@ -170,8 +171,8 @@ TEST(MultibodyZmpFrom, EqualsTheWholeMotionsTail) {
 // Stop requests at ticks all over a walk (straight, and a turning arc with a side step).
 TEST(StopWalk, StopsAtTheFirstBalancedDoubleSupportAfterTheRequest) {
   const int step = ticks(config().step_period);
-  for (const auto& [name, cmds] :
-       {std::make_pair(std::string("forward"), kForward), std::make_pair(std::string("arc"), kArc)}) {
+  for (const auto& [name, cmds] : {std::make_pair(std::string("forward"), kForward),
+                                   std::make_pair(std::string("arc"), kArc)}) {
     const hw::WalkResult run = generator().walk(cmds, SolePose{0.2, 0.1, -0.3}, kWaist);
     const int last = run.plan.num_ticks;
     int stops = 0, most_steps = 0;
@@ -285,8 +286,8 @@ TEST(ContinueWalk, AppendedWalkFollowsWithoutStopping) {
   expectSamePrefix(run, c.walk, 300);
   checkContinuousAndBalanced(c.walk, "appended");
   EXPECT_EQ(c.walk.plan.footsteps.size(),
-            run.plan.footsteps.size() + generator().walk(next, run.plan.final_base, kWaist)
-                                            .plan.footsteps.size());
+            run.plan.footsteps.size() +
+                generator().walk(next, run.plan.final_base, kWaist).plan.footsteps.size());
   const SolePose goal = compose(start, kArc);
   const SolePose end = compose(goal, next);
   EXPECT_NEAR(c.walk.plan.final_base.x, end.x, 1e-9);

@@ -199,8 +199,7 @@ class PatternGenerator {
   /// centre the ZMP, final_standing_time). In practice the foot in the air lands, at most one
   /// more step follows, then the closing step. changed = false when the walk ends there anyway.
   /// Throws WalkingError for a from_tick outside [1, running's last frame].
-  WalkSplice stopWalk(const WalkResult& running, int from_tick,
-                      double min_zmp_margin = 0.01) const;
+  WalkSplice stopWalk(const WalkResult& running, int from_tick, double min_zmp_margin = 0.01) const;
 
   /// Continues a running walk with `commands` from where it stops (running.plan.final_base and
   /// final_waist, feet side by side) without standing still there: the new footsteps begin as
