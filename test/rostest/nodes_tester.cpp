@@ -417,8 +417,9 @@ TEST_F(Nodes, CancelWhilePlanningAndMapUpdates) {
     b.center = {cx, cy, 1.0};
     sc.obstacles.push_back(b);
   };
-  wall(3.5, -2.6, 1.2, 0.1), wall(3.5, -1.4, 1.2, 0.1);
-  wall(2.9, -2.0, 0.1, 1.2), wall(4.1, -2.0, 0.1, 1.2);
+  // 1.5 m inside: the robot's per-kind envelope and sway margins fit at the goal.
+  wall(3.5, -2.8, 1.7, 0.1), wall(3.5, -1.2, 1.7, 0.1);
+  wall(2.7, -2.0, 0.1, 1.7), wall(4.3, -2.0, 0.1, 1.7);
   publishMap(sc);
 
   auto g = goal(3.5, -2.0, 0.0, false);
