@@ -209,6 +209,16 @@ void WholeBodyChecker::setMap(MapSnapshotConstPtr map) {
 }
 
 void WholeBodyChecker::validate(const model::BodyState& s) const {
+  // Every query passes here: the message stream is built only for an error.
+  const bool finite = std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.theta) &&
+                      std::isfinite(s.waist_height);
+  bool overrides_ok = true;
+  for (const auto& o : s.joint_overrides)
+    overrides_ok = overrides_ok && o.first >= 0 &&
+                   o.first < static_cast<int>(robot_->numJoints()) && std::isfinite(o.second);
+  if (finite && overrides_ok && s.waist_height >= min_waist_ - 1e-9 &&
+      s.waist_height <= max_waist_ + 1e-9)
+    return;
   std::ostringstream os;
   if (!std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.theta) ||
       !std::isfinite(s.waist_height)) {
@@ -293,7 +303,73 @@ struct GridSearch {
     return pointDistance(shape, Rt * (world - t));
   }
 
+  // The point of the (solid) shape nearest to the world point p.
+  Eigen::Vector3d nearestOnShape(const Eigen::Vector3d& p) const {
+    Eigen::Vector3d l = Rt * (p - t);
+    switch (shape.type) {
+      case CollisionShape::Type::Box:
+        l = l.cwiseMax(-shape.half).cwiseMin(shape.half);
+        break;
+      case CollisionShape::Type::Cylinder: {
+        const double rr = std::hypot(l.x(), l.y());
+        if (rr > shape.half.x()) {
+          l.x() *= shape.half.x() / rr;
+          l.y() *= shape.half.x() / rr;
+        }
+        l.z() = std::max(-shape.half.z(), std::min(shape.half.z(), l.z()));
+        break;
+      }
+      case CollisionShape::Type::Sphere: {
+        const double rr = l.norm();
+        if (rr > shape.half.x()) l *= shape.half.x() / rr;
+        break;
+      }
+    }
+    return shape.pose.linear() * l + t;
+  }
+
+  // max over the shape of n·x (n a world unit vector).
+  double support(const Eigen::Vector3d& n) const {
+    const Eigen::Vector3d l = Rt * n;
+    double s = n.dot(t);
+    switch (shape.type) {
+      case CollisionShape::Type::Box:
+        s += shape.half.dot(l.cwiseAbs());
+        break;
+      case CollisionShape::Type::Cylinder:
+        s += shape.half.z() * std::abs(l.z()) + shape.half.x() * std::hypot(l.x(), l.y());
+        break;
+      case CollisionShape::Type::Sphere:
+        s += shape.half.x();
+        break;
+    }
+    return s;
+  }
+
+  // Decides "the voxel cube at c is within `inflation` of the shape" with rigorous bounds on
+  // their distance where they suffice: alternating projections between the two convex sets give
+  // a pair of points (an upper bound) and, along the line between them, a separating direction
+  // (a lower bound). 1 = within, 0 = not, -1 = undecided (the exact narrow phase decides).
+  int boundedVoxel(const Eigen::Vector3d& c) const {
+    const double h = 0.5 * res;
+    const Eigen::Vector3d lo = c.array() - h, hi = c.array() + h;
+    Eigen::Vector3d p = c, q;
+    for (int it = 0; it < 12; ++it) {
+      q = nearestOnShape(p);
+      p = q.cwiseMax(lo).cwiseMin(hi);
+      if (it < 1) continue;
+      const Eigen::Vector3d d = p - q;
+      const double upper = d.norm();
+      if (upper <= inflation) return 1;  // (0 with no inflation: a common point)
+      const Eigen::Vector3d n = d / upper;
+      if ((n.dot(c) - h * n.lpNorm<1>()) - support(n) > inflation) return 0;
+    }
+    return -1;
+  }
+
   bool exactVoxel(const Eigen::Vector3d& c) const {
+    const int bounded = boundedVoxel(c);
+    if (bounded >= 0) return bounded == 1;
     const fcl::Box<double> vox(res, res, res);
     Eigen::Isometry3d tv = Eigen::Isometry3d::Identity();
     tv.translation() = c;
