@@ -128,8 +128,25 @@ bool PlanningContext::isFree(const GlobalState& g, double clearance) const {
 namespace {
 // Upper bound on the distance from a planned joint to any body point it moves (arm reach) [m].
 constexpr double kMaxLeverArm = 1.0;
+// Spacing [m of body displacement] of the exact probes that look for a collision before a
+// motion's coverage checks, and their most per motion.
+constexpr double kProbeSpacing = 0.1;
+constexpr int kMaxProbes = 16;
 
 using collision::horizontalReach;
+
+// The k-th point of the van der Corput sequence in base 2 (k >= 1): 1/2, 1/4, 3/4, 1/8, ...
+double vanDerCorput(unsigned k) {
+  double t = 0.0, f = 0.5;
+  for (; k; k >>= 1, f *= 0.5)
+    if (k & 1u) t += f;
+  return t;
+}
+
+// Number of exact probes for a motion whose body points move at most `sweep`.
+int probeCount(double sweep) {
+  return std::min(kMaxProbes, static_cast<int>(std::floor(sweep / kProbeSpacing)));
+}
 }  // namespace
 
 double PlanningContext::sweepBound(const GlobalState& a, const GlobalState& b, double reach) {
@@ -145,21 +162,40 @@ bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b) con
   const double rot = std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta]));
   double other = 0.0;  // z and joints, at the translation step
   for (std::size_t i = kDofZ; i < a.size(); ++i) other = std::max(other, std::fabs(b[i] - a[i]));
-  const int steps = static_cast<int>(std::ceil(std::max(
-      {trans / config.check_step_m, rot / config.check_step_rad, other / config.check_step_m,
-       1.0})));
+  // The finest pieces: no longer than one check step.
+  const double steps = std::max(
+      {trans / config.check_step_m, rot / config.check_step_rad, other / config.check_step_m, 1.0});
   thread_local collision::PlacedShapes shapes;  // GEN_STATE's hot path: no allocation per step
   checker->worldShapes(toBodyState(b), &shapes);
-  const double reach = horizontalReach(shapes, b[kDofX], b[kDofY]);
-  // Every point swept between two neighbouring sub-steps is within half their displacement of
-  // one of them.
-  const double clearance = 0.5 * sweepBound(a, b, reach) / steps;
-  GlobalState s(a.size());
-  for (int k = 0; k <= steps; ++k) {
-    const double t = static_cast<double>(k) / steps;
+  const double sweep = sweepBound(a, b, horizontalReach(shapes, b[kDofX], b[kDofY]));
+  thread_local GlobalState s;
+  s.resize(a.size());
+  auto at = [&](double t) {
     for (std::size_t i = 0; i < a.size(); ++i) s[i] = a[i] + (b[i] - a[i]) * t;
     s[kDofTheta] = wrapAngle(a[kDofTheta] + wrapAngle(b[kDofTheta] - a[kDofTheta]) * t);
-    if (!isFree(s, clearance)) return false;
+  };
+  // A collision of the body at any instant makes the piece holding it fail below (its check
+  // covers that instant), so exact probes along the motion find most blocked motions for the
+  // price of plain checks, and the answer is the same.
+  for (int k = 1, n = probeCount(sweep); k <= n; ++k) {
+    at(vanDerCorput(static_cast<unsigned>(k)));
+    if (inBounds(s) && !checker->isFree(toBodyState(s))) return false;
+  }
+  // Pieces [t0, t1] of the motion, bisected until the piece's midpoint is free with a clearance
+  // of half the piece's sweep (every point it sweeps is that close to the midpoint's body), so the
+  // whole swept volume, a and b included, is covered; a finest piece that is not free blocks.
+  // Explicit stack, the piece nearer to a first.
+  thread_local std::vector<std::pair<double, double>> stack;
+  stack.assign(1, {0.0, 1.0});
+  while (!stack.empty()) {
+    const auto [t0, t1] = stack.back();
+    stack.pop_back();
+    const double tm = 0.5 * (t0 + t1);
+    at(tm);
+    if (isFree(s, 0.5 * (t1 - t0) * sweep + 1e-9)) continue;
+    if ((t1 - t0) * steps <= 1.0 + 1e-9) return false;
+    stack.emplace_back(tm, t1);
+    stack.emplace_back(t0, tm);
   }
   return true;
 }
@@ -221,6 +257,12 @@ bool PlanningContext::arcMotionFree(const GlobalState& a, const GlobalState& b) 
   const double finest = std::max(std::hypot(tw.vx, tw.vy) / config.check_step_m,
                                  std::fabs(tw.w) / config.check_step_rad);
   GlobalState s;
+  // Exact probes first (b, then along the arc): a collision at any instant fails the finest
+  // piece that holds it below, so they only find the blocked arcs sooner.
+  for (int k = 0, n = std::max(1, probeCount(speed)); k < n; ++k) {
+    arcPoint(a, tw, k == 0 ? 1.0 : vanDerCorput(static_cast<unsigned>(k)), s);
+    if (inBounds(s) && !checker->isFree(toBodyState(s))) return false;
+  }
   // Explicit stack of pieces [t0, t1] (no recursion); the nearer-to-a piece first.
   std::vector<std::pair<double, double>> stack = {{0.0, 1.0}};
   while (!stack.empty()) {
