@@ -81,9 +81,8 @@ class PlanFacade : public ob::Planner {
   ob::PlannerStatus solve(const ob::PlannerTerminationCondition&) override {
     planning::PlanRequest req;
     req.scenario = scenario_;
-    req.map = ctx_->map;
-    req.robot = ctx_->robot;
-    req.config = ctx_->config;
+    // The scene's context, prebuilt like the peers' (same map, checker, config).
+    req.context = ctx_;
     req.planner = getName();
     req.seed = seed_;
     req.time_limit_s = time_limit_s_;

@@ -133,14 +133,17 @@ PlanResult plan(const PlanRequest& req) {
     if (!sc.bounds.contains(sc.goal.x, sc.goal.y))
       throw PlanningError("goal (" + fmt(sc.goal.x) + ", " + fmt(sc.goal.y) +
                           ") is outside the bounds");
-    for (std::size_t i = 0; i < req.config.levels.size(); ++i)
-      if (req.config.levels[i].inputs.empty())
-        throw PlanningError(req.config.source + ": levels[" + std::to_string(i) +
-                            "].inputs: empty input set");
-    model::RobotModelConstPtr robot = req.robot ? req.robot : model::RobotModel::loadDefault();
-    std::shared_ptr<const collision::MapSnapshot> map = req.map;
-    if (!map) map = collision::MapSnapshot::create(world::buildOctree(sc), {sc.floor_band});
-    PlanningContextPtr ctx = makePlanningContext(robot, map, req.config, sc.bounds);
+    PlanningContextPtr ctx = req.context;
+    if (!ctx) {
+      for (std::size_t i = 0; i < req.config.levels.size(); ++i)
+        if (req.config.levels[i].inputs.empty())
+          throw PlanningError(req.config.source + ": levels[" + std::to_string(i) +
+                              "].inputs: empty input set");
+      model::RobotModelConstPtr robot = req.robot ? req.robot : model::RobotModel::loadDefault();
+      std::shared_ptr<const collision::MapSnapshot> map = req.map;
+      if (!map) map = collision::MapSnapshot::create(world::buildOctree(sc), {sc.floor_band});
+      ctx = makePlanningContext(robot, map, req.config, sc.bounds);
+    }
     const GlobalState start = ctx->nominalState(sc.start.x, sc.start.y, sc.start.theta);
     const GlobalState goal = ctx->nominalState(sc.goal.x, sc.goal.y, sc.goal.theta);
     if (!ctx->isFree(start)) throw PlanningError("start state is in collision");

@@ -4,6 +4,7 @@
 // --runs N plans N seeds (seed, seed+1, ...) in one process and prints a summary line.
 // Exit code 0 when solved, 1 otherwise (bad input included: the error is printed).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -132,18 +133,28 @@ void drawPng(const world::Scenario& sc, const planning::PlanResult& r, const std
   canvas.save(path);
 }
 
-// --runs N: seeds seed .. seed+N-1 on one map in one process (the map is built once, outside the
-// timing); prints each run's JSON line with --json, then a summary line.
+// --runs N: seeds seed .. seed+N-1 on one map in one process (the map and the planning context
+// are built once, outside the timing); prints each run's JSON line with --json, then a summary line.
 int summarize(planning::PlanRequest req, int runs, bool as_json) {
   req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario), {req.scenario.floor_band});
   req.robot = model::RobotModel::loadDefault();
   req.keep_trees = false;
-  std::vector<double> times, checks, nodes, steps, walk, ratio;
+  // One context for every seed (outside the timing, like the map); a config it cannot be
+  // built from is left to plan(), which reports why.
+  try {
+    req.context =
+        planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
+  } catch (const std::exception&) {
+    req.context = nullptr;
+  }
+  std::vector<double> times, calls, checks, nodes, steps, walk, ratio;
   int solved = 0;
   const std::uint32_t first = req.seed;
   for (int i = 0; i < runs; ++i) {
     req.seed = first + static_cast<std::uint32_t>(i);
+    const auto t0 = std::chrono::steady_clock::now();
     const planning::PlanResult r = planning::plan(req);
+    calls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     const std::optional<planning::WalkFiguresJson> w = walkOf(r);
     if (as_json) std::cout << planning::writePlanJson(r, w ? &*w : nullptr) << "\n";
     if (w) {
@@ -160,7 +171,8 @@ int summarize(planning::PlanRequest req, int runs, bool as_json) {
   std::cout << req.scenario.name << " " << req.planner << " seeds " << first << ".."
             << first + runs - 1 << ": solved " << solved << "/" << runs << ", time median "
             << common::median(times) * 1e3 << " ms (max " << tmax * 1e3
-            << " ms), collision checks median " << common::median(checks) << ", nodes median "
+            << " ms), plan() call median " << common::median(calls) * 1e3
+            << " ms, collision checks median " << common::median(checks) << ", nodes median "
             << common::median(nodes) << ", steps median " << common::median(steps)
             << ", walk median " << common::median(walk) << " s (" << common::median(ratio)
             << "x the bound)" << std::endl;

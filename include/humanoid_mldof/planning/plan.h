@@ -24,6 +24,7 @@ class MapSnapshot;
 namespace planning {
 
 class MultiLevelPlannerBase;
+struct PlanningContext;
 
 struct PlanRequest {
   world::Scenario scenario;  // bounds, start, goal (and the map if `map` is null)
@@ -31,6 +32,11 @@ struct PlanRequest {
   std::shared_ptr<const collision::MapSnapshot> map;
   model::RobotModelConstPtr robot;  // null ⇒ RobotModel::loadDefault()
   PlannerConfig config;             // e.g. loadPlannerConfig(defaultPlannerConfigPath())
+  /// A context built once by makePlanningContext() for the scenario's bounds and a map, robot
+  /// and config, reused by every request on them (a tool planning many seeds, a benchmark); then
+  /// `map`, `robot` and `config` are ignored: the context's are used. Null ⇒ built per call.
+  /// Not shared between threads at the same time (see PlanningContext).
+  std::shared_ptr<PlanningContext> context;
   std::string planner = "multilevel-connect";
   std::uint32_t seed = 1;
   double time_limit_s = 1.0;
