@@ -130,7 +130,7 @@ namespace {
 constexpr double kMaxLeverArm = 1.0;
 // Spacing [m of body displacement] of the exact probes that look for a collision before a
 // motion's coverage checks, and their most per motion.
-constexpr double kProbeSpacing = 0.1;
+constexpr double kProbeSpacing = 0.2;
 constexpr int kMaxProbes = 16;
 
 using collision::horizontalReach;
