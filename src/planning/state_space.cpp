@@ -193,40 +193,21 @@ bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b,
     for (std::size_t i = 0; i < a.size(); ++i) s[i] = a[i] + (b[i] - a[i]) * t;
     s[kDofTheta] = wrapAngle(a[kDofTheta] + wrapAngle(b[kDofTheta] - a[kDofTheta]) * t);
   };
-  if (other > 0.0) {
-    // A waist or joint change is not a rigid motion of the checked body (the step envelope's
-    // boxes change with the height): sub-steps at the check step, each with the clearance that
-    // covers the gap to its neighbours.
-    const int n = static_cast<int>(std::ceil(steps));
-    const double clearance = 0.5 * sweep / n;
-    for (int k = 0; k <= n; ++k) {
-      at(static_cast<double>(k) / n);
-      if (!isFree(s, clearance, kind)) return false;
-    }
-    return true;
-  }
-  // A collision of the body at any instant makes the piece holding it fail below (its check
-  // covers that instant), so exact probes along the motion find most blocked motions for the
-  // price of plain checks, and the answer is the same.
-  for (int k = 1, n = probeCount(sweep); k <= n; ++k) {
+  // The sub-steps: every point swept between two neighbouring ones is within half their
+  // displacement of one of them.
+  const int n = static_cast<int>(std::ceil(steps));
+  const double clearance = 0.5 * sweep / n;
+  // A rigid motion (no waist or joint change: the step envelope's boxes change with the height)
+  // that collides at any instant fails the sub-step nearest to that instant (its check covers
+  // it), so exact probes along it find most blocked motions for the price of plain checks, and
+  // the answer is the same.
+  for (int k = 1, m = other > 0.0 ? 0 : probeCount(sweep); k <= m; ++k) {
     at(vanDerCorput(static_cast<unsigned>(k)));
     if (inBounds(s) && !checker->isFree(toBodyState(s), 0.0, kind)) return false;
   }
-  // Pieces [t0, t1] of the motion, bisected until the piece's midpoint is free with a clearance
-  // of half the piece's sweep (every point it sweeps is that close to the midpoint's body), so the
-  // whole swept volume, a and b included, is covered; a finest piece that is not free blocks.
-  // Explicit stack, the piece nearer to a first.
-  thread_local std::vector<std::pair<double, double>> stack;
-  stack.assign(1, {0.0, 1.0});
-  while (!stack.empty()) {
-    const auto [t0, t1] = stack.back();
-    stack.pop_back();
-    const double tm = 0.5 * (t0 + t1);
-    at(tm);
-    if (isFree(s, 0.5 * (t1 - t0) * sweep + 1e-9, kind)) continue;
-    if ((t1 - t0) * steps <= 1.0 + 1e-9) return false;
-    stack.emplace_back(tm, t1);
-    stack.emplace_back(t0, tm);
+  for (int k = 0; k <= n; ++k) {
+    at(static_cast<double>(k) / n);
+    if (!isFree(s, clearance, kind)) return false;
   }
   return true;
 }
