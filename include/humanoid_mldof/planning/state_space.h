@@ -96,7 +96,9 @@ struct PlanningContext {
   /// The motion a→b (straight in x, y, z, joints; the short way round in θ) is free, a and b
   /// included, for a walk of `kind`: sub-steps at the config's check step, each checked with a
   /// clearance of half the largest body displacement between two sub-steps, so the checks cover
-  /// the whole swept volume (not only samples of it).
+  /// the whole swept volume (not only samples of it). A rigid motion (no waist or joint
+  /// change) is first probed at exact states along the way (every 0.2 m of body displacement):
+  /// a blocked motion fails sooner, with the same answer. arcMotionFree probes the same way.
   bool motionFree(const GlobalState& a, const GlobalState& b,
                   collision::MotionKind kind = collision::MotionKind::Any) const;
   /// One planner step a→b, b known free: free at once when nothing occupied lies within the
