@@ -150,8 +150,25 @@ collision::MotionKind PlanningContext::inputKind(int level, int input) const {
 namespace {
 // Upper bound on the distance from a planned joint to any body point it moves (arm reach) [m].
 constexpr double kMaxLeverArm = 1.0;
+// Spacing [m of body displacement] of the exact probes that look for a collision before a
+// motion's coverage checks, and their most per motion.
+constexpr double kProbeSpacing = 0.2;
+constexpr int kMaxProbes = 16;
 
 using collision::horizontalReach;
+
+// The k-th point of the van der Corput sequence in base 2 (k >= 1): 1/2, 1/4, 3/4, 1/8, ...
+double vanDerCorput(unsigned k) {
+  double t = 0.0, f = 0.5;
+  for (; k; k >>= 1, f *= 0.5)
+    if (k & 1u) t += f;
+  return t;
+}
+
+// Number of exact probes for a motion whose body points move at most `sweep`.
+int probeCount(double sweep) {
+  return std::min(kMaxProbes, static_cast<int>(std::floor(sweep / kProbeSpacing)));
+}
 }  // namespace
 
 double PlanningContext::sweepBound(const GlobalState& a, const GlobalState& b, double reach) {
@@ -168,20 +185,32 @@ bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b,
   const double rot = std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta]));
   double other = 0.0;  // z and joints, at the translation step
   for (std::size_t i = kDofZ; i < a.size(); ++i) other = std::max(other, std::fabs(b[i] - a[i]));
-  const int steps = static_cast<int>(std::ceil(std::max(
-      {trans / config.check_step_m, rot / config.check_step_rad, other / config.check_step_m,
-       1.0})));
+  // The finest pieces: no longer than one check step.
+  const double steps = std::max(
+      {trans / config.check_step_m, rot / config.check_step_rad, other / config.check_step_m, 1.0});
   thread_local collision::PlacedShapes shapes;  // GEN_STATE's hot path: no allocation per step
   checker->worldShapes(toBodyState(b), &shapes, kind);
-  const double reach = horizontalReach(shapes, b[kDofX], b[kDofY]);
-  // Every point swept between two neighbouring sub-steps is within half their displacement of
-  // one of them.
-  const double clearance = 0.5 * sweepBound(a, b, reach) / steps;
-  GlobalState s(a.size());
-  for (int k = 0; k <= steps; ++k) {
-    const double t = static_cast<double>(k) / steps;
+  const double sweep = sweepBound(a, b, horizontalReach(shapes, b[kDofX], b[kDofY]));
+  thread_local GlobalState s;
+  s.resize(a.size());
+  auto at = [&](double t) {
     for (std::size_t i = 0; i < a.size(); ++i) s[i] = a[i] + (b[i] - a[i]) * t;
     s[kDofTheta] = wrapAngle(a[kDofTheta] + wrapAngle(b[kDofTheta] - a[kDofTheta]) * t);
+  };
+  // The sub-steps: every point swept between two neighbouring ones is within half their
+  // displacement of one of them.
+  const int n = static_cast<int>(std::ceil(steps));
+  const double clearance = 0.5 * sweep / n;
+  // A rigid motion (no waist or joint change: the step envelope's boxes change with the height)
+  // that collides at any instant fails the sub-step nearest to that instant (its check covers
+  // it), so exact probes along it find most blocked motions for the price of plain checks, and
+  // the answer is the same.
+  for (int k = 1, m = other > 0.0 ? 0 : probeCount(sweep); k <= m; ++k) {
+    at(vanDerCorput(static_cast<unsigned>(k)));
+    if (inBounds(s) && !checker->isFree(toBodyState(s), 0.0, kind)) return false;
+  }
+  for (int k = 0; k <= n; ++k) {
+    at(static_cast<double>(k) / n);
     if (!isFree(s, clearance, kind)) return false;
   }
   return true;
@@ -245,6 +274,12 @@ bool PlanningContext::arcMotionFree(const GlobalState& a, const GlobalState& b,
   const double finest = std::max(std::hypot(tw.vx, tw.vy) / config.check_step_m,
                                  std::fabs(tw.w) / config.check_step_rad);
   GlobalState s;
+  // Exact probes first (b, then along the arc): a collision at any instant fails the finest
+  // piece that holds it below, so they only find the blocked arcs sooner.
+  for (int k = 0, n = std::max(1, probeCount(speed)); k < n; ++k) {
+    arcPoint(a, tw, k == 0 ? 1.0 : vanDerCorput(static_cast<unsigned>(k)), s);
+    if (inBounds(s) && !checker->isFree(toBodyState(s), 0.0, kind)) return false;
+  }
   // Explicit stack of pieces [t0, t1] (no recursion); the nearer-to-a piece first.
   std::vector<std::pair<double, double>> stack = {{0.0, 1.0}};
   while (!stack.empty()) {
