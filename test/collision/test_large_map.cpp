@@ -120,11 +120,21 @@ TEST(LargeMap, PreviewAgreesWithBruteForceDistance) {
       std::vector<RefShape> part_shapes;
       for (const RefShape& r : shapes) {
         const std::string& name = robot()->links()[r.link].name;
-        const bool in = part == hc::BodyPart::Head    ? name == "head"
-                        : part == hc::BodyPart::Torso ? name == "torso" || name == "base_link"
-                        : part == hc::BodyPart::LeftHand
-                            ? name.rfind("l_wrist", 0) == 0 || name.rfind("l_gripper", 0) == 0
-                            : name.rfind("r_wrist", 0) == 0 || name.rfind("r_gripper", 0) == 0;
+        auto starts = [&](const char* prefix) { return name.rfind(prefix, 0) == 0; };
+        bool in = false;
+        switch (part) {
+          case hc::BodyPart::Head: in = name == "head"; break;
+          case hc::BodyPart::Torso: in = name == "torso" || name == "base_link"; break;
+          case hc::BodyPart::LeftHand: in = starts("l_wrist") || starts("l_gripper"); break;
+          case hc::BodyPart::RightHand: in = starts("r_wrist") || starts("r_gripper"); break;
+          // The forearm and below (body_part.h).
+          case hc::BodyPart::LeftElbow:
+            in = starts("l_forearm") || starts("l_wrist") || starts("l_gripper");
+            break;
+          case hc::BodyPart::RightElbow:
+            in = starts("r_forearm") || starts("r_wrist") || starts("r_gripper");
+            break;
+        }
         if (in) part_shapes.push_back(r);
       }
       ASSERT_FALSE(part_shapes.empty());
@@ -291,10 +301,16 @@ TEST(LargeMap, LiveUpdateWhilePlanning) {
     const hp::PlanResult r = hp::plan(req);
     ASSERT_TRUE(r.solved) << r.error;
     ++solved;
-    // Every state of the path is free in the snapshot the plan started with.
+    // Every state of the path is free in the snapshot the plan started with, for the kind of
+    // motion it was accepted with (test_planning checks which kind that is; here any kind that
+    // leaves it free: the other map's wall blocks every kind).
     hc::WholeBodyChecker check(robot(), snap);
-    for (const hp::PathState& p : r.path)
-      EXPECT_TRUE(check.isFree({p.x, p.y, p.theta, p.z, {}})) << p.x << " " << p.y;
+    for (const hp::PathState& p : r.path) {
+      bool free = false;
+      for (const hc::MotionKind kind : hc::kAllMotionKinds)
+        free = free || check.isFree({p.x, p.y, p.theta, p.z, {}}, 0.0, kind);
+      EXPECT_TRUE(free) << p.x << " " << p.y;
+    }
     if (seed > 40) break;
   }
   stop = true;
