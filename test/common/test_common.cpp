@@ -66,7 +66,7 @@ TEST(BodyPart, NamesRoundTrip) {
   }
   hc::BodyPart p;
   EXPECT_FALSE(hc::bodyPartFromName("foot", &p));
-  EXPECT_EQ(hc::bodyPartNames(), "head, torso, left_hand, right_hand");
+  EXPECT_EQ(hc::bodyPartNames(), "head, torso, left_hand, right_hand, left_elbow, right_elbow");
 }
 
 TEST(YamlReader, OnePolicy) {
