@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <fcl/geometry/shape/box.h>
@@ -17,6 +18,7 @@
 #include <fcl/narrowphase/distance.h>
 #include <octomap/OcTree.h>
 
+#include "humanoid_mldof/common/body_part.h"
 #include "humanoid_mldof/model/body_state.h"
 #include "humanoid_mldof/model/robot_model.h"
 #include "humanoid_mldof/world/scenario.h"
@@ -58,6 +60,23 @@ inline std::vector<RefShape> referenceShapes(const Eigen::Isometry3d& base,
     out.push_back(r);
   }
   return out;
+}
+
+/// The reference's own reading of body_part.h: which links make up a body part.
+inline bool linkInBodyPart(const std::string& name, humanoid_mldof::common::BodyPart part) {
+  using humanoid_mldof::common::BodyPart;
+  auto starts = [&](const char* prefix) { return name.rfind(prefix, 0) == 0; };
+  switch (part) {
+    case BodyPart::Head: return name == "head";
+    case BodyPart::Torso: return name == "torso" || name == "base_link";
+    case BodyPart::LeftHand: return starts("l_wrist") || starts("l_gripper");
+    case BodyPart::RightHand: return starts("r_wrist") || starts("r_gripper");
+    case BodyPart::LeftElbow:  // the forearm and below
+      return starts("l_forearm") || starts("l_wrist") || starts("l_gripper");
+    case BodyPart::RightElbow:
+      return starts("r_forearm") || starts("r_wrist") || starts("r_gripper");
+  }
+  return false;
 }
 
 inline Eigen::Isometry3d stateBase(const hm::BodyState& s) {

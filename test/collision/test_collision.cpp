@@ -131,21 +131,7 @@ TEST(WholeBodyChecker, PreviewAgreesWithBruteForceDistance) {
           std::vector<RefShape> part_shapes;
           for (const RefShape& r : shapes) {
             const std::string& name = robot()->links()[r.link].name;
-            auto starts = [&](const char* prefix) { return name.rfind(prefix, 0) == 0; };
-            bool in = false;
-            switch (part) {
-              case hc::BodyPart::Head: in = name == "head"; break;
-              case hc::BodyPart::Torso: in = name == "torso" || name == "base_link"; break;
-              case hc::BodyPart::LeftHand: in = starts("l_wrist") || starts("l_gripper"); break;
-              case hc::BodyPart::RightHand: in = starts("r_wrist") || starts("r_gripper"); break;
-              // The forearm and below (body_part.h).
-              case hc::BodyPart::LeftElbow:
-                in = starts("l_forearm") || starts("l_wrist") || starts("l_gripper");
-                break;
-              case hc::BodyPart::RightElbow:
-                in = starts("r_forearm") || starts("r_wrist") || starts("r_gripper");
-                break;
-            }
+            const bool in = linkInBodyPart(name, part);
             if (in) part_shapes.push_back(r);
           }
           ASSERT_FALSE(part_shapes.empty());
