@@ -67,10 +67,14 @@ inline bool linkInBodyPart(const std::string& name, humanoid_mldof::common::Body
   using humanoid_mldof::common::BodyPart;
   auto starts = [&](const char* prefix) { return name.rfind(prefix, 0) == 0; };
   switch (part) {
-    case BodyPart::Head: return name == "head";
-    case BodyPart::Torso: return name == "torso" || name == "base_link";
-    case BodyPart::LeftHand: return starts("l_wrist") || starts("l_gripper");
-    case BodyPart::RightHand: return starts("r_wrist") || starts("r_gripper");
+    case BodyPart::Head:
+      return name == "head";
+    case BodyPart::Torso:
+      return name == "torso" || name == "base_link";
+    case BodyPart::LeftHand:
+      return starts("l_wrist") || starts("l_gripper");
+    case BodyPart::RightHand:
+      return starts("r_wrist") || starts("r_gripper");
     case BodyPart::LeftElbow:  // the forearm and below
       return starts("l_forearm") || starts("l_wrist") || starts("l_gripper");
     case BodyPart::RightElbow:
