@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "humanoid_mldof/collision/map_snapshot.h"
+#include "humanoid_mldof/common/share_directory.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/state_space.h"
@@ -58,12 +59,14 @@ TEST(Arc, WalkerBasePosesLieOnTheCheckedArc) {
   const walking::WalkingConfig wc = walking::WalkingConfig::defaults();
   const walking::SolePose off_l = walking::nominalFootOffset(*robot, model::Side::Left);
   const walking::SolePose off_r = walking::nominalFootOffset(*robot, model::Side::Right);
-  for (const auto& m : {std::array<double, 3>{1.0, 0.3, M_PI / 2}, {0.8, -0.4, -1.2},
-                        {0.6, 0.0, 0.7}, {0.0, 0.5, 0.4}}) {
+  for (const auto& m : {std::array<double, 3>{1.0, 0.3, M_PI / 2},
+                        {0.8, -0.4, -1.2},
+                        {0.6, 0.0, 0.7},
+                        {0.0, 0.5, 0.4}}) {
     const walking::SolePose start{0.3, -0.2, 0.4};
-    const walking::FootstepPlan fp = planFootsteps({walking::WalkCommand::move(m[0], m[1], m[2])},
-                                                   start, robot->halfSittingWaistHeight(), *robot,
-                                                   wc);
+    const walking::FootstepPlan fp =
+        planFootsteps({walking::WalkCommand::move(m[0], m[1], m[2])}, start,
+                      robot->halfSittingWaistHeight(), *robot, wc);
     const GlobalState a = {start.x, start.y, start.yaw, 0.6};
     const walking::SolePose end = start.compose({m[0], m[1], m[2]});
     const GlobalState b = {end.x, end.y, end.yaw, 0.6};
@@ -127,14 +130,16 @@ TEST(Arc, CheckFollowsTheArcNotTheChord) {
 // waist lowered only for moves that are not free at the nominal height.
 TEST(ShortWalk, PaperScenePostProcessed) {
   planning::PlanRequest req;
-  req.scenario = world::loadScenario("config/scenarios/paper_table1.yaml");
+  req.scenario =
+      world::loadScenario(common::shareDirectory() + "/config/scenarios/paper_table1.yaml");
   req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
   ASSERT_TRUE(req.config.shortcut) << "post-processing is on by default";
   const auto robot = model::RobotModel::loadDefault();
   req.robot = robot;
   req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
   const auto ctx = planning::makePlanningContext(robot, req.map, req.config, req.scenario.bounds);
-  const walking::WalkingConfig wc = walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  const walking::WalkingConfig wc =
+      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
   for (std::uint32_t seed : {1u, 2u, 3u, 4u}) {
     req.seed = seed;
     const planning::PlanResult r = planning::plan(req);
