@@ -11,7 +11,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/PlannerTerminationCondition.h>
@@ -24,6 +23,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include "humanoid_mldof/benchmark/bench.h"
 #include "humanoid_mldof/benchmark/ompl_peers.h"
@@ -198,6 +198,20 @@ struct Case {
   GlobalState start, goal;
 };
 
+// Set up and solve within `limit`: time (the limit when unsolved), success, collision checks.
+Run timedSolve(ob::Planner& p, Case& c, double limit) {
+  p.setup();
+  const std::uint64_t c0 = c.ctx->checker->collisionChecks();
+  const auto t0 = std::chrono::steady_clock::now();
+  const ob::PlannerStatus st = p.solve(ob::timedPlannerTerminationCondition(limit));
+  Run r;
+  r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.solved = st == ob::PlannerStatus::EXACT_SOLUTION;
+  if (!r.solved) r.time_s = limit;
+  r.checks = static_cast<double>(c.ctx->checker->collisionChecks() - c0);
+  return r;
+}
+
 Run runOurs(Case& c, const std::string& planner, std::uint32_t seed, double limit) {
   auto p = planning::makePlanner(planner, c.ctx, seed);
   auto pdef = std::make_shared<ob::ProblemDefinition>(c.ctx->si);
@@ -206,15 +220,7 @@ Run runOurs(Case& c, const std::string& planner, std::uint32_t seed, double limi
   c.ctx->space->fromGlobal(c.goal, g.get());
   pdef->setStartAndGoalStates(s, g, c.ctx->config.near_enough);
   p->setProblemDefinition(pdef);
-  p->setup();
-  const std::uint64_t c0 = c.ctx->checker->collisionChecks();
-  const auto t0 = std::chrono::steady_clock::now();
-  const ob::PlannerStatus st = p->solve(ob::timedPlannerTerminationCondition(limit));
-  Run r;
-  r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.solved = st == ob::PlannerStatus::EXACT_SOLUTION;
-  if (!r.solved) r.time_s = limit;
-  r.checks = static_cast<double>(c.ctx->checker->collisionChecks() - c0);
+  Run r = timedSolve(*p, c, limit);
   r.nodes = static_cast<double>((p->startTree() ? p->startTree()->size() : 0) +
                                 (p->goalTree() ? p->goalTree()->size() : 0));
   return r;
@@ -226,15 +232,7 @@ Run runPeer(Case& c, const std::string& planner, double range, std::uint32_t see
   ompl::RNG::setSeed(seed);
   ob::PlannerPtr p = c.peers->make(planner, range);
   p->setProblemDefinition(c.peers->problem(c.start, c.goal));
-  p->setup();
-  const std::uint64_t c0 = c.ctx->checker->collisionChecks();
-  const auto t0 = std::chrono::steady_clock::now();
-  const ob::PlannerStatus st = p->solve(ob::timedPlannerTerminationCondition(limit));
-  Run r;
-  r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.solved = st == ob::PlannerStatus::EXACT_SOLUTION;
-  if (!r.solved) r.time_s = limit;
-  r.checks = static_cast<double>(c.ctx->checker->collisionChecks() - c0);
+  Run r = timedSolve(*p, c, limit);
   ob::PlannerData data(p->getSpaceInformation());
   p->getPlannerData(data);
   r.nodes = data.numVertices();
@@ -360,7 +358,8 @@ std::vector<DofScalingRow> runDofScaling(const DofScalingOptions& o) {
     c.scenario = world::loadScenario(dc.scenario);
     c.name = c.scenario.name;
     const planning::PlannerConfig cfg = selectLevels(config, dc.levels);
-    auto map = collision::MapSnapshot::create(world::buildOctree(c.scenario), {c.scenario.floor_band});
+    auto map =
+        collision::MapSnapshot::create(world::buildOctree(c.scenario), {c.scenario.floor_band});
     c.ctx = planning::makePlanningContext(robot, map, cfg, c.scenario.bounds);
     c.start = c.ctx->nominalState(c.scenario.start.x, c.scenario.start.y, c.scenario.start.theta);
     c.goal = c.ctx->nominalState(c.scenario.goal.x, c.scenario.goal.y, c.scenario.goal.theta);
@@ -414,9 +413,8 @@ std::vector<DofScalingRow> runDofScaling(const DofScalingOptions& o) {
       row.range_m = range;
       rows.push_back(row);
       progress("dof-scaling: " + c.name + " (" + std::to_string(plannable) + " DOFs) " + planner +
-               ": success " + fmt("%.0f%%", 100 * s.success) + ", median " +
-               fmt("%.4f s", s.time) + ", checks " + fmt("%.0f", s.checks) + ", nodes " +
-               fmt("%.0f", s.nodes));
+               ": success " + fmt("%.0f%%", 100 * s.success) + ", median " + fmt("%.4f s", s.time) +
+               ", checks " + fmt("%.0f", s.checks) + ", nodes " + fmt("%.0f", s.nodes));
     }
   }
   // JSON
@@ -431,9 +429,9 @@ std::vector<DofScalingRow> runDofScaling(const DofScalingOptions& o) {
                         {"collision_checks_median", r.collision_checks_median},
                         {"nodes_median", r.nodes_median},
                         {"runs", r.runs}};
-    e["range_m"] = std::isnan(r.range_m) ? nlohmann::json(nullptr)
-                                         : (r.range_m > 0 ? nlohmann::json(r.range_m)
-                                                          : nlohmann::json("default"));
+    e["range_m"] = std::isnan(r.range_m)
+                       ? nlohmann::json(nullptr)
+                       : (r.range_m > 0 ? nlohmann::json(r.range_m) : nlohmann::json("default"));
     j["rows"].push_back(e);
   }
   j["time_limit_s"] = o.time_limit_s;
@@ -463,7 +461,8 @@ std::vector<DofScalingRow> runDofScaling(const DofScalingOptions& o) {
          << " | " << fmt("%.0f", r.collision_checks_median) << " | " << fmt("%.0f", r.nodes_median)
          << " | "
          << (std::isnan(r.range_m) ? std::string("-")
-                                   : r.range_m > 0 ? fmt("%.2f", r.range_m) : std::string("default"))
+             : r.range_m > 0       ? fmt("%.2f", r.range_m)
+                                   : std::string("default"))
          << " |\n";
     // Ratios full-DOF / multilevel at each scene.
     md << "\n| scene | DOFs | full-connect / multilevel-connect: checks | time | success "
@@ -482,7 +481,8 @@ std::vector<DofScalingRow> runDofScaling(const DofScalingOptions& o) {
     std::string link = o.png_link;
     if (link.empty()) {
       std::error_code ec;
-      const fs::path rel = fs::relative(fs::absolute(png), fs::absolute(fs::path(o.docs_file)).parent_path(), ec);
+      const fs::path rel =
+          fs::relative(fs::absolute(png), fs::absolute(fs::path(o.docs_file)).parent_path(), ec);
       link = ec ? png : rel.string();
     }
     md << "\n![time and checks against DOFs](" << link << ")\n";

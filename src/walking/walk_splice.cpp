@@ -56,12 +56,7 @@ class SplicedPlan {
     }
     for (const Footstep& f : old.footsteps)
       if (touchdownTick(f, old.dt) <= anchor) plan_.footsteps.push_back(f);
-    const Phase& last = plan_.phases.back();
-    tick_ = last.tick_end;
-    left_ = last.left_end;
-    right_ = last.right_end;
-    zmp_ = last.zmp_end;
-    waist_ = last.waist_end;
+    resumeAtEndOfLastPhase();
     // An anchor after the running walk's end: standing until then.
     add(anchor - tick_, Support::Double, left_, right_, zmp_, -1);
   }
@@ -136,12 +131,7 @@ class SplicedPlan {
       if (i == 1) ph.zmp_begin = zmp_;
       plan_.phases.push_back(ph);
     }
-    const Phase& last = plan_.phases.back();
-    tick_ = last.tick_end;
-    left_ = last.left_end;
-    right_ = last.right_end;
-    zmp_ = last.zmp_end;
-    waist_ = last.waist_end;
+    resumeAtEndOfLastPhase();
   }
 
   FootstepPlan finish(const SolePose& final_base) {
@@ -165,6 +155,16 @@ class SplicedPlan {
   int tick() const { return tick_; }
 
  private:
+  // The timeline goes on where the last phase ends.
+  void resumeAtEndOfLastPhase() {
+    const Phase& last = plan_.phases.back();
+    tick_ = last.tick_end;
+    left_ = last.left_end;
+    right_ = last.right_end;
+    zmp_ = last.zmp_end;
+    waist_ = last.waist_end;
+  }
+
   FootstepPlan plan_;
   int tick_ = 0;
   SolePose left_, right_;
