@@ -16,6 +16,7 @@
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
+#include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
 #include "humanoid_mldof/common/body_part.h"
@@ -165,6 +166,43 @@ inline std::vector<hm::BodyState> randomStates(const humanoid_mldof::world::Scen
     s.waist_height = z_lo + u01(rng) * (z_hi - z_lo);
   }
   return out;
+}
+
+/// Previews compared against the brute-force distance: `n` (state, part) pairs, `fired` of them.
+struct PreviewCount {
+  int n = 0, fired = 0;
+};
+
+/// The checker's previewFires() of the head on every state, of every part on every 5th, against
+/// the brute-force distance of that part's links: outside the one-voxel band around D they must
+/// agree, within D the preview must fire (gtest failures otherwise).
+template <class Checker>
+void comparePreviews(Checker& checker, const octomap::OcTree& tree, double floor_top,
+                     const std::vector<hm::BodyState>& states, double res, PreviewCount& count) {
+  using humanoid_mldof::common::BodyPart;
+  const double D = checker.options().preview_distance;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const hm::BodyState& s = states[i];
+    const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
+    for (int p = 0; p < humanoid_mldof::common::kNumBodyParts; ++p) {
+      if (p > 0 && i % 5 != 0) continue;
+      const BodyPart part = static_cast<BodyPart>(p);
+      std::vector<RefShape> part_shapes;
+      for (const RefShape& r : shapes)
+        if (linkInBodyPart(robot()->links()[r.link].name, part)) part_shapes.push_back(r);
+      ASSERT_FALSE(part_shapes.empty());
+      const double d = referenceBodyDistance(tree, part_shapes, D + res, floor_top);
+      const bool fires = checker.previewFires(s, part);
+      ++count.n;
+      count.fired += fires;
+      if (std::abs(d - D) >= res) {
+        ASSERT_EQ(fires, d <= D) << humanoid_mldof::common::toString(part) << " at distance " << d;
+      }
+      if (d <= D) {
+        ASSERT_TRUE(fires) << humanoid_mldof::common::toString(part) << " at distance " << d;
+      }
+    }
+  }
 }
 
 }  // namespace brute_force

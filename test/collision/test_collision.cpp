@@ -117,37 +117,11 @@ TEST(WholeBodyChecker, PreviewAgreesWithBruteForceDistance) {
       const hw::Scenario sc = hw::loadScenario(file);
       auto map = hc::MapSnapshot::create(hw::buildOctree(sc, res));
       hc::WholeBodyChecker checker(robot(), map);
-      const double D = checker.options().preview_distance;
-      int fired = 0, n = 0;
       // 10,000 states at 0.05 m; 2,000 at 0.02 m, where the brute-force distance reference is slow.
-      const auto states = randomStates(sc, res < 0.03 ? 2000 : 10000, 3);
-      for (std::size_t i = 0; i < states.size(); ++i) {
-        const hm::BodyState& s = states[i];
-        const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
-        // The head on every state, torso and hands on every 5th.
-        for (int p = 0; p < hc::kNumBodyParts; ++p) {
-          if (p > 0 && i % 5 != 0) continue;
-          const hc::BodyPart part = static_cast<hc::BodyPart>(p);
-          std::vector<RefShape> part_shapes;
-          for (const RefShape& r : shapes) {
-            const std::string& name = robot()->links()[r.link].name;
-            const bool in = linkInBodyPart(name, part);
-            if (in) part_shapes.push_back(r);
-          }
-          ASSERT_FALSE(part_shapes.empty());
-          const double d =
-              referenceBodyDistance(map->octree(), part_shapes, D + res, map->floorBand());
-          const bool fires = checker.previewFires(s, part);
-          ++n;
-          fired += fires;
-          if (std::abs(d - D) >= res) {
-            ASSERT_EQ(fires, d <= D) << hc::toString(part) << " at distance " << d;
-          }
-          if (d <= D) {
-            ASSERT_TRUE(fires) << hc::toString(part) << " at distance " << d;
-          }
-        }
-      }
+      PreviewCount count;
+      comparePreviews(checker, map->octree(), map->floorBand(),
+                      randomStates(sc, res < 0.03 ? 2000 : 10000, 3), res, count);
+      const int fired = count.fired, n = count.n;
       EXPECT_GT(fired, n / 100);
       EXPECT_LT(fired, n - n / 100);
     }
