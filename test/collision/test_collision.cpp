@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <random>
 #include <thread>
+#include <utility>
 
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -43,70 +44,42 @@ hc::MapSnapshotConstPtr scenarioMap(const std::string& file, double res) {
 }  // namespace
 
 // Exactness on 10,000 random states of every shipped scenario (half uniform in the bounds, half
-// near an obstacle), 0.05 m maps; the 0.02 m maps follow below.
+// near an obstacle), on 0.05 m maps and at the scenarios' own 0.02 m: where the reference
+// collides the checker does; where only the checker does, the body is within one voxel.
 TEST(WholeBodyChecker, ExactPostureAgreesWithBruteForceOnAllScenarios) {
-  const double res = 0.05;
-  for (const std::string& file : scenarioFiles()) {
-    SCOPED_TRACE(file);
-    const hw::Scenario sc = hw::loadScenario(file);
-    auto map = hc::MapSnapshot::create(hw::buildOctree(sc, res));
-    hc::CheckerOptions exact;
-    exact.step_envelope = false;
-    hc::WholeBodyChecker checker(robot(), map, exact);
-    hc::WholeBodyChecker with_envelope(robot(), map);
-    int colliding = 0, band = 0;
-    const auto states = randomStates(sc, 10000, 7);
-    for (const hm::BodyState& s : states) {
-      const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
-      const bool ref = referenceCollides(map->octree(), shapes, map->floorBand());
-      const bool fast_free = checker.isFree(s);
-      colliding += ref;
-      if (ref) {
-        ASSERT_FALSE(fast_free) << "reference collides, checker says free at x " << s.x << " y "
-                                << s.y << " theta " << s.theta << " z " << s.waist_height;
-      } else if (!fast_free) {
-        ++band;
-        const double d = referenceBodyDistance(map->octree(), shapes, res, map->floorBand());
-        ASSERT_LT(d, res) << "checker collides " << d << " m from the nearest voxel";
+  for (const auto& [res, seed] : {std::pair{0.05, 7u}, std::pair{0.02, 11u}})
+    for (const std::string& file : scenarioFiles()) {
+      SCOPED_TRACE(file + " at " + std::to_string(res));
+      const hw::Scenario sc = hw::loadScenario(file);
+      auto map = hc::MapSnapshot::create(hw::buildOctree(sc, res));
+      hc::CheckerOptions exact;
+      exact.step_envelope = false;
+      hc::WholeBodyChecker checker(robot(), map, exact);
+      hc::WholeBodyChecker with_envelope(robot(), map);
+      int colliding = 0, band = 0;
+      for (const hm::BodyState& s : randomStates(sc, 10000, seed)) {
+        const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
+        const bool ref = referenceCollides(map->octree(), shapes, map->floorBand());
+        const bool fast_free = checker.isFree(s);
+        colliding += ref;
+        if (ref) {
+          ASSERT_FALSE(fast_free) << "reference collides, checker says free at x " << s.x << " y "
+                                  << s.y << " theta " << s.theta << " z " << s.waist_height;
+        } else if (!fast_free) {
+          ++band;
+          const double d = referenceBodyDistance(map->octree(), shapes, res, map->floorBand());
+          ASSERT_LT(d, res) << "checker collides " << d << " m from the nearest voxel";
+        }
+        // The envelope contains the standing legs: exact collision implies envelope collision.
+        if (!fast_free) {
+          EXPECT_FALSE(with_envelope.isFree(s));
+        }
       }
-      // The envelope contains the standing legs: exact collision implies envelope collision.
-      if (!fast_free) {
-        EXPECT_FALSE(with_envelope.isFree(s));
-      }
+      EXPECT_GT(colliding, 200) << "too few colliding states to test anything";
+      EXPECT_LT(colliding, 9800);
+      std::printf("%s at %.2f m: %d/10000 colliding, %d inside the one-voxel band\n",
+                  sc.name.c_str(), res, colliding, band);
     }
-    EXPECT_GT(colliding, 200) << "too few colliding states to test anything";
-    EXPECT_LT(colliding, 9800);
-    std::printf("%s: %d/10000 colliding, %d inside the one-voxel band\n", sc.name.c_str(),
-                colliding, band);
-  }
-}
-
-// The same at the scenarios' own 0.02 m: 10,000 states each, verdicts only (the band distance
-// is computed for disagreements).
-TEST(WholeBodyChecker, ExactPostureAgreesAtTwoCentimetres) {
-  const double res = 0.02;
-  for (const std::string& file : scenarioFiles()) {
-    SCOPED_TRACE(file);
-    const hw::Scenario sc = hw::loadScenario(file);
-    auto map = hc::MapSnapshot::create(hw::buildOctree(sc, res));
-    hc::CheckerOptions exact;
-    exact.step_envelope = false;
-    hc::WholeBodyChecker checker(robot(), map, exact);
-    int colliding = 0;
-    for (const hm::BodyState& s : randomStates(sc, 10000, 11)) {
-      const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
-      const bool ref = referenceCollides(map->octree(), shapes, map->floorBand());
-      const bool fast_free = checker.isFree(s);
-      colliding += ref;
-      if (ref) {
-        ASSERT_FALSE(fast_free);
-      }
-      if (!ref && !fast_free) {
-        ASSERT_LT(referenceBodyDistance(map->octree(), shapes, res, map->floorBand()), res);
-      }
-    }
-    EXPECT_GT(colliding, 200);
-  }
 }
 
 // The preview fires exactly when an occupied voxel lies within D of the part (modulo one voxel).
