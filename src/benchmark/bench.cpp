@@ -966,9 +966,8 @@ std::vector<ScenarioResult> mergeBenchmarks(const std::vector<std::string>& dirs
     std::ostringstream md;
     md << "# Benchmark: the multi-level planners against OMPL's, judged on walkable plans\n\n"
        << "Merged by `" << options.report_command << "` from " << dirs.size()
-       << " benchmark processes that ran at the same time (one per scene; a scene's runs do not "
-          "depend on the other scenes, so one process over all scenes gives the same "
-          "runs).\n\n";
+       << " benchmark processes (one per scene, their times below; a scene's runs do not depend on "
+          "the other scenes, so one process over all scenes gives the same runs).\n\n";
     for (std::size_t d = 0; d < dates.size(); ++d) {
       md << "- part " << d + 1 << ": " << (d < commands.size() ? commands[d] : std::string())
          << ", " << dates[d] << " (UTC)\n";
