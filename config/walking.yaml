@@ -13,6 +13,13 @@ final_standing_time: 1.0       # still after the last step, the CoM settles [s]
 stop_standing_time: 0.8        # still before and after a waist change or a joint motion [s]
 start_stop_transfer_time: 0.8  # first/last ZMP transfer of a walking segment [s]
 
+# --- ZMP reference ----------------------------------------------------------------------------
+zmp_inward_offset: 0.05        # single-support ZMP reference this far from the support sole's
+                               # centre towards the other foot [m] (< half the sole width,
+                               # 0.069 m): the CoM sways 0.040-0.043 m sideways instead of
+                               # 0.080-0.090 m at the centre; the multibody ZMP keeps >= 1.4 cm
+                               # inside the sole (`sway` prints both)
+
 # --- step limits: swing-foot landing relative to the support sole (per step) -----------------
 max_forward: 0.15              # [m]
 max_backward: 0.05             # [m]

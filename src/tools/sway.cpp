@@ -7,11 +7,14 @@
 // base_link from the commands' arcs in the robot frame [m], and the yaw deviation [deg], over a
 // fixed set of walks of that kind (short planner inputs and long moves). --yaml prints the
 // per-kind maxima over every waist height in config/sway.yaml's form instead (without the safety
-// margin, which that file adds; `any` also covers the maxima of every kind). Plain C++ (no ROS
-// master needed).
+// margin, which that file adds; `any` also covers the maxima of every kind). The table's last
+// column is the least multibody-ZMP margin in the support polygon over those walks [m]. Plain C++
+// (no ROS master needed).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -49,19 +52,26 @@ int main(int argc, char** argv) {
     hw::PatternGenerator gen(robot, cfg);
     const std::vector<double> heights = hw::swayMeasurementHeights(robot->halfSittingWaistHeight());
     std::map<std::string, hw::SwayDeviation> per_kind;
+    double min_margin = std::numeric_limits<double>::infinity();
     if (!yaml)
-      std::printf("%-9s %7s %9s %9s %8s\n", "kind", "waist", "lateral", "fore_aft", "yaw_deg");
+      std::printf("%-9s %7s %9s %9s %8s %10s\n", "kind", "waist", "lateral", "fore_aft", "yaw_deg",
+                  "zmp_margin");
     for (const auto& kw : hw::swayMeasurementWalks()) {
       const std::string name = hm::collision::toString(kw.first);
       for (double z : heights) {
-        const hw::SwayDeviation worst = hw::measureKind(gen, kw.second, z);
+        double margin = 0.0;
+        const hw::SwayDeviation worst =
+            hw::measureKind(gen, kw.second, z, yaml ? nullptr : &margin);
         per_kind[name].max(worst);
+        min_margin = std::min(min_margin, margin);
         if (!yaml)
-          std::printf("%-9s %7.3f %9.4f %9.4f %8.3f\n", name.c_str(), z, worst.lateral,
-                      worst.fore_aft, worst.yaw / kDeg);
+          std::printf("%-9s %7.3f %9.4f %9.4f %8.3f %10.4f\n", name.c_str(), z, worst.lateral,
+                      worst.fore_aft, worst.yaw / kDeg, margin);
       }
     }
     for (const auto& k : per_kind) per_kind["any"].max(k.second);
+    if (!yaml)
+      std::printf("least multibody ZMP margin in the support polygon: %.4f m\n", min_margin);
     if (yaml) {
       for (const auto& k : per_kind)
         std::printf("%s: {lateral: %.4f, fore_aft: %.4f, yaw_deg: %.3f}\n", k.first.c_str(),

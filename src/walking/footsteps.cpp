@@ -53,6 +53,19 @@ SolePose nominalFootOffset(const model::RobotModel& model, Side side) {
   return {hip.x(), hip.y(), 0.0};
 }
 
+Eigen::Vector2d singleSupportZmp(const SolePose& support, Side support_side,
+                                 const model::RobotModel& model, const WalkingConfig& config) {
+  const double half_width = 0.5 * model.legGeometry(support_side).sole_width;
+  if (config.zmp_inward_offset >= half_width)
+    throw WalkingError(
+        "walking config: zmp_inward_offset " + std::to_string(config.zmp_inward_offset) +
+        " m must be below half the sole width (" + std::to_string(half_width) + " m)");
+  // The other foot is on the sole's +y side for the right sole, on its -y side for the left.
+  const double y =
+      support_side == Side::Right ? config.zmp_inward_offset : -config.zmp_inward_offset;
+  return support.compose({0.0, y, 0.0}).position();
+}
+
 SolePose landingRelativeToSupport(const SolePose& support, const SolePose& swing, Side swing_side) {
   SolePose rel = support.relative(swing);
   if (swing_side == Side::Right) {
@@ -306,8 +319,9 @@ FootstepPlan planFootsteps(const WalkCommands& commands, const SolePose& start_b
     const SequencedStep& s = it.step;
     const bool first = k == 0 || !items[k - 1].is_step;
     const bool last = k + 1 == items.size() || !items[k + 1].is_step;
-    const SolePose& support = s.swing == Side::Left ? tl.right_ : tl.left_;
-    const Eigen::Vector2d sup = support.position();
+    const Side support_side = s.swing == Side::Left ? Side::Right : Side::Left;
+    const SolePose& support = support_side == Side::Left ? tl.left_ : tl.right_;
+    const Eigen::Vector2d sup = singleSupportZmp(support, support_side, model, config);
     tl.add(first ? t_ss_transfer : t_ds, Support::Double, tl.left_, tl.right_, waist, waist, sup,
            -1, s.command);
     Footstep fs;

@@ -213,5 +213,17 @@ std::vector<Eigen::Vector2d> multibodyZmpFrom(const model::RobotModel& model,
   return zmp;
 }
 
+double minZmpSupportMargin(const model::RobotModel& model, const WalkMotion& motion,
+                           std::size_t from, std::size_t end) {
+  const std::vector<Eigen::Vector2d> zmp = multibodyZmpFrom(model, motion, from);
+  double worst = std::numeric_limits<double>::infinity();
+  for (std::size_t k = from; k < end && k < motion.size(); ++k) {
+    const WalkFrame& f = motion.frames[k];
+    worst = std::min(
+        worst, supportPolygon(f.support, f.l_sole, f.r_sole, model).signedMargin(zmp[k - from]));
+  }
+  return worst;
+}
+
 }  // namespace walking
 }  // namespace humanoid_mldof

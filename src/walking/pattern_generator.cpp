@@ -138,6 +138,7 @@ PatternGenerator::PatternGenerator(model::RobotModelConstPtr model, const Walkin
     throw WalkingError("PatternGenerator: com_iterations must be >= 1, got " +
                        std::to_string(options_.com_iterations));
   const model::RobotModel& m = *model_;
+  singleSupportZmp(SolePose(), model::Side::Left, m, config_);  // throws for an offset off the sole
   nominal_ = m.halfSitting();
   for (const auto& [joint, value] : options_.joint_overrides) {
     if (joint < 0 || joint >= static_cast<int>(m.numJoints()))

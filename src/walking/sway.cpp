@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "humanoid_mldof/walking/multibody_zmp.h"
+
 namespace humanoid_mldof {
 namespace walking {
 
@@ -116,8 +118,9 @@ std::vector<double> swayMeasurementHeights(double nominal_waist) {
 }
 
 SwayDeviation measureKind(const PatternGenerator& generator, const std::vector<WalkCommands>& walks,
-                          double z) {
+                          double z, double* min_zmp_margin) {
   SwayDeviation worst;
+  if (min_zmp_margin) *min_zmp_margin = std::numeric_limits<double>::infinity();
   for (WalkCommands cmds : walks) {
     double at = z;
     for (WalkCommand& c : cmds) {
@@ -128,6 +131,8 @@ SwayDeviation measureKind(const PatternGenerator& generator, const std::vector<W
     const SolePose start{0.0, 0.0, 0.0};
     const WalkResult r = generator.walk(cmds, start, z);
     worst.max(measureSway(r.motion, cmds, start));
+    if (min_zmp_margin)
+      *min_zmp_margin = std::min(*min_zmp_margin, minZmpSupportMargin(generator.model(), r.motion));
   }
   return worst;
 }

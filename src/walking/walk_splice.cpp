@@ -172,20 +172,6 @@ class SplicedPlan {
   double waist_ = 0.0;
 };
 
-// The least margin of the multibody ZMP in the support polygon over frames [from, end) of a
-// motion whose frames before `from` are known to be balanced.
-double zmpMargin(const model::RobotModel& model, const WalkMotion& motion, std::size_t from,
-                 std::size_t end) {
-  const std::vector<Eigen::Vector2d> zmp = multibodyZmpFrom(model, motion, from);
-  double worst = std::numeric_limits<double>::infinity();
-  for (std::size_t k = from; k < end && k < motion.size(); ++k) {
-    const WalkFrame& f = motion.frames[k];
-    worst = std::min(
-        worst, supportPolygon(f.support, f.l_sole, f.r_sole, model).signedMargin(zmp[k - from]));
-  }
-  return worst;
-}
-
 void checkFromTick(const WalkResult& running, int from, const char* what) {
   const int last = running.plan.num_ticks;
   if (from < 1 || from > last || running.motion.size() != static_cast<std::size_t>(last) + 1 ||
@@ -211,8 +197,8 @@ bool PatternGenerator::balanced(WalkSplice& s, double min_margin) const {
       static_cast<std::size_t>(s.anchor_tick + 2 * config_.previewSamples() + 1);
   const std::size_t n = s.walk.motion.size();
   // A window ending inside the motion: its last frames' finite differences are one-sided.
-  s.min_zmp_margin = zmpMargin(*model_, s.walk.motion, static_cast<std::size_t>(s.from_tick),
-                               end >= n ? n : end - 3);
+  s.min_zmp_margin = minZmpSupportMargin(
+      *model_, s.walk.motion, static_cast<std::size_t>(s.from_tick), end >= n ? n : end - 3);
   return s.min_zmp_margin >= min_margin;
 }
 
@@ -259,7 +245,7 @@ WalkSplice PatternGenerator::stopAt(const WalkResult& running, int from_tick,
     // Like planFootsteps' squaring step: the foot steps beside the support foot.
     if (transfer)
       plan.add(ticksOf(config_.doubleSupportTime(), config_.dt), Support::Double, l, r,
-               s.position(), -1);
+               singleSupportZmp(s, support, *model_, config_), -1);
     plan.step(closing, beside, ticksOf(config_.singleSupportTime(), config_.dt));
   }
   const Eigen::Vector2d mid =

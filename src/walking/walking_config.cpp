@@ -50,6 +50,7 @@ void WalkingConfig::validate(const std::string& source) const {
     ticks("stop_standing_time", stop_standing_time);
     c.positive("start_stop_transfer_time", start_stop_transfer_time);
     ticks("start_stop_transfer_time", start_stop_transfer_time);
+    c.nonNegative("zmp_inward_offset", zmp_inward_offset);
     common::checkStepLimits(*this, source);
     c.positive("waist_change_speed", waist_change_speed);
     c.positive("min_waist_change_time", min_waist_change_time);
@@ -87,6 +88,7 @@ WalkingConfig WalkingConfig::loadString(const std::string& yaml_text, const std:
         {"final_standing_time", &WalkingConfig::final_standing_time},
         {"stop_standing_time", &WalkingConfig::stop_standing_time},
         {"start_stop_transfer_time", &WalkingConfig::start_stop_transfer_time},
+        {"zmp_inward_offset", &WalkingConfig::zmp_inward_offset},
         {"waist_change_speed", &WalkingConfig::waist_change_speed},
         {"min_waist_change_time", &WalkingConfig::min_waist_change_time},
         {"joint_speed_ratio", &WalkingConfig::joint_speed_ratio},

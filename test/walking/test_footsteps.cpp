@@ -75,8 +75,15 @@ class FootstepsTest : public ::testing::Test {
         const SolePose& s1 = left_support ? ph.left_end : ph.right_end;
         EXPECT_EQ(s0.x, s1.x);
         EXPECT_EQ(s0.yaw, s1.yaw);
-        EXPECT_NEAR((ph.zmp_begin - s0.position()).norm(), 0.0, 1e-12);
-        EXPECT_NEAR((ph.zmp_end - s0.position()).norm(), 0.0, 1e-12);
+        // zmp_inward_offset from the sole's centre along its y axis, towards the other foot.
+        const double inward = left_support ? -cfg_.zmp_inward_offset : cfg_.zmp_inward_offset;
+        const Eigen::Vector2d zmp =
+            s0.position() + inward * Eigen::Vector2d(-std::sin(s0.yaw), std::cos(s0.yaw));
+        EXPECT_NEAR((ph.zmp_begin - zmp).norm(), 0.0, 1e-12);
+        EXPECT_NEAR((ph.zmp_end - zmp).norm(), 0.0, 1e-12);
+        const SolePose& other = left_support ? ph.right_begin : ph.left_begin;
+        if (cfg_.zmp_inward_offset > 0.0)  // nearer the other foot than the sole's centre
+          EXPECT_LT((zmp - other.position()).norm(), (s0.position() - other.position()).norm());
         EXPECT_FALSE(ph.waistChange());
         ASSERT_GE(ph.footstep, 0);
       }
@@ -170,6 +177,26 @@ TEST_F(FootstepsTest, StraightWalkSumsExactlyAndAlternates) {
               cfg_.initial_standing_time + cfg_.start_stop_transfer_time, 1e-12);
   EXPECT_NEAR(p.duration - p.footsteps.back().t_touchdown,
               cfg_.start_stop_transfer_time + cfg_.final_standing_time, 1e-12);
+}
+
+TEST_F(FootstepsTest, SingleSupportZmpLiesOnTheSoleTowardsTheOtherFoot) {
+  WalkingConfig c = cfg_;
+  c.zmp_inward_offset = 0.03;
+  const SolePose right{1.0, -0.1, 0.5 * M_PI};  // facing +y: the other foot is at -x
+  const Eigen::Vector2d z = singleSupportZmp(right, Side::Right, *model_, c);
+  EXPECT_NEAR(z.x(), 1.0 - 0.03, 1e-12);
+  EXPECT_NEAR(z.y(), -0.1, 1e-12);
+  const Eigen::Vector2d l = singleSupportZmp({0.0, 0.1, 0.0}, Side::Left, *model_, c);
+  EXPECT_NEAR(l.y(), 0.1 - 0.03, 1e-12);
+  // Off the sole (half its width or more): an error naming the parameter.
+  c.zmp_inward_offset = 0.5 * model_->legGeometry(Side::Left).sole_width;
+  try {
+    planFootsteps({WalkCommand::move(0.3, 0.0, 0.0)}, {}, model_->halfSittingWaistHeight(),
+                  *model_, c);
+    ADD_FAILURE() << "no WalkingError";
+  } catch (const WalkingError& e) {
+    EXPECT_NE(std::string(e.what()).find("zmp_inward_offset"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(FootstepsTest, BackwardWalkUsesTheBackwardLimit) {
@@ -438,6 +465,7 @@ TEST_F(FootstepsTest, ConfigLoadsAndRejectsBadValues) {
                                            &WalkingConfig::final_standing_time,
                                            &WalkingConfig::stop_standing_time,
                                            &WalkingConfig::start_stop_transfer_time,
+                                           &WalkingConfig::zmp_inward_offset,
                                            &WalkingConfig::max_forward,
                                            &WalkingConfig::max_backward,
                                            &WalkingConfig::max_lateral,
@@ -477,6 +505,7 @@ TEST_F(FootstepsTest, ConfigLoadsAndRejectsBadValues) {
   EXPECT_NE(msg("step_period: -1").find("step_period must be > 0"), std::string::npos);
   EXPECT_NE(msg("step_period: 0.8123").find("whole number of dt"), std::string::npos);
   EXPECT_NE(msg("double_support_ratio: 1.5").find("double_support_ratio"), std::string::npos);
+  EXPECT_NE(msg("zmp_inward_offset: -0.01").find("zmp_inward_offset"), std::string::npos);
   EXPECT_NE(msg("R: fast").find("R: expected a number, got 'fast'"), std::string::npos);
   EXPECT_NE(msg("max_turn_deg: -5").find("max_turn_deg"), std::string::npos);
   EXPECT_NE(msg("preview_time: .nan").find("preview_time: expected a finite number"),

@@ -76,7 +76,8 @@ struct Phase {
   // support, walking stopped), following the quintic waistProfile().
   double waist_begin = 0.0, waist_end = 0.0;
   // ZMP reference [m, world]: linear from zmp_begin to zmp_end over the phase (constant in
-  // single support at the support sole's centre; a transfer in double support).
+  // single support at singleSupportZmp(), near the support sole's centre; a transfer in double
+  // support).
   Eigen::Vector2d zmp_begin{0, 0}, zmp_end{0, 0};
   int footstep = -1;  // index into FootstepPlan::footsteps for single support, else -1
   int command = -1;   // command that produced this phase, -1 for standing/transfer phases
@@ -145,6 +146,12 @@ struct FootstepPlan {
 /// Nominal offset of a sole from base_link on the ground (the hip's x, y): the stance of
 /// RobotModel::standingPosture().
 SolePose nominalFootOffset(const model::RobotModel& model, model::Side side);
+
+/// The single-support ZMP reference on the `support_side` sole: config.zmp_inward_offset from its
+/// centre towards the other foot, along the sole's y axis. Throws WalkingError when the offset
+/// does not leave the point inside the sole (>= half the model's sole width).
+Eigen::Vector2d singleSupportZmp(const SolePose& support, model::Side support_side,
+                                 const model::RobotModel& model, const WalkingConfig& config);
 
 /// Checks every command, then builds the plan. Throws WalkingError naming the command index and
 /// the reason for: NaN/inf values, a waist height leaving [model.minWaistHeight(),

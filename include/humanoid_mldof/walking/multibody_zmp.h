@@ -9,6 +9,8 @@
 // first and last tick use one-sided neighbours; the motion starts and ends at rest).
 #pragma once
 
+#include <cstddef>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -53,6 +55,12 @@ std::vector<Eigen::Vector2d> multibodyZmp(const model::RobotModel& model, const 
 std::vector<Eigen::Vector2d> multibodyZmpFrom(const model::RobotModel& model,
                                               const WalkMotion& motion, std::size_t first,
                                               bool angular_momentum = true);
+
+/// The least signed margin of the multibody ZMP in each frame's support polygon over frames
+/// [from, end) of the motion (multibodyZmpFrom(model, motion, from)) [m]; +inf for no frame.
+double minZmpSupportMargin(const model::RobotModel& model, const WalkMotion& motion,
+                           std::size_t from = 0,
+                           std::size_t end = std::numeric_limits<std::size_t>::max());
 
 /// Same from raw data: per tick the odom pose of every link of RobotModel::links() (as
 /// base_in_odom * forwardKinematics(q)), at a fixed time step dt.

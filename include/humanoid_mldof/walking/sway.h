@@ -49,9 +49,10 @@ std::vector<std::pair<collision::MotionKind, std::vector<WalkCommands>>> swayMea
 std::vector<double> swayMeasurementHeights(double nominal_waist);
 
 /// The largest deviation of the walks of `kind` at waist height z (waist steps that would leave
-/// [0.39, 0.67] m go the other way).
+/// [0.39, 0.67] m go the other way). *min_zmp_margin, if given, gets the least multibody-ZMP
+/// margin in the support polygon over those walks (minZmpSupportMargin) [m].
 SwayDeviation measureKind(const PatternGenerator& generator, const std::vector<WalkCommands>& walks,
-                          double z);
+                          double z, double* min_zmp_margin = nullptr);
 
 }  // namespace walking
 }  // namespace humanoid_mldof

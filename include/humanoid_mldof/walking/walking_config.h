@@ -25,6 +25,12 @@ struct WalkingConfig : common::StepLimits {
   // take this long instead of the double-support time: a gentle start and stop.
   double start_stop_transfer_time = 0.8;
 
+  // --- ZMP reference --------------------------------------------------------------------------
+  // In single support the ZMP reference sits this far from the support sole's centre towards
+  // the other foot (along the sole's y axis), instead of at the centre: the CoM swings less far
+  // sideways, as on real humanoid walkers. Must stay below half the sole width [m].
+  double zmp_inward_offset = 0.05;
+
   // --- step limits and swing_height: the common::StepLimits base (max_forward, max_backward,
   //     max_lateral, max_turn, max_turn_inward, min_foot_separation, sole_clearance, reach_margin,
   //     joint_limit_margin, swing_height), shared with the collision step envelope ------------
