@@ -6,15 +6,16 @@
 # 0.67 m. The collision model uses each value + safety_margin (yaw: + safety_margin / 0.3 m).
 # test_sway re-measures and fails if the walker strays farther than these margins.
 safety_margin: 0.01   # [m]
-# Measured (sway, 2026-12-15; any re-measured 2026-12-17 with the short walk's long arcs and
-# turn-then-walk sequences): lateral 0.080-0.090 m for every walking kind (largest at the
-# lowest waist: the CoM moves nearly over the support foot at the first step of a walk);
-# fore-aft 0.009-0.045 m (mostly the standing offset that puts the CoM over the feet); yaw 0.5 deg
-# for turns, 9.9 deg for mixed moves (the base yaw is the feet's mean, which lags a turn by up
-# to a step's toe-out).
-any:      {lateral: 0.0906, fore_aft: 0.0448, yaw_deg: 9.851}
-forward:  {lateral: 0.0897, fore_aft: 0.0261, yaw_deg: 0.0}
-backward: {lateral: 0.0898, fore_aft: 0.0261, yaw_deg: 0.0}
-sideways: {lateral: 0.0874, fore_aft: 0.0264, yaw_deg: 0.0}
-turn:     {lateral: 0.0901, fore_aft: 0.0361, yaw_deg: 0.500}
+# Measured (`rosrun humanoid_mldof sway --yaml`, 2026-12-18, with walking.yaml's
+# zmp_inward_offset 0.05 m: the single-support ZMP reference 5 cm inside the support sole's
+# centre, towards the other foot): lateral 0.037-0.044 m for every walking kind (largest at the
+# lowest waist; with the ZMP reference at the sole centre it was 0.080-0.090 m); fore-aft
+# 0.009-0.031 m (mostly the standing offset that puts the CoM over the feet); yaw 0.5 deg for
+# turns, 6.6 deg for mixed moves (the base yaw is the feet's mean, which lags a turn by up to a
+# step's toe-out).
+any:      {lateral: 0.0436, fore_aft: 0.0312, yaw_deg: 6.574}
+forward:  {lateral: 0.0425, fore_aft: 0.0261, yaw_deg: 0.0}
+backward: {lateral: 0.0426, fore_aft: 0.0261, yaw_deg: 0.0}
+sideways: {lateral: 0.0404, fore_aft: 0.0266, yaw_deg: 0.0}
+turn:     {lateral: 0.0428, fore_aft: 0.0303, yaw_deg: 0.500}
 waist:    {lateral: 0.0001, fore_aft: 0.0261, yaw_deg: 0.0}

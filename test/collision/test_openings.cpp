@@ -1,6 +1,6 @@
 // Openings in a wall: the collision model, with the step limits of walking.yaml and the sway
 // margins of sway.yaml, lets the robot stand in a 0.60 m opening sideways (sidestepping through
-// it), and facing forward in the narrowest opening the measured sway allows. The narrowest free
+// it), and facing forward in an ordinary 0.85 m doorway (walking forward). The narrowest free
 // opening is found by bisection, and 1 cm narrower than that the model collides, so the widths
 // are the model's own limits and the test cannot pass vacuously.
 #include <cmath>
@@ -82,14 +82,15 @@ double narrowestOpening(const hc::CheckerOptions& options, double theta, hc::Mot
 }  // namespace
 
 TEST(Openings, FacingForwardThroughADoorway) {
-  // Walking forward the base sways sideways by up to 9 cm (sway.yaml), so the swept width at
-  // the hands (0.70 m) is at least 0.87 m: the model's limit lies between that and the model
-  // of every step with 0.10 m of sway all round (0.94 m).
+  // Walking forward the base sways sideways by the forward kind's lateral margin (sway.yaml, the
+  // walker's measured sway + safety), so the swept width at the hands (0.70 m apart) is at
+  // least 0.70 m + twice that margin; with the single-support ZMP reference inside the soles'
+  // centres (walking.yaml's zmp_inward_offset) an ordinary 0.85 m doorway is free.
   const hc::CheckerOptions o = plannerOptions();
-  EXPECT_TRUE(freeInOpening(o, 0.95, 0.0, hc::MotionKind::Forward));
+  EXPECT_TRUE(freeInOpening(o, 0.85, 0.0, hc::MotionKind::Forward));
   const double limit = narrowestOpening(o, 0.0, hc::MotionKind::Forward);
-  EXPECT_LE(limit, 0.95);
-  EXPECT_GE(limit, 0.87);
+  EXPECT_LE(limit, 0.85);
+  EXPECT_GE(limit, 0.70 + 2.0 * o.step_limits.sway[hc::MotionKind::Forward].lateral);
   EXPECT_FALSE(freeInOpening(o, limit - 0.01, 0.0, hc::MotionKind::Forward));
   std::printf("facing forward: narrowest opening %.3f m (walking forward), %.3f m (any motion)\n",
               limit, narrowestOpening(o, 0.0, hc::MotionKind::Any));

@@ -96,11 +96,12 @@ void checkContinuousAndBalanced(const hw::WalkResult& r, const std::string& what
     ASSERT_LT((b.base.translation() - a.base.translation()).norm(), 0.005) << k;
     ASSERT_LT(std::fabs(std::remainder(yawOf(b.base) - yawOf(a.base), 2 * M_PI)), 0.01) << k;
     // Position, velocity and acceleration of the CoM continuous: one tick of jerk apart (a
-    // change of the previewed reference gives a jerk spike, up to ~1.1 m/s^2 in a tick here;
-    // the multibody ZMP below says whether the robot stays balanced through it).
+    // change of the previewed reference gives a jerk spike, up to ~1.6 m/s^2 in a tick here
+    // with the single-support ZMP reference inside the soles (~1.1 at their centres); the
+    // multibody ZMP below says whether the robot stays balanced through it).
     ASSERT_LT((r.com.com[k] - r.com.com[k - 1]).norm(), 0.004) << k;
     ASSERT_LT((r.com.com_vel[k] - r.com.com_vel[k - 1]).norm(), 0.02) << k;
-    ASSERT_LT((r.com.com_acc[k] - r.com.com_acc[k - 1]).head<2>().norm(), 1.5) << k;
+    ASSERT_LT((r.com.com_acc[k] - r.com.com_acc[k - 1]).head<2>().norm(), 2.0) << k;
     const bool left = a.support != Support::Right && b.support != Support::Right;
     const bool right = a.support != Support::Left && b.support != Support::Left;
     if (left) {
