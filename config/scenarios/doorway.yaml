@@ -1,6 +1,7 @@
 # A 2 m high wall across the whole area with an ordinary 0.85 m doorway (y in [-0.425, 0.425]).
 # The robot is 0.70 m wide at the hands; with the walker's lateral sway the model of a forward
-# walk needs 0.94 m (test_openings), so it sidesteps through (the model of a sidestep: 0.42 m).
+# walk needs 0.82 m standing in it (test_openings), with millimetres to spare at 0.85 m; the
+# planner still sidesteps through (the model of a sidestep: 0.42 m).
 # The wall extends 0.5 m beyond the bounds, so the doorway is the only way through.
 name: doorway
 bounds: {x: [-1.0, 4.0], y: [-2.0, 2.0]}

@@ -128,9 +128,10 @@ TEST(WalkJoints, TuckedArmsPassAnOpeningNarrowerThanTheHandsThatNominalArmsHit) 
   EXPECT_TRUE(link.find("arm") != std::string::npos || link.find("wrist") != std::string::npos ||
               link.find("gripper") != std::string::npos || link.find("hand") != std::string::npos)
       << link;
-  // Stopping inside the opening (to put the arms back out there) collides even tucked, before
-  // the arms move: the last step brings the CoM over one foot and the body sways 8 cm sideways.
-  // The check sees the executed motion, not the planned poses.
+  // Stopping inside the opening to put the arms back out there: standing tucked is free (the
+  // last step sways the body only ~4 cm sideways, the ZMP reference being inside the soles),
+  // and an arm hits the wall while the arms spread. The check sees the executed motion, the
+  // joint motion included, not the planned poses.
   const Walked early =
       walkThroughJson({WalkCommand::jointTargets(kTucked), WalkCommand::move(1.0, 0, 0),
                        WalkCommand::jointTargets(out)},
@@ -140,10 +141,12 @@ TEST(WalkJoints, TuckedArmsPassAnOpeningNarrowerThanTheHandsThatNominalArmsHit) 
   for (const walking::Phase& ph : early.result.plan.phases)
     if (ph.jointMotion()) spread = &ph;
   ASSERT_NE(spread, nullptr);
-  EXPECT_LT(early.hit->time_s, spread->t_begin);
-  EXPECT_NE(early.hit->link.find("arm"), std::string::npos) << early.hit->link;
-  const auto& at = early.result.motion.frames[early.hit->frame];
-  EXPECT_GT(std::fabs(at.base.translation().y()), 0.03);
+  EXPECT_GT(early.hit->time_s, spread->t_begin);
+  EXPECT_LE(early.hit->time_s, spread->t_end);
+  const std::string& arm = early.hit->link;
+  EXPECT_TRUE(arm.find("arm") != std::string::npos || arm.find("wrist") != std::string::npos ||
+              arm.find("gripper") != std::string::npos || arm.find("hand") != std::string::npos)
+      << arm;
 }
 
 TEST(WalkJoints, ConsecutiveJointCommandsAreNotMerged) {

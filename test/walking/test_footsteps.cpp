@@ -82,8 +82,9 @@ class FootstepsTest : public ::testing::Test {
         EXPECT_NEAR((ph.zmp_begin - zmp).norm(), 0.0, 1e-12);
         EXPECT_NEAR((ph.zmp_end - zmp).norm(), 0.0, 1e-12);
         const SolePose& other = left_support ? ph.right_begin : ph.left_begin;
-        if (cfg_.zmp_inward_offset > 0.0)  // nearer the other foot than the sole's centre
+        if (cfg_.zmp_inward_offset > 0.0) {  // nearer the other foot than the sole's centre
           EXPECT_LT((zmp - other.position()).norm(), (s0.position() - other.position()).norm());
+        }
         EXPECT_FALSE(ph.waistChange());
         ASSERT_GE(ph.footstep, 0);
       }
