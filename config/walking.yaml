@@ -16,9 +16,9 @@ start_stop_transfer_time: 0.8  # first/last ZMP transfer of a walking segment [s
 # --- ZMP reference ----------------------------------------------------------------------------
 zmp_inward_offset: 0.05        # single-support ZMP reference this far from the support sole's
                                # centre towards the other foot [m] (< half the sole width,
-                               # 0.069 m): the CoM sways 0.040-0.043 m sideways instead of
-                               # 0.080-0.090 m at the centre; the multibody ZMP keeps >= 1.4 cm
-                               # inside the sole (`sway` prints both)
+                               # 0.069 m): base_link sways 0.037-0.044 m sideways instead of
+                               # 0.080-0.091 m with it at the centre; the multibody ZMP keeps
+                               # >= 1.42 cm inside the support polygon (`sway` prints both)
 
 # --- step limits: swing-foot landing relative to the support sole (per step) -----------------
 max_forward: 0.15              # [m]

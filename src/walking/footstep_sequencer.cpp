@@ -337,9 +337,11 @@ std::optional<FootstepSequencer::LimitViolation> FootstepSequencer::stepOutsideL
   const double t_pass0 = first ? 0.0 : 0.5 * t_ds_;  // base at b0 this long before lift-off
   const double span = t_pass0 + t_ss_ + 0.5 * t_ds_;
   // Lateral sway: the CoM leans towards the support sole by this share of the way (measured
-  // on the generator's walks: 0.6-0.71 in steady walking, 0.88-0.94 in a segment's first and
-  // last steps, whose ZMP transfers are long). Checked with and without it (it bends the hip
-  // and ankle rolls, its absence the knee and ankle pitch).
+  // on the generator's walks with the single-support ZMP reference at the sole's centre:
+  // 0.6-0.71 in steady walking, 0.88-0.94 in a segment's first and last steps, whose ZMP
+  // transfers are long; with it zmp_inward_offset inside, the lean is about half as far, and
+  // these shares are kept as a bound). Checked with and without it (it bends the hip and ankle
+  // rolls, its absence the knee and ankle pitch).
   const double sway = first || squaring ? 0.95 : 0.75;
   const Eigen::Vector2d c = comOffset(waist);
   auto check = [&](const SolePose& base, const Eigen::Isometry3d& sw,

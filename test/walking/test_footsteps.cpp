@@ -192,8 +192,8 @@ TEST_F(FootstepsTest, SingleSupportZmpLiesOnTheSoleTowardsTheOtherFoot) {
   // Off the sole (half its width or more): an error naming the parameter.
   c.zmp_inward_offset = 0.5 * model_->legGeometry(Side::Left).sole_width;
   try {
-    planFootsteps({WalkCommand::move(0.3, 0.0, 0.0)}, {}, model_->halfSittingWaistHeight(),
-                  *model_, c);
+    planFootsteps({WalkCommand::move(0.3, 0.0, 0.0)}, {}, model_->halfSittingWaistHeight(), *model_,
+                  c);
     ADD_FAILURE() << "no WalkingError";
   } catch (const WalkingError& e) {
     EXPECT_NE(std::string(e.what()).find("zmp_inward_offset"), std::string::npos) << e.what();
