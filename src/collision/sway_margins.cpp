@@ -1,5 +1,6 @@
 #include "humanoid_mldof/collision/sway_margins.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -59,6 +60,25 @@ MotionKind combine(MotionKind previous, MotionKind next) {
   if (previous == MotionKind::Waist) return next;
   if (next == MotionKind::Waist) return previous;
   return MotionKind::Any;
+}
+
+int subMovesLowerBound(double dx, double dy, double dtheta, const common::StepLimits& limits) {
+  // Slightly generous limits: a sub-move exactly at a limit is one sub-move.
+  constexpr double kTol = 1e-9;
+  const double x = dx >= 0.0 ? dx / limits.max_forward : -dx / limits.max_backward;
+  const double n = std::max({x, std::abs(dy) / limits.max_lateral, std::abs(dtheta) / limits.max_turn});
+  return std::max(1, static_cast<int>(std::ceil(n - kTol)));
+}
+
+double transitionFraction(double dx, double dy, double dtheta, const common::StepLimits& limits) {
+  if (motionKindOf(dx, dy, dtheta) == MotionKind::Any) return 1.0;
+  return std::min(1.0, static_cast<double>(kTransitionSubMoves) /
+                           subMovesLowerBound(dx, dy, dtheta, limits));
+}
+
+MotionKind kindAfterTransition(MotionKind previous, MotionKind next) {
+  const MotionKind c = combine(previous, next);
+  return c == MotionKind::Any ? next : c;
 }
 
 bool SwayMargins::operator==(const SwayMargins& o) const {

@@ -17,12 +17,6 @@ constexpr std::size_t kCandidates = 10;
 
 using collision::MotionKind;
 
-// The kind a leg a→b is checked with when the leg of kind `previous` was walked right before it
-// in the same walking segment (a foot may still stand where that one put it).
-MotionKind legKind(MotionKind previous, const GlobalState& a, const GlobalState& b) {
-  return collision::combine(previous, PlanningContext::moveKind(a, b));
-}
-
 // Waist height and planned joints: what stays constant during a move.
 struct Posture {
   double z = 0.0;
@@ -100,7 +94,7 @@ class Shortener {
     const GlobalState b = toGlobalState(withPosture(w_.poses[k + 1], q));
     const MotionKind prev = flows ? PlanningContext::moveKind(toGlobalState(w_.poses[k - 1]), a)
                                   : MotionKind::Waist;
-    return ctx_.arcMotionFree(a, b, legKind(prev, a, b));
+    return walkLegFree(ctx_, prev, a, b, limits_);
   }
 
   // The short walk along the run of moves [r0, r1) at one posture, from the actual pose c
@@ -140,7 +134,7 @@ class Shortener {
       // lets the tree's own moves be followed.
       GlobalState t = c;
       t[kDofTheta] = w_.poses[r0].theta;
-      if (ctx_.arcMotionFree(c, t, legKind(last, c, t)))
+      if (walkLegFree(ctx_, last, c, t, limits_))
         label[0][1] = {walkCost(c, {t}), 0, 0, {t}, t, MotionKind::Turn};
     }
     // The poses tried as ends of a move: about kCandidates along the run, its end included.
@@ -174,7 +168,7 @@ class Shortener {
           bool ok = true;
           for (std::size_t k = i + 1; ok && k <= ends[a + 1]; ++k) {
             tree.push_back(toGlobalState(withPosture(w_.poses[r0 + k], q)));
-            ok = ctx_.arcMotionFree(at, tree.back(), legKind(kind, at, tree.back()));
+            ok = walkLegFree(ctx_, kind, at, tree.back(), limits_);
             kind = PlanningContext::moveKind(at, tree.back());
             at = tree.back();
           }
@@ -221,7 +215,7 @@ class Shortener {
     GlobalState t = c;
     t[kDofTheta] = w_.poses[i].theta;
     if (std::fabs(wrapAngle(t[kDofTheta] - c[kDofTheta])) < 1e-9) return true;
-    if (!ctx_.arcMotionFree(c, t, legKind(last, c, t))) return false;
+    if (!walkLegFree(ctx_, last, c, t, limits_)) return false;
     out.push_back(t);
     last = MotionKind::Turn;
     c = t;
@@ -347,7 +341,7 @@ class Shortener {
       MotionKind prev = kind;
       bool ok = true;
       for (const GlobalState& leg : options[k]) {
-        ok = ok && ctx_.arcMotionFree(from, leg, legKind(prev, from, leg));
+        ok = ok && walkLegFree(ctx_, prev, from, leg, limits_);
         prev = PlanningContext::moveKind(from, leg);
         from = leg;
       }
@@ -477,6 +471,23 @@ class Shortener {
 
 }  // namespace
 
+bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, const GlobalState& a,
+                 const GlobalState& b, const ShortWalkLimits& limits) {
+  const MotionKind kind = PlanningContext::moveKind(a, b);
+  const MotionKind during = collision::combine(previous, kind);
+  const MotionKind after = collision::kindAfterTransition(previous, kind);
+  if (during == after) return ctx.arcMotionFree(a, b, during);
+  const double c = std::cos(a[kDofTheta]), s = std::sin(a[kDofTheta]);
+  const double ex = b[kDofX] - a[kDofX], ey = b[kDofY] - a[kDofY];
+  const double f = collision::transitionFraction(c * ex + s * ey, -s * ex + c * ey,
+                                                 wrapAngle(b[kDofTheta] - a[kDofTheta]), limits);
+  if (f >= 1.0) return ctx.arcMotionFree(a, b, during);
+  // The part beyond the transition first: it is the longer one, and as a sub-arc of a→b it is
+  // the arc the walker walks there.
+  const GlobalState m = arcState(a, b, f);
+  return ctx.arcMotionFree(m, b, after) && ctx.arcMotionFree(a, m, during);
+}
+
 GlobalState toGlobalState(const PathState& p) {
   GlobalState g = {p.x, p.y, p.theta, p.z};
   g.insert(g.end(), p.joints.begin(), p.joints.end());
@@ -528,6 +539,31 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
   // the tree's heading.
   std::vector<GlobalState> out;
   if (!assemble(false, out) && !assemble(true, out)) return path;
+  // Consecutive legs of one kind along one line (forward, backward, sideways) or turns in place
+  // at one spot become one leg (one command), when that is free as one leg.
+  {
+    std::vector<GlobalState> merged = {out.front()};
+    for (std::size_t i = 1; i < out.size(); ++i) {
+      const std::size_t k = merged.size();
+      if (k >= 2) {
+        const GlobalState& a = merged[k - 2];
+        const GlobalState& b = merged[k - 1];
+        const collision::MotionKind ab = PlanningContext::moveKind(a, b);
+        // The leg walked before a (a posture change, or the start: standing).
+        const collision::MotionKind before =
+            k >= 3 ? PlanningContext::moveKind(merged[k - 3], a) : collision::MotionKind::Waist;
+        if (ab != collision::MotionKind::Any && ab != collision::MotionKind::Waist &&
+            PlanningContext::moveKind(b, out[i]) == ab &&
+            PlanningContext::moveKind(a, out[i]) == ab &&
+            walkLegFree(context, before, a, out[i], limits)) {
+          merged.back() = out[i];
+          continue;
+        }
+      }
+      merged.push_back(out[i]);
+    }
+    out = merged;
+  }
   // Never more estimated footsteps than the tree's own moves.
   if (sh.chainCost(out) >= sh.treeCost(path)) return path;
   // Back to path states; the level of each is that of the tree state it stands at or nearest.

@@ -1,14 +1,19 @@
 // sway: measures how far the executed walk strays from the planned path, per kind of motion and
 // per waist height (walking/sway.h), with the walking pattern generator.
 //
-//   sway [--config walking.yaml] [--yaml]
+//   sway [--config walking.yaml] [--yaml | --transitions]
 //
 // Prints one row per (kind, waist height): the largest lateral and fore-aft deviation of
 // base_link from the commands' arcs in the robot frame [m], and the yaw deviation [deg], over a
 // fixed set of walks of that kind (short planner inputs and long moves). --yaml prints the
 // per-kind maxima over every waist height in config/sway.yaml's form instead (without the safety
-// margin, which that file adds; `any` also covers the maxima of every kind). Plain C++ (no ROS
-// master needed).
+// margin, which that file adds; `any` also covers the maxima of every kind). --transitions
+// measures the walks in which moves of one kind flow into moves of another (the short walk's
+// legs) against config/sway.yaml: each part of the path is checked with a kind (Any over the
+// first sub-moves after a change of kind, the move's own kind beyond: collision/motion_kind.h);
+// per waist height it prints, per kind, the largest deviation of the frames that kind's
+// margins cover (walking/sway.h, KindSway), and the frames no checked point covers (exit
+// status 2 when there are any). Plain C++ (no ROS master needed).
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -30,15 +35,17 @@ constexpr double kDeg = M_PI / 180.0;
 
 int main(int argc, char** argv) {
   std::string config_path;
-  bool yaml = false;
+  bool yaml = false, transitions = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--config" && i + 1 < argc) {
       config_path = argv[++i];
     } else if (a == "--yaml") {
       yaml = true;
+    } else if (a == "--transitions") {
+      transitions = true;
     } else {
-      std::cerr << "usage: sway [--config walking.yaml] [--yaml]\n";
+      std::cerr << "usage: sway [--config walking.yaml] [--yaml | --transitions]\n";
       return 1;
     }
   }
@@ -49,6 +56,27 @@ int main(int argc, char** argv) {
     hw::PatternGenerator gen(robot, cfg);
     const std::vector<double> heights = hw::swayMeasurementHeights(robot->halfSittingWaistHeight());
     std::map<std::string, hw::SwayDeviation> per_kind;
+    if (transitions) {
+      const hm::collision::SwayMargins margins = hm::collision::loadSwayMargins();
+      std::printf("%-9s %7s %9s %9s %8s %9s\n", "kind", "waist", "lateral", "fore_aft", "yaw_deg",
+                  "uncovered");
+      const auto walks = hw::swayTransitionWalks();
+      int uncovered = 0;
+      for (double z : heights) {
+        const hw::KindSway k = hw::measureTransitions(gen, walks, z, margins);
+        uncovered += k.uncovered;
+        for (hm::collision::MotionKind kind : hm::collision::kAllMotionKinds) {
+          const hw::SwayDeviation& d = k[kind];
+          std::printf("%-9s %7.3f %9.4f %9.4f %8.3f\n", hm::collision::toString(kind).c_str(), z,
+                      d.lateral, d.fore_aft, d.yaw / kDeg);
+        }
+        std::printf("%-9s %7.3f %9.4f %9.4f %8.3f %9d\n", "uncovered", z,
+                    k.worst_uncovered.lateral, k.worst_uncovered.fore_aft,
+                    k.worst_uncovered.yaw / kDeg, k.uncovered);
+      }
+      std::printf("frames outside the margins of every checked point: %d\n", uncovered);
+      return uncovered == 0 ? 0 : 2;
+    }
     if (!yaml)
       std::printf("%-9s %7s %9s %9s %8s\n", "kind", "waist", "lateral", "fore_aft", "yaw_deg");
     for (const auto& kw : hw::swayMeasurementWalks()) {

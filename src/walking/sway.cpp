@@ -132,5 +132,118 @@ SwayDeviation measureKind(const PatternGenerator& generator, const std::vector<W
   return worst;
 }
 
+KindSway measureByCheckedKind(const WalkMotion& motion, const WalkCommands& commands,
+                              const SolePose& start_base, const common::StepLimits& limits,
+                              const collision::SwayMargins& margins, double yaw_radius) {
+  using collision::MotionKind;
+  constexpr double kStep = 0.002;
+  // The path as plannedPath samples it, each point labelled with the kind it is checked with.
+  std::vector<SolePose> path{start_base};
+  std::vector<MotionKind> label{MotionKind::Waist};
+  SolePose at = start_base;
+  MotionKind previous = MotionKind::Waist;
+  for (const WalkCommand& c : commands) {
+    if (c.type != WalkCommand::Type::Move) {
+      previous = MotionKind::Waist;  // walking stops for a waist change or a joint motion
+      continue;
+    }
+    const MotionKind kind = collision::motionKindOf(c.dx, c.dy, c.dtheta);
+    const double f = collision::transitionFraction(c.dx, c.dy, c.dtheta, limits);
+    const MotionKind during = collision::combine(previous, kind);
+    const MotionKind after = collision::kindAfterTransition(previous, kind);
+    const double len = std::hypot(c.dx, c.dy);
+    const int n = std::max(
+        1, static_cast<int>(std::ceil(std::max(len / kStep, std::fabs(c.dtheta) / (M_PI / 180.0)))));
+    // The move's start is checked with its first kind too (the previous leg's end is the same
+    // pose).
+    path.push_back(at);
+    label.push_back(during);
+    for (int k = 1; k <= n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      path.push_back(at.compose(arcAt(c, t)));
+      label.push_back(t <= f ? during : after);
+    }
+    at = path.back();
+    previous = kind;
+  }
+  KindSway out;
+  for (const WalkFrame& fr : motion.frames) {
+    const Eigen::Vector3d x = fr.base.linear().col(0);
+    const SolePose base{fr.base.translation().x(), fr.base.translation().y(),
+                        std::atan2(x.y(), x.x())};
+    // The nearest point whose kind's margins hold the frame, else the nearest one (uncovered).
+    double best = std::numeric_limits<double>::infinity(), best_any = best;
+    std::size_t covered = path.size(), nearest = 0;
+    SwayDeviation d_covered, d_nearest;
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      const double dyaw = wrapAngle(base.yaw - path[i].yaw);
+      const double ex = base.x - path[i].x, ey = base.y - path[i].y;
+      const double cost = ex * ex + ey * ey + yaw_radius * yaw_radius * dyaw * dyaw;
+      if (cost >= best && cost >= best_any) continue;
+      const double c = std::cos(path[i].yaw), s = std::sin(path[i].yaw);
+      const SwayDeviation d{std::fabs(-s * ex + c * ey), std::fabs(c * ex + s * ey),
+                            std::fabs(dyaw)};
+      if (cost < best_any) {
+        best_any = cost;
+        nearest = i;
+        d_nearest = d;
+      }
+      const collision::Sway& m = margins[label[i]];
+      if (cost < best && d.lateral <= m.lateral && d.fore_aft <= m.fore_aft && d.yaw <= m.yaw) {
+        best = cost;
+        covered = i;
+        d_covered = d;
+      }
+    }
+    if (covered < path.size()) {
+      out.kind[static_cast<int>(label[covered])].max(d_covered);
+    } else {
+      ++out.uncovered;
+      out.worst_uncovered.max(d_nearest);
+      out.kind[static_cast<int>(label[nearest])].max(d_nearest);
+    }
+  }
+  return out;
+}
+
+std::vector<WalkCommands> swayTransitionWalks() {
+  using C = WalkCommand;
+  constexpr double kDeg = M_PI / 180.0;
+  return {
+      {C::move(0, 0, 45 * kDeg), C::move(1.0, 0, 0)},
+      {C::move(0, 0, -135 * kDeg), C::move(0.6, 0, 0), C::move(0, 0, 90 * kDeg)},
+      {C::move(0, 0.3, 0), C::move(1.0, 0, 0), C::move(0, -0.4, 0)},
+      {C::move(0.6, 0, 0), C::move(0, 0.8, 0), C::move(0.5, 0, 0)},
+      {C::move(0, 0, 60 * kDeg), C::move(0, -0.5, 0), C::move(0, 0, -30 * kDeg)},
+      {C::move(0, 0, -30 * kDeg), C::move(-0.3, 0, 0), C::move(0.4, 0, 0)},
+      {C::move(0.6, 0.2, 30 * kDeg), C::move(0.8, 0, 0), C::move(1.0, -0.3, -60 * kDeg),
+       C::move(0, 0.4, 0)},
+      {C::move(0.05, 0, 0), C::move(0, 0, 10 * kDeg), C::move(0.45, 0, 0),
+       C::move(0, 0.05, 0), C::move(0, 0.3, 0)},
+      {C::move(0.3, 0, 0), C::waist(-0.1), C::move(0, 0, 90 * kDeg), C::move(0.6, 0, 0)},
+  };
+}
+
+KindSway measureTransitions(const PatternGenerator& generator,
+                            const std::vector<WalkCommands>& walks, double z,
+                            const collision::SwayMargins& margins) {
+  KindSway worst;
+  for (WalkCommands cmds : walks) {
+    double at = z;
+    for (WalkCommand& c : cmds) {
+      if (c.type != WalkCommand::Type::WaistHeight) continue;
+      if (at + c.dz < 0.39 || at + c.dz > 0.67) c.dz = -c.dz;
+      at += c.dz;
+    }
+    const SolePose start{0.0, 0.0, 0.0};
+    const WalkResult r = generator.walk(cmds, start, z);
+    const KindSway k = measureByCheckedKind(r.motion, cmds, start, generator.config(), margins);
+    for (int i = 0; i < collision::kNumMotionKinds; ++i) worst.kind[i].max(k.kind[i]);
+    worst.uncovered += k.uncovered;
+    worst.worst_uncovered.max(k.worst_uncovered);
+  }
+  return worst;
+}
+
 }  // namespace walking
 }  // namespace humanoid_mldof

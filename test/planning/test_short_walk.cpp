@@ -148,7 +148,7 @@ TEST(ShortWalk, PaperScenePostProcessed) {
     EXPECT_LT(r.path.size(), r.tree_path.size());
     bool lowered = false, needed = false;
     // Each move is walked right after the move before it in one walking segment (a waist change
-    // stops the walk): checked with the kind that covers both.
+    // stops the walk): checked with the kind that covers both over the transition.
     collision::MotionKind last = collision::MotionKind::Waist;
     // The move before, across waist changes: raised to the nominal waist, a lowered move would
     // flow from it without the stop.
@@ -166,17 +166,12 @@ TEST(ShortWalk, PaperScenePostProcessed) {
         }
         continue;
       }
-      const collision::MotionKind kind =
-          collision::combine(last, planning::PlanningContext::moveKind(a, b));
-      EXPECT_TRUE(ctx->arcMotionFree(a, b, kind)) << "seed " << seed << " edge " << i;
+      EXPECT_TRUE(planning::walkLegFree(*ctx, last, a, b)) << "seed " << seed << " edge " << i;
       if (a[3] < ctx->nominal_waist_height - 1e-9) {
         lowered = true;
         GlobalState an = a, bn = b;
         an[3] = bn[3] = ctx->nominal_waist_height;
-        needed = needed ||
-                 !ctx->arcMotionFree(
-                     an, bn,
-                     collision::combine(previous_move, planning::PlanningContext::moveKind(a, b)));
+        needed = needed || !planning::walkLegFree(*ctx, previous_move, an, bn);
       }
       last = previous_move = planning::PlanningContext::moveKind(a, b);
     }

@@ -25,24 +25,31 @@
 
 #include <vector>
 
+#include "humanoid_mldof/collision/motion_kind.h"
+#include "humanoid_mldof/common/step_limits.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/state_space.h"
 
 namespace humanoid_mldof {
 namespace planning {
 
-/// The walker's step limits the post-processing estimates walking time with (forward, backward
-/// and sideways stride [m], turn per step [rad]): config/walking.yaml's.
-struct ShortWalkLimits {
-  double max_forward = 0.15, max_backward = 0.05, max_lateral = 0.08;
-  double max_turn = 0.2617993877991494;
-};
+/// The walker's step limits the post-processing estimates walking time and transitions with
+/// (forward, backward and sideways stride [m], turn per step [rad]): config/walking.yaml's.
+using ShortWalkLimits = common::StepLimits;
 
 /// The short walk along `path` (the tree's solution, start to goal). The first and last states
 /// are kept; the result alternates moves and standing posture changes.
 std::vector<PathState> shortenWalk(const PlanningContext& context,
                                    const std::vector<PathState>& path,
                                    const ShortWalkLimits& limits = ShortWalkLimits());
+
+/// The walker's move a→b (one posture) is free when it flows from a motion of kind `previous`
+/// in one walking segment (Waist: from standing): arcMotionFree with combine(previous, kind)
+/// over the first collision::transitionFraction of its arc (the feet still where the previous
+/// motion left them) and collision::kindAfterTransition beyond; the whole arc with its own kind
+/// when the kinds agree. Every leg of shortenWalk's result is free by this check.
+bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, const GlobalState& a,
+                 const GlobalState& b, const ShortWalkLimits& limits = ShortWalkLimits());
 
 /// x^G of a path state.
 GlobalState toGlobalState(const PathState& p);

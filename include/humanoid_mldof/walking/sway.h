@@ -4,11 +4,13 @@
 // model grows the upper body by these margins (config/sway.yaml, written from these measurements).
 #pragma once
 
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "humanoid_mldof/collision/motion_kind.h"
+#include "humanoid_mldof/collision/sway_margins.h"
 
 #include "humanoid_mldof/walking/footsteps.h"
 #include "humanoid_mldof/walking/pattern_generator.h"
@@ -52,6 +54,36 @@ std::vector<double> swayMeasurementHeights(double nominal_waist);
 /// [0.39, 0.67] m go the other way).
 SwayDeviation measureKind(const PatternGenerator& generator, const std::vector<WalkCommands>& walks,
                           double z);
+
+/// How a walk is covered by the margins of the kinds the collision model checks each part of
+/// its path with, when every Move flows from the one before it (one walking segment, as the
+/// short walk's legs): a move of kind K after a motion of another kind is checked as
+/// combine(previous, K) up to collision::transitionFraction of its arc and as
+/// collision::kindAfterTransition beyond (a waist change or the walk's start: standing, Waist).
+/// A frame is covered when some path point holds it within its kind's margins (the body
+/// checked there, grown by them, holds the frame's body); it counts for the nearest such point
+/// (deviationFromPath's metric), an uncovered frame for the nearest point.
+struct KindSway {
+  std::array<SwayDeviation, collision::kNumMotionKinds> kind;  // per kind of the point counted
+  int uncovered = 0;                // frames no checked point's margins hold
+  SwayDeviation worst_uncovered;    // their largest deviation from the nearest point
+  const SwayDeviation& operator[](collision::MotionKind k) const {
+    return kind[static_cast<int>(k)];
+  }
+};
+KindSway measureByCheckedKind(const WalkMotion& motion, const WalkCommands& commands,
+                              const SolePose& start_base, const common::StepLimits& limits,
+                              const collision::SwayMargins& margins, double yaw_radius = 0.3);
+
+/// Walks in which long moves of one kind flow into moves of another within one walking
+/// segment (turn then walk, walk then sidestep, arcs into straight moves, ...): the short walk's.
+std::vector<WalkCommands> swayTransitionWalks();
+
+/// measureByCheckedKind over `walks` at waist height z (the generator's step limits): maxima and
+/// the uncovered frames of all.
+KindSway measureTransitions(const PatternGenerator& generator,
+                            const std::vector<WalkCommands>& walks, double z,
+                            const collision::SwayMargins& margins);
 
 }  // namespace walking
 }  // namespace humanoid_mldof
