@@ -395,9 +395,10 @@ class Shortener {
   }
 
   // A few moves at the nominal posture between two lowered ones cost two posture changes (each a
-  // stop): walked lowered like their neighbours instead, when that is free.
+  // stop): walked lowered like the move before them instead, when that is free (a run lowered at
+  // several heights is then walked at its lowest, lowestOfRuns).
   void fillShortGaps() {
-    constexpr std::size_t kMaxGap = 3;
+    constexpr std::size_t kMaxGap = 12;
     const std::size_t m = w_.posture.size();
     for (std::size_t g0 = 1; g0 < m; ++g0) {
       if (w_.posture[g0] != nominal_ || w_.posture[g0 - 1] == nominal_) continue;
@@ -405,10 +406,10 @@ class Shortener {
       while (g1 < m && w_.posture[g1] == nominal_) ++g1;
       if (g1 == m || g1 - g0 > kMaxGap) continue;
       const Posture& low = w_.posture[g0 - 1];
-      if (w_.posture[g1] != low) continue;
+      if (w_.posture[g1].joints != low.joints) continue;
       bool ok = true;
       for (std::size_t k = g0; ok && k < g1; ++k) ok = moveFree(k, low, true);
-      ok = ok && moveFree(g1, low, true);
+      ok = ok && (w_.posture[g1] != low || moveFree(g1, low, true));
       if (ok)
         for (std::size_t k = g0; k < g1; ++k) w_.posture[k] = low;
     }

@@ -126,6 +126,49 @@ TEST(Arc, CheckFollowsTheArcNotTheChord) {
   }
 }
 
+// A move that flows from a turn: Any (the feet and the base yaw still lag the turn) only over
+// its first sub-moves, its own kind beyond. A post beside the path that the wider Any check
+// refuses and the forward check accepts blocks the move near its start, not near its end.
+TEST(ShortWalk, TransitionCheckedAsAnyOnlyOverItsFirstSubMoves) {
+  const double len = 1.5;  // 10 sub-moves at the 0.15 m stride: the transition is the first 0.3 m
+  auto context = [&](double along, double lateral) {
+    world::Scenario sc = emptyScene();
+    world::Box post;
+    post.size = {0.1, 0.1, 2.0};
+    post.center = {along, lateral, 1.0};
+    sc.obstacles.push_back(post);
+    return contextFor(sc);
+  };
+  double lateral = -1.0;
+  for (double d = 0.30; d <= 0.80 && lateral < 0.0; d += 0.03) {
+    const auto ctx = context(0.8 * len, d);
+    const GlobalState a = {0.0, 0.0, 0.0, ctx->nominal_waist_height};
+    GlobalState b = a;
+    b[planning::kDofX] = len;
+    if (ctx->arcMotionFree(a, b, collision::MotionKind::Forward) &&
+        !ctx->arcMotionFree(a, b, collision::MotionKind::Any))
+      lateral = d;
+  }
+  ASSERT_GT(lateral, 0.0) << "no offset that Any refuses and Forward accepts";
+  {
+    const auto ctx = context(0.8 * len, lateral);
+    const GlobalState a = {0.0, 0.0, 0.0, ctx->nominal_waist_height};
+    GlobalState b = a;
+    b[planning::kDofX] = len;
+    EXPECT_TRUE(planning::walkLegFree(*ctx, collision::MotionKind::Turn, a, b));
+    EXPECT_TRUE(planning::walkLegFree(*ctx, collision::MotionKind::Forward, a, b));
+  }
+  {
+    const auto ctx = context(0.1 * len, lateral);
+    const GlobalState a = {0.0, 0.0, 0.0, ctx->nominal_waist_height};
+    GlobalState b = a;
+    b[planning::kDofX] = len;
+    EXPECT_FALSE(planning::walkLegFree(*ctx, collision::MotionKind::Turn, a, b));
+    EXPECT_TRUE(planning::walkLegFree(*ctx, collision::MotionKind::Forward, a, b));
+    EXPECT_TRUE(planning::walkLegFree(*ctx, collision::MotionKind::Waist, a, b));  // from standing
+  }
+}
+
 // The paper's scene: far fewer commands than the tree's inputs, each checked as walked, the
 // waist lowered only for moves that are not free at the nominal height.
 TEST(ShortWalk, PaperScenePostProcessed) {

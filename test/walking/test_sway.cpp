@@ -91,3 +91,32 @@ TEST(Sway, MarginsFileErrors) {
   bad.replace(bad.find("forward: {lateral: 0.05"), 23, "forward: {lateral: 0.50");
   EXPECT_THROW(hc::parseSwayMargins("safety_margin: 0.01\n" + bad, "t"), hc::CollisionError);
 }
+
+// The short walk checks a move that flows from one of another kind as Any only over its first
+// collision::kTransitionSubMoves sub-moves and as its own kind beyond: every frame of walks that
+// change kind is within the margins of a path point checked with some kind, at every waist
+// height, and the parts checked with the moves' own kinds do hold frames.
+TEST(Sway, TransitionsStayWithinTheMarginsOfTheKindsChecked) {
+  const hc::SwayMargins margins = hc::loadSwayMargins();
+  const auto robot = hm::RobotModel::loadDefault();
+  const hw::PatternGenerator gen(robot, hw::WalkingConfig::load(hw::WalkingConfig::defaultPath()));
+  const auto walks = hw::swayTransitionWalks();
+  for (double z : hw::swayMeasurementHeights(robot->halfSittingWaistHeight())) {
+    const hw::KindSway k = hw::measureTransitions(gen, walks, z, margins);
+    const std::string where = "waist " + std::to_string(z);
+    EXPECT_EQ(k.uncovered, 0) << where << ": worst lateral " << k.worst_uncovered.lateral
+                              << " fore-aft " << k.worst_uncovered.fore_aft << " yaw "
+                              << k.worst_uncovered.yaw;
+    for (hc::MotionKind kind : {hc::MotionKind::Forward, hc::MotionKind::Backward,
+                                hc::MotionKind::Sideways, hc::MotionKind::Turn}) {
+      const hw::SwayDeviation& d = k[kind];
+      EXPECT_GT(d.lateral + d.fore_aft, 0.005) << where << " " << hc::toString(kind);
+      EXPECT_LE(d.yaw, margins[kind].yaw) << where;
+    }
+  }
+  // Not vacuous: with Any's margins no wider than a forward walk's, the turns' lag is outside.
+  hc::SwayMargins tight = margins;
+  tight.kind[static_cast<int>(hc::MotionKind::Any)] = margins[hc::MotionKind::Forward];
+  EXPECT_GT(hw::measureTransitions(gen, walks, robot->halfSittingWaistHeight(), tight).uncovered,
+            0);
+}
