@@ -132,14 +132,10 @@ SwayDeviation measureKind(const PatternGenerator& generator, const std::vector<W
   return worst;
 }
 
-KindSway measureByCheckedKind(const WalkMotion& motion, const WalkCommands& commands,
-                              const SolePose& start_base, const common::StepLimits& limits,
-                              const collision::SwayMargins& margins, double yaw_radius) {
+std::vector<CheckedPoint> checkedPath(const WalkCommands& commands, const SolePose& start_base,
+                                      const common::StepLimits& limits, double step) {
   using collision::MotionKind;
-  constexpr double kStep = 0.002;
-  // The path as plannedPath samples it, each point labelled with the kind it is checked with.
-  std::vector<SolePose> path{start_base};
-  std::vector<MotionKind> label{MotionKind::Waist};
+  std::vector<CheckedPoint> path{{start_base, MotionKind::Waist}};
   SolePose at = start_base;
   MotionKind previous = MotionKind::Waist;
   for (const WalkCommand& c : commands) {
@@ -153,18 +149,29 @@ KindSway measureByCheckedKind(const WalkMotion& motion, const WalkCommands& comm
     const MotionKind after = collision::kindAfterTransition(previous, kind);
     const double len = std::hypot(c.dx, c.dy);
     const int n = std::max(
-        1, static_cast<int>(std::ceil(std::max(len / kStep, std::fabs(c.dtheta) / (M_PI / 180.0)))));
+        1, static_cast<int>(std::ceil(std::max(len / step, std::fabs(c.dtheta) / (M_PI / 180.0)))));
     // The move's start is checked with its first kind too (the previous leg's end is the same
     // pose).
-    path.push_back(at);
-    label.push_back(during);
+    path.push_back({at, during});
     for (int k = 1; k <= n; ++k) {
       const double t = static_cast<double>(k) / n;
-      path.push_back(at.compose(arcAt(c, t)));
-      label.push_back(t <= f ? during : after);
+      path.push_back({at.compose(arcAt(c, t)), t <= f ? during : after});
     }
-    at = path.back();
+    at = path.back().pose;
     previous = kind;
+  }
+  return path;
+}
+
+KindSway measureByCheckedKind(const WalkMotion& motion, const WalkCommands& commands,
+                              const SolePose& start_base, const common::StepLimits& limits,
+                              const collision::SwayMargins& margins, double yaw_radius) {
+  const std::vector<CheckedPoint> checked = checkedPath(commands, start_base, limits);
+  std::vector<SolePose> path;
+  std::vector<collision::MotionKind> label;
+  for (const CheckedPoint& p : checked) {
+    path.push_back(p.pose);
+    label.push_back(p.kind);
   }
   KindSway out;
   for (const WalkFrame& fr : motion.frames) {

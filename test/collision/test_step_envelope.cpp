@@ -234,6 +234,69 @@ TEST(StepEnvelope, EveryKindCoversItsWalksFromThePlannedPath) {
   EXPECT_GT(frames, 20000);
 }
 
+// The short walk's legs (walking/sway.h checkedPath): a move that flows from another kind is
+// checked as Any over its first sub-moves and as its own kind beyond. Every frame of walks that
+// change kind is covered by a point of that path within the margins of the point's kind and
+// whose envelope of that kind contains the legs.
+TEST(StepEnvelope, TransitionsCoveredByTheKindsChecked) {
+  hc::EnvelopeLimits limits(humanoid_mldof::common::loadStepLimits());
+  limits.sway = hc::loadSwayMargins();
+  const auto env = hc::StepEnvelope::get(robot(), limits);
+  const hwk::WalkingConfig wc = hwk::WalkingConfig::load(hwk::WalkingConfig::defaultPath());
+  const hwk::PatternGenerator gen(robot(), wc);
+  long frames = 0, own_kind = 0;
+  for (double waist : {0.45, robot()->halfSittingWaistHeight()}) {
+    for (hwk::WalkCommands cmds : hwk::swayTransitionWalks()) {
+      double at = waist;
+      for (hwk::WalkCommand& c : cmds) {
+        if (c.type != hwk::WalkCommand::Type::WaistHeight) continue;
+        if (at + c.dz < 0.39 || at + c.dz > 0.67) c.dz = -c.dz;
+        at += c.dz;
+      }
+      const hwk::SolePose start{1.0, -2.0, 0.3};
+      const hwk::WalkResult r = gen.walk(cmds, start, waist);
+      const std::vector<hwk::CheckedPoint> path = hwk::checkedPath(cmds, start, wc, 0.005);
+      for (std::size_t f = 0; f < r.motion.size(); ++f) {
+        const hwk::WalkFrame& fr = r.motion.frames[f];
+        const Eigen::Vector3d ax = fr.base.linear().col(0);
+        const hwk::SolePose base{fr.base.translation().x(), fr.base.translation().y(),
+                                 std::atan2(ax.y(), ax.x())};
+        const double z = fr.base.translation().z();
+        const hm::LinkPoses poses = robot()->forwardKinematics(r.motion.jointPositions(f));
+        double best = 1e9;
+        hc::MotionKind by = hc::MotionKind::Any;
+        for (const hwk::CheckedPoint& cp : path) {
+          const hwk::SolePose& p = cp.pose;
+          const hc::Sway& m = limits.sway[cp.kind];
+          const double ex = base.x - p.x, ey = base.y - p.y;
+          const double c = std::cos(p.yaw), sn = std::sin(p.yaw);
+          if (std::abs(c * ex + sn * ey) > m.fore_aft || std::abs(-sn * ex + c * ey) > m.lateral ||
+              std::abs(hwk::wrapAngle(base.yaw - p.yaw)) > m.yaw)
+            continue;
+          Eigen::Isometry3d P = Eigen::Isometry3d::Identity();
+          P.linear() = Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          P.translation() = Eigen::Vector3d(p.x, p.y, 0.0);
+          Eigen::Isometry3d rel = P.inverse() * fr.base;
+          rel.translation().z() = z;
+          const double e = worstExcessKind(*env, rel, poses, z, cp.kind);
+          if (e < best) {
+            best = e;
+            by = cp.kind;
+          }
+          if (best <= 1e-9 && by != hc::MotionKind::Any) break;
+        }
+        ASSERT_LE(best, 1e-9) << "waist " << waist << ", t " << fr.t
+                              << ": no checked point covers the frame (legs out by " << best
+                              << " m)";
+        if (by != hc::MotionKind::Any && by != hc::MotionKind::Waist) ++own_kind;
+        ++frames;
+      }
+    }
+  }
+  EXPECT_GT(frames, 10000);
+  EXPECT_GT(own_kind, frames / 4) << "the parts beyond the transitions cover frames";
+}
+
 TEST(StepEnvelope, BadInput) {
   hc::EnvelopeLimits l;
   l.swing_height = std::nan("");

@@ -55,12 +55,22 @@ std::vector<double> swayMeasurementHeights(double nominal_waist);
 SwayDeviation measureKind(const PatternGenerator& generator, const std::vector<WalkCommands>& walks,
                           double z);
 
-/// How a walk is covered by the margins of the kinds the collision model checks each part of
-/// its path with, when every Move flows from the one before it (one walking segment, as the
-/// short walk's legs): a move of kind K after a motion of another kind is checked as
-/// combine(previous, K) up to collision::transitionFraction of its arc and as
-/// collision::kindAfterTransition beyond (a waist change or the walk's start: standing, Waist).
-/// A frame is covered when some path point holds it within its kind's margins (the body
+/// A point of the planned path and the kind the collision model checks it with.
+struct CheckedPoint {
+  SolePose pose;
+  collision::MotionKind kind = collision::MotionKind::Any;
+};
+/// plannedPath's points (every Move flowing from the one before it, one walking segment, as the
+/// short walk's legs), each with the kind it is checked with: a move of kind K after a motion of
+/// another kind is checked as combine(previous, K) up to collision::transitionFraction of its
+/// arc and as collision::kindAfterTransition beyond; a waist change or the walk's start is
+/// standing (Waist). A move's start pose appears twice, with the previous move's kind and with
+/// its own first kind.
+std::vector<CheckedPoint> checkedPath(const WalkCommands& commands, const SolePose& start_base,
+                                      const common::StepLimits& limits, double step = 0.002);
+
+/// How a walk is covered by the margins of the kinds checkedPath() gives its points. A frame is
+/// covered when some path point holds it within its kind's margins (the body
 /// checked there, grown by them, holds the frame's body); it counts for the nearest such point
 /// (deviationFromPath's metric), an uncovered frame for the nearest point.
 struct KindSway {
