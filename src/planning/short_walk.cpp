@@ -503,21 +503,31 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
   Shortener sh(context, w, limits);
   sh.run();
   const std::size_t m = w.posture.size();
-  // The walk run by run; `exact_ends`: every run ends at the tree's heading, where the tree
-  // changed its posture (else only the last one, at the goal).
-  auto assemble = [&](bool exact_ends, std::vector<GlobalState>& out) {
+  // The walk run by run; run k ends at the tree's heading when exact[k] (the last one always,
+  // at the goal), else at a free one. Returns the index of the run it cannot walk (or whose
+  // posture change is not free where the walk stands), m + 1 on success.
+  std::size_t runs = 0;
+  for (std::size_t r0 = 0; r0 < m; ++runs) {
+    std::size_t r1 = r0 + 1;
+    while (r1 < m && w.posture[r1] == w.posture[r0]) ++r1;
+    r0 = r1;
+  }
+  std::vector<char> exact(runs, 0);
+  exact.back() = 1;
+  auto assemble = [&](std::vector<GlobalState>& out) -> std::size_t {
     GlobalState c = toGlobalState(path.front());
     out = {c};
     Posture current = w.start;
     collision::MotionKind last = collision::MotionKind::Waist;  // of the leg walked last
-    for (std::size_t r0 = 0; r0 < m;) {
+    std::size_t run = 0;
+    for (std::size_t r0 = 0; r0 < m; ++run) {
       std::size_t r1 = r0 + 1;
       while (r1 < m && w.posture[r1] == w.posture[r0]) ++r1;
       const Posture& q = sh.postureOfMove(r0);
       // The change to this run's posture, where the walk stands now, else at the tree's heading.
       if (!sh.changeFreeAt(c, current, q) &&
           !(sh.alignTo(r0, c, last, out) && sh.changeFreeAt(c, current, q)))
-        return false;
+        return run;
       if (current != q) {
         const Posture mid = Shortener::midPosture(current, q);
         if (mid != current && mid != q) out.push_back(Shortener::withPostureG(c, mid));
@@ -525,21 +535,28 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
         last = collision::MotionKind::Waist;  // walking stopped for the change
       }
       current = q;
-      if (!sh.walkRun(r0, r1, r1 == m || exact_ends, c, last, out)) return false;
+      if (!sh.walkRun(r0, r1, exact[run] != 0, c, last, out)) return run;
       r0 = r1;
     }
-    if (!sh.changeFreeAt(c, current, w.end)) return false;
+    if (!sh.changeFreeAt(c, current, w.end)) return runs;
     if (current != w.end) {
       const Posture mid = Shortener::midPosture(current, w.end);
       if (mid != current && mid != w.end) out.push_back(Shortener::withPostureG(c, mid));
       out.push_back(Shortener::withPostureG(c, w.end));
     }
-    return true;
+    return m + 1;
   };
-  // A run that ends at a free heading may leave the next one no way on: then every run ends at
-  // the tree's heading.
+  // A run that ends at a free heading may leave the next one no way on: then that run ends at
+  // the tree's heading, and so on back (every run at the tree's heading at worst).
   std::vector<GlobalState> out;
-  if (!assemble(false, out) && !assemble(true, out)) return path;
+  for (;;) {
+    const std::size_t failed = assemble(out);
+    if (failed == m + 1) break;
+    std::size_t k = failed;
+    while (k > 0 && exact[k - 1]) --k;
+    if (k == 0) return path;
+    exact[k - 1] = 1;
+  }
   // Consecutive legs of one kind along one line (forward, backward, sideways) or turns in place
   // at one spot become one leg (one command), when that is free as one leg.
   {
