@@ -24,6 +24,7 @@
 #include "humanoid_mldof/planning/multilevel_rrt_connect.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/planner_factory.h"
+#include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/world/scenario.h"
 
 using namespace humanoid_mldof;
@@ -161,7 +162,8 @@ void expectValidPath(const Scene& s, const PlanResult& r) {
   EXPECT_LE(m.distance(toGlobal(r.path.back()), goal), ctx->config.near_enough + 1e-9);
   // Each edge as the walker executes it: a move along its constant-curvature arc, checked with
   // the kind that covers it right after the move before it (a foot may still stand where that
-  // one put it); a standing change (waist, joints) stops the walk and is of the waist kind.
+  // one put it) over its first sub-moves and its own kind beyond (planning::walkLegFree); a
+  // standing change (waist, joints) stops the walk and is of the waist kind.
   namespace hcol = humanoid_mldof::collision;
   hcol::MotionKind previous = hcol::MotionKind::Waist;
   for (std::size_t i = 0; i < r.path.size(); ++i) {
@@ -176,10 +178,17 @@ void expectValidPath(const Scene& s, const PlanResult& r) {
     double other = 0.0;  // waist and joints
     for (std::size_t d = kDofZ; d < a.size(); ++d) other = std::max(other, std::fabs(a[d] - b[d]));
     const bool move = trans > 1e-9 || rot > 1e-9;
-    hcol::MotionKind kind = hcol::MotionKind::Waist;
+    hcol::MotionKind kind = hcol::MotionKind::Waist, beyond = kind;
+    double transition = 1.0;  // the fraction of the move checked with `kind`, `beyond` after it
     if (move) {
-      kind = hcol::combine(previous, PlanningContext::moveKind(b, a));
-      previous = PlanningContext::moveKind(b, a);
+      const hcol::MotionKind own = PlanningContext::moveKind(b, a);
+      kind = hcol::combine(previous, own);
+      beyond = hcol::kindAfterTransition(previous, own);
+      const double c = std::cos(b[2]), sn = std::sin(b[2]);
+      const double ex = a[0] - b[0], ey = a[1] - b[1];
+      transition = hcol::transitionFraction(c * ex + sn * ey, -sn * ex + c * ey,
+                                            wrapAngle(a[2] - b[2]), ShortWalkLimits());
+      previous = own;
     } else {
       previous = hcol::MotionKind::Waist;
     }
@@ -197,7 +206,7 @@ void expectValidPath(const Scene& s, const PlanResult& r) {
         for (std::size_t d = 0; d < x.size(); ++d) x[d] = b[d] + (a[d] - b[d]) * t;
         x[kDofTheta] = wrapAngle(b[2] + wrapAngle(a[2] - b[2]) * t);
       }
-      ASSERT_TRUE(ctx->isFree(x, 0.0, kind))
+      ASSERT_TRUE(ctx->isFree(x, 0.0, arc && t > transition ? beyond : kind))
           << "motion " << i - 1 << "->" << i << " (" << hcol::toString(kind)
           << ") collides at t=" << t;
     }
