@@ -13,12 +13,15 @@
 //  3. shortens each run of moves at one posture: from where the walk stands, the farthest later
 //     tree pose it can reach (found by bisection over the run), by the cheapest free one of: one
 //     arc to that pose, one forward arc to its position, or a turn in place to face it and a
-//     straight walk (every leg checked by PlanningContext::arcMotionFree, the constant-curvature
-//     arc the footstep sequencer walks; cheapest = fewest estimated footsteps, as walking
-//     forward is faster than sideways); headings in between are free, the goal's is kept;
+//     straight walk (every leg checked by walkLegFree: PlanningContext::arcMotionFree along the
+//     constant-curvature arc the footstep sequencer walks, Any only over the first sub-moves
+//     after a change of kind; cheapest = fewest estimated footsteps, as walking forward is
+//     faster than sideways); headings in between are free, the goal's is kept;
 //  4. checks every posture change where it now happens (standing, PlanningContext::motionFree),
-//     else turns to the tree's heading there first; where that fails too, or a run cannot be
-//     followed, the tree's path is returned unchanged.
+//     else turns to the tree's heading there first; a run that cannot go on from where the one
+//     before it ended makes that one end at the tree's heading; where that fails too, the tree's
+//     path is returned unchanged;
+//  5. merges consecutive legs of one kind along one line (or turns at one spot) into one leg.
 // Every motion of the result is collision-checked with the same checker as the planner's, so
 // the guarantee of the raw path (the executed walk clears the map) carries over.
 #pragma once
