@@ -126,6 +126,49 @@ TEST(Arc, CheckFollowsTheArcNotTheChord) {
   }
 }
 
+// A move that flows from a turn: Any (the feet and the base yaw still lag the turn) only over
+// its first sub-moves, its own kind beyond. A post beside the path that the wider Any check
+// refuses and the forward check accepts blocks the move near its start, not near its end.
+TEST(ShortWalk, TransitionCheckedAsAnyOnlyOverItsFirstSubMoves) {
+  const double len = 1.5;  // 10 sub-moves at the 0.15 m stride: the transition is the first 0.3 m
+  auto context = [&](double along, double lateral) {
+    world::Scenario sc = emptyScene();
+    world::Box post;
+    post.size = {0.1, 0.1, 2.0};
+    post.center = {along, lateral, 1.0};
+    sc.obstacles.push_back(post);
+    return contextFor(sc);
+  };
+  double lateral = -1.0;
+  for (double d = 0.30; d <= 0.80 && lateral < 0.0; d += 0.03) {
+    const auto ctx = context(0.8 * len, d);
+    const GlobalState a = {0.0, 0.0, 0.0, ctx->nominal_waist_height};
+    GlobalState b = a;
+    b[planning::kDofX] = len;
+    if (ctx->arcMotionFree(a, b, collision::MotionKind::Forward) &&
+        !ctx->arcMotionFree(a, b, collision::MotionKind::Any))
+      lateral = d;
+  }
+  ASSERT_GT(lateral, 0.0) << "no offset that Any refuses and Forward accepts";
+  {
+    const auto ctx = context(0.8 * len, lateral);
+    const GlobalState a = {0.0, 0.0, 0.0, ctx->nominal_waist_height};
+    GlobalState b = a;
+    b[planning::kDofX] = len;
+    EXPECT_TRUE(planning::walkLegFree(*ctx, collision::MotionKind::Turn, a, b));
+    EXPECT_TRUE(planning::walkLegFree(*ctx, collision::MotionKind::Forward, a, b));
+  }
+  {
+    const auto ctx = context(0.1 * len, lateral);
+    const GlobalState a = {0.0, 0.0, 0.0, ctx->nominal_waist_height};
+    GlobalState b = a;
+    b[planning::kDofX] = len;
+    EXPECT_FALSE(planning::walkLegFree(*ctx, collision::MotionKind::Turn, a, b));
+    EXPECT_TRUE(planning::walkLegFree(*ctx, collision::MotionKind::Forward, a, b));
+    EXPECT_TRUE(planning::walkLegFree(*ctx, collision::MotionKind::Waist, a, b));  // from standing
+  }
+}
+
 // The paper's scene: far fewer commands than the tree's inputs, each checked as walked, the
 // waist lowered only for moves that are not free at the nominal height.
 TEST(ShortWalk, PaperScenePostProcessed) {
@@ -148,7 +191,7 @@ TEST(ShortWalk, PaperScenePostProcessed) {
     EXPECT_LT(r.path.size(), r.tree_path.size());
     bool lowered = false, needed = false;
     // Each move is walked right after the move before it in one walking segment (a waist change
-    // stops the walk): checked with the kind that covers both.
+    // stops the walk): checked with the kind that covers both over the transition.
     collision::MotionKind last = collision::MotionKind::Waist;
     // The move before, across waist changes: raised to the nominal waist, a lowered move would
     // flow from it without the stop.
@@ -166,17 +209,12 @@ TEST(ShortWalk, PaperScenePostProcessed) {
         }
         continue;
       }
-      const collision::MotionKind kind =
-          collision::combine(last, planning::PlanningContext::moveKind(a, b));
-      EXPECT_TRUE(ctx->arcMotionFree(a, b, kind)) << "seed " << seed << " edge " << i;
+      EXPECT_TRUE(planning::walkLegFree(*ctx, last, a, b)) << "seed " << seed << " edge " << i;
       if (a[3] < ctx->nominal_waist_height - 1e-9) {
         lowered = true;
         GlobalState an = a, bn = b;
         an[3] = bn[3] = ctx->nominal_waist_height;
-        needed = needed ||
-                 !ctx->arcMotionFree(
-                     an, bn,
-                     collision::combine(previous_move, planning::PlanningContext::moveKind(a, b)));
+        needed = needed || !planning::walkLegFree(*ctx, previous_move, an, bn);
       }
       last = previous_move = planning::PlanningContext::moveKind(a, b);
     }

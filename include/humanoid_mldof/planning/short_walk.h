@@ -13,36 +13,46 @@
 //  3. shortens each run of moves at one posture: from where the walk stands, the farthest later
 //     tree pose it can reach (found by bisection over the run), by the cheapest free one of: one
 //     arc to that pose, one forward arc to its position, or a turn in place to face it and a
-//     straight walk (every leg checked by PlanningContext::arcMotionFree, the constant-curvature
-//     arc the footstep sequencer walks; cheapest = fewest estimated footsteps, as walking
-//     forward is faster than sideways); headings in between are free, the goal's is kept;
+//     straight walk (every leg checked by walkLegFree: PlanningContext::arcMotionFree along the
+//     constant-curvature arc the footstep sequencer walks, Any only over the first sub-moves
+//     after a change of kind; cheapest = fewest estimated footsteps, as walking forward is
+//     faster than sideways); headings in between are free, the goal's is kept;
 //  4. checks every posture change where it now happens (standing, PlanningContext::motionFree),
-//     else turns to the tree's heading there first; where that fails too, or a run cannot be
-//     followed, the tree's path is returned unchanged.
+//     else turns to the tree's heading there first; a run that cannot go on from where the one
+//     before it ended makes that one end at the tree's heading; where that fails too, the tree's
+//     path is returned unchanged;
+//  5. merges consecutive legs of one kind along one line (or turns at one spot) into one leg.
 // Every motion of the result is collision-checked with the same checker as the planner's, so
 // the guarantee of the raw path (the executed walk clears the map) carries over.
 #pragma once
 
 #include <vector>
 
+#include "humanoid_mldof/collision/motion_kind.h"
+#include "humanoid_mldof/common/step_limits.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/state_space.h"
 
 namespace humanoid_mldof {
 namespace planning {
 
-/// The walker's step limits the post-processing estimates walking time with (forward, backward
-/// and sideways stride [m], turn per step [rad]): config/walking.yaml's.
-struct ShortWalkLimits {
-  double max_forward = 0.15, max_backward = 0.05, max_lateral = 0.08;
-  double max_turn = 0.2617993877991494;
-};
+/// The walker's step limits the post-processing estimates walking time and transitions with
+/// (forward, backward and sideways stride [m], turn per step [rad]): config/walking.yaml's.
+using ShortWalkLimits = common::StepLimits;
 
 /// The short walk along `path` (the tree's solution, start to goal). The first and last states
 /// are kept; the result alternates moves and standing posture changes.
 std::vector<PathState> shortenWalk(const PlanningContext& context,
                                    const std::vector<PathState>& path,
                                    const ShortWalkLimits& limits = ShortWalkLimits());
+
+/// The walker's move a→b (one posture) is free when it flows from a motion of kind `previous`
+/// in one walking segment (Waist: from standing): arcMotionFree with combine(previous, kind)
+/// over the first collision::transitionFraction of its arc (the feet still where the previous
+/// motion left them) and collision::kindAfterTransition beyond; the whole arc with its own kind
+/// when the kinds agree. Every leg of shortenWalk's result is free by this check.
+bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, const GlobalState& a,
+                 const GlobalState& b, const ShortWalkLimits& limits = ShortWalkLimits());
 
 /// x^G of a path state.
 GlobalState toGlobalState(const PathState& p);
