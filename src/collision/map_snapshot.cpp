@@ -207,6 +207,26 @@ std::shared_ptr<const MapSnapshot> MapSnapshot::create(std::shared_ptr<const oct
         S(i, j, k) = here + S(i - 1, j, k) + S(i, j - 1, k) + S(i, j, k - 1) - S(i - 1, j - 1, k) -
                      S(i - 1, j, k - 1) - S(i, j - 1, k - 1) + S(i - 1, j - 1, k - 1);
       }
+  // B(i,j,k) = non-empty bricks with brick indices < (i, j, k), when the table is small enough:
+  // mayBeOccupied then answers in eight reads instead of walking chunk layers.
+  const std::size_t b0 = snap->nb_[0] + 1, b1 = snap->nb_[1] + 1, b2 = snap->nb_[2] + 1;
+  if (b0 * b1 * b2 <= kMaxBrickSumCells) {
+    snap->bsum_.assign(b0 * b1 * b2, 0);
+    auto B = [&](std::size_t i, std::size_t j, std::size_t k) -> std::uint32_t& {
+      return snap->bsum_[(k * b1 + j) * b0 + i];
+    };
+    for (std::size_t k = 1; k < b2; ++k)
+      for (std::size_t j = 1; j < b1; ++j)
+        for (std::size_t i = 1; i < b0; ++i) {
+          const Chunk* c = snap->chunk(static_cast<int>(i - 1) >> 3, static_cast<int>(j - 1) >> 3,
+                                       static_cast<int>(k - 1) >> 3);
+          const int bit = ((static_cast<int>(j - 1) & 7) << 3) | (static_cast<int>(i - 1) & 7);
+          const std::uint32_t here = c && ((c->layer[(k - 1) & 7] >> bit) & 1u);
+          B(i, j, k) = here + B(i - 1, j, k) + B(i, j - 1, k) + B(i, j, k - 1) -
+                       B(i - 1, j - 1, k) - B(i - 1, j, k - 1) - B(i, j - 1, k - 1) +
+                       B(i - 1, j - 1, k - 1);
+        }
+  }
   snap->has_grid_ = true;
   return snap;
 }
@@ -253,6 +273,17 @@ bool MapSnapshot::mayBeOccupied(const VoxelRange& r) const {
     c0[a] = b0[a] >> 3;
     c1[a] = b1[a] >> 3;
   }
+  if (!bsum_.empty()) {
+    const std::size_t s0 = nb_[0] + 1, s1 = nb_[1] + 1;
+    auto B = [&](int i, int j, int k) {
+      return static_cast<std::int64_t>(bsum_[(static_cast<std::size_t>(k) * s1 + j) * s0 + i]);
+    };
+    const int i0 = b0[0], j0 = b0[1], k0 = b0[2];
+    const int i1 = b1[0] + 1, j1 = b1[1] + 1, k1 = b1[2] + 1;
+    return B(i1, j1, k1) - B(i0, j1, k1) - B(i1, j0, k1) - B(i1, j1, k0) + B(i0, j0, k1) +
+               B(i0, j1, k0) + B(i1, j0, k0) - B(i0, j0, k0) >
+           0;
+  }
   if (chunkCount(c0, c1) == 0) return false;
   for (int ck = c0[2]; ck <= c1[2]; ++ck) {
     const int z0 = std::max(b0[2] - 8 * ck, 0), z1 = std::min(b1[2] - 8 * ck, 7);
@@ -273,7 +304,8 @@ bool MapSnapshot::mayBeOccupied(const VoxelRange& r) const {
 
 std::size_t MapSnapshot::gridBytes() const {
   return cell_.capacity() * sizeof(std::uint32_t) + csum_.capacity() * sizeof(std::uint32_t) +
-         chunks_.capacity() * sizeof(Chunk) + bricks_.capacity() * sizeof(std::uint64_t);
+         bsum_.capacity() * sizeof(std::uint32_t) + chunks_.capacity() * sizeof(Chunk) +
+         bricks_.capacity() * sizeof(std::uint64_t);
 }
 
 std::uint64_t MapSnapshot::rangeMask(const VoxelRange& r, int bi, int bj, int bk) const {

@@ -393,3 +393,34 @@ TEST(LargeMap, FallbackIsReported) {
   req.map = hc::MapSnapshot::create(hw::buildOctree(pillarFloor(20.0, 10, 0.05, 1)));
   EXPECT_EQ(hp::plan(req).map_fallback_queries, 0u);
 }
+
+// mayBeOccupied is the brick-level answer "some brick r touches holds an occupied voxel", from
+// the brick prefix sums on a small map (8 m: 100 × 100 × 25 bricks) and from the chunk layers on
+// a large one (100 m: more bricks than MapSnapshot::kMaxBrickSumCells).
+TEST(LargeMap, MayBeOccupiedIsTheBrickLevelAnswerOnSmallAndLargeMaps) {
+  for (const double size : {8.0, 100.0}) {
+    const hw::Scenario sc = pillarFloor(size, size < 10 ? 12 : 300, 0.02, 3);
+    const auto map = hc::MapSnapshot::create(hw::buildOctree(sc));
+    ASSERT_TRUE(map->hasGrid());
+    const auto& g = map->gridSize();
+    std::mt19937 rng(4);
+    int hits = 0, misses = 0;
+    for (int t = 0; t < 3000; ++t) {
+      hc::VoxelRange r;
+      for (int a = 0; a < 3; ++a) {
+        const int span = 1 + static_cast<int>(rng() % 60);
+        r.lo[a] = static_cast<int>(rng() % g[a]);
+        r.hi[a] = std::min(g[a] - 1, r.lo[a] + span);
+      }
+      bool any = false;
+      for (int bk = r.lo[2] >> 2; !any && bk <= r.hi[2] >> 2; ++bk)
+        for (int bj = r.lo[1] >> 2; !any && bj <= r.hi[1] >> 2; ++bj)
+          for (int bi = r.lo[0] >> 2; !any && bi <= r.hi[0] >> 2; ++bi)
+            any = map->brick(bi, bj, bk) != 0;
+      ASSERT_EQ(map->mayBeOccupied(r), any) << size << " m, range " << t;
+      (any ? hits : misses)++;
+    }
+    EXPECT_GT(hits, 20) << size;
+    EXPECT_GT(misses, 100) << size;
+  }
+}

@@ -56,6 +56,9 @@ class MapSnapshot {
   /// cells). Beyond it the checker falls back to FCL's octree for every query (correct, ~1000×
   /// slower); create() then warns on stderr and usesFallback() says so.
   static constexpr std::size_t kMaxChunkCells = std::size_t{1} << 24;
+  /// Largest brick-level prefix-sum table (4 bytes a cell) that create() builds for O(1)
+  /// mayBeOccupied; larger maps answer it from the chunk layers (same answer, slower).
+  static constexpr std::size_t kMaxBrickSumCells = std::size_t{1} << 22;
 
   /// Takes ownership of `tree` (it must not change afterwards). Throws CollisionError for a null
   /// tree, a resolution <= 0 / NaN or a floor band that is NaN or above 0.5 m. An empty tree is
@@ -95,8 +98,10 @@ class MapSnapshot {
   const Eigen::Vector3d& gridOrigin() const { return origin_; }
   /// Grid indices of the voxels that touch the world AABB [lo, hi], clipped to the grid.
   VoxelRange voxelRange(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const;
-  /// Conservative: false guarantees that no voxel of r is occupied (it tests the occupied-brick
-  /// bits of the chunks r touches, after an O(1) prefix-sum test). Requires hasGrid().
+  /// Conservative: false guarantees that no voxel of r is occupied; true: some brick (4³ voxels)
+  /// that r touches holds an occupied voxel. O(1) with the brick prefix sums, else it tests the
+  /// occupied-brick bits of the chunks r touches after an O(1) chunk prefix-sum test (the same
+  /// answer). Requires hasGrid().
   bool mayBeOccupied(const VoxelRange& r) const;
   /// Exact number of occupied voxels in r (visits the bricks of r; for tests and tools).
   std::size_t countOccupied(const VoxelRange& r) const;
@@ -153,6 +158,7 @@ class MapSnapshot {
   std::array<int, 3> nc_{0, 0, 0};   // chunk cells per axis
   std::vector<std::uint32_t> cell_;  // nc0·nc1·nc2, x fastest: chunk index + 1, or 0
   std::vector<std::uint32_t> csum_;  // (nc0+1)(nc1+1)(nc2+1) prefix sums of chunks
+  std::vector<std::uint32_t> bsum_;  // (nb0+1)(nb1+1)(nb2+1) prefix sums of bricks, or empty
   std::vector<Chunk> chunks_;
   std::vector<std::uint64_t> bricks_;  // the occupied bricks, chunk by chunk
 };
