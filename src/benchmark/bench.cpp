@@ -434,7 +434,8 @@ std::string judgeRun(BenchPlanner& bp, const BenchScene& scene, const WalkJudge&
     simplifier.shortcutPath(path);
     std::vector<Xytz> xytz;
     for (ob::State* st : path.getStates()) xytz.push_back(peers.toXytz(st));
-    commands = peerPathToWalkCommands(xytz);
+    // Then the multi-level planners' post-processing, on the same context and checker.
+    commands = peerWalk(*scene.context, xytz).commands;
     post_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     checks += scene.context->checker->collisionChecks() - c0;
     start = xytz.front();
@@ -600,12 +601,18 @@ const char* const kMethod = R"(## Method
   lowest median time, on calibration seeds that are not the reported ones. KPIECE uses the
   space's default projection, (x, y). `control::RRT` uses Table I's inputs (no range). Their
   solutions get OMPL's standard post-processing (`PathSimplifier::reduceVertices` +
-  `shortcutPath`), timed and counted.
-- **Judged on the walk.** Every plan becomes walking commands: the multi-level planners' are
-  `plan()`'s; a peer's path segment, whose waist height OMPL interpolates while moving, becomes a
-  standing waist change before the move when it goes down and after it when it goes up (the
-  executed posture is never higher than the planned one), and the planar move, split so that the
-  walker's arcs stay within 1 cm of the segment (`peerPathToWalkCommands`). The commands are
+  `shortcutPath`), as their users apply it, then the same post-processing as the multi-level
+  planners' paths (below); all of it timed and its collision checks counted.
+- **Judged on the walk, post-processed the same way.** Every plan becomes walking commands: the
+  multi-level planners' are `plan()`'s (the tree's path through `planning::shortenWalk`). A
+  peer's path is first converted to the states the walker stands at: a segment, whose waist
+  height OMPL interpolates while moving, becomes a standing waist change before the move when
+  it goes down and after it when it goes up (the executed posture is never higher than the
+  planned one), and the planar move, split so that the walker's arcs stay within 1 cm of the
+  segment (`peerPathToPathStates`). That path then goes through the same `planning::shortenWalk`
+  on the same planning context (waist back to nominal where it is free, runs of moves merged
+  into the arcs the walker executes, every motion checked), and its commands are made as
+  `plan()` makes them (`peerWalk`). The commands are
   walked by the ZMP pattern generator and the executed motion is checked frame by frame against
   the map (`walking::checkMotion`) and the joint limits. A run succeeds when the planner solved
   exactly AND the walk is free; its time is the time to that walkable plan (planning +

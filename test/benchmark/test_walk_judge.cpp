@@ -1,6 +1,6 @@
 // The judge of the benchmark: a geometric path becomes walking commands (waist down before a
-// move, up after it, arcs bounded), and a walk that runs into an obstacle is not walkable while
-// the multi-level planner's plan is.
+// move, up after it, arcs bounded), post-processed like the multi-level planners' paths, and a
+// walk that runs into an obstacle is not walkable while the multi-level planner's plan is.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -14,7 +14,9 @@
 #include "humanoid_mldof/walking/walking_config.h"
 
 using humanoid_mldof::benchmark::PeerConversion;
+using humanoid_mldof::benchmark::peerPathToPathStates;
 using humanoid_mldof::benchmark::peerPathToWalkCommands;
+using humanoid_mldof::benchmark::peerWalk;
 using humanoid_mldof::benchmark::WalkJudge;
 using humanoid_mldof::benchmark::Xytz;
 using humanoid_mldof::walking::WalkCommand;
@@ -111,4 +113,68 @@ TEST(WalkJudge, AWalkIntoAnObstacleFailsAndThePlannersPlanWalks) {
       judge.judge(plan.commands, {a.x, a.y, a.theta, a.z}, {b.x, b.y, b.theta, b.z});
   EXPECT_TRUE(walked.walkable) << walked.reason;
   EXPECT_LT(walked.end_error_m, 1e-6);
+}
+
+TEST(PeerWalk, ThePathStatesChangePoseOrWaistNeverBothAndEndWhereThePathEnds) {
+  const auto scene = humanoid_mldof::benchmark::loadBenchScene(kPaper);
+  const auto& ctx = *scene.context;
+  const std::vector<Xytz> path = {{0, -1.2, 0, 0.6}, {1, -1.0, 0.5, 0.45}, {2, -1.2, 0, 0.6}};
+  const auto states = peerPathToPathStates(path, ctx);
+  ASSERT_GE(states.size(), 5u);  // start, down, pieces of the move, pieces, up
+  for (std::size_t i = 1; i < states.size(); ++i) {
+    const auto& a = states[i - 1];
+    const auto& b = states[i];
+    const bool moves =
+        std::hypot(b.x - a.x, b.y - a.y) > 1e-9 || std::abs(b.theta - a.theta) > 1e-9;
+    const bool waist = std::abs(b.z - a.z) > 1e-9;
+    EXPECT_NE(moves, waist) << i;  // one or the other
+    if (moves) {
+      EXPECT_NEAR(b.z, 0.45, 1e-12) << i;  // both segments walk at the lower height
+    }
+    EXPECT_EQ(b.joints.size(), ctx.nominalState(0, 0, 0).size() - planning::kNumBaseDofs);
+  }
+  EXPECT_NEAR(states[1].z, 0.45, 1e-12);  // down first, standing at the start
+  EXPECT_NEAR(states[1].x, 0.0, 1e-12);
+  EXPECT_NEAR(states.back().x, 2.0, 1e-12);
+  EXPECT_NEAR(states.back().z, 0.6, 1e-12);
+  EXPECT_NEAR(states[states.size() - 2].z, 0.45, 1e-12);  // up last, at the end
+  EXPECT_TRUE(peerPathToPathStates({}, ctx).empty());
+}
+
+TEST(PeerWalk, ThePeersWalkIsShortenedLikeTheTreesAndWalksFree) {
+  const auto scene = humanoid_mldof::benchmark::loadBenchScene(kPaper);
+  const auto& ctx = *scene.context;
+  const WalkJudge judge(ctx.robot, ctx.map,
+                        walking::WalkingConfig::load(walking::WalkingConfig::defaultPath()));
+  const double z = ctx.nominal_waist_height;
+  // A peer's path beside obstacle 1 that crouches and zigzags for nothing.
+  const std::vector<Xytz> path = {
+      {0, -1.2, 0, z}, {0.5, -1.0, 0.4, 0.5}, {1.0, -1.3, -0.4, 0.5}, {1.5, -1.2, 0, z}};
+  const WalkCommands raw = peerPathToWalkCommands(path);
+  auto waists = [](const WalkCommands& c) {
+    int n = 0;
+    for (const auto& w : c) n += w.type == WalkCommand::Type::WaistHeight;
+    return n;
+  };
+  ASSERT_EQ(waists(raw), 2);
+  const auto w = peerWalk(ctx, path);
+  ASSERT_GE(w.path.size(), 2u);
+  // shortenWalk walks it at the nominal waist (free there) in fewer, longer moves.
+  EXPECT_EQ(waists(w.commands), 0);
+  EXPECT_LT(w.commands.size(), raw.size());
+  for (const auto& p : w.path) EXPECT_NEAR(p.z, z, 1e-9);
+  EXPECT_NEAR(w.path.back().x, 1.5, 1e-9);
+  EXPECT_NEAR(w.path.back().y, -1.2, 1e-9);
+  // Its commands are the ones between shortenWalk's states.
+  const Xytz end = walkThrough(w.commands, path.front());
+  EXPECT_NEAR(end[0], 1.5, 1e-9);
+  EXPECT_NEAR(end[1], -1.2, 1e-9);
+  EXPECT_NEAR(end[3], z, 1e-9);
+  const auto raw_walk = judge.judge(raw, path.front(), path.back());
+  const auto short_walk = judge.judge(w.commands, path.front(), path.back());
+  EXPECT_TRUE(short_walk.walkable) << short_walk.reason;
+  EXPECT_LT(short_walk.end_error_m, 1e-6);
+  if (raw_walk.walkable) {
+    EXPECT_LT(short_walk.duration_s, raw_walk.duration_s);
+  }
 }

@@ -10,8 +10,9 @@
 //   - multi-level planners: planning::plan() (the facade users call): its solve, shortcut and
 //     walking commands; its time is the whole call; its collision checks are PlanResult's.
 //   - OMPL peers: solve() on the shared WholeBodyChecker (checks counted over solve() only), then
-//     the user's post-processing: OMPL's PathSimplifier::reduceVertices + shortcutPath (timed and
-//     counted), and peerPathToWalkCommands.
+//     the user's post-processing: OMPL's PathSimplifier::reduceVertices + shortcutPath, then the
+//     multi-level planners' own (peerWalk: the walker's states, planning::shortenWalk on the same
+//     context, the commands as plan() makes them); all of it timed and its checks counted.
 //   - the judge: the commands are walked by the pattern generator and the executed motion checked
 //     against the map (WalkJudge). A run succeeds when the planner found an exact solution AND its
 //     walk is walkable; "time to a walkable plan" = planning + post-processing time, the time
@@ -101,7 +102,7 @@ struct RunRecord {
   bool solved = false;              // the planner's exact solution
   bool walkable = false;            // solved and its walk is free (the run's success)
   double time_s = 0.0;              // planning
-  double postprocess_s = 0.0;       // peers: simplification and conversion to commands
+  double postprocess_s = 0.0;       // peers: simplification, shortenWalk, commands
   double time_to_walkable_s = 0.0;  // time_s + postprocess_s; the time limit when not walkable
   std::uint64_t nodes = 0;
   std::uint64_t collision_checks = 0;  // planning and post-processing, not the walk check

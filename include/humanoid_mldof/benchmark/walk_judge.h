@@ -11,8 +11,12 @@
 //   - a standing waist change last when b is higher (it stands up after it has moved).
 // So the executed posture is never higher than the planned one along the segment, and it stands
 // or walks at states the planner never checked: the walk check below decides. Consecutive equal
-// commands are merged (planning::mergeCommands). The multi-level planners need no conversion:
-// their commands are planning::plan's.
+// commands are merged (planning::mergeCommands).
+//
+// The benchmark gives the peers' walks the same post-processing as the multi-level planners':
+// peerWalk() takes that conversion as path states (peerPathToPathStates: the states the walker
+// stands at, in order) through planning::shortenWalk on the same PlanningContext, and its
+// commands are made from the result exactly as planning::plan makes the multi-level planners'.
 #pragma once
 
 #include <cstddef>
@@ -23,6 +27,8 @@
 #include "humanoid_mldof/benchmark/ompl_peers.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/planning/plan.h"
+#include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/walking/pattern_generator.h"
 #include "humanoid_mldof/walking/walk_command.h"
 
@@ -38,6 +44,27 @@ struct PeerConversion {
 /// no commands.
 walking::WalkCommands peerPathToWalkCommands(const std::vector<Xytz>& path,
                                              const PeerConversion& options = {});
+
+/// The same conversion as path states of `context` (planned joints at the nominal posture): the
+/// path's first state, then per segment the state after the standing waist change (going down),
+/// the ends of the move's pieces, the state after the waist change (going up). Consecutive
+/// states differ either in pose or in waist height, never both.
+std::vector<planning::PathState> peerPathToPathStates(const std::vector<Xytz>& path,
+                                                      const planning::PlanningContext& context,
+                                                      const PeerConversion& options = {});
+
+/// A peer's walk post-processed like the multi-level planners' walks.
+struct PeerWalk {
+  std::vector<planning::PathState> path;  // shortenWalk's result
+  walking::WalkCommands commands;         // its commands, equal consecutive ones merged
+};
+
+/// peerPathToPathStates, planning::shortenWalk on `context` (its collision checks count on the
+/// context's checker), the commands between consecutive states (planning::relativeCommands,
+/// planning::mergeCommands). A path of fewer than two states gives no commands.
+PeerWalk peerWalk(const planning::PlanningContext& context, const std::vector<Xytz>& path,
+                  const planning::ShortWalkLimits& limits = planning::ShortWalkLimits(),
+                  const PeerConversion& options = {});
 
 struct WalkVerdict {
   bool walkable = false;
