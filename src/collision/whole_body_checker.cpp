@@ -184,6 +184,8 @@ WholeBodyChecker::WholeBodyChecker(model::RobotModelConstPtr robot, MapSnapshotC
     link_parts_[r] |= 1u << static_cast<int>(BodyPart::Torso);
   }
 
+  half_sitting_ = robot_->halfSitting();
+  balance_ = std::make_unique<model::StandingBalance>(*robot_);
   leg_joint_.assign(robot_->numJoints(), false);
   for (std::size_t j = 0; j < robot_->numJoints(); ++j)
     leg_joint_[j] = envelope_->legLinks()[robot_->linkIndex(robot_->joints()[j].child_link)];
@@ -253,23 +255,40 @@ const WholeBodyChecker::Posture& WholeBodyChecker::posture(const model::BodyStat
   key.clear();
   key.push_back(envelope ? 1.0 : 0.0);
   key.push_back(envelope ? 0.0 : s.waist_height);
+  bool upper = false;  // an upper-body joint off half-sitting: the walker shifts base_link
   for (const auto& o : s.joint_overrides) {
-    if (envelope && leg_joint_[o.first]) continue;
+    if (leg_joint_[o.first]) {
+      if (envelope) continue;
+    } else {
+      upper = upper || o.second != half_sitting_[o.first];
+    }
     key.push_back(o.first);
     key.push_back(o.second);
   }
-  if (envelope && key.size() == 2) return *nominal_upper_;
+  if (envelope && !upper) return *nominal_upper_;
+  if (upper) key[1] = s.waist_height;  // the shift depends (a little) on the legs' bend
   auto it = cache_.find(key);
   if (it != cache_.end()) return *it->second;
   if (cache_.size() >= options_.posture_cache_size) cache_.clear();
 
   model::JointVector q = robot_->standingPosture(s.waist_height);
   for (const auto& o : s.joint_overrides) q[o.first] = o.second;
+  // Where the walker puts the body standing at this posture (CoM over the feet): base_link
+  // shifted, the legs bent to keep the soles on the planned stance. The upper body moves with
+  // base_link; with the envelope the legs are its boxes, which stay on the stance.
+  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
+  if (upper) {
+    const model::StandingBalance::Result b = balance_->at(s.waist_height, q);
+    shift.translation().head<2>() = b.shift;
+    q = b.q;
+    for (const auto& o : s.joint_overrides)
+      if (leg_joint_[o.first]) q[o.first] = o.second;  // explicit leg overrides win
+  }
   const model::LinkPoses poses = robot_->forwardKinematics(q);
   auto p = std::make_unique<Posture>();
   for (const CollisionShape& cs : robot_->collisionShapes()) {
     if (envelope && leg[cs.link]) continue;
-    PlacedShape ps = placeShape(cs, poses[cs.link]);
+    PlacedShape ps = placeShape(cs, shift * poses[cs.link]);
     ps.parts = link_parts_[cs.link];
     p->add(ps);
   }

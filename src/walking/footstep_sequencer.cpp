@@ -115,6 +115,7 @@ FootstepSequencer::FootstepSequencer(const model::RobotModel& model, const Walki
   t_ds_ = cfg.doubleSupportTime();
   t_ss_ = cfg.singleSupportTime();
   half_sitting_ = model.halfSitting();
+  balance_ = std::make_unique<model::StandingBalance>(model);
   leg_joint_.assign(model.numJoints(), false);
   for (Side s : {Side::Right, Side::Left})
     for (int j : model.legJoints(s)) leg_joint_[static_cast<std::size_t>(j)] = true;
@@ -223,13 +224,17 @@ FootstepSequencer::Failure FootstepSequencer::checkJoints(const Walk& walk, int 
   return std::nullopt;
 }
 
-// CoM shift (base_link x, y) of an upper-body posture against half-sitting: the upper body is
-// rigid on base_link, so the legs do not matter.
+// How far base_link sits further ahead of the CoM (base_link x, y) at an upper-body posture
+// than at half-sitting: minus model::StandingBalance's shift of base_link (the same shift the
+// planner places the body with).
 Eigen::Vector2d FootstepSequencer::upperShift(const model::JointVector& posture) const {
-  model::JointVector q = half_sitting_;
-  for (std::size_t j = 0; j < leg_joint_.size(); ++j)
-    if (!leg_joint_[j]) q[static_cast<Eigen::Index>(j)] = posture[static_cast<Eigen::Index>(j)];
-  return (model_.centerOfMass(q) - model_.centerOfMass(half_sitting_)).head<2>();
+  bool nominal = true;
+  for (std::size_t j = 0; j < leg_joint_.size(); ++j) {
+    const auto i = static_cast<Eigen::Index>(j);
+    nominal = nominal && (leg_joint_[j] || posture[i] == half_sitting_[i]);
+  }
+  if (nominal) return {0.0, 0.0};
+  return -balance_->at(model_.halfSittingWaistHeight(), posture).shift;
 }
 
 // Whether the swing foot may land at `to` given the support sole (step limits, no crossing).

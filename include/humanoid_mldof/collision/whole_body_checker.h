@@ -3,7 +3,9 @@
 // State → body. A model::BodyState (x, y, θ, waist z, joint overrides) becomes the posture
 // robot->standingPosture(z) with the overrides applied; link shapes (the URDF's boxes, cylinders
 // and spheres) are placed by forward kinematics with base_link at world (x, y, z) yawed by θ, so
-// the soles stand on z = 0. isFree() replaces the leg links by the StepEnvelope (legs over a whole
+// the soles stand on z = 0. An upper body off half-sitting is placed where the walker puts it:
+// base_link shifted horizontally by model::StandingBalance (the whole-body CoM back over the
+// feet), the legs bent to keep the soles on the state's stance. isFree() replaces the leg links by the StepEnvelope (legs over a whole
 // step, see step_envelope.h) unless CheckerOptions::step_envelope is false; voxels within the
 // snapshot's floor band (MapOptions::floor_band) are the floor, not obstacles; unknown space is
 // free.
@@ -36,6 +38,7 @@
 #include "humanoid_mldof/collision/step_envelope.h"
 #include "humanoid_mldof/model/body_state.h"
 #include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/model/standing_balance.h"
 
 namespace humanoid_mldof {
 namespace collision {
@@ -144,6 +147,8 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
   std::unique_ptr<Posture> scratch_;
   std::vector<double> key_;
   std::vector<bool> leg_joint_;  // per joint: moves a leg link
+  model::JointVector half_sitting_;
+  std::unique_ptr<model::StandingBalance> balance_;
   std::uint64_t collision_checks_ = 0;
   std::uint64_t preview_checks_ = 0;
   mutable std::uint64_t fallback_queries_ = 0;

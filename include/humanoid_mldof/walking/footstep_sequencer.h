@@ -15,6 +15,7 @@
 
 #include "humanoid_mldof/model/leg_ik.h"
 #include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/model/standing_balance.h"
 #include "humanoid_mldof/walking/footsteps.h"
 #include "humanoid_mldof/walking/walk_command.h"
 #include "humanoid_mldof/walking/walking_config.h"
@@ -144,11 +145,12 @@ class FootstepSequencer {
   std::array<std::unique_ptr<model::LegIk>, 2> ik_;  // by model::Side
   double t_ds_ = 0.0, t_ss_ = 0.0;
   mutable std::map<double, Eigen::Vector2d> com_offset_;  // comOffset's cache, by waist height
-  // The CoM shift (base_link x, y) of the upper-body posture in force against half-sitting; set
+  // minus the base_link shift (base_link x, y) of the upper-body posture in force; set
   // by sequence() while it runs (so a sequencer is not shared between threads), else zero.
   mutable Eigen::Vector2d upper_shift_{0, 0};
   model::JointVector half_sitting_;
   std::vector<bool> leg_joint_;  // by joint index
+  std::unique_ptr<model::StandingBalance> balance_;
 };
 
 }  // namespace walking
