@@ -7,10 +7,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <limits>
 
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/model/standing_balance.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/plan_json.h"
 #include "humanoid_mldof/walking/motion_check.h"
@@ -158,6 +160,111 @@ TEST(WalkJoints, ConsecutiveJointCommandsAreNotMerged) {
   EXPECT_DOUBLE_EQ(merged[2].dx, 0.2);
 }
 
+// The shift the planner places a bent upper body with is where the walker puts base_link:
+// standing at the posture (a joint command, then the CoM settles over the feet), base_link is
+// the model's balanced offset from the soles' midpoint, and it moved from the half-sitting stance
+// by StandingBalance's shift. A bent chest moves it back by far more than the standing sway
+// margin, so the check is not vacuous.
+TEST(WalkJoints, StandingBalanceIsWhereTheWalkerPutsTheBase) {
+  const model::RobotModel& m = *robot();
+  const model::StandingBalance balance(m);
+  const walking::PatternGenerator generator(robot(), walking::WalkingConfig::defaults());
+  struct Case {
+    double waist;
+    Targets targets;
+  };
+  const std::vector<Case> cases = {
+      {0.449, {{"chest_pitch_joint", 30 * M_PI / 180}}},
+      {0.40, {{"chest_pitch_joint", 40 * M_PI / 180}}},
+      {0.60,
+       {{"chest_pitch_joint", 20 * M_PI / 180},
+        {"l_shoulder_pitch_joint", -40 * M_PI / 180},
+        {"r_shoulder_roll_joint", 0.0}}},
+      {0.55, {{"head_pitch_joint", 25 * M_PI / 180}}},
+  };
+  for (const Case& c : cases) {
+    // The base in the soles' frame at the last (settled) frame of a standing walk.
+    auto settled = [&](const WalkCommands& cmds) {
+      const walking::WalkResult w = generator.walk(cmds, {0, 0, 0}, c.waist);
+      const walking::WalkFrame& f = w.motion.frames.back();
+      const Eigen::Vector2d mid = 0.5 * (f.l_sole.translation() + f.r_sole.translation()).head<2>();
+      return std::make_pair(Eigen::Vector2d(f.base.translation().head<2>() - mid),
+                            model::JointVector(w.motion.q.col(w.motion.q.cols() - 1)));
+    };
+    const auto [nominal, q_nominal] = settled({});
+    const auto [bent, q] = settled({WalkCommand::jointTargets(c.targets)});
+    for (const auto& [name, value] : c.targets) ASSERT_NEAR(q[m.jointIndex(name)], value, 1e-12);
+    EXPECT_LT((balance.baseOffset(c.waist, q) - bent).norm(), 1e-3) << c.waist;
+    EXPECT_LT((balance.baseOffset(c.waist, q_nominal) - nominal).norm(), 1e-3) << c.waist;
+    const model::StandingBalance::Result r = balance.at(c.waist, q);
+    EXPECT_LT((r.shift - (bent - nominal)).norm(), 1e-3) << c.waist;
+    // The legs keep the soles where the standing posture has them.
+    const model::LinkPoses stand = m.forwardKinematics(m.standingPosture(c.waist));
+    const model::LinkPoses at = m.forwardKinematics(r.q);
+    for (const char* sole : {"l_sole", "r_sole"}) {
+      const int i = m.linkIndex(sole);
+      Eigen::Vector3d p = at[i].translation();
+      p.head<2>() += r.shift;
+      EXPECT_LT((p - stand[i].translation()).norm(), 1e-9) << sole;
+    }
+  }
+  model::JointVector chest = m.halfSitting();
+  chest[m.jointIndex("chest_pitch_joint")] = 30 * M_PI / 180;
+  EXPECT_LT(balance.at(0.449, chest).shift.x(), -0.07);
+  EXPECT_LT((balance.at(0.5, m.halfSitting()).shift).norm(), 1e-9);
+}
+
+// The checker places a state with the chest bent where the walker puts the body: its exact
+// upper-body shapes are the walker's standing frame's, moved by the half-sitting stance's offset
+// (which the sway margins cover).
+TEST(WalkJoints, CheckerPlacesABentChestWhereTheWalkerStands) {
+  const model::RobotModel& m = *robot();
+  const world::Scenario scene = world::loadScenario("config/walks/arm_opening.yaml");
+  collision::WholeBodyChecker checker(
+      robot(), collision::MapSnapshot::create(world::buildOctree(scene), {scene.floor_band}));
+  const walking::PatternGenerator generator(robot(), walking::WalkingConfig::defaults());
+  const double z = 0.449, pitch = 40 * M_PI / 180;
+  const walking::WalkResult nominal = generator.walk({}, {0, 0, 0}, z);
+  const walking::WalkResult bent =
+      generator.walk({WalkCommand::jointTargets({{"chest_pitch_joint", pitch}})}, {0, 0, 0}, z);
+  Eigen::Isometry3d base = bent.motion.frames.back().base;
+  base.translation().head<2>() -= nominal.motion.frames.back().base.translation().head<2>();
+  const collision::PlacedShapes walked =
+      checker.exactWorldShapes(base, bent.motion.q.col(bent.motion.q.cols() - 1));
+  model::BodyState s;
+  s.waist_height = z;
+  s.joint_overrides = {{m.jointIndex("chest_pitch_joint"), pitch}};
+  const collision::PlacedShapes planned = checker.exactWorldShapes(s);
+  ASSERT_EQ(walked.size(), planned.size());
+  // The legs: the walker's soles stay under the planned stance, the model's at half-sitting's
+  // offset from base_link (the step envelope stands for them in the planner's checks).
+  std::vector<bool> leg(m.links().size(), false);
+  for (model::Side side : {model::Side::Left, model::Side::Right})
+    leg[m.linkIndex(m.joints()[m.legJoints(side)[0]].child_link)] = true;
+  for (std::size_t i = 1; i < m.links().size(); ++i)
+    leg[i] = leg[i] || (m.links()[i].parent >= 0 && leg[m.links()[i].parent]);
+  const int head = m.linkIndex("head");
+  double head_x = 0.0;
+  for (std::size_t i = 0; i < walked.size(); ++i) {
+    ASSERT_EQ(walked[i].link, planned[i].link);
+    if (leg[walked[i].link]) continue;
+    EXPECT_LT((walked[i].pose.translation() - planned[i].pose.translation()).norm(), 1e-3)
+        << m.links()[walked[i].link].name;
+    if (walked[i].link == head) head_x = planned[i].pose.translation().x();
+  }
+  // Without the shift the head would be 10 cm further forward.
+  model::JointVector q = m.standingPosture(z);
+  q[m.jointIndex("chest_pitch_joint")] = pitch;
+  int heads = 0;
+  for (const auto& sh :
+       checker.exactWorldShapes(Eigen::Isometry3d(Eigen::Translation3d(0, 0, z)), q)) {
+    if (sh.link != head) continue;
+    ++heads;
+    EXPECT_GT(sh.pose.translation().x() - head_x, 0.08);
+  }
+  EXPECT_GT(heads, 0);
+}
+
 // Each upper-body scene planned by the multi-level planner with config/planner_upper_body.yaml
 // (fixed seeds), walked, the executed motion checked frame by frame (arms and chest where the
 // walker streams them) and the multibody ZMP inside the support polygon.
@@ -194,6 +301,8 @@ TEST_P(UpperBodyPlanAndWalk, ExecutedMotionFreeAndZmpInside) {
                                                       mo.frames[k].r_sole, *robot())
                                   .signedMargin(zmp[k]));
   EXPECT_GT(margin, 0.0) << name << ": multibody ZMP leaves the support polygon";
+  std::cout << name << " seed " << seed << ": " << plan.commands.size() << " commands, walk "
+            << mo.frames.back().t << " s, min multibody ZMP margin " << margin << " m\n";
   EXPECT_EQ(mo.joint_limit_violations, 0) << mo.first_limit_violation;
   int joints = 0;
   for (const auto& c : plan.commands) joints += c.type == WalkCommand::Type::Joints;
@@ -202,8 +311,11 @@ TEST_P(UpperBodyPlanAndWalk, ExecutedMotionFreeAndZmpInside) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, UpperBodyPlanAndWalk,
-                         // chest_beam, upper_body_course and lintel_doorway are left out: their
-                         // executed walks hit the beam or lintel with the head (README,
-                         // "Upper-body levels": known defect).
-                         ::testing::Values(std::make_pair(std::string("arm_slit"), 1u)));
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, UpperBodyPlanAndWalk,
+    ::testing::Values(std::make_pair(std::string("arm_slit"), 1u),
+                      std::make_pair(std::string("chest_beam"), 1u),
+                      std::make_pair(std::string("chest_beam"), 3u),
+                      std::make_pair(std::string("lintel_doorway"), 3u),
+                      std::make_pair(std::string("lintel_doorway"), 4u),
+                      std::make_pair(std::string("upper_body_course"), 3u)));
