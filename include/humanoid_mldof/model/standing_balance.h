@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -19,7 +20,8 @@ namespace model {
 
 class StandingBalance {
  public:
-  /// Keeps what it needs of the model (the model must outlive it).
+  /// Keeps what it needs of the model (the model must outlive it). Not thread-safe (a cache):
+/// one per thread, like the collision checker that holds one.
   explicit StandingBalance(const RobotModel& model);
 
   struct Result {
@@ -43,18 +45,23 @@ class StandingBalance {
                              JointVector* q_legs = nullptr) const;
 
  private:
-  // Legs by IK for base_link at (d, waist) over soles l, r; the CoM's xy (q's legs written).
-  Eigen::Vector2d comAt(const Eigen::Vector2d& d, double waist, const Eigen::Isometry3d& l,
-                        const Eigen::Isometry3d& r, JointVector* q) const;
-  Eigen::Vector2d balance(double waist, const Eigen::Isometry3d& l, const Eigen::Isometry3d& r,
-                          JointVector* q) const;
+  // Legs by IK for base_link at (d, waist) over the standing soles; the CoM's xy (q's legs
+  // written).
+  Eigen::Vector2d comAt(const Eigen::Vector2d& d, double waist, JointVector* q) const;
+  // base_link's offset from the soles' midpoint with the CoM over it (q's legs written).
+  Eigen::Vector2d balance(double waist, JointVector* q) const;
+  void checkArguments(double waist_height, const JointVector& q) const;
 
   const RobotModel& model_;
   std::array<std::unique_ptr<LegIk>, 2> ik_;  // indexed by Side
+  std::array<Eigen::Isometry3d, 2> sole_;     // standing soles on the ground, base_link at origin
   JointVector half_sitting_;
   std::vector<bool> leg_joint_;
+  double min_waist_ = 0.0, max_waist_ = 0.0;
   // Inverse of d(CoM xy)/d(base xy), soles fixed, at half-sitting (the pattern generator's).
   Eigen::Matrix2d inv_jacobian_ = Eigen::Matrix2d::Identity();
+  // Half-sitting's offset per waist height (an owner per thread, like the checker).
+  mutable std::map<double, Eigen::Vector2d> nominal_;
 };
 
 }  // namespace model
