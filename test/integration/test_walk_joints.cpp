@@ -311,11 +311,10 @@ TEST_P(UpperBodyPlanAndWalk, ExecutedMotionFreeAndZmpInside) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Scenes, UpperBodyPlanAndWalk,
-    ::testing::Values(std::make_pair(std::string("arm_slit"), 1u),
-                      std::make_pair(std::string("chest_beam"), 1u),
-                      std::make_pair(std::string("chest_beam"), 3u),
-                      std::make_pair(std::string("lintel_doorway"), 3u),
-                      std::make_pair(std::string("lintel_doorway"), 4u),
-                      std::make_pair(std::string("upper_body_course"), 3u)));
+INSTANTIATE_TEST_SUITE_P(Scenes, UpperBodyPlanAndWalk,
+                         ::testing::Values(std::make_pair(std::string("arm_slit"), 1u),
+                                           std::make_pair(std::string("chest_beam"), 1u),
+                                           std::make_pair(std::string("chest_beam"), 3u),
+                                           std::make_pair(std::string("lintel_doorway"), 3u),
+                                           std::make_pair(std::string("lintel_doorway"), 4u),
+                                           std::make_pair(std::string("upper_body_course"), 3u)));

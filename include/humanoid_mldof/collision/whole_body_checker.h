@@ -5,10 +5,10 @@
 // and spheres) are placed by forward kinematics with base_link at world (x, y, z) yawed by θ, so
 // the soles stand on z = 0. An upper body off half-sitting is placed where the walker puts it:
 // base_link shifted horizontally by model::StandingBalance (the whole-body CoM back over the
-// feet), the legs bent to keep the soles on the state's stance. isFree() replaces the leg links by the StepEnvelope (legs over a whole
-// step, see step_envelope.h) unless CheckerOptions::step_envelope is false; voxels within the
-// snapshot's floor band (MapOptions::floor_band) are the floor, not obstacles; unknown space is
-// free.
+// feet), the legs bent to keep the soles on the state's stance. isFree() replaces the leg links by
+// the StepEnvelope (legs over a whole step, see step_envelope.h) unless
+// CheckerOptions::step_envelope is false; voxels within the snapshot's floor band
+// (MapOptions::floor_band) are the floor, not obstacles; unknown space is free.
 //
 // How it is fast. Postures are cached in base_link (the upper body at standingPosture is the
 // same for every z, so without overrides no FK runs at all; other postures are cached by their

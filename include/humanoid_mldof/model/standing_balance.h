@@ -21,7 +21,7 @@ namespace model {
 class StandingBalance {
  public:
   /// Keeps what it needs of the model (the model must outlive it). Not thread-safe (a cache):
-/// one per thread, like the collision checker that holds one.
+  /// one per thread, like the collision checker that holds one.
   explicit StandingBalance(const RobotModel& model);
 
   struct Result {
