@@ -12,9 +12,11 @@ safety_margin: 0.01   # [m]
 # lowest waist; with the ZMP reference at the sole centre it was 0.080-0.090 m); fore-aft
 # 0.009-0.031 m (mostly the standing offset that puts the CoM over the feet); yaw 0.5 deg for
 # turns, 6.6 deg for mixed moves (the base yaw is the feet's mean, which lags a turn by up to a
-# step's toe-out).
+# step's toe-out). forward's yaw 0.5 deg is not from --yaml: it is `sway --transitions`'s excess
+# (2.36 deg at 0.45 m waist on a forward stretch that flows into a turn, 1.89 deg of it within
+# the safety margin): the short walk checks such stretches as forward (test_sway).
 any:      {lateral: 0.0436, fore_aft: 0.0312, yaw_deg: 6.574}
-forward:  {lateral: 0.0425, fore_aft: 0.0261, yaw_deg: 0.0}
+forward:  {lateral: 0.0425, fore_aft: 0.0261, yaw_deg: 0.5}
 backward: {lateral: 0.0426, fore_aft: 0.0261, yaw_deg: 0.0}
 sideways: {lateral: 0.0404, fore_aft: 0.0266, yaw_deg: 0.0}
 turn:     {lateral: 0.0428, fore_aft: 0.0303, yaw_deg: 0.500}

@@ -127,20 +127,21 @@ TEST(Arc, CheckFollowsTheArcNotTheChord) {
 }
 
 // A move that flows from a turn: Any (the feet and the base yaw still lag the turn) only over
-// its first sub-moves, its own kind beyond. A post beside the path that the wider Any check
-// refuses and the forward check accepts blocks the move near its start, not near its end.
+// its first sub-moves, its own kind beyond. A low block beside the feet that the wider Any check
+// refuses (its steps include sidesteps) and the forward check accepts blocks the move near its
+// start, not near its end.
 TEST(ShortWalk, TransitionCheckedAsAnyOnlyOverItsFirstSubMoves) {
   const double len = 1.5;  // 10 sub-moves at the 0.15 m stride: the transition is the first 0.3 m
   auto context = [&](double along, double lateral) {
     world::Scenario sc = emptyScene();
     world::Box post;
-    post.size = {0.1, 0.1, 2.0};
-    post.center = {along, lateral, 1.0};
+    post.size = {0.1, 0.1, 0.1};
+    post.center = {along, lateral, 0.05};
     sc.obstacles.push_back(post);
     return contextFor(sc);
   };
   double lateral = -1.0;
-  for (double d = 0.30; d <= 0.80 && lateral < 0.0; d += 0.03) {
+  for (double d = 0.15; d <= 0.60 && lateral < 0.0; d += 0.01) {
     const auto ctx = context(0.8 * len, d);
     const GlobalState a = {0.0, 0.0, 0.0, ctx->nominal_waist_height};
     GlobalState b = a;

@@ -114,9 +114,11 @@ TEST(Sway, TransitionsStayWithinTheMarginsOfTheKindsChecked) {
       EXPECT_LE(d.yaw, margins[kind].yaw) << where;
     }
   }
-  // Not vacuous: with Any's margins no wider than a forward walk's, the turns' lag is outside.
+  // Not vacuous: with Any's margins no wider than a sidestep's, the turns' lag is outside.
   hc::SwayMargins tight = margins;
-  tight.kind[static_cast<int>(hc::MotionKind::Any)] = margins[hc::MotionKind::Forward];
-  EXPECT_GT(hw::measureTransitions(gen, walks, robot->halfSittingWaistHeight(), tight).uncovered,
-            0);
+  tight.kind[static_cast<int>(hc::MotionKind::Any)] = margins[hc::MotionKind::Sideways];
+  int uncovered = 0;
+  for (double z : hw::swayMeasurementHeights(robot->halfSittingWaistHeight()))
+    uncovered += hw::measureTransitions(gen, walks, z, tight).uncovered;
+  EXPECT_GT(uncovered, 0);
 }
