@@ -36,6 +36,9 @@
 //    from the end of the running walk, and its walk continues that one there.);
 //  - no walk_state: tf frame_id -> base_link if some node publishes it, else ~start_* and then the
 //    goal of the last plan (planning without a walker).
+// The plan starts in the posture the robot has there (walk_state.stop_waist_height and
+// stop_joint_*; the last plan's waist or half-sitting without a walker): when it is not the
+// nominal one, the plan begins standing with the Waist/Joints commands that bring it back.
 // Concurrency: one plan at a time. A new action goal preempts a planning or walking one
 // (actionlib's simple-server policy: the old goal ends PREEMPTED, planning stops within a few
 // ms); a service call while a plan runs is answered BUSY. Maps arriving meanwhile replace the map
@@ -43,7 +46,11 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <actionlib/client/simple_action_client.h>
 #include <actionlib/server/simple_action_server.h>
@@ -91,6 +98,8 @@ struct Start {
   world::Pose2D pose;
   double waist = 0.0;
   std::string source;
+  /// Upper-body joints (URDF name, rad) the robot stands with; empty: half-sitting.
+  std::vector<std::pair<std::string, double>> joints;
 };
 
 /// What one plan produced, for both interfaces.
@@ -155,7 +164,7 @@ class PlannerNode {
     pnh_.param("start_x", scenario_.start.x, scenario_.start.x);
     pnh_.param("start_y", scenario_.start.y, scenario_.start.y);
     pnh_.param("start_theta", scenario_.start.theta, scenario_.start.theta);
-    fallback_ = {scenario_.start, robot_->halfSittingWaistHeight(), "~start"};
+    fallback_ = {scenario_.start, robot_->halfSittingWaistHeight(), "~start", {}};
   }
 
   void onMap(const topic_tools::ShapeShifter::ConstPtr& msg) {
@@ -198,19 +207,41 @@ class PlannerNode {
     }
     // The walker's stance pose, standing or where it will stop. (Its tf base_link is the body,
     // a centimetre off the stance where the whole-body CoM balances: tf only without a walker.)
-    if (s)
-      return {{s->stop_pose.x, s->stop_pose.y, s->stop_pose.theta},
-              s->stop_waist_height,
-              s->state == s->WALKING ? "where the current walk stops" : "walk_state"};
+    if (s) {
+      Start st{{s->stop_pose.x, s->stop_pose.y, s->stop_pose.theta},
+               s->stop_waist_height,
+               s->state == s->WALKING ? "where the current walk stops" : "walk_state",
+               {}};
+      // The posture the walker starts the next walk in: the plan brings it back to nominal.
+      for (std::size_t i = 0; i < s->stop_joint_names.size() && i < s->stop_joint_positions.size();
+           ++i)
+        st.joints.emplace_back(s->stop_joint_names[i], s->stop_joint_positions[i]);
+      return st;
+    }
     try {
       const auto t = tf_.lookupTransform(frame_, "base_link", ros::Time(0), ros::Duration(0.2));
       const auto& p = t.transform.translation;
       return {{p.x, p.y, yawOf(t.transform.rotation)},
               fallback.waist,
-              "tf " + frame_ + " -> base_link"};
+              "tf " + frame_ + " -> base_link",
+              fallback.joints};
     } catch (const tf2::TransformException&) {
     }
     return fallback;
+  }
+
+  /// The upper-body joints off half-sitting, for the log ("upper body nominal" when none).
+  std::string postureText(const std::vector<std::pair<std::string, double>>& joints) const {
+    const model::JointVector half = robot_->halfSitting();
+    std::string out;
+    for (const auto& [name, value] : joints) {
+      const int j = robot_->jointIndex(name);
+      if (j >= 0 && std::fabs(value - half[j]) <= 1e-6) continue;
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "%s %.1f deg", name.c_str(), value * 180 / M_PI);
+      out += (out.empty() ? "" : ", ") + std::string(buf);
+    }
+    return out.empty() ? "upper body nominal" : out;
   }
 
   /// Plans from the robot's pose to `goal` (frame_). `cancel` is polled by the planner.
@@ -231,6 +262,7 @@ class PlannerNode {
     }
     request.scenario.start = start.pose;
     request.scenario.goal = goal;
+    request.start_posture = planning::StartPosture{start.waist, start.joints};
     request.robot = robot_;
     request.config = config_;
     request.planner = planner.empty() ? planner_ : planner;
@@ -239,10 +271,11 @@ class PlannerNode {
     request.keep_trees = true;
     request.cancel = std::move(cancel);
     ROS_INFO(
-        "planner_node: planning from (%.2f, %.2f, %.1f deg; %s) to (%.2f, %.2f, %.1f deg) "
-        "with %s, %.2f s",
-        start.pose.x, start.pose.y, start.pose.theta * 180 / M_PI, start.source.c_str(), goal.x,
-        goal.y, goal.theta * 180 / M_PI, request.planner.c_str(), request.time_limit_s);
+        "planner_node: planning from (%.2f, %.2f, %.1f deg; waist %.3f m, %s; %s) to (%.2f, "
+        "%.2f, %.1f deg) with %s, %.2f s",
+        start.pose.x, start.pose.y, start.pose.theta * 180 / M_PI, start.waist,
+        postureText(start.joints).c_str(), start.source.c_str(), goal.x, goal.y,
+        goal.theta * 180 / M_PI, request.planner.c_str(), request.time_limit_s);
     out.result = planning::plan(request);
     const planning::PlanResult& r = out.result;
     out.plan.header.stamp = ros::Time::now();
@@ -263,7 +296,7 @@ class PlannerNode {
              static_cast<unsigned long>(r.collision_checks), r.commands.size());
     out.steps = publishPlanMarkers(r, *request.map, start);
     std::lock_guard<std::mutex> lock(mutex_);
-    fallback_ = {goal, r.path.empty() ? start.waist : r.path.back().z, "the last plan's goal"};
+    fallback_ = {goal, r.path.empty() ? start.waist : r.path.back().z, "the last plan's goal", {}};
     return out;
   }
 

@@ -2,6 +2,7 @@
 
 #include "humanoid_mldof/common/format.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -77,6 +78,127 @@ void inputCommands(const PlannerConfig& c, const DofLevel& lv, int input, const 
   if (dz != 0.0) out.push_back(WalkCommand::waist(dz));
   if (!targets.empty()) out.push_back(WalkCommand::jointTargets(targets));
   if (dx != 0.0 || dy != 0.0 || dth != 0.0) out.push_back(WalkCommand::move(dx, dy, dth));
+}
+
+// A standing posture motion (waist height and joints straight from `from` to `to`, as the walker
+// interpolates a Waist or Joints command) at `pose` is free: sub-steps no farther apart than the
+// check step, each checked with a clearance of half the largest body displacement between two of
+// them (the lever arm of PlanningContext::sweepBound), so the checks cover the swept volume.
+struct Posture {
+  double z = 0.0;
+  model::JointVector q;  // all joints; only `moved` and the planned joints are applied
+};
+
+bool postureMotionFree(const PlanningContext& ctx, const world::Pose2D& pose,
+                       const std::vector<int>& applied, const Posture& from, const Posture& to) {
+  constexpr double kLeverArm = 1.0;  // [m] PlanningContext::sweepBound's
+  double largest = std::fabs(to.z - from.z), sweep = largest;
+  for (int j : applied) {
+    const double d = std::fabs(to.q[j] - from.q[j]);
+    largest = std::max(largest, d);
+    sweep += d * kLeverArm;
+  }
+  const int n = std::max(1, static_cast<int>(std::ceil(largest / ctx.config.check_step_m)));
+  const double clearance = 0.5 * sweep / n;
+  for (int k = 0; k <= n; ++k) {
+    const double t = static_cast<double>(k) / n;
+    model::BodyState b;
+    b.x = pose.x;
+    b.y = pose.y;
+    b.theta = pose.theta;
+    b.waist_height = from.z + (to.z - from.z) * t;
+    for (int j : applied) b.joint_overrides.emplace_back(j, from.q[j] + (to.q[j] - from.q[j]) * t);
+    if (!ctx.checker->isFree(b, clearance, collision::MotionKind::Waist)) return false;
+  }
+  return true;
+}
+
+// The standing commands that bring the robot from the request's start posture back to nominal
+// at the start pose (empty when it is nominal), collision-checked; `start` gets the start state
+// (planned joints only). Throws PlanningError for bad input or a return that collides.
+WalkCommands startReturn(const PlanningContext& ctx, const world::Pose2D& pose,
+                         const StartPosture& sp, PathState* start) {
+  const model::RobotModel& m = *ctx.robot;
+  const double z0 = sp.waist_height;
+  if (!std::isfinite(z0))
+    throw PlanningError("start posture: waist height " + fmt(z0) + " is not finite");
+  if (z0 < m.minWaistHeight() - 1e-9 || z0 > m.maxWaistHeight() + 1e-9)
+    throw PlanningError("start posture: waist height " + fmt(z0) + " m is outside the robot's [" +
+                        fmt(m.minWaistHeight()) + ", " + fmt(m.maxWaistHeight()) + "] m");
+  std::vector<int> legs;
+  for (model::Side side : {model::Side::Left, model::Side::Right})
+    for (int j : m.legJoints(side)) legs.push_back(j);
+  Posture nominal{ctx.nominal_waist_height, m.halfSitting()};
+  Posture from{z0, nominal.q};
+  std::vector<int> applied(ctx.joint_model_index.begin(), ctx.joint_model_index.end());
+  std::vector<int> named;
+  for (const auto& [name, value] : sp.joints) {
+    const int j = m.jointIndex(name);
+    if (j < 0) throw PlanningError("start posture: unknown joint '" + name + "'");
+    if (std::find(legs.begin(), legs.end(), j) != legs.end())
+      throw PlanningError("start posture: '" + name +
+                          "' is a leg joint (the legs follow the waist height)");
+    if (std::find(named.begin(), named.end(), j) != named.end())
+      throw PlanningError("start posture: joint '" + name + "' given twice");
+    named.push_back(j);
+    const model::JointInfo& info = m.joints()[static_cast<std::size_t>(j)];
+    if (!std::isfinite(value))
+      throw PlanningError("start posture: " + name + " = " + fmt(value) + " is not finite");
+    if (value < info.lower - 1e-9 || value > info.upper + 1e-9)
+      throw PlanningError("start posture: " + name + " = " + fmt(value) +
+                          " rad is outside its limits [" + fmt(info.lower) + ", " +
+                          fmt(info.upper) + "]");
+    from.q[j] = value;
+    if (std::find(applied.begin(), applied.end(), j) == applied.end()) applied.push_back(j);
+  }
+  // Below these the walker's posture is the nominal one (float noise of walk_state).
+  constexpr double kWaistTol = 1e-6, kJointTol = 1e-6;
+  const bool waist = std::fabs(z0 - nominal.z) > kWaistTol;
+  std::vector<std::pair<std::string, double>> targets;
+  std::string what;  // the joints that go back, for the error
+  for (int j : named)
+    if (std::fabs(from.q[j] - nominal.q[j]) > kJointTol) {
+      const std::string& name = m.joints()[static_cast<std::size_t>(j)].name;
+      targets.emplace_back(name, nominal.q[j]);
+      what += (what.empty() ? "" : ", ") + name + " (" + fmt(from.q[j]) + " -> " +
+              fmt(nominal.q[j]) + " rad)";
+    }
+  if (!waist && targets.empty()) return {};
+  start->x = pose.x;
+  start->y = pose.y;
+  start->theta = pose.theta;
+  start->z = z0;
+  start->joints.clear();
+  for (int j : ctx.joint_model_index) start->joints.push_back(from.q[j]);
+  start->level = 0;
+  start->level_name = ctx.levels->level(0).name;
+  if (waist)
+    what = "the waist (" + fmt(z0) + " -> " + fmt(nominal.z) + " m)" +
+           (what.empty() ? "" : " and " + what);
+  if (!postureMotionFree(ctx, pose, applied, from, from))
+    throw PlanningError("start posture: the robot's posture at the start collides with the map "
+                        "(returning " + what + " to nominal is not possible there)");
+  const WalkCommand w = WalkCommand::waist(nominal.z - z0);
+  const WalkCommand q = WalkCommand::jointTargets(targets);
+  if (!waist) {
+    if (postureMotionFree(ctx, pose, applied, from, nominal)) return {q};
+  } else if (targets.empty()) {
+    if (postureMotionFree(ctx, pose, applied, from, nominal)) return {w};
+  } else {
+    Posture mid = from;  // waist first, then the joints
+    mid.z = nominal.z;
+    if (postureMotionFree(ctx, pose, applied, from, mid) &&
+        postureMotionFree(ctx, pose, applied, mid, nominal))
+      return {w, q};
+    mid = nominal;  // joints first, then the waist
+    mid.z = z0;
+    if (postureMotionFree(ctx, pose, applied, from, mid) &&
+        postureMotionFree(ctx, pose, applied, mid, nominal))
+      return {q, w};
+  }
+  throw PlanningError("start posture: returning " + what +
+                      " to nominal at the start collides with the map; plan from where the "
+                      "robot can stand up, or bring the posture back first");
 }
 
 }  // namespace
@@ -180,6 +302,10 @@ PlanResult plan(const PlanRequest& req) {
       if (!map) map = collision::MapSnapshot::create(world::buildOctree(sc), {sc.floor_band});
       ctx = makePlanningContext(robot, map, req.config, sc.bounds);
     }
+    PathState start_state;
+    const WalkCommands start_return =
+        req.start_posture ? startReturn(*ctx, sc.start, *req.start_posture, &start_state)
+                          : WalkCommands();
     const GlobalState start = ctx->nominalState(sc.start.x, sc.start.y, sc.start.theta);
     const GlobalState goal = ctx->nominalState(sc.goal.x, sc.goal.y, sc.goal.theta);
     if (!ctx->isFree(start)) throw PlanningError("start state is in collision");
@@ -244,7 +370,7 @@ PlanResult plan(const PlanRequest& req) {
             steps[i].push_back(c);
       }
     }
-    WalkCommands commands;
+    WalkCommands commands = start_return;
     if (ctx->config.shortcut) {
       const std::uint64_t before = ctx->checker->collisionChecks();
       r.tree_path = r.path;
@@ -261,6 +387,7 @@ PlanResult plan(const PlanRequest& req) {
     }
     for (std::size_t i = 1; i < r.path.size(); ++i)
       r.path_length_m += std::hypot(r.path[i].x - r.path[i - 1].x, r.path[i].y - r.path[i - 1].y);
+    if (!start_return.empty()) r.path.insert(r.path.begin(), start_state);
     r.commands = mergeCommands(commands);
     r.solved = true;
   } catch (const std::exception& e) {

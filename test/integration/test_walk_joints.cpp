@@ -321,3 +321,135 @@ INSTANTIATE_TEST_SUITE_P(Scenes, UpperBodyPlanAndWalk,
                                            std::make_pair(std::string("lintel_doorway"), 3u),
                                            std::make_pair(std::string("lintel_doorway"), 4u),
                                            std::make_pair(std::string("upper_body_course"), 3u)));
+
+// The plan starts in the posture the robot has (walking_node's walk_state.stop_*): lowered waist,
+// bent chest and a tucked arm, in free space. The commands begin with the return to nominal,
+// and the walk from that posture (the walker starts there) is free and ends nominal.
+namespace {
+
+planning::PlanRequest startPostureRequest(const world::Scenario& scene, double waist,
+                                          const Targets& joints) {
+  planning::PlanRequest req;
+  req.scenario = scene;
+  req.map = collision::MapSnapshot::create(world::buildOctree(scene), {scene.floor_band});
+  req.robot = robot();
+  req.config = planning::loadPlannerConfig("config/planner.yaml");
+  req.seed = 1;
+  req.time_limit_s = 10.0;
+  req.start_posture = planning::StartPosture{waist, joints};
+  return req;
+}
+
+// Free space around the start; a block beside the way to the goal.
+world::Scenario openScene() {
+  world::Scenario s;
+  s.name = "start_posture_open";
+  s.bounds = {-1.0, 3.0, -1.5, 1.5};
+  s.start = {0.0, 0.0, 0.0};
+  s.goal = {2.0, 0.3, 0.0};
+  world::Box b;
+  b.size = {0.3, 0.3, 1.0};
+  b.center = {1.0, -0.8, 0.5};
+  s.obstacles = {b};
+  return s;
+}
+
+}  // namespace
+
+TEST(StartPosture, PlanBeginsWithTheReturnToNominalAndTheWalkFromThatPostureIsFree) {
+  const model::RobotModel& m = *robot();
+  const world::Scenario scene = openScene();
+  const double z0 = 0.45, pitch = 0.5;
+  const Targets joints = {{"chest_pitch_joint", pitch}, {"l_shoulder_roll_joint", 0.0}};
+  const planning::PlanRequest req = startPostureRequest(scene, z0, joints);
+  const planning::PlanResult plan = planning::plan(req);
+  ASSERT_TRUE(plan.solved) << plan.error;
+  ASSERT_GE(plan.commands.size(), 3u);
+  const model::JointVector half = m.halfSitting();
+  EXPECT_EQ(plan.commands[0].type, WalkCommand::Type::WaistHeight);
+  EXPECT_NEAR(plan.commands[0].dz, m.halfSittingWaistHeight() - z0, 1e-9);
+  ASSERT_EQ(plan.commands[1].type, WalkCommand::Type::Joints);
+  ASSERT_EQ(plan.commands[1].joints.size(), 2u);
+  for (const auto& [name, target] : plan.commands[1].joints)
+    EXPECT_NEAR(target, half[m.jointIndex(name)], 1e-12) << name;
+  // The path begins with the start state in its posture (planned joints), then nominal.
+  ASSERT_GE(plan.path.size(), 2u);
+  EXPECT_DOUBLE_EQ(plan.path[0].z, z0);
+  EXPECT_NEAR(plan.path[1].z, m.halfSittingWaistHeight(), 1e-9);
+
+  model::JointVector q0 = half;
+  for (const auto& [name, value] : joints) q0[m.jointIndex(name)] = value;
+  const walking::PatternGenerator generator(robot(), walking::WalkingConfig::defaults());
+  const walking::WalkResult walk = generator.walk(plan.commands, {0, 0, 0}, z0, q0);
+  const walking::WalkMotion& mo = walk.motion;
+  ASSERT_GT(mo.size(), 1u);
+  collision::WholeBodyChecker checker(robot(), req.map);
+  const auto hit = walking::checkMotion(checker, mo);
+  EXPECT_FALSE(hit.has_value()) << hit->link << " collides at t = " << hit->time_s << " s";
+  EXPECT_EQ(mo.joint_limit_violations, 0) << mo.first_limit_violation;
+  EXPECT_NEAR(walk.plan.final_waist, m.halfSittingWaistHeight(), 1e-9);
+  for (const auto& [name, value] : joints) {
+    const int j = m.jointIndex(name);
+    EXPECT_NEAR(walk.plan.final_posture[j], half[j], 1e-9) << name;
+    EXPECT_NEAR(mo.q(j, mo.q.cols() - 1), half[j], 1e-9) << name;
+  }
+  // Absent and nominal start postures plan the same walk as before.
+  planning::PlanRequest nominal = req;
+  nominal.start_posture = planning::StartPosture{m.halfSittingWaistHeight(), {}};
+  planning::PlanRequest absent = req;
+  absent.start_posture.reset();
+  const planning::PlanResult a = planning::plan(nominal), b = planning::plan(absent);
+  ASSERT_TRUE(a.solved && b.solved) << a.error << b.error;
+  ASSERT_EQ(a.commands.size(), b.commands.size());
+  ASSERT_EQ(a.commands.size() + 2, plan.commands.size());
+  for (std::size_t i = 0; i < a.commands.size(); ++i) {
+    EXPECT_EQ(a.commands[i].type, b.commands[i].type);
+    EXPECT_EQ(a.commands[i].dx, plan.commands[i + 2].dx);
+    EXPECT_EQ(a.commands[i].dy, plan.commands[i + 2].dy);
+    EXPECT_EQ(a.commands[i].dtheta, plan.commands[i + 2].dtheta);
+  }
+}
+
+// Crouched under a beam the upright head would hit: standing up there collides, the plan fails
+// naming the return (no crash, no plan that the walker would execute into the beam).
+TEST(StartPosture, AReturnThatCollidesFailsNamingIt) {
+  world::Scenario scene = openScene();
+  world::Box beam;  // underside 1.36 m: the head top is 1.54 m upright, 1.25 m at waist 0.36 m
+  beam.size = {0.6, 3.0, 0.2};
+  beam.center = {0.0, 0.0, 1.46};
+  scene.obstacles.push_back(beam);
+  const planning::PlanResult low =
+      planning::plan(startPostureRequest(scene, 0.36, {{"chest_pitch_joint", 0.4}}));
+  EXPECT_FALSE(low.solved);
+  EXPECT_NE(low.error.find("start posture: returning the waist (0.36 -> "), std::string::npos)
+      << low.error;
+  EXPECT_NE(low.error.find("chest_pitch_joint (0.4 -> "), std::string::npos) << low.error;
+  EXPECT_NE(low.error.find("collides with the map"), std::string::npos) << low.error;
+  // The same crouch without the beam returns.
+  EXPECT_TRUE(planning::plan(startPostureRequest(openScene(), 0.36, {{"chest_pitch_joint", 0.4}}))
+                  .solved);
+}
+
+TEST(StartPosture, BadInputIsRejectedNamingIt) {
+  const world::Scenario scene = openScene();
+  const double z = robot()->halfSittingWaistHeight();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<std::pair<planning::PlanRequest, std::string>> cases = {
+      {startPostureRequest(scene, z, {{"no_such_joint", 0.0}}), "unknown joint 'no_such_joint'"},
+      {startPostureRequest(scene, z, {{"l_knee_joint", 0.5}}), "'l_knee_joint' is a leg joint"},
+      {startPostureRequest(scene, z, {{"chest_pitch_joint", nan}}),
+       "chest_pitch_joint = nan is not finite"},
+      {startPostureRequest(scene, z, {{"chest_pitch_joint", 2.0}}),
+       "chest_pitch_joint = 2 rad is outside its limits"},
+      {startPostureRequest(scene, z, {{"chest_pitch_joint", 0.1}, {"chest_pitch_joint", 0.2}}),
+       "joint 'chest_pitch_joint' given twice"},
+      {startPostureRequest(scene, nan, {}), "waist height nan is not finite"},
+      {startPostureRequest(scene, 1.5, {}), "waist height 1.5 m is outside the robot's"},
+  };
+  for (const auto& [req, expected] : cases) {
+    const planning::PlanResult r = planning::plan(req);
+    EXPECT_FALSE(r.solved) << expected;
+    EXPECT_NE(r.error.find("start posture: " + expected), std::string::npos)
+        << "expected '" << expected << "', got '" << r.error << "'";
+  }
+}

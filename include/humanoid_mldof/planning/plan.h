@@ -5,7 +5,9 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "humanoid_mldof/common/walk_command.h"
@@ -26,8 +28,21 @@ namespace planning {
 class MultiLevelPlannerBase;
 struct PlanningContext;
 
+/// The posture the robot stands in at the start pose (walking_node's walk_state.stop_*): the
+/// walker starts the next walk in it.
+struct StartPosture {
+  double waist_height = 0.0;  // [m] base_link above the soles
+  /// Upper-body joints by URDF name [rad]; joints not named are at half-sitting.
+  std::vector<std::pair<std::string, double>> joints;
+};
+
 struct PlanRequest {
   world::Scenario scenario;  // bounds, start, goal (and the map if `map` is null)
+  /// Absent ⇒ the robot stands at the nominal posture. Otherwise, where it differs from nominal,
+  /// the plan begins standing at the start pose with a Waist and/or Joints command back to the
+  /// nominal waist height and half-sitting upper body, checked as the walker executes them (waist
+  /// first; joints first when that collides); a return that collides in both orders fails.
+  std::optional<StartPosture> start_posture;
   /// The map; null ⇒ world::buildOctree(scenario).
   std::shared_ptr<const collision::MapSnapshot> map;
   model::RobotModelConstPtr robot;  // null ⇒ RobotModel::loadDefault()
@@ -80,8 +95,11 @@ struct PlanResult {
 };
 
 /// Plans. Bad input (start/goal in collision, outside bounds, NaN, time limit <= 0, unknown
-/// planner, unusable config, enclosed goal that no tree reaches in time) gives solved = false and
-/// an error naming the reason, within the time limit.
+/// planner, unusable config, enclosed goal that no tree reaches in time; a start posture with an
+/// unknown or leg joint, a value that is not finite or out of limits, a waist height outside the
+/// robot's range, or whose return to nominal collides) gives solved = false and an error naming
+/// the reason, within the time limit. With a non-nominal start posture, PlanResult::path begins
+/// with the start state in it (planned joints only) and commands with the return to nominal.
 PlanResult plan(const PlanRequest& request);
 
 /// The relative command taking the robot from state a to state b (robot frame of a): a waist
