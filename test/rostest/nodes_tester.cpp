@@ -554,13 +554,23 @@ TEST_F(Nodes, JointCommandsMoveTheArmsAndPersistIntoTheNextWalk) {
   EXPECT_NEAR(position("r_shoulder_roll_joint"), 0.0, 1e-9);
   ASSERT_TRUE(exec.waitForServer(ros::Duration(30.0)));
 
-  // Arms back to half-sitting.
-  exec.sendGoal(planFromHere({joints({"l_shoulder_roll_joint", "r_shoulder_roll_joint"},
-                                     {10 * M_PI / 180, -10 * M_PI / 180})}));
-  ASSERT_TRUE(exec.waitForResult(ros::Duration(60.0)));
-  EXPECT_EQ(exec.getResult()->error_code, ExecuteWalkResult::SUCCESS) << exec.getResult()->message;
-  ros::Duration(0.3).sleep();
-  EXPECT_NEAR(position("l_shoulder_roll_joint"), 10 * M_PI / 180, 1e-9);
+  // A plan from here starts in the posture the robot has (planner_node reads walk_state's
+  // stop_joint_*): its first command brings the tucked arms back to half-sitting, then it walks
+  // (back along the way the tucked walks came). The arms end at half-sitting.
+  {
+    const auto st = state();
+    const double th = st->stop_pose.theta;
+    const WalkToResult r = run(goal(st->stop_pose.x - 0.2 * std::cos(th),
+                                    st->stop_pose.y - 0.2 * std::sin(th), th));
+    EXPECT_EQ(r.error_code, WalkToResult::SUCCESS) << r.message;
+    ASSERT_FALSE(r.plan.commands.empty());
+    EXPECT_EQ(r.plan.commands[0].type, humanoid_mldof::WalkCommand::JOINTS);
+    EXPECT_EQ(r.plan.commands[0].joint_names.size(), 2u);
+    ros::Duration(0.3).sleep();
+    EXPECT_NEAR(position("l_shoulder_roll_joint"), 10 * M_PI / 180, 1e-9);
+    EXPECT_NEAR(position("r_shoulder_roll_joint"), -10 * M_PI / 180, 1e-9);
+  }
+
   EXPECT_EQ(monitor_->violations(), 0) << monitor_->worst();
 }
 
