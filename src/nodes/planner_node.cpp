@@ -85,6 +85,11 @@ int errorCode(const planning::PlanResult& r) {
   auto has = [&](const char* s) { return e.find(s) != std::string::npos; };
   if (r.cancelled) return WalkToResult::PREEMPTED;
   if (has("start state is in collision")) return WalkToResult::START_IN_COLLISION;
+  // The robot cannot stand back up to nominal where it is; a posture from walk_state that the
+  // model rejects is no usable start.
+  if (has("start posture:") && has("collides with the map"))
+    return WalkToResult::START_IN_COLLISION;
+  if (has("start posture:")) return WalkToResult::NO_START;
   if (has("goal state is in collision")) return WalkToResult::GOAL_IN_COLLISION;
   if (has("goal pose is not finite") || has("goal (")) return WalkToResult::INVALID_GOAL;
   if (has("start pose is not finite") || has("start (")) return WalkToResult::NO_START;

@@ -176,8 +176,8 @@ WalkCommands startReturn(const PlanningContext& ctx, const world::Pose2D& pose,
     what = "the waist (" + fmt(z0) + " -> " + fmt(nominal.z) + " m)" +
            (what.empty() ? "" : " and " + what);
   if (!postureMotionFree(ctx, pose, applied, from, from))
-    throw PlanningError("start posture: the robot's posture at the start collides with the map "
-                        "(returning " + what + " to nominal is not possible there)");
+    throw PlanningError("start posture: the robot's posture at the start collides with the map (" +
+                        what + " cannot return to nominal there)");
   const WalkCommand w = WalkCommand::waist(nominal.z - z0);
   const WalkCommand q = WalkCommand::jointTargets(targets);
   if (!waist) {

@@ -426,8 +426,8 @@ TEST(StartPosture, AReturnThatCollidesFailsNamingIt) {
   EXPECT_NE(low.error.find("chest_pitch_joint (0.4 -> "), std::string::npos) << low.error;
   EXPECT_NE(low.error.find("collides with the map"), std::string::npos) << low.error;
   // The same crouch without the beam returns.
-  EXPECT_TRUE(planning::plan(startPostureRequest(openScene(), 0.36, {{"chest_pitch_joint", 0.4}}))
-                  .solved);
+  EXPECT_TRUE(
+      planning::plan(startPostureRequest(openScene(), 0.36, {{"chest_pitch_joint", 0.4}})).solved);
 }
 
 TEST(StartPosture, BadInputIsRejectedNamingIt) {

@@ -560,8 +560,8 @@ TEST_F(Nodes, JointCommandsMoveTheArmsAndPersistIntoTheNextWalk) {
   {
     const auto st = state();
     const double th = st->stop_pose.theta;
-    const WalkToResult r = run(goal(st->stop_pose.x - 0.2 * std::cos(th),
-                                    st->stop_pose.y - 0.2 * std::sin(th), th));
+    const WalkToResult r =
+        run(goal(st->stop_pose.x - 0.2 * std::cos(th), st->stop_pose.y - 0.2 * std::sin(th), th));
     EXPECT_EQ(r.error_code, WalkToResult::SUCCESS) << r.message;
     ASSERT_FALSE(r.plan.commands.empty());
     EXPECT_EQ(r.plan.commands[0].type, humanoid_mldof::WalkCommand::JOINTS);
