@@ -86,7 +86,7 @@ void inputCommands(const PlannerConfig& c, const DofLevel& lv, int input, const 
 // them (the lever arm of PlanningContext::sweepBound), so the checks cover the swept volume.
 struct Posture {
   double z = 0.0;
-  model::JointVector q;  // all joints; only `moved` and the planned joints are applied
+  model::JointVector q;  // all joints; only the `applied` ones go into the checked body
 };
 
 bool postureMotionFree(const PlanningContext& ctx, const world::Pose2D& pose,
