@@ -32,6 +32,19 @@ SolePose arcAt(const WalkCommand& g, double t) {
   return {at * vx - bt * vy, bt * vx + at * vy, p};
 }
 
+// The walk of *cmds from `start` at waist z, each waist change that would leave the measured
+// range (0.39-0.67 m) turned the other way in *cmds first, so one walk list serves every height.
+WalkResult walkWithinWaistRange(const PatternGenerator& generator, WalkCommands* cmds,
+                                const SolePose& start, double z) {
+  double at = z;
+  for (WalkCommand& c : *cmds) {
+    if (c.type != WalkCommand::Type::WaistHeight) continue;
+    if (at + c.dz < 0.39 || at + c.dz > 0.67) c.dz = -c.dz;
+    at += c.dz;
+  }
+  return generator.walk(*cmds, start, z);
+}
+
 }  // namespace
 
 std::vector<SolePose> plannedPath(const WalkCommands& commands, const SolePose& start_base,
@@ -122,14 +135,8 @@ SwayDeviation measureKind(const PatternGenerator& generator, const std::vector<W
   SwayDeviation worst;
   if (min_zmp_margin) *min_zmp_margin = std::numeric_limits<double>::infinity();
   for (WalkCommands cmds : walks) {
-    double at = z;
-    for (WalkCommand& c : cmds) {
-      if (c.type != WalkCommand::Type::WaistHeight) continue;
-      if (at + c.dz < 0.39 || at + c.dz > 0.67) c.dz = -c.dz;
-      at += c.dz;
-    }
     const SolePose start{0.0, 0.0, 0.0};
-    const WalkResult r = generator.walk(cmds, start, z);
+    const WalkResult r = walkWithinWaistRange(generator, &cmds, start, z);
     worst.max(measureSway(r.motion, cmds, start));
     if (min_zmp_margin)
       *min_zmp_margin = std::min(*min_zmp_margin, minZmpSupportMargin(generator.model(), r.motion));
@@ -241,14 +248,8 @@ KindSway measureTransitions(const PatternGenerator& generator,
                             const collision::SwayMargins& margins) {
   KindSway worst;
   for (WalkCommands cmds : walks) {
-    double at = z;
-    for (WalkCommand& c : cmds) {
-      if (c.type != WalkCommand::Type::WaistHeight) continue;
-      if (at + c.dz < 0.39 || at + c.dz > 0.67) c.dz = -c.dz;
-      at += c.dz;
-    }
     const SolePose start{0.0, 0.0, 0.0};
-    const WalkResult r = generator.walk(cmds, start, z);
+    const WalkResult r = walkWithinWaistRange(generator, &cmds, start, z);
     const KindSway k = measureByCheckedKind(r.motion, cmds, start, generator.config(), margins);
     for (int i = 0; i < collision::kNumMotionKinds; ++i) worst.kind[i].max(k.kind[i]);
     worst.uncovered += k.uncovered;
