@@ -168,6 +168,39 @@ inline std::vector<hm::BodyState> randomStates(const humanoid_mldof::world::Scen
   return out;
 }
 
+/// Exact checks compared against the brute-force reference: `colliding` states (reference), of
+/// which none is free for the checker; `band` states only the checker refuses (each within one
+/// voxel of an obstacle).
+struct ExactCount {
+  int colliding = 0, band = 0;
+};
+
+/// `exact`'s isFree() (no step envelope) of each state against the brute-force collision of the
+/// standing body; where `exact` collides, `with_envelope` must too (gtest failures otherwise).
+template <class Checker>
+void compareExact(Checker& exact, Checker& with_envelope, const octomap::OcTree& tree,
+                  double floor_top, const std::vector<hm::BodyState>& states, double res,
+                  ExactCount& count) {
+  for (const hm::BodyState& s : states) {
+    const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
+    const bool ref = referenceCollides(tree, shapes, floor_top);
+    const bool fast_free = exact.isFree(s);
+    count.colliding += ref;
+    if (ref) {
+      ASSERT_FALSE(fast_free) << "reference collides, checker says free at x " << s.x << " y "
+                              << s.y << " theta " << s.theta << " z " << s.waist_height;
+    } else if (!fast_free) {
+      ++count.band;
+      const double d = referenceBodyDistance(tree, shapes, res, floor_top);
+      ASSERT_LT(d, res) << "checker collides " << d << " m from the nearest voxel";
+    }
+    // The envelope contains the standing legs: exact collision implies envelope collision.
+    if (!fast_free) {
+      EXPECT_FALSE(with_envelope.isFree(s));
+    }
+  }
+}
+
 /// Previews compared against the brute-force distance: `n` (state, part) pairs, `fired` of them.
 struct PreviewCount {
   int n = 0, fired = 0;

@@ -56,25 +56,10 @@ TEST(WholeBodyChecker, ExactPostureAgreesWithBruteForceOnAllScenarios) {
       exact.step_envelope = false;
       hc::WholeBodyChecker checker(robot(), map, exact);
       hc::WholeBodyChecker with_envelope(robot(), map);
-      int colliding = 0, band = 0;
-      for (const hm::BodyState& s : randomStates(sc, 10000, seed)) {
-        const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
-        const bool ref = referenceCollides(map->octree(), shapes, map->floorBand());
-        const bool fast_free = checker.isFree(s);
-        colliding += ref;
-        if (ref) {
-          ASSERT_FALSE(fast_free) << "reference collides, checker says free at x " << s.x << " y "
-                                  << s.y << " theta " << s.theta << " z " << s.waist_height;
-        } else if (!fast_free) {
-          ++band;
-          const double d = referenceBodyDistance(map->octree(), shapes, res, map->floorBand());
-          ASSERT_LT(d, res) << "checker collides " << d << " m from the nearest voxel";
-        }
-        // The envelope contains the standing legs: exact collision implies envelope collision.
-        if (!fast_free) {
-          EXPECT_FALSE(with_envelope.isFree(s));
-        }
-      }
+      ExactCount count;
+      compareExact(checker, with_envelope, map->octree(), map->floorBand(),
+                   randomStates(sc, 10000, seed), res, count);
+      const int colliding = count.colliding, band = count.band;
       EXPECT_GT(colliding, 200) << "too few colliding states to test anything";
       EXPECT_LT(colliding, 9800);
       std::printf("%s at %.2f m: %d/10000 colliding, %d inside the one-voxel band\n",

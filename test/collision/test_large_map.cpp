@@ -79,23 +79,10 @@ TEST(LargeMap, ChecksAgreeWithBruteForceBeyondTheOldCap) {
   exact.step_envelope = false;
   hc::WholeBodyChecker checker(robot(), map, exact);
   hc::WholeBodyChecker with_envelope(robot(), map);
-  int colliding = 0;
-  const auto states = randomStates(sc, 3000, 21);
-  for (const hm::BodyState& s : states) {
-    const auto shapes = referenceShapes(stateBase(s), robot()->standingPosture(s.waist_height));
-    const bool ref = referenceCollides(map->octree(), shapes, map->floorBand());
-    const bool fast_free = checker.isFree(s);
-    colliding += ref;
-    if (ref) {
-      ASSERT_FALSE(fast_free) << "reference collides, checker says free at x " << s.x << " y "
-                              << s.y << " theta " << s.theta << " z " << s.waist_height;
-    } else if (!fast_free) {
-      ASSERT_LT(referenceBodyDistance(map->octree(), shapes, res, map->floorBand()), res);
-    }
-    if (!fast_free) {
-      EXPECT_FALSE(with_envelope.isFree(s));
-    }
-  }
+  ExactCount count;
+  compareExact(checker, with_envelope, map->octree(), map->floorBand(), randomStates(sc, 3000, 21),
+               res, count);
+  const int colliding = count.colliding;
   EXPECT_GT(colliding, 100) << "too few colliding states to test anything";
   EXPECT_LT(colliding, 2900);
   EXPECT_EQ(checker.fallbackQueries(), 0u);
