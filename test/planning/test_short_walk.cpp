@@ -132,42 +132,40 @@ TEST(Arc, CheckFollowsTheArcNotTheChord) {
 // start, not near its end.
 TEST(ShortWalk, TransitionCheckedAsAnyOnlyOverItsFirstSubMoves) {
   const double len = 1.5;  // 10 sub-moves at the 0.15 m stride: the transition is the first 0.3 m
-  auto context = [&](double along, double lateral) {
+  // The 1.5 m forward move from the origin, in an empty scene but for a low block at (along,
+  // lateral).
+  struct Leg {
+    planning::PlanningContextPtr ctx;
+    GlobalState a, b;
+  };
+  auto leg = [&](double along, double lateral) {
     world::Scenario sc = emptyScene();
     world::Box post;
     post.size = {0.1, 0.1, 0.1};
     post.center = {along, lateral, 0.05};
     sc.obstacles.push_back(post);
-    return contextFor(sc);
+    Leg l{contextFor(sc), {}, {}};
+    l.a = {0.0, 0.0, 0.0, l.ctx->nominal_waist_height};
+    l.b = l.a;
+    l.b[planning::kDofX] = len;
+    return l;
   };
   double lateral = -1.0;
   for (double d = 0.15; d <= 0.60 && lateral < 0.0; d += 0.01) {
-    const auto ctx = context(0.8 * len, d);
-    const GlobalState a = {0.0, 0.0, 0.0, ctx->nominal_waist_height};
-    GlobalState b = a;
-    b[planning::kDofX] = len;
-    if (ctx->arcMotionFree(a, b, collision::MotionKind::Forward) &&
-        !ctx->arcMotionFree(a, b, collision::MotionKind::Any))
+    const Leg l = leg(0.8 * len, d);
+    if (l.ctx->arcMotionFree(l.a, l.b, collision::MotionKind::Forward) &&
+        !l.ctx->arcMotionFree(l.a, l.b, collision::MotionKind::Any))
       lateral = d;
   }
   ASSERT_GT(lateral, 0.0) << "no offset that Any refuses and Forward accepts";
-  {
-    const auto ctx = context(0.8 * len, lateral);
-    const GlobalState a = {0.0, 0.0, 0.0, ctx->nominal_waist_height};
-    GlobalState b = a;
-    b[planning::kDofX] = len;
-    EXPECT_TRUE(planning::walkLegFree(*ctx, collision::MotionKind::Turn, a, b));
-    EXPECT_TRUE(planning::walkLegFree(*ctx, collision::MotionKind::Forward, a, b));
-  }
-  {
-    const auto ctx = context(0.1 * len, lateral);
-    const GlobalState a = {0.0, 0.0, 0.0, ctx->nominal_waist_height};
-    GlobalState b = a;
-    b[planning::kDofX] = len;
-    EXPECT_FALSE(planning::walkLegFree(*ctx, collision::MotionKind::Turn, a, b));
-    EXPECT_TRUE(planning::walkLegFree(*ctx, collision::MotionKind::Forward, a, b));
-    EXPECT_TRUE(planning::walkLegFree(*ctx, collision::MotionKind::Waist, a, b));  // from standing
-  }
+  const Leg late = leg(0.8 * len, lateral);  // the block beside the move's end
+  EXPECT_TRUE(planning::walkLegFree(*late.ctx, collision::MotionKind::Turn, late.a, late.b));
+  EXPECT_TRUE(planning::walkLegFree(*late.ctx, collision::MotionKind::Forward, late.a, late.b));
+  const Leg early = leg(0.1 * len, lateral);  // ... beside its start, inside the transition
+  EXPECT_FALSE(planning::walkLegFree(*early.ctx, collision::MotionKind::Turn, early.a, early.b));
+  EXPECT_TRUE(planning::walkLegFree(*early.ctx, collision::MotionKind::Forward, early.a, early.b));
+  // From standing: no transition.
+  EXPECT_TRUE(planning::walkLegFree(*early.ctx, collision::MotionKind::Waist, early.a, early.b));
 }
 
 // The paper's scene: far fewer commands than the tree's inputs, each checked as walked, the
