@@ -32,18 +32,6 @@ SolePose arcAt(const WalkCommand& g, double t) {
   return {at * vx - bt * vy, bt * vx + at * vy, p};
 }
 
-// The walk of *cmds from `start` at waist z, each waist change that would leave the measured
-// range (0.39-0.67 m) turned the other way in *cmds first, so one walk list serves every height.
-WalkResult walkWithinWaistRange(const PatternGenerator& generator, WalkCommands* cmds,
-                                const SolePose& start, double z) {
-  double at = z;
-  for (WalkCommand& c : *cmds) {
-    if (c.type != WalkCommand::Type::WaistHeight) continue;
-    if (at + c.dz < 0.39 || at + c.dz > 0.67) c.dz = -c.dz;
-    at += c.dz;
-  }
-  return generator.walk(*cmds, start, z);
-}
 
 }  // namespace
 
@@ -128,6 +116,17 @@ std::vector<std::pair<collision::MotionKind, std::vector<WalkCommands>>> swayMea
 
 std::vector<double> swayMeasurementHeights(double nominal_waist) {
   return {0.39, 0.45, 0.52, 0.59, nominal_waist, 0.67};
+}
+
+WalkResult walkWithinWaistRange(const PatternGenerator& generator, WalkCommands* cmds,
+                                const SolePose& start, double z) {
+  double at = z;
+  for (WalkCommand& c : *cmds) {
+    if (c.type != WalkCommand::Type::WaistHeight) continue;
+    if (at + c.dz < 0.39 || at + c.dz > 0.67) c.dz = -c.dz;
+    at += c.dz;
+  }
+  return generator.walk(*cmds, start, z);
 }
 
 SwayDeviation measureKind(const PatternGenerator& generator, const std::vector<WalkCommands>& walks,

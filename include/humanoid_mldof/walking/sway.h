@@ -76,8 +76,8 @@ std::vector<CheckedPoint> checkedPath(const WalkCommands& commands, const SolePo
 /// (deviationFromPath's metric), an uncovered frame for the nearest point.
 struct KindSway {
   std::array<SwayDeviation, collision::kNumMotionKinds> kind;  // per kind of the point counted
-  int uncovered = 0;                // frames no checked point's margins hold
-  SwayDeviation worst_uncovered;    // their largest deviation from the nearest point
+  int uncovered = 0;              // frames no checked point's margins hold
+  SwayDeviation worst_uncovered;  // their largest deviation from the nearest point
   const SwayDeviation& operator[](collision::MotionKind k) const {
     return kind[static_cast<int>(k)];
   }
@@ -85,6 +85,12 @@ struct KindSway {
 KindSway measureByCheckedKind(const WalkMotion& motion, const WalkCommands& commands,
                               const SolePose& start_base, const common::StepLimits& limits,
                               const collision::SwayMargins& margins, double yaw_radius = 0.3);
+
+/// The walk of *commands from `start_base` at waist height z, each waist change that would
+/// leave the measured range (0.39-0.67 m) turned the other way in *commands first, so that one
+/// list of walks serves every waist height.
+WalkResult walkWithinWaistRange(const PatternGenerator& generator, WalkCommands* commands,
+                                const SolePose& start_base, double z);
 
 /// Walks in which long moves of one kind flow into moves of another within one walking
 /// segment (turn then walk, walk then sidestep, arcs into straight moves, ...): the short walk's.
