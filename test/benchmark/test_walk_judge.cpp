@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "humanoid_mldof/common/share_directory.h"
 #include "humanoid_mldof/benchmark/bench.h"
 #include "humanoid_mldof/benchmark/walk_judge.h"
+#include "humanoid_mldof/common/share_directory.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/walking/walking_config.h"
 
@@ -28,6 +28,14 @@ namespace {
 
 const std::string kPaper =
     humanoid_mldof::common::shareDirectory() + "/config/scenarios/paper_table1.yaml";
+
+// The paper scene as the benchmark loads it, and a walk judge on its map.
+struct PaperJudge {
+  humanoid_mldof::benchmark::BenchScene scene = humanoid_mldof::benchmark::loadBenchScene(kPaper);
+  const planning::PlanningContext& ctx = *scene.context;
+  WalkJudge judge{ctx.robot, ctx.map,
+                  walking::WalkingConfig::load(walking::WalkingConfig::defaultPath())};
+};
 
 // Applies the commands to a start pose (moves: SE(2) composition in the robot frame).
 Xytz walkThrough(const WalkCommands& commands, Xytz p) {
@@ -80,10 +88,9 @@ TEST(PeerConversion, TurningMovesAreSplitSoTheirArcsStayNearTheSegment) {
 }
 
 TEST(WalkJudge, AWalkIntoAnObstacleFailsAndThePlannersPlanWalks) {
-  const auto scene = humanoid_mldof::benchmark::loadBenchScene(kPaper);
-  const auto& ctx = *scene.context;
-  const WalkJudge judge(ctx.robot, ctx.map,
-                        walking::WalkingConfig::load(walking::WalkingConfig::defaultPath()));
+  const PaperJudge paper;
+  const auto& ctx = paper.ctx;
+  const WalkJudge& judge = paper.judge;
   const double z = ctx.nominal_waist_height;
   // Straight through obstacle 1 (x = 1 m, 0.6 m tall, |y| <= 0.5 m).
   const auto blocked =
@@ -99,7 +106,7 @@ TEST(WalkJudge, AWalkIntoAnObstacleFailsAndThePlannersPlanWalks) {
   EXPECT_LT(free.end_error_m, 1e-6);
 
   planning::PlanRequest req;
-  req.scenario = scene.scenario;
+  req.scenario = paper.scene.scenario;
   req.map = ctx.map;
   req.robot = ctx.robot;
   req.config = ctx.config;
@@ -142,10 +149,9 @@ TEST(PeerWalk, ThePathStatesChangePoseOrWaistNeverBothAndEndWhereThePathEnds) {
 }
 
 TEST(PeerWalk, ThePeersWalkIsShortenedLikeTheTreesAndWalksFree) {
-  const auto scene = humanoid_mldof::benchmark::loadBenchScene(kPaper);
-  const auto& ctx = *scene.context;
-  const WalkJudge judge(ctx.robot, ctx.map,
-                        walking::WalkingConfig::load(walking::WalkingConfig::defaultPath()));
+  const PaperJudge paper;
+  const auto& ctx = paper.ctx;
+  const WalkJudge& judge = paper.judge;
   const double z = ctx.nominal_waist_height;
   // A peer's path beside obstacle 1 that crouches and zigzags for nothing.
   const std::vector<Xytz> path = {
