@@ -4,6 +4,7 @@ humanoid_mldof_core_library(walking
   SOURCES
     walking_config.cpp
     footsteps.cpp
+    phase_timeline.cpp
     footstep_sequencer.cpp
     preview_control.cpp
     com_trajectory.cpp

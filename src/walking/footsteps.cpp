@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "humanoid_mldof/walking/footstep_sequencer.h"
+#include "humanoid_mldof/walking/phase_timeline.h"
 
 namespace humanoid_mldof {
 namespace walking {
@@ -176,57 +177,6 @@ double jointMotionDuration(const JointMotion& motion, const model::RobotModel& m
   return std::ceil(T / config.dt - 1e-9) * config.dt;
 }
 
-// ---------------------------------------------------------------------------------------------
-// Timing
-
-namespace {
-
-class Timeline {
- public:
-  Timeline(FootstepPlan* plan, const WalkingConfig& cfg) : plan_(plan), cfg_(cfg) {}
-
-  static int ticksOf(double t, double dt) { return static_cast<int>(std::lround(t / dt)); }
-
-  void add(int ticks, Support support, const SolePose& l1, const SolePose& r1, double w0, double w1,
-           const Eigen::Vector2d& zmp1, int footstep, int command) {
-    if (ticks <= 0) return;
-    Phase ph;
-    ph.tick_begin = tick_;
-    ph.tick_end = tick_ + ticks;
-    ph.t_begin = ph.tick_begin * cfg_.dt;
-    ph.t_end = ph.tick_end * cfg_.dt;
-    ph.support = support;
-    ph.left_begin = left_;
-    ph.right_begin = right_;
-    ph.left_end = l1;
-    ph.right_end = r1;
-    ph.waist_begin = w0;
-    ph.waist_end = w1;
-    ph.zmp_begin = zmp_;
-    ph.zmp_end = zmp1;
-    ph.footstep = footstep;
-    ph.command = command;
-    plan_->phases.push_back(ph);
-    tick_ += ticks;
-    left_ = l1;
-    right_ = r1;
-    zmp_ = zmp1;
-  }
-
-  void stand(double time, double waist) {
-    add(ticksOf(time, cfg_.dt), Support::Double, left_, right_, waist, waist, midZmp(), -1, -1);
-  }
-  Eigen::Vector2d midZmp() const { return 0.5 * (left_.position() + right_.position()); }
-
-  FootstepPlan* plan_;
-  const WalkingConfig& cfg_;
-  int tick_ = 0;
-  SolePose left_, right_;
-  Eigen::Vector2d zmp_{0, 0};
-};
-
-}  // namespace
-
 double lowestWalkingWaistHeight(const model::RobotModel& model, const WalkingConfig& config) {
   config.validate("walking config");
   const FootstepSequencer sequencer(model, config);
@@ -270,80 +220,76 @@ FootstepPlan planFootsteps(const WalkCommands& commands, const SolePose& start_b
   for (Side side : {Side::Left, Side::Right})  // the legs' entries: the standing posture's
     for (int j : model.legJoints(side)) plan.start_posture[j] = plan.final_posture[j];
 
-  Timeline tl(&plan, config);
-  tl.left_ = plan.start_left;
-  tl.right_ = plan.start_right;
-  tl.zmp_ = tl.midZmp();
+  PhaseTimeline tl(&plan);
+  tl.start(plan.start_left, plan.start_right, start_waist,
+           0.5 * (plan.start_left.position() + plan.start_right.position()));
   const auto& items = sequence.items;
   if (items.empty()) {
     Phase ph;
     ph.left_begin = ph.left_end = plan.start_left;
     ph.right_begin = ph.right_end = plan.start_right;
     ph.waist_begin = ph.waist_end = start_waist;
-    ph.zmp_begin = ph.zmp_end = tl.zmp_;
+    ph.zmp_begin = ph.zmp_end = tl.zmp();
     plan.phases.push_back(ph);
     return plan;
   }
   const double dt = config.dt;
-  const int t_ds = Timeline::ticksOf(config.doubleSupportTime(), dt);
-  const int t_ss = Timeline::ticksOf(config.singleSupportTime(), dt);
-  const int t_ss_transfer = Timeline::ticksOf(config.start_stop_transfer_time, dt);
-  double waist = start_waist;
-  tl.stand(config.initial_standing_time, waist);
+  const auto ticks = [dt](double t) { return PhaseTimeline::ticksOf(t, dt); };
+  const int t_ds = ticks(config.doubleSupportTime());
+  const int t_ss = ticks(config.singleSupportTime());
+  const int t_ss_transfer = ticks(config.start_stop_transfer_time);
+  tl.stand(ticks(config.initial_standing_time));
   for (std::size_t k = 0; k < items.size(); ++k) {
     const SequenceItem& it = items[k];
     if (it.is_joint_motion) {
       // A stop like a waist change; at the start or right after another stop the robot already
       // stands still.
       const bool after_stop = k == 0 || !items[k - 1].is_step;
-      if (!after_stop) tl.stand(config.stop_standing_time, waist);
+      if (!after_stop) tl.stand(ticks(config.stop_standing_time));
       plan.joint_motions.push_back(it.joints);
       const double T = jointMotionDuration(it.joints, model, config);
-      tl.add(Timeline::ticksOf(T, dt), Support::Double, tl.left_, tl.right_, waist, waist,
-             tl.midZmp(), -1, it.joints.command);
+      tl.stand(ticks(T), it.joints.command);
       plan.phases.back().joint_motion = static_cast<int>(plan.joint_motions.size()) - 1;
-      tl.stand(config.stop_standing_time, waist);
+      tl.stand(ticks(config.stop_standing_time));
       continue;
     }
     if (!it.is_step) {
       const double T = std::max(config.min_waist_change_time,
                                 1.875 * std::abs(it.waist.to - it.waist.from) /
                                     config.waist_change_speed);  // quintic peak speed
-      tl.stand(config.stop_standing_time, waist);
-      tl.add(static_cast<int>(std::ceil(T / dt - 1e-9)), Support::Double, tl.left_, tl.right_,
-             waist, it.waist.to, tl.midZmp(), -1, it.waist.command);
-      waist = it.waist.to;
-      tl.stand(config.stop_standing_time, waist);
+      tl.stand(ticks(config.stop_standing_time));
+      tl.add(static_cast<int>(std::ceil(T / dt - 1e-9)), Support::Double, tl.left(), tl.right(),
+             it.waist.to, tl.midZmp(), -1, it.waist.command);
+      tl.stand(ticks(config.stop_standing_time));
       continue;
     }
     const SequencedStep& s = it.step;
     const bool first = k == 0 || !items[k - 1].is_step;
     const bool last = k + 1 == items.size() || !items[k + 1].is_step;
     const Side support_side = s.swing == Side::Left ? Side::Right : Side::Left;
-    const SolePose& support = support_side == Side::Left ? tl.left_ : tl.right_;
+    const SolePose& support = tl.foot(support_side);
     const Eigen::Vector2d sup = singleSupportZmp(support, support_side, model, config);
-    tl.add(first ? t_ss_transfer : t_ds, Support::Double, tl.left_, tl.right_, waist, waist, sup,
-           -1, s.command);
+    const double waist = tl.waist();
+    tl.add(first ? t_ss_transfer : t_ds, Support::Double, tl.left(), tl.right(), waist, sup, -1,
+           s.command);
     Footstep fs;
     fs.swing = s.swing;
     fs.from = s.from;
     fs.to = s.to;
     fs.command = s.command;
     fs.squaring = s.squaring;
-    fs.t_liftoff = tl.tick_ * dt;
-    fs.t_touchdown = (tl.tick_ + t_ss) * dt;
+    fs.t_liftoff = tl.tick() * dt;
+    fs.t_touchdown = (tl.tick() + t_ss) * dt;
     plan.footsteps.push_back(fs);
     const int idx = static_cast<int>(plan.footsteps.size()) - 1;
     if (s.swing == Side::Left)
-      tl.add(t_ss, Support::Right, s.to, tl.right_, waist, waist, sup, idx, s.command);
+      tl.add(t_ss, Support::Right, s.to, tl.right(), waist, sup, idx, s.command);
     else
-      tl.add(t_ss, Support::Left, tl.left_, s.to, waist, waist, sup, idx, s.command);
-    if (last)
-      tl.add(t_ss_transfer, Support::Double, tl.left_, tl.right_, waist, waist, tl.midZmp(), -1,
-             s.command);
+      tl.add(t_ss, Support::Left, tl.left(), s.to, waist, sup, idx, s.command);
+    if (last) tl.stand(t_ss_transfer, s.command);
   }
-  tl.stand(config.final_standing_time, waist);
-  plan.num_ticks = tl.tick_;
+  tl.stand(ticks(config.final_standing_time));
+  plan.num_ticks = tl.tick();
   plan.duration = plan.num_ticks * dt;
   return plan;
 }

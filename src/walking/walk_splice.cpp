@@ -7,6 +7,7 @@
 
 #include "humanoid_mldof/walking/multibody_zmp.h"
 #include "humanoid_mldof/walking/pattern_generator.h"
+#include "humanoid_mldof/walking/phase_timeline.h"
 #include "humanoid_mldof/walking/walking_error.h"
 
 namespace humanoid_mldof {
@@ -15,7 +16,7 @@ namespace {
 
 using model::Side;
 
-int ticksOf(double t, double dt) { return static_cast<int>(std::lround(t / dt)); }
+int ticksOf(double t, double dt) { return PhaseTimeline::ticksOf(t, dt); }
 
 int touchdownTick(const Footstep& f, double dt) { return ticksOf(f.t_touchdown, dt); }
 
@@ -56,50 +57,26 @@ class SplicedPlan {
     }
     for (const Footstep& f : old.footsteps)
       if (touchdownTick(f, old.dt) <= anchor) plan_.footsteps.push_back(f);
-    resumeAtEndOfLastPhase();
+    tl_.resumeAtEndOfLastPhase();
     // An anchor after the running walk's end: standing until then.
-    add(anchor - tick_, Support::Double, left_, right_, zmp_, -1);
-  }
-
-  void add(int ticks, Support support, const SolePose& l1, const SolePose& r1,
-           const Eigen::Vector2d& zmp1, int footstep) {
-    if (ticks <= 0) return;
-    Phase ph;
-    ph.tick_begin = tick_;
-    ph.tick_end = tick_ + ticks;
-    ph.t_begin = ph.tick_begin * plan_.dt;
-    ph.t_end = ph.tick_end * plan_.dt;
-    ph.support = support;
-    ph.left_begin = left_;
-    ph.right_begin = right_;
-    ph.left_end = l1;
-    ph.right_end = r1;
-    ph.waist_begin = ph.waist_end = waist_;
-    ph.zmp_begin = zmp_;
-    ph.zmp_end = zmp1;
-    ph.footstep = footstep;
-    plan_.phases.push_back(ph);
-    tick_ += ticks;
-    left_ = l1;
-    right_ = r1;
-    zmp_ = zmp1;
+    transfer(anchor - tl_.tick(), tl_.zmp());
   }
 
   // A swing of `swing` to `to`, the other foot supporting, for `ticks` ticks.
   void step(Side swing, const SolePose& to, int ticks) {
     Footstep f;
     f.swing = swing;
-    f.from = swing == Side::Left ? left_ : right_;
+    f.from = tl_.foot(swing);
     f.to = to;
-    f.t_liftoff = tick_ * plan_.dt;
-    f.t_touchdown = (tick_ + ticks) * plan_.dt;
+    f.t_liftoff = tl_.tick() * plan_.dt;
+    f.t_touchdown = (tl_.tick() + ticks) * plan_.dt;
     f.squaring = true;  // it steps beside the support foot
     plan_.footsteps.push_back(f);
     const int idx = static_cast<int>(plan_.footsteps.size()) - 1;
     if (swing == Side::Left)
-      add(ticks, Support::Right, to, right_, zmp_, idx);
+      tl_.add(ticks, Support::Right, to, tl_.right(), tl_.waist(), tl_.zmp(), idx, -1);
     else
-      add(ticks, Support::Left, left_, to, zmp_, idx);
+      tl_.add(ticks, Support::Left, tl_.left(), to, tl_.waist(), tl_.zmp(), idx, -1);
   }
 
   // The phases of `fresh` (a plan from the current stance and posture) after its initial
@@ -108,9 +85,10 @@ class SplicedPlan {
   // transfer of `transfer_ticks` to its reference first.
   void append(const FootstepPlan& fresh, int transfer_ticks) {
     const Phase& first = fresh.phases[1];
-    if ((first.jointMotion() || first.waistChange()) && (zmp_ - first.zmp_begin).norm() > 1e-12)
-      add(transfer_ticks, Support::Double, left_, right_, first.zmp_begin, -1);
-    const int shift = tick_ - fresh.phases[1].tick_begin;
+    if ((first.jointMotion() || first.waistChange()) &&
+        (tl_.zmp() - first.zmp_begin).norm() > 1e-12)
+      transfer(transfer_ticks, first.zmp_begin);
+    const int shift = tl_.tick() - fresh.phases[1].tick_begin;
     const int step_offset = static_cast<int>(plan_.footsteps.size());
     const int motion_offset = static_cast<int>(plan_.joint_motions.size());
     plan_.joint_motions.insert(plan_.joint_motions.end(), fresh.joint_motions.begin(),
@@ -128,19 +106,19 @@ class SplicedPlan {
       ph.t_end = ph.tick_end * plan_.dt;
       if (ph.footstep >= 0) ph.footstep += step_offset;
       if (ph.joint_motion >= 0) ph.joint_motion += motion_offset;
-      if (i == 1) ph.zmp_begin = zmp_;
+      if (i == 1) ph.zmp_begin = tl_.zmp();
       plan_.phases.push_back(ph);
     }
-    resumeAtEndOfLastPhase();
+    tl_.resumeAtEndOfLastPhase();
   }
 
   FootstepPlan finish(const SolePose& final_base) {
-    plan_.num_ticks = tick_;
-    plan_.duration = tick_ * plan_.dt;
+    plan_.num_ticks = tl_.tick();
+    plan_.duration = tl_.tick() * plan_.dt;
     plan_.final_base = final_base;
-    plan_.final_left = left_;
-    plan_.final_right = right_;
-    plan_.final_waist = waist_;
+    plan_.final_left = tl_.left();
+    plan_.final_right = tl_.right();
+    plan_.final_waist = tl_.waist();
     // Every kept joint motion has reached its targets (like planFootsteps' final posture).
     plan_.final_posture = plan_.start_posture;
     for (const JointMotion& jm : plan_.joint_motions)
@@ -149,27 +127,21 @@ class SplicedPlan {
     return std::move(plan_);
   }
 
-  const SolePose& foot(Side s) const { return s == Side::Left ? left_ : right_; }
-  const Eigen::Vector2d& zmp() const { return zmp_; }
-  double waist() const { return waist_; }
-  int tick() const { return tick_; }
+  // Double support, the ZMP reference moving to zmp1.
+  void transfer(int ticks, const Eigen::Vector2d& zmp1) {
+    tl_.add(ticks, Support::Double, tl_.left(), tl_.right(), tl_.waist(), zmp1, -1, -1);
+  }
+  void stand(int ticks) { tl_.stand(ticks); }
+
+  const SolePose& foot(Side s) const { return tl_.foot(s); }
+  Eigen::Vector2d midZmp() const { return tl_.midZmp(); }
+  const Eigen::Vector2d& zmp() const { return tl_.zmp(); }
+  double waist() const { return tl_.waist(); }
+  int tick() const { return tl_.tick(); }
 
  private:
-  // The timeline goes on where the last phase ends.
-  void resumeAtEndOfLastPhase() {
-    const Phase& last = plan_.phases.back();
-    tick_ = last.tick_end;
-    left_ = last.left_end;
-    right_ = last.right_end;
-    zmp_ = last.zmp_end;
-    waist_ = last.waist_end;
-  }
-
   FootstepPlan plan_;
-  int tick_ = 0;
-  SolePose left_, right_;
-  Eigen::Vector2d zmp_{0, 0};
-  double waist_ = 0.0;
+  PhaseTimeline tl_{&plan_};
 };
 
 void checkFromTick(const WalkResult& running, int from, const char* what) {
@@ -244,17 +216,13 @@ WalkSplice PatternGenerator::stopAt(const WalkResult& running, int from_tick,
   if (out.closing_step) {
     // Like planFootsteps' squaring step: the foot steps beside the support foot.
     if (transfer)
-      plan.add(ticksOf(config_.doubleSupportTime(), config_.dt), Support::Double, l, r,
-               singleSupportZmp(s, support, *model_, config_), -1);
+      plan.transfer(ticksOf(config_.doubleSupportTime(), config_.dt),
+                    singleSupportZmp(s, support, *model_, config_));
     plan.step(closing, beside, ticksOf(config_.singleSupportTime(), config_.dt));
   }
-  const Eigen::Vector2d mid =
-      0.5 * (plan.foot(Side::Left).position() + plan.foot(Side::Right).position());
-  if ((plan.zmp() - mid).norm() > 1e-12)
-    plan.add(ticksOf(config_.start_stop_transfer_time, config_.dt), Support::Double,
-             plan.foot(Side::Left), plan.foot(Side::Right), mid, -1);
-  plan.add(ticksOf(config_.final_standing_time, config_.dt), Support::Double, plan.foot(Side::Left),
-           plan.foot(Side::Right), mid, -1);
+  if ((plan.zmp() - plan.midZmp()).norm() > 1e-12)
+    plan.transfer(ticksOf(config_.start_stop_transfer_time, config_.dt), plan.midZmp());
+  plan.stand(ticksOf(config_.final_standing_time, config_.dt));
   out.walk = spliced(running, plan.finish(out.stance), from_tick);
   out.posture = out.walk.plan.final_posture;  // the joint motions up to the anchor done
   out.changed = true;
