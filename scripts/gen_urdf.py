@@ -45,9 +45,18 @@ AXES = {"yaw": "0 0 1", "roll": "1 0 0", "pitch": "0 1 0", "knee": "0 1 0", "elb
         "gripper": "1 0 0"}
 
 
-def axis_of(joint):
+# Joints whose half-sitting value is the same on both sides (the facts give +10 deg for both
+# grippers): the left one turns about the mirrored axis, so the same value gives the mirror
+# image. With one axis for both, the two fingers tilted the same way and the left hand stood
+# 4.6 cm further out than the right one.
+MIRRORED_AXIS = {"gripper"}
+
+
+def axis_of(joint, side=None):
     for key, axis in AXES.items():
         if joint.endswith(key):
+            if side == "l" and key in MIRRORED_AXIS:
+                return " ".join(f"{-float(v):g}" if float(v) else "0" for v in axis.split())
             return axis
     raise KeyError(joint)
 
@@ -155,7 +164,7 @@ def joint_xml(name, parent, child, xyz, kind="revolute", side=None):
     vel, eff = ACTUATION[base]
     return (f'  <joint name="{name}" type="revolute">\n    <parent link="{parent}"/>\n'
             f'    <child link="{child}"/>\n    <origin xyz="{xyz_s}" rpy="0 0 0"/>\n'
-            f'    <axis xyz="{axis_of(base)}"/>\n'
+            f'    <axis xyz="{axis_of(base, side)}"/>\n'
             f'    <limit lower="{lo:g}" upper="{hi:g}" velocity="{vel:g}" effort="{eff:g}"/>\n'
             '  </joint>')
 

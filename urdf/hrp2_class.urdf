@@ -611,7 +611,7 @@
     <parent link="l_wrist"/>
     <child link="l_gripper_finger"/>
     <origin xyz="0 0 -0.08" rpy="0 0 0"/>
-    <axis xyz="1 0 0"/>
+    <axis xyz="-1 0 0"/>
     <limit lower="-1" upper="1" velocity="2" effort="10"/>
   </joint>
   <link name="l_gripper"/>

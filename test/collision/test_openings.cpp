@@ -83,14 +83,18 @@ double narrowestOpening(const hc::CheckerOptions& options, double theta, hc::Mot
 
 TEST(Openings, FacingForwardThroughADoorway) {
   // Walking forward the base sways sideways by the forward kind's lateral margin (sway.yaml, the
-  // walker's measured sway + safety), so the swept width at the hands (0.70 m apart) is at
-  // least 0.70 m + twice that margin; with the single-support ZMP reference inside the soles'
-  // centres (walking.yaml's zmp_inward_offset) an ordinary 0.85 m doorway is free.
+  // walker's measured sway + safety), so the swept width is at least the wrists' span (their
+  // links surround the frames) + twice that margin; with the single-support ZMP reference inside
+  // the soles' centres (walking.yaml's zmp_inward_offset) an ordinary 0.85 m doorway is free.
   const hc::CheckerOptions o = plannerOptions();
   EXPECT_TRUE(freeInOpening(o, 0.85, 0.0, hc::MotionKind::Forward));
   const double limit = narrowestOpening(o, 0.0, hc::MotionKind::Forward);
   EXPECT_LE(limit, 0.85);
-  EXPECT_GE(limit, 0.70 + 2.0 * o.step_limits.sway[hc::MotionKind::Forward].lateral);
+  const hm::LinkPoses poses = robot()->forwardKinematics(robot()->halfSitting());
+  const double wrists = poses[robot()->linkIndex("l_wrist")].translation().y() -
+                        poses[robot()->linkIndex("r_wrist")].translation().y();
+  EXPECT_GT(wrists, 0.5);
+  EXPECT_GE(limit, wrists + 2.0 * o.step_limits.sway[hc::MotionKind::Forward].lateral);
   EXPECT_FALSE(freeInOpening(o, limit - 0.01, 0.0, hc::MotionKind::Forward));
   std::printf("facing forward: narrowest opening %.3f m (walking forward), %.3f m (any motion)\n",
               limit, narrowestOpening(o, 0.0, hc::MotionKind::Any));
@@ -177,7 +181,8 @@ TEST(Openings, SwayedBodyCoversEveryDisplacementWithinTheMargins) {
   EXPECT_GT(free_states, 300);
   EXPECT_GT(close_calls, 50);
   EXPECT_GT(hits_twice_as_far, 0);
-  std::printf("%d free states, %d displacements within 3 cm of the pillar, %d hit it at twice "
-              "the displacement\n",
-              free_states, close_calls, hits_twice_as_far);
+  std::printf(
+      "%d free states, %d displacements within 3 cm of the pillar, %d hit it at twice "
+      "the displacement\n",
+      free_states, close_calls, hits_twice_as_far);
 }

@@ -96,7 +96,7 @@ TEST(WalkJoints, TuckedArmsPassAnOpeningNarrowerThanTheHandsThatNominalArmsHit) 
   for (const auto& [name, value] : kTucked) tucked[m.jointIndex(name)] = value;
   const double nominal_span = 2.0 * halfWidth(checker, m.halfSitting());
   const double tucked_span = 2.0 * halfWidth(checker, tucked);
-  EXPECT_GT(nominal_span, 0.68);  // the hands' 0.70 m
+  EXPECT_GT(nominal_span, 0.66);  // the hands' 0.67 m
   EXPECT_GT(nominal_span, gap);
   EXPECT_LT(tucked_span, gap - 0.06);
 

@@ -127,9 +127,9 @@ TEST_F(RobotModelTest, StandingPostureReachesTheRequestedWaistHeight) {
     }
   }
   // Lowering the waist lowers the head one for one: the paper's beam needs this.
-  EXPECT_NEAR(model_->height(model_->standingPosture(0.5)) -
-                  model_->height(model_->standingPosture(0.6)),
-              -0.1, 1e-9);
+  EXPECT_NEAR(
+      model_->height(model_->standingPosture(0.5)) - model_->height(model_->standingPosture(0.6)),
+      -0.1, 1e-9);
   EXPECT_THROW(model_->standingPosture(0.1), ModelError);
   EXPECT_THROW(model_->standingPosture(0.9), ModelError);
   EXPECT_THROW(model_->standingPosture(std::nan("")), ModelError);
@@ -137,6 +137,32 @@ TEST_F(RobotModelTest, StandingPostureReachesTheRequestedWaistHeight) {
 
 TEST_F(RobotModelTest, ForwardKinematicsRejectsWrongSize) {
   EXPECT_THROW(model_->forwardKinematics(JointVector::Zero(29)), ModelError);
+}
+
+// Half-sitting is mirror-symmetric, shapes included: every l_ link is the y -> -y image of its
+// r_ link (a point (a, b, c) of the left link frame sits where the image of (a, -b, c) of the
+// right one does). It failed for the grippers when both turned about the same axis: the left
+// finger stood 4.6 cm further out than the right one.
+TEST_F(RobotModelTest, HalfSittingIsMirrorSymmetric) {
+  const auto p = model_->forwardKinematics(model_->halfSitting());
+  const auto& links = model_->links();
+  int pairs = 0;
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const std::string& n = links[i].name;
+    if (n.rfind("l_", 0) != 0) continue;
+    const int r = model_->linkIndex("r_" + n.substr(2));
+    ASSERT_GE(r, 0) << n;
+    ++pairs;
+    for (const Eigen::Vector3d& pt : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.03, 0.02, -0.11),
+                                      Eigen::Vector3d(0.1, 0.1, 0.1)}) {
+      const Eigen::Vector3d a = p[i] * pt;
+      const Eigen::Vector3d b = p[r] * Eigen::Vector3d(pt.x(), -pt.y(), pt.z());
+      EXPECT_NEAR(a.x(), b.x(), 1e-9) << n;
+      EXPECT_NEAR(a.y(), -b.y(), 1e-9) << n;
+      EXPECT_NEAR(a.z(), b.z(), 1e-9) << n;
+    }
+  }
+  EXPECT_GE(pairs, 14);  // 7 per leg + 7 per arm at least
 }
 
 TEST(RobotModelBadInput, MissingFileNamesTheFile) {
@@ -167,9 +193,8 @@ TEST(RobotModelBadInput, MissingJoint) {
 
 TEST(RobotModelBadInput, ExtraActuatedJoint) {
   std::string xml = readDefaultUrdf();
-  xml = std::regex_replace(
-      xml, std::regex("<joint name=\"gaze_fixed\" type=\"fixed\">"),
-      "<joint name=\"gaze_fixed\" type=\"continuous\"><axis xyz=\"0 0 1\"/>");
+  xml = std::regex_replace(xml, std::regex("<joint name=\"gaze_fixed\" type=\"fixed\">"),
+                           "<joint name=\"gaze_fixed\" type=\"continuous\"><axis xyz=\"0 0 1\"/>");
   const std::string msg = expectModelError(xml, "extra.urdf");
   EXPECT_NE(msg.find("unexpected actuated joint 'gaze_fixed'"), std::string::npos) << msg;
 }

@@ -9,8 +9,8 @@ start: {x: 0.0, y: 0.0, theta_deg: 0.0}
 goal: {x: 11.0, y: 0.0, theta_deg: 0.0}
 obstacles:
   - {size: [0.3, 4.0, 0.2], center: [2.0, 0.0, 1.3]}     # beam, underside 1.20 m
-  - {size: [0.2, 2.0, 1.8], center: [5.5, -1.4, 0.9]}    # slit wall
-  - {size: [0.2, 2.0, 1.8], center: [5.5, 1.4, 0.9]}     # slit wall
+  - {size: [0.2, 2.0, 1.8], center: [5.5, -1.38, 0.9]}   # slit wall, y in [-2.38, -0.38]
+  - {size: [0.2, 2.0, 1.8], center: [5.5, 1.38, 0.9]}    # slit wall, y in [0.38, 2.38]
   - {size: [0.2, 2.2, 2.0], center: [9.0, -1.7, 1.0]}    # doorway wall, y in [-2.8, -0.6]
   - {size: [0.2, 2.2, 2.0], center: [9.0, 1.7, 1.0]}     # doorway wall, y in [0.6, 2.8]
   - {size: [0.2, 1.2, 0.8], center: [9.0, 0.0, 1.6]}     # lintel, underside 1.20 m
