@@ -2,7 +2,7 @@
 # each spanning wall to wall.
 # Solvable: with the head top at (waist + 0.89) m, beam 1 (underside 1.40 m) needs waist <= ~0.50,
 # beam 2 (1.30 m) waist <= ~0.40, beam 3 (1.50 m) waist <= ~0.60; all inside 0.33-0.67 m, and the
-# robot (about 0.70 m wide) keeps clear of the walls with its centre anywhere in the bounds
+# robot (about 0.67 m wide) keeps clear of the walls with its centre anywhere in the bounds
 # (|y| <= 0.8 leaves >= 0.03 m each side).
 name: corridor_beams
 bounds: {x: [-0.5, 5.5], y: [-0.8, 0.8]}

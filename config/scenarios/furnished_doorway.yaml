@@ -1,7 +1,7 @@
 # Two furnished rooms (6 m x 4 m in all, the bounds are the outer walls) joined by a 0.85 m doorway
 # (y in [-0.425, 0.425]) in the 2 m high partition at x = 3. The robot walks from the first
-# room, past a table and a chair, sidestepping through the doorway (the model of a forward walk
-# fits it with millimetres to spare, 0.82 m: the planner sidesteps), and around a cabinet and a
+# room, past a table and a chair, through the doorway (the model of a forward walk needs 0.78 m,
+# a sidestep 0.42 m), and around a cabinet and a
 # sofa to the goal beside the bookshelf in the second room. The partition extends 0.5 m beyond
 # the bounds, so the doorway is the only way through.
 name: furnished_doorway

@@ -1,5 +1,5 @@
 # A wall across the whole area with one 0.9 m wide gap (y in [-0.2, 0.7], off the start-goal line).
-# Solvable: the robot is about 0.70 m wide at the hands in half-sitting (0.51 m at the shoulders),
+# Solvable: the robot is about 0.67 m wide at the hands in half-sitting (0.51 m at the shoulders),
 # so it fits through facing forward with ~0.1 m each side, or sideways (about 0.4 m deep) with more.
 # The wall (1.8 m) is taller than the head at the highest waist (1.56 m) and extends 0.5 m beyond
 # the bounds, so the gap is the only way through.

@@ -1,5 +1,5 @@
 # A 2 m high wall across the whole area with a 0.60 m opening (y in [-0.3, 0.3]): narrower than
-# the robot (0.70 m at the hands), which passes only sideways (about 0.36 m deep with its soles;
+# the robot (0.67 m at the hands), which passes only sideways (about 0.36 m deep with its soles;
 # the model of a sidestep is 0.42 m deep: fore-aft sway + margins, test_openings). Start and goal
 # face the wall, so the robot turns to sidestep through.
 # The wall extends 0.5 m beyond the bounds, so the opening is the only way through.

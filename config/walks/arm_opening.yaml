@@ -1,4 +1,4 @@
-# An opening narrower than the hands' 0.70 m span, for the walker's upper-body commands: two walls
+# An opening narrower than the hands' 0.67 m span, for the walker's upper-body commands: two walls
 # across the path at x = 1.0 m leave a 0.64 m gap (y in [-0.32, 0.32]) from the floor to 2 m.
 # The body is 0.51 m wide at the shoulders: with the arms hanging straight (shoulder roll 0) it
 # passes facing forward, with the nominal arms (shoulder roll 10 deg out) the arms hit the walls.

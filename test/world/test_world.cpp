@@ -208,7 +208,7 @@ bool footprintPathExists(const Scenario& s, double radius, double head_top) {
 }
 
 // The robot model's figures these scenarios are designed around (urdf/hrp2_class.urdf): about
-// 0.70 m wide at the hands in half-sitting, head top = waist + 0.89 m.
+// 0.67 m wide at the hands in half-sitting, head top = waist + 0.89 m.
 constexpr double kFootprintRadius = 0.40;
 // Scenes passed sideways: the robot's half depth with the soles (about 0.18 m) plus margin.
 constexpr double kSidewaysFootprintRadius = 0.25;
