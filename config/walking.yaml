@@ -25,7 +25,16 @@ max_forward: 0.15              # [m]
 max_backward: 0.05             # [m]
 max_lateral: 0.08              # outward beyond the nominal stance (2 x 0.095 m) [m]
 max_turn_deg: 15               # outward (toe-out) yaw per step [deg]
-max_turn_inward_deg: 0         # toe-in yaw per step [deg]; 0: turns always lead with the outer foot
+max_turn_inward_deg: 15        # toe-in yaw per step [deg]: the inner foot of a turn lands
+                               # turned inwards, so a turn alternates the feet at max_turn per
+                               # step (90 deg in place: 7 steps, 5.6 s of stepping; with 0 the
+                               # inner foot closes up: 12 steps, 9.6 s). Measured, `sway --toe-in` (turns
+                               # in place and mixed walks, waist 0.39-0.67 m, 0 to 15 deg): the
+                               # sequencer takes every toe-in up to 15 deg (its sole_clearance,
+                               # reach and joint-limit checks pass; least gap between the soles
+                               # 1.50 cm), the multibody ZMP keeps >= 1.64 cm inside the support
+                               # polygon on the turns (1.64 cm with 0) and 1.46 cm over all
+                               # (unchanged); beyond max_turn a toe-in is never needed
 min_foot_separation: 0.16      # minimum lateral distance of the sole centres [m]
 sole_clearance: 0.01           # minimum gap between the two sole rectangles [m]
 reach_margin: 0.02             # hip-ankle distance <= thigh + shank - margin (double support) [m]

@@ -493,15 +493,33 @@ FootstepSequencer::Failure FootstepSequencer::walkMove(Walk& walk, int i, int n,
 FootstepSequencer::Failure FootstepSequencer::stepLimitSplit(const Walk& walk, int i, int* n,
                                                              SolePose* delta) const {
   const WalkCommand& c = (*walk.commands)[i];
-  for (*n = 1;; ++*n) {
-    if (*n > kMaxSplit)
+  // A sub-move's landing from a square stance is also the landing of every step of the
+  // alternating gait (foot s at B_k+1 F(s), the support at B_k F(other)): if both feet may take
+  // it, the feet alternate (n + 1 steps, the inner foot toeing in on a turn), else the leading
+  // foot steps and the other closes up (2 n).
+  auto ok = [&](const SolePose& d, Side s) {
+    return landingOk(footOffset(other(s)), d.compose(footOffset(s)), s);
+  };
+  int lead = 0;
+  for (lead = 1;; ++lead) {
+    if (lead > kMaxSplit)
       return failure(SequenceFailure::Reason::StepLimits, i,
                      describe(*walk.commands, i) + ": cannot be divided into steps within " +
                          "the step limits");
-    *delta = rootOf(c.dx, c.dy, c.dtheta, *n);
-    for (Side s : {Side::Left, Side::Right})
-      if (landingOk(footOffset(other(s)), delta->compose(footOffset(s)), s)) return std::nullopt;
+    const SolePose d = rootOf(c.dx, c.dy, c.dtheta, lead);
+    if (ok(d, Side::Left) || ok(d, Side::Right)) break;
   }
+  *n = lead;
+  // Alternating with m sub-moves beats closing up only while m + 1 < 2 lead.
+  for (int m = lead; m + 1 < 2 * lead; ++m) {
+    const SolePose d = rootOf(c.dx, c.dy, c.dtheta, m);
+    if (ok(d, Side::Left) && ok(d, Side::Right)) {
+      *n = m;
+      break;
+    }
+  }
+  *delta = rootOf(c.dx, c.dy, c.dtheta, *n);
+  return std::nullopt;
 }
 
 FootstepSequencer::Failure FootstepSequencer::walkWithinJointLimits(Walk& walk, int i, int n,

@@ -226,14 +226,78 @@ TEST_F(FootstepsTest, SideStepLeadsWithTheOuterFoot) {
 }
 
 TEST_F(FootstepsTest, TurnInPlaceLeadsWithTheOuterFoot) {
+  ASSERT_GE(cfg_.max_turn_inward, cfg_.max_turn);  // the packaged config toes in fully
   for (double dth : {M_PI / 2, -M_PI / 2}) {
     const FootstepPlan p = plan({WalkCommand::move(0.0, 0.0, dth)}, {0.5, -0.5, 0.2});
     checkInvariants(p);
     expectPoseNear(p.final_base, SolePose{0.5, -0.5, 0.2}.compose({0, 0, dth}), 1e-12);
     ASSERT_FALSE(p.footsteps.empty());
-    EXPECT_EQ(p.footsteps.front().swing, dth > 0 ? Side::Left : Side::Right);
-    EXPECT_EQ(p.footsteps.size(), 12u);  // 90 / 15 = 6 pairs
+    const Side outer = dth > 0 ? Side::Left : Side::Right;
+    EXPECT_EQ(p.footsteps.front().swing, outer);
+    // 90 / 15 = 6 steps, each turning max_turn (the outer foot toeing out, the inner one toeing
+    // in), and the closing step.
+    ASSERT_EQ(p.footsteps.size(), 7u);
+    for (std::size_t k = 0; k + 1 < p.footsteps.size(); ++k) {
+      const Footstep& f = p.footsteps[k];
+      EXPECT_FALSE(f.squaring) << k;
+      const Phase& ss = p.phases[p.phaseIndexAtTick(std::lround(f.t_liftoff / cfg_.dt))];
+      const SolePose& support = f.swing == Side::Left ? ss.right_begin : ss.left_begin;
+      const double yaw = landingRelativeToSupport(support, f.to, f.swing).yaw;
+      EXPECT_NEAR(std::abs(yaw), cfg_.max_turn, 1e-9) << k;
+      EXPECT_EQ(yaw > 0, f.swing == outer) << k;  // toe-out outer, toe-in inner
+      // Each foot turns two steps' worth, the first one from the square stance.
+      EXPECT_NEAR(std::abs(wrapAngle(f.to.yaw - f.from.yaw)), (k == 0 ? 1 : 2) * cfg_.max_turn,
+                  1e-9)
+          << k;
+    }
+    EXPECT_TRUE(p.footsteps.back().squaring);
+    // As fast as the bound: it turns max_turn per step.
+    EXPECT_NEAR(p.duration, walkDurationLowerBound(p.start_base, p.final_base, 0.0, cfg_), 1e-9);
   }
+}
+
+TEST_F(FootstepsTest, WithoutToeInTheInnerFootClosesUp) {
+  WalkingConfig c = cfg_;
+  c.max_turn_inward = 0.0;
+  const FootstepPlan p =
+      planFootsteps({WalkCommand::move(0.0, 0.0, M_PI / 2)}, {}, model_->halfSittingWaistHeight(),
+                    *model_, c);
+  ASSERT_EQ(p.footsteps.size(), 12u);  // 90 / 15 = 6 pairs: out, then the inner foot beside
+  for (std::size_t k = 0; k < p.footsteps.size(); ++k) {
+    EXPECT_EQ(p.footsteps[k].swing, k % 2 == 0 ? Side::Left : Side::Right) << k;
+    EXPECT_EQ(p.footsteps[k].squaring, k % 2 == 1) << k;
+  }
+}
+
+TEST_F(FootstepsTest, PartialToeInTakesMoreSmallerTurnsWhenThatIsFewerSteps) {
+  const double deg = M_PI / 180.0;
+  auto walk = [&](double inward_deg, const WalkCommand& cmd) {
+    WalkingConfig c = cfg_;
+    c.max_turn_inward = inward_deg * deg;
+    const FootstepPlan p = planFootsteps({cmd}, {}, model_->halfSittingWaistHeight(), *model_, c);
+    for (const Footstep& f : p.footsteps) {
+      const Phase& ss = p.phases[p.phaseIndexAtTick(std::lround(f.t_liftoff / c.dt))];
+      const SolePose& support = f.swing == Side::Left ? ss.right_begin : ss.left_begin;
+      EXPECT_GE(landingRelativeToSupport(support, f.to, f.swing).yaw, -c.max_turn_inward - 1e-9);
+    }
+    return p.footsteps;
+  };
+  auto closing = [](const std::vector<Footstep>& steps) {
+    int n = 0;
+    for (const Footstep& f : steps) n += f.squaring;
+    return n;
+  };
+  const WalkCommand turn = WalkCommand::move(0.0, 0.0, M_PI / 2);
+  EXPECT_EQ(walk(10, turn).size(), 10u);  // 9 turns of 10 deg + closing, not 6 pairs of 15 deg
+  EXPECT_EQ(walk(5, turn).size(), 12u);   // 18 + 1 would be more than 6 pairs
+  EXPECT_EQ(walk(15, turn).size(), 7u);
+  // Turning while walking forward: the feet alternate (the inner foot toes in) instead of the
+  // inner one closing up after every step.
+  const WalkCommand arc = WalkCommand::move(1.0, 0.3, 60 * deg);
+  const std::vector<Footstep> without = walk(0, arc), with = walk(15, arc);
+  EXPECT_EQ(closing(without), static_cast<int>(without.size()) / 2);
+  EXPECT_EQ(closing(with), 1);  // only the last step
+  EXPECT_LT(with.size(), without.size());
 }
 
 TEST_F(FootstepsTest, SumOfStepsEqualsComposedCommands) {

@@ -21,7 +21,7 @@ struct StepLimits {
   double max_backward = 0.05;            // [m]
   double max_lateral = 0.08;             // extra lateral distance beyond the nominal stance [m]
   double max_turn = 0.2617993877991494;  // outward yaw per step [rad] (15 deg)
-  double max_turn_inward = 0.0;          // inward yaw (toe-in) per step [rad]: 0 = never
+  double max_turn_inward = 0.2617993877991494;  // inward yaw (toe-in) per step [rad] (15 deg)
   double min_foot_separation = 0.16;     // lateral distance of the sole centres, minimum [m]
   double sole_clearance = 0.01;          // minimum gap between the two sole rectangles [m]
   double reach_margin = 0.02;            // hip-ankle distance <= thigh + shank - margin [m]

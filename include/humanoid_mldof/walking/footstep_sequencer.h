@@ -131,7 +131,9 @@ class FootstepSequencer {
                   double waist) const;
   Failure squareUp(Walk& walk, int command, double waist) const;
   Failure walkMove(Walk& walk, int i, int n, const SolePose& delta, double waist) const;
-  /// The smallest split of Move i that meets the step limits.
+  /// The split of Move i that meets the step limits in the fewest steps: the smallest one,
+  /// or a larger one whose sub-move both feet may take (the feet alternate instead of the
+  /// inner one closing up).
   Failure stepLimitSplit(const Walk& walk, int i, int* n, SolePose* delta) const;
   /// Walks Move i with the smallest split (from n on) that keeps the legs inside their limits,
   /// the stop after it included.
