@@ -15,18 +15,25 @@ double waistChangeTime(double dz, const WalkingConfig& c) {
 }  // namespace
 
 double walkDurationLowerBound(const SolePose& start, const SolePose& goal, double waist_drop,
-                              const WalkingConfig& c, double joint_motion_s) {
+                              const WalkingConfig& c, double joint_motion_s, double step_lateral) {
   const double d = std::hypot(goal.x - start.x, goal.y - start.y);
   const double turn = std::fabs(wrapAngle(goal.yaw - start.yaw));
   double t = c.initial_standing_time + c.final_standing_time + std::max(0.0, joint_motion_s);
   if (waist_drop > 1e-9) t += 2.0 * waistChangeTime(waist_drop, c);
-  const int n = static_cast<int>(std::max(std::ceil(d / c.max_forward - 1e-9),
+  const double stride = std::hypot(c.max_forward, std::max(0.0, step_lateral));
+  const int n = static_cast<int>(std::max(std::ceil(d / stride - 1e-9),
                                           std::ceil(turn / c.max_turn - 1e-9)));
   if (n == 0) return t;
   // n steps of the base and the closing step that brings the feet side by side; the first and
   // the last transfer are the gentle start and stop.
   return t + 2.0 * c.start_stop_transfer_time + (n + 1) * c.singleSupportTime() +
          n * c.doubleSupportTime();
+}
+
+double stepLateralLimit(const model::RobotModel& model, const WalkingConfig& config) {
+  const double width =
+      nominalFootOffset(model, model::Side::Left).y - nominalFootOffset(model, model::Side::Right).y;
+  return std::clamp(width - config.min_foot_separation, 0.0, config.max_lateral);
 }
 
 double jointMotionLowerBound(const WalkCommands& commands, const model::JointVector& start_posture,
@@ -74,7 +81,8 @@ WalkFigures walkFigures(const WalkCommands& commands, const SolePose& start, dou
     if (cmd.type == WalkCommand::Type::WaistHeight) lowest = std::min(lowest, z += cmd.dz);
   f.lower_bound_s =
       walkDurationLowerBound(plan.start_base, plan.final_base, start_waist - lowest, config,
-                             jointMotionLowerBound(commands, plan.start_posture, model, config));
+                             jointMotionLowerBound(commands, plan.start_posture, model, config),
+                             stepLateralLimit(model, config));
   return f;
 }
 

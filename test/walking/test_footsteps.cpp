@@ -823,8 +823,27 @@ TEST_F(FootstepsTest, WalkBoundCountsTheJointMotionsOutAndBack) {
   const double t_out = jointMotionDuration(out, m, cfg_);
   EXPECT_NEAR(jointMotionLowerBound(cmds, hs, m, cfg_), 2.0 * t_out, 1e-12);
   EXPECT_NEAR(f.lower_bound_s,
-              walkDurationLowerBound(p.start_base, p.final_base, 0.0, cfg_) + 2.0 * t_out, 1e-9);
+              walkDurationLowerBound(p.start_base, p.final_base, 0.0, cfg_, 0.0,
+                                     stepLateralLimit(m, cfg_)) +
+                  2.0 * t_out,
+              1e-9);
   EXPECT_LE(f.lower_bound_s, f.duration_s);
   // Moves only: no joint time.
   EXPECT_EQ(jointMotionLowerBound({WalkCommand::move(0.5, 0, 0)}, hs, m, cfg_), 0.0);
+}
+
+TEST_F(FootstepsTest, NoWalkIsShorterThanTheBound) {
+  // Diagonal, turning and mixed single moves: the walk never beats walkDurationLowerBound.
+  const double h = model_->halfSittingWaistHeight();
+  int walks = 0;
+  for (double dx : {-0.4, 0.0, 0.3, 0.75, 1.5, 2.0})
+    for (double dy : {-0.4, 0.0, 0.1, 0.3})
+      for (double dth : {-1.6, 0.0, 0.5, 3.0}) {
+        if (dx == 0.0 && dy == 0.0 && dth == 0.0) continue;
+        const WalkFigures f = walkFigures({WalkCommand::move(dx, dy, dth)}, {}, h, *model_, cfg_);
+        EXPECT_LE(f.lower_bound_s, f.duration_s + 1e-9)
+            << "move " << dx << " " << dy << " " << dth << ": " << f.steps << " steps";
+        ++walks;
+      }
+  EXPECT_EQ(walks, 95);
 }

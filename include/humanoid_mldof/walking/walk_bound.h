@@ -22,14 +22,24 @@ struct WalkFigures {
 /// on the ground) that lowers the waist by `waist_drop` [m] and raises it back (0: no waist
 /// change). It counts only what the walker cannot avoid: the standing time before the first
 /// and after the last step, the start and stop transfers, one step period per step of the
-/// fewest steps that cover the straight-line distance at max_forward AND the heading change at
-/// max_turn (walked at the same time), and, for a waist drop, the two changes (stopped, with
+/// fewest steps that cover the straight-line distance at max_forward (a diagonal step:
+/// hypot(max_forward, step_lateral)) AND the heading change at max_turn (walked at the same
+/// time; the feet alternate, the inner one toeing in), and, for a waist drop, the two changes (stopped, with
 /// their standing time before and after, at the configured peak speed on the quintic profile).
 /// Obstacles are ignored, so the true shortest walk is at least this long. joint_motion_s: the
 /// least time the walk spends moving upper-body joints (standing: this walker moves them only
-/// while stopped), added as it is.
+/// while stopped), added as it is. step_lateral: the base's largest sideways move in a step
+/// whose feet alternate (stepLateralLimit); a diagonal step covers hypot(max_forward,
+/// step_lateral), which the distance is divided by (0: max_forward alone, a bound only for walks
+/// that do not step diagonally).
 double walkDurationLowerBound(const SolePose& start, const SolePose& goal, double waist_drop,
-                              const WalkingConfig& config, double joint_motion_s = 0.0);
+                              const WalkingConfig& config, double joint_motion_s = 0.0,
+                              double step_lateral = 0.0);
+
+/// The base's largest sideways move in one step of the alternating gait: the inner foot lands
+/// no closer than min_foot_separation to the other, the outer one no farther than max_lateral
+/// beyond the nominal stance: min(max_lateral, nominal stance width - min_foot_separation) [m].
+double stepLateralLimit(const model::RobotModel& model, const WalkingConfig& config);
 
 /// The least joint-motion time of any walk that takes the upper body from start_posture through
 /// the joint motions of `commands` (every joint reaching the farthest position from its start
