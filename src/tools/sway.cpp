@@ -97,7 +97,8 @@ int toeIn(const hm::model::RobotModelConstPtr& robot, const hw::WalkingConfig& c
         steps += static_cast<int>(p.footsteps.size());
         for (const hw::Footstep& f : p.footsteps) {
           const hw::Phase& ph = p.phases[p.phaseIndexAtTick(std::lround(f.t_liftoff / c.dt))];
-          const hw::SolePose& sup = f.swing == hm::model::Side::Left ? ph.right_begin : ph.left_begin;
+          const hw::SolePose& sup =
+              f.swing == hm::model::Side::Left ? ph.right_begin : ph.left_begin;
           const double yaw = hw::landingRelativeToSupport(sup, f.to, f.swing).yaw;
           if (yaw < -1e-6) ++toe_in;
           max_toe_in = std::max(max_toe_in, -yaw);

@@ -21,8 +21,8 @@ double walkDurationLowerBound(const SolePose& start, const SolePose& goal, doubl
   double t = c.initial_standing_time + c.final_standing_time + std::max(0.0, joint_motion_s);
   if (waist_drop > 1e-9) t += 2.0 * waistChangeTime(waist_drop, c);
   const double stride = std::hypot(c.max_forward, std::max(0.0, step_lateral));
-  const int n = static_cast<int>(std::max(std::ceil(d / stride - 1e-9),
-                                          std::ceil(turn / c.max_turn - 1e-9)));
+  const int n =
+      static_cast<int>(std::max(std::ceil(d / stride - 1e-9), std::ceil(turn / c.max_turn - 1e-9)));
   if (n == 0) return t;
   // n steps of the base and the closing step that brings the feet side by side; the first and
   // the last transfer are the gentle start and stop.
@@ -31,8 +31,8 @@ double walkDurationLowerBound(const SolePose& start, const SolePose& goal, doubl
 }
 
 double stepLateralLimit(const model::RobotModel& model, const WalkingConfig& config) {
-  const double width =
-      nominalFootOffset(model, model::Side::Left).y - nominalFootOffset(model, model::Side::Right).y;
+  const double width = nominalFootOffset(model, model::Side::Left).y -
+                       nominalFootOffset(model, model::Side::Right).y;
   return std::clamp(width - config.min_foot_separation, 0.0, config.max_lateral);
 }
 

@@ -259,9 +259,8 @@ TEST_F(FootstepsTest, TurnInPlaceLeadsWithTheOuterFoot) {
 TEST_F(FootstepsTest, WithoutToeInTheInnerFootClosesUp) {
   WalkingConfig c = cfg_;
   c.max_turn_inward = 0.0;
-  const FootstepPlan p =
-      planFootsteps({WalkCommand::move(0.0, 0.0, M_PI / 2)}, {}, model_->halfSittingWaistHeight(),
-                    *model_, c);
+  const FootstepPlan p = planFootsteps({WalkCommand::move(0.0, 0.0, M_PI / 2)}, {},
+                                       model_->halfSittingWaistHeight(), *model_, c);
   ASSERT_EQ(p.footsteps.size(), 12u);  // 90 / 15 = 6 pairs: out, then the inner foot beside
   for (std::size_t k = 0; k < p.footsteps.size(); ++k) {
     EXPECT_EQ(p.footsteps[k].swing, k % 2 == 0 ? Side::Left : Side::Right) << k;

@@ -22,9 +22,9 @@ struct StepLimits {
   double max_lateral = 0.08;             // extra lateral distance beyond the nominal stance [m]
   double max_turn = 0.2617993877991494;  // outward yaw per step [rad] (15 deg)
   double max_turn_inward = 0.2617993877991494;  // inward yaw (toe-in) per step [rad] (15 deg)
-  double min_foot_separation = 0.16;     // lateral distance of the sole centres, minimum [m]
-  double sole_clearance = 0.01;          // minimum gap between the two sole rectangles [m]
-  double reach_margin = 0.02;            // hip-ankle distance <= thigh + shank - margin [m]
+  double min_foot_separation = 0.16;            // lateral distance of the sole centres, minimum [m]
+  double sole_clearance = 0.01;                 // minimum gap between the two sole rectangles [m]
+  double reach_margin = 0.02;                   // hip-ankle distance <= thigh + shank - margin [m]
   // Every leg joint stays this far inside its URDF limits at the sampled configurations of each
   // step (planFootsteps); covers the difference between the planner's base estimate and the
   // executed CoM-matched base [rad] (YAML joint_limit_margin_deg).

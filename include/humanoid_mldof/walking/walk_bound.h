@@ -24,12 +24,12 @@ struct WalkFigures {
 /// and after the last step, the start and stop transfers, one step period per step of the
 /// fewest steps that cover the straight-line distance at max_forward (a diagonal step:
 /// hypot(max_forward, step_lateral)) AND the heading change at max_turn (walked at the same
-/// time; the feet alternate, the inner one toeing in), and, for a waist drop, the two changes (stopped, with
-/// their standing time before and after, at the configured peak speed on the quintic profile).
-/// Obstacles are ignored, so the true shortest walk is at least this long. joint_motion_s: the
-/// least time the walk spends moving upper-body joints (standing: this walker moves them only
-/// while stopped), added as it is. step_lateral: the base's largest sideways move in a step
-/// whose feet alternate (stepLateralLimit); a diagonal step covers hypot(max_forward,
+/// time; the feet alternate, the inner one toeing in), and, for a waist drop, the two changes
+/// (stopped, with their standing time before and after, at the configured peak speed on the quintic
+/// profile). Obstacles are ignored, so the true shortest walk is at least this long.
+/// joint_motion_s: the least time the walk spends moving upper-body joints (standing: this walker
+/// moves them only while stopped), added as it is. step_lateral: the base's largest sideways move
+/// in a step whose feet alternate (stepLateralLimit); a diagonal step covers hypot(max_forward,
 /// step_lateral), which the distance is divided by (0: max_forward alone, a bound only for walks
 /// that do not step diagonally).
 double walkDurationLowerBound(const SolePose& start, const SolePose& goal, double waist_drop,
