@@ -374,7 +374,7 @@ PlanResult plan(const PlanRequest& req) {
     if (ctx->config.shortcut) {
       const std::uint64_t before = ctx->checker->collisionChecks();
       r.tree_path = r.path;
-      r.path = shortenWalk(*ctx, r.tree_path);
+      r.path = shortenWalk(*ctx, r.tree_path, ctx->config.step_limits);
       r.collision_checks += ctx->checker->collisionChecks() - before;
       for (std::size_t i = 1; i < r.path.size(); ++i) {
         for (const WalkCommand& c : relativeCommands(r.path[i - 1], r.path[i], joint_names))

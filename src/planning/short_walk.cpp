@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <map>
 #include <utility>
 
 namespace humanoid_mldof {
@@ -76,6 +77,12 @@ class Shortener {
     const GlobalState n = ctx.nominalState(0.0, 0.0, 0.0);
     nominal_.z = n[kDofZ];
     nominal_.joints.assign(n.begin() + kNumBaseDofs, n.end());
+    // The stance's lateral slack: how far the inner foot may step inwards of the nominal stance.
+    if (ctx.robot) {
+      const double separation = ctx.robot->legGeometry(model::Side::Left).hip.y() -
+                                ctx.robot->legGeometry(model::Side::Right).hip.y();
+      slack_ = std::clamp(separation - limits.min_foot_separation, 0.0, limits.max_lateral);
+    }
   }
 
   void run() {
@@ -94,7 +101,7 @@ class Shortener {
     const GlobalState b = toGlobalState(withPosture(w_.poses[k + 1], q));
     const MotionKind prev = flows ? PlanningContext::moveKind(toGlobalState(w_.poses[k - 1]), a)
                                   : MotionKind::Waist;
-    return walkLegFree(ctx_, prev, a, b, limits_);
+    return legFree(prev, a, b);
   }
 
   // The short walk along the run of moves [r0, r1) at one posture, from the actual pose c
@@ -106,8 +113,11 @@ class Shortener {
   // tree's heading when `exact_end` (the goal). The run starts standing (after a posture change
   // or at the start); every leg, the tree's own moves included, is checked with the kind of the
   // leg before it; `last` returns the kind of the run's last leg.
-  bool walkRun(std::size_t r0, std::size_t r1, bool exact_end, GlobalState& c, MotionKind& last,
-               std::vector<GlobalState>& out) const {
+  // A run that does not end at the goal ends at a free heading; `next_bearing` (NaN: none) is
+  // the direction the walk goes on in after it, and the turn in place towards it (to within the
+  // slack) counts at the end, so the run ends facing where the next one goes.
+  bool walkRun(std::size_t r0, std::size_t r1, bool exact_end, double next_bearing, GlobalState& c,
+               MotionKind& last, std::vector<GlobalState>& out) const {
     const Posture& q = w_.posture[r0];
     const std::size_t n = r1 - r0 + 1;
     // Three labels per pose: the cheapest arrival at any heading, the cheapest at the tree's
@@ -121,6 +131,13 @@ class Shortener {
       std::vector<GlobalState> legs;
       GlobalState at;
       MotionKind kind = MotionKind::Waist;  // of the last leg into this label
+      double term = 0.0;  // the turn to next_bearing, at the run's end
+    };
+    const double cone = std::atan2(slack_, limits_.max_forward);
+    auto terminal = [&](std::size_t j, const GlobalState& g) {
+      if (j != n - 1 || exact_end || !std::isfinite(next_bearing)) return 0.0;
+      const double a = std::fabs(wrapAngle(next_bearing - g[kDofTheta])) - cone;
+      return a > 1e-9 ? 2.0 * std::ceil(a / limits_.max_turn - 1e-9) : 0.0;
     };
     std::vector<std::array<Label, 3>> label(n);
     label[0][0].cost = 0.0;
@@ -134,8 +151,8 @@ class Shortener {
       // lets the tree's own moves be followed.
       GlobalState t = c;
       t[kDofTheta] = w_.poses[r0].theta;
-      if (walkLegFree(ctx_, last, c, t, limits_))
-        label[0][1] = {walkCost(c, {t}), 0, 0, {t}, t, MotionKind::Turn};
+      if (legFree(last, c, t))
+        label[0][1] = {walkCost(c, {t}), 0, 0, {t}, t, MotionKind::Turn, 0.0};
     }
     // The poses tried as ends of a move: about kCandidates along the run, its end included.
     const std::size_t stride = (n - 1 + kCandidates - 1) / kCandidates;
@@ -147,12 +164,13 @@ class Shortener {
       const bool exact =
           std::fabs(wrapAngle(legs.back()[kDofTheta] - w_.poses[r0 + j].theta)) < 1e-9;
       const double total = label[i][li].cost + lc;
+      const double term = terminal(j, legs.back());
       for (int lj : {0, 1, 2}) {
         if (lj == 1 && !exact) continue;
         if (lj == 2 && !tree_only) continue;
         Label& l = label[j][lj];
-        if (total >= l.cost) continue;
-        l = {total, i, li, legs, legs.back(), kind};
+        if (total + term >= l.cost + l.term) continue;
+        l = {total, i, li, legs, legs.back(), kind, term};
       }
     };
     const double inf = std::numeric_limits<double>::infinity();
@@ -168,7 +186,7 @@ class Shortener {
           bool ok = true;
           for (std::size_t k = i + 1; ok && k <= ends[a + 1]; ++k) {
             tree.push_back(toGlobalState(withPosture(w_.poses[r0 + k], q)));
-            ok = walkLegFree(ctx_, kind, at, tree.back(), limits_);
+            ok = legFree(kind, at, tree.back());
             kind = PlanningContext::moveKind(at, tree.back());
             at = tree.back();
           }
@@ -177,10 +195,12 @@ class Shortener {
         for (std::size_t b = ends.size() - 1; b > a; --b) {
           const std::size_t j = ends[b];
           const PathState& pj = w_.poses[r0 + j];
-          const double bound =
-              1.0 + std::hypot(pj.x - from.at[kDofX], pj.y - from.at[kDofY]) / limits_.max_forward;
+          // The fewest steps of any way there (a stride is at most this long).
+          const double bound = 1.0 + std::hypot(pj.x - from.at[kDofX], pj.y - from.at[kDofY]) /
+                                         std::hypot(limits_.max_forward, slack_);
           const bool want_exact = exact_end && j == n - 1;
-          const double budget = label[j][want_exact ? 1 : 0].cost - from.cost;
+          const Label& best = label[j][want_exact ? 1 : 0];
+          const double budget = best.cost + best.term - from.cost;
           if (bound >= budget) continue;
           std::vector<GlobalState> l;
           double lc = 0.0;
@@ -215,7 +235,7 @@ class Shortener {
     GlobalState t = c;
     t[kDofTheta] = w_.poses[i].theta;
     if (std::fabs(wrapAngle(t[kDofTheta] - c[kDofTheta])) < 1e-9) return true;
-    if (!walkLegFree(ctx_, last, c, t, limits_)) return false;
+    if (!legFree(last, c, t)) return false;
     out.push_back(t);
     last = MotionKind::Turn;
     c = t;
@@ -290,10 +310,13 @@ class Shortener {
  private:
   // The cheapest free way from c to the tree's pose j (every leg one arc-checked move):
   //   direct   one arc to pose j (the tree's heading),
-  //   forward  one arc to j's position walking forward (its heading turns twice the bearing),
-  //   turn-go  turn in place to face j, then straight forward;
-  // the last two end at the heading they arrive with unless `exact` asks for j's heading
-  // (then a turn in place follows). The walk from i to i + 1 the tree took is the fallback.
+  //   arc      the circular arc to j's position (tangent to c's heading: it turns twice the
+  //            bearing, as fast as turning in place while it walks forward),
+  //   slide    a translation at c's heading and a turn to j's, or the turn first,
+  //   turn-go  turn in place to face j (or to within the stance's sideways slack of facing
+  //            it, either side: a smaller turn), then translate;
+  // the last ones end at the heading they arrive with unless `exact` asks for j's heading
+  // (then a turn in place follows).
   // `kind`: the kind of the leg walked before c on entry, of the last leg on success.
   bool reach(const GlobalState& c, std::size_t j, const Posture& q, bool exact, double budget,
              std::vector<GlobalState>& legs, double& legs_cost, MotionKind& kind) const {
@@ -304,19 +327,31 @@ class Shortener {
     slide[kDofTheta] = c[kDofTheta];
     GlobalState spin = c;  // turn in place to the target heading
     spin[kDofTheta] = target[kDofTheta];
-    if (!turn) {
-      options.push_back({target});
-    } else {
+    options.push_back({target});
+    if (turn) {
       options.push_back({slide, target});
       options.push_back({spin, target});
     }
     const double ex = target[kDofX] - c[kDofX], ey = target[kDofY] - c[kDofY];
     if (std::hypot(ex, ey) > 1e-6) {
-      GlobalState face = c, go = target;
-      face[kDofTheta] = go[kDofTheta] = std::atan2(ey, ex);
-      std::vector<GlobalState> tg = {face, go};
-      if (exact) tg.push_back(target);
-      options.push_back(tg);
+      const double bearing = std::atan2(ey, ex);
+      const double rel = wrapAngle(bearing - c[kDofTheta]);
+      if (std::fabs(rel) > 1e-9 && std::fabs(rel) < 0.5 * M_PI) {
+        GlobalState arc = target;
+        arc[kDofTheta] = wrapAngle(c[kDofTheta] + 2.0 * rel);
+        std::vector<GlobalState> o = {arc};
+        if (exact) o.push_back(target);
+        options.push_back(o);
+      }
+      // Within the slack the sub-moves of a full stride still alternate the feet.
+      const double cone = 0.999 * std::atan2(slack_, limits_.max_forward);
+      for (double off : {0.0, cone, -cone}) {
+        GlobalState face = c, go = target;
+        face[kDofTheta] = go[kDofTheta] = wrapAngle(bearing + off);
+        std::vector<GlobalState> tg = {face, go};
+        if (exact) tg.push_back(target);
+        options.push_back(tg);
+      }
     }
     // A leg that neither moves nor turns is dropped.
     for (auto& o : options) {
@@ -341,7 +376,7 @@ class Shortener {
       MotionKind prev = kind;
       bool ok = true;
       for (const GlobalState& leg : options[k]) {
-        ok = ok && walkLegFree(ctx_, prev, from, leg, limits_);
+        ok = ok && legFree(prev, from, leg);
         prev = PlanningContext::moveKind(from, leg);
         from = leg;
       }
@@ -355,31 +390,49 @@ class Shortener {
     return false;
   }
 
-  // Estimated footsteps of a chain of moves, as the footstep sequencer takes them: a
-  // translation needs the binding one of forward, backward and sideways strides (a sideways
-  // step is followed by the inner foot closing up), plus the closing step; a turn in place two
-  // steps per max_turn (the inner foot does not toe in); a move that turns while it translates
-  // makes the inner foot close up after every step, so it counts four times.
+  // Estimated footsteps of a chain of moves, as the footstep sequencer takes them (measured with
+  // `walk` on single commands): a move is split into the fewest equal sub-moves its step limits
+  // allow. A translation's sub-moves alternate the feet when their sideways part is within the
+  // stance's slack (nominal foot separation minus the minimum: the inner foot steps inwards at
+  // most that far), one step each plus the closing step; otherwise the inner foot closes up
+  // after every sub-move (two steps each). A move that turns always takes two steps per sub-move
+  // (no toe-in: the inner foot only comes parallel), and its sideways drift per sub-move (the
+  // crab of a non-circular arc) stays within the slack (the legs' joint limits split it finer);
+  // a circular arc (no drift) turns as fast as turning in place while it walks forward.
   double walkCost(const GlobalState& c, const std::vector<GlobalState>& legs) const {
     double steps = 0.0;
     GlobalState from = c;
     for (const GlobalState& to : legs) {
-      const double cs = std::cos(from[kDofTheta]), sn = std::sin(from[kDofTheta]);
-      const double ex = to[kDofX] - from[kDofX], ey = to[kDofY] - from[kDofY];
-      const double dx = cs * ex + sn * ey, dy = -sn * ex + cs * ey;
-      const double dth = std::fabs(wrapAngle(to[kDofTheta] - from[kDofTheta]));
-      const double trans = std::max(dx >= 0 ? dx / limits_.max_forward : -dx / limits_.max_backward,
-                                    2.0 * std::fabs(dy) / limits_.max_lateral);
-      const double rot = 2.0 * dth / limits_.max_turn;
-      if (rot < 1e-9)
-        steps += 1.0 + std::ceil(trans - 1e-9);
-      else if (trans < 1e-9)
-        steps += std::ceil(rot - 1e-9);
-      else
-        steps += 1.0 + 4.0 * std::ceil(std::max(trans, rot) - 1e-9);
+      steps += moveSteps(from, to);
       from = to;
     }
     return steps;
+  }
+
+  double moveSteps(const GlobalState& from, const GlobalState& to) const {
+    constexpr double kTol = 1e-9;
+    const double cs = std::cos(from[kDofTheta]), sn = std::sin(from[kDofTheta]);
+    const double ex = to[kDofX] - from[kDofX], ey = to[kDofY] - from[kDofY];
+    const double dx = cs * ex + sn * ey, dy = -sn * ex + cs * ey;
+    const double w = wrapAngle(to[kDofTheta] - from[kDofTheta]);
+    auto along = [&](double x) {
+      return x >= 0.0 ? x / limits_.max_forward : -x / limits_.max_backward;
+    };
+    if (std::fabs(w) < kTol) {
+      const double n = std::ceil(std::max(along(dx), std::fabs(dy) / limits_.max_lateral) - kTol);
+      if (n <= 0.0) return 0.0;
+      return std::fabs(dy) / n <= slack_ + kTol ? n + 1.0 : 2.0 * n;
+    }
+    // The twist (vx, vy, w) of the arc: V(w)·v = (dx, dy).
+    const double va = std::sin(w) / w, vb = (1.0 - std::cos(w)) / w;
+    const double det = va * va + vb * vb;
+    const double vx = (va * dx + vb * dy) / det, vy = (-vb * dx + va * dy) / det;
+    const double drift = slack_ > kTol ? std::fabs(vy) / slack_
+                                       : (std::fabs(vy) > kTol ? 1e9 : 0.0);
+    const double n = std::ceil(std::max({along(vx), std::fabs(vy) / limits_.max_lateral, drift,
+                                         std::fabs(w) / limits_.max_turn}) -
+                               kTol);
+    return 2.0 * std::max(1.0, n);
   }
 
   // Raised, move k flows from move k - 1 and into move k + 1 where those are at the nominal
@@ -464,10 +517,26 @@ class Shortener {
     }
   }
 
+  // walkLegFree, each leg checked once: the same leg comes up from several poses and options.
+  bool legFree(MotionKind previous, const GlobalState& a, const GlobalState& b) const {
+    std::vector<double> key;
+    key.reserve(1 + a.size() + b.size());
+    key.push_back(static_cast<double>(previous));
+    key.insert(key.end(), a.begin(), a.end());
+    key.insert(key.end(), b.begin(), b.end());
+    const auto it = checked_.find(key);
+    if (it != checked_.end()) return it->second;
+    const bool free = walkLegFree(ctx_, previous, a, b, limits_);
+    checked_.emplace(std::move(key), free);
+    return free;
+  }
+
   const PlanningContext& ctx_;
   Walk& w_;
   ShortWalkLimits limits_;
   Posture nominal_;
+  double slack_ = 0.0;  // [m]
+  mutable std::map<std::vector<double>, bool> checked_;
 };
 
 }  // namespace
@@ -535,7 +604,17 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
         last = collision::MotionKind::Waist;  // walking stopped for the change
       }
       current = q;
-      if (!sh.walkRun(r0, r1, exact[run] != 0, c, last, out)) return run;
+      // Where the next run goes: from this run's end to the next one's.
+      double next_bearing = std::numeric_limits<double>::quiet_NaN();
+      if (r1 < m) {
+        std::size_t r2 = r1 + 1;
+        while (r2 < m && w.posture[r2] == w.posture[r1]) ++r2;
+        const PathState& p1 = w.poses[r1];
+        const PathState& p2 = w.poses[r2];
+        if (std::hypot(p2.x - p1.x, p2.y - p1.y) > 1e-6)
+          next_bearing = std::atan2(p2.y - p1.y, p2.x - p1.x);
+      }
+      if (!sh.walkRun(r0, r1, exact[run] != 0, next_bearing, c, last, out)) return run;
       r0 = r1;
     }
     if (!sh.changeFreeAt(c, current, w.end)) return runs;
