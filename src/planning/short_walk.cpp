@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <limits>
 #include <map>
+#include <optional>
 #include <utility>
 
 namespace humanoid_mldof {
@@ -15,6 +16,8 @@ namespace {
 
 // End poses tried per shortcut from one pose.
 constexpr std::size_t kCandidates = 10;
+// How many moves of the tree later than it a lowered stretch's raise is also tried.
+constexpr std::size_t kLaterRaise[] = {4, 8, 12};
 
 using collision::MotionKind;
 
@@ -73,7 +76,7 @@ bool split(const std::vector<PathState>& path, Walk& w) {
 class Shortener {
  public:
   Shortener(const PlanningContext& ctx, Walk& w, const ShortWalkLimits& limits)
-      : ctx_(ctx), w_(w), limits_(limits) {
+      : ctx_(ctx), w_(&w), limits_(limits) {
     const GlobalState n = ctx.nominalState(0.0, 0.0, 0.0);
     nominal_.z = n[kDofZ];
     nominal_.joints.assign(n.begin() + kNumBaseDofs, n.end());
@@ -86,7 +89,7 @@ class Shortener {
   }
 
   void run() {
-    const std::vector<Posture> tree = w_.posture;
+    const std::vector<Posture> tree = w_->posture;
     raiseToNominal();
     fillShortGaps();
     lowestOfRuns();
@@ -97,9 +100,9 @@ class Shortener {
   // move k - 1 flowing into it when `flows` (same posture, one walking segment), else from
   // standing. The final walk checks every leg again with the leg walked before it.
   bool moveFree(std::size_t k, const Posture& q, bool flows) const {
-    const GlobalState a = toGlobalState(withPosture(w_.poses[k], q));
-    const GlobalState b = toGlobalState(withPosture(w_.poses[k + 1], q));
-    const MotionKind prev = flows ? PlanningContext::moveKind(toGlobalState(w_.poses[k - 1]), a)
+    const GlobalState a = toGlobalState(withPosture(w_->poses[k], q));
+    const GlobalState b = toGlobalState(withPosture(w_->poses[k + 1], q));
+    const MotionKind prev = flows ? PlanningContext::moveKind(toGlobalState(w_->poses[k - 1]), a)
                                   : MotionKind::Waist;
     return legFree(prev, a, b);
   }
@@ -118,7 +121,7 @@ class Shortener {
   // slack) counts at the end, so the run ends facing where the next one goes.
   bool walkRun(std::size_t r0, std::size_t r1, bool exact_end, double next_bearing, GlobalState& c,
                MotionKind& last, std::vector<GlobalState>& out) const {
-    const Posture& q = w_.posture[r0];
+    const Posture& q = w_->posture[r0];
     const std::size_t n = r1 - r0 + 1;
     // Three labels per pose: the cheapest arrival at any heading, the cheapest at the tree's
     // heading, and the arrival along the tree's own moves only (from which the tree's next move
@@ -143,14 +146,14 @@ class Shortener {
     label[0][0].cost = 0.0;
     label[0][0].at = c;
     label[0][0].kind = last;
-    const bool c_exact = std::fabs(wrapAngle(c[kDofTheta] - w_.poses[r0].theta)) < 1e-9;
+    const bool c_exact = std::fabs(wrapAngle(c[kDofTheta] - w_->poses[r0].theta)) < 1e-9;
     if (c_exact) {
       label[0][1] = label[0][2] = label[0][0];
     } else {
       // At another heading (where the previous run ended): a turn in place to the tree's heading
       // lets the tree's own moves be followed.
       GlobalState t = c;
-      t[kDofTheta] = w_.poses[r0].theta;
+      t[kDofTheta] = w_->poses[r0].theta;
       if (legFree(last, c, t))
         label[0][1] = {walkCost(c, {t}), 0, 0, {t}, t, MotionKind::Turn, 0.0};
     }
@@ -162,7 +165,7 @@ class Shortener {
     auto relax = [&](std::size_t i, int li, std::size_t j, std::vector<GlobalState> legs,
                      double lc, MotionKind kind, bool tree_only) {
       const bool exact =
-          std::fabs(wrapAngle(legs.back()[kDofTheta] - w_.poses[r0 + j].theta)) < 1e-9;
+          std::fabs(wrapAngle(legs.back()[kDofTheta] - w_->poses[r0 + j].theta)) < 1e-9;
       const double total = label[i][li].cost + lc;
       const double term = terminal(j, legs.back());
       for (int lj : {0, 1, 2}) {
@@ -185,7 +188,7 @@ class Shortener {
           MotionKind kind = from.kind;
           bool ok = true;
           for (std::size_t k = i + 1; ok && k <= ends[a + 1]; ++k) {
-            tree.push_back(toGlobalState(withPosture(w_.poses[r0 + k], q)));
+            tree.push_back(toGlobalState(withPosture(w_->poses[r0 + k], q)));
             ok = legFree(kind, at, tree.back());
             kind = PlanningContext::moveKind(at, tree.back());
             at = tree.back();
@@ -194,7 +197,7 @@ class Shortener {
         }
         for (std::size_t b = ends.size() - 1; b > a; --b) {
           const std::size_t j = ends[b];
-          const PathState& pj = w_.poses[r0 + j];
+          const PathState& pj = w_->poses[r0 + j];
           // The fewest steps of any way there (a stride is at most this long).
           const double bound = 1.0 + std::hypot(pj.x - from.at[kDofX], pj.y - from.at[kDofY]) /
                                          std::hypot(limits_.max_forward, slack_);
@@ -233,7 +236,7 @@ class Shortener {
   bool alignTo(std::size_t i, GlobalState& c, MotionKind& last,
                std::vector<GlobalState>& out) const {
     GlobalState t = c;
-    t[kDofTheta] = w_.poses[i].theta;
+    t[kDofTheta] = w_->poses[i].theta;
     if (std::fabs(wrapAngle(t[kDofTheta] - c[kDofTheta])) < 1e-9) return true;
     if (!legFree(last, c, t)) return false;
     out.push_back(t);
@@ -263,12 +266,15 @@ class Shortener {
     return g;
   }
 
-  const Posture& postureOfMove(std::size_t k) const { return w_.posture[k]; }
+  const Posture& postureOfMove(std::size_t k) const { return w_->posture[k]; }
 
   // Estimated footsteps of a chain of states; a posture change stops the walk and costs about
-  // kPostureChangeSteps step periods (transfers, standing, the change itself).
+  // kPostureChangeSteps step periods (transfers, standing), and a waist change as many more as
+  // it takes (config/walking.yaml: 0.1 m/s peak on the quintic profile, 1.875 × |dz| / 0.1 m/s,
+  // in 0.8 s step periods).
   double chainCost(const std::vector<GlobalState>& chain) const {
     constexpr double kPostureChangeSteps = 5.0;
+    constexpr double kWaistStepsPerMetre = 1.875 / 0.1 / 0.8;
     double steps = 0.0;
     for (std::size_t i = 1; i < chain.size(); ++i) {
       const GlobalState& a = chain[i - 1];
@@ -277,7 +283,7 @@ class Shortener {
           std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta])) > 1e-9)
         steps += walkCost(a, {b});
       else
-        steps += kPostureChangeSteps;
+        steps += kPostureChangeSteps + kWaistStepsPerMetre * std::fabs(b[kDofZ] - a[kDofZ]);
     }
     return steps;
   }
@@ -305,7 +311,35 @@ class Shortener {
     }
     return chainCost(merged);
   }
-  const Posture& endPosture() const { return w_.end; }
+  const Posture& endPosture() const { return w_->end; }
+  const Walk& walk() const { return *w_; }
+  // The walk the other methods shorten (the cache of checked legs is kept).
+  void setWalk(Walk* w) { w_ = w; }
+
+  // Every lowered run that a nominal one follows goes on lowered over the first `extra` moves of
+  // that one (while they are free lowered and leave it a move); false when none changed.
+  bool raiseLater(std::size_t extra) {
+    bool changed = false;
+    const std::size_t m = w_->posture.size();
+    for (std::size_t r0 = 0; r0 < m;) {
+      std::size_t r1 = r0 + 1;
+      while (r1 < m && w_->posture[r1] == w_->posture[r0]) ++r1;
+      std::size_t r2 = r1;
+      while (r2 < m && w_->posture[r2] == nominal_) ++r2;
+      const Posture low = w_->posture[r0];
+      if (low != nominal_ && r1 < m && r2 - r1 > extra) {
+        bool ok = true;
+        for (std::size_t k = r1; ok && k < r1 + extra; ++k) ok = moveFree(k, low, true);
+        if (ok) {
+          for (std::size_t k = r1; k < r1 + extra; ++k) w_->posture[k] = low;
+          changed = true;
+          r1 += extra;
+        }
+      }
+      r0 = r1;
+    }
+    return changed;
+  }
 
  private:
   // The cheapest free way from c to the tree's pose j (every leg one arc-checked move):
@@ -320,7 +354,7 @@ class Shortener {
   // `kind`: the kind of the leg walked before c on entry, of the last leg on success.
   bool reach(const GlobalState& c, std::size_t j, const Posture& q, bool exact, double budget,
              std::vector<GlobalState>& legs, double& legs_cost, MotionKind& kind) const {
-    const GlobalState target = toGlobalState(withPosture(w_.poses[j], q));
+    const GlobalState target = toGlobalState(withPosture(w_->poses[j], q));
     std::vector<std::vector<GlobalState>> options;
     const bool turn = std::fabs(wrapAngle(target[kDofTheta] - c[kDofTheta])) > 1e-9;
     GlobalState slide = target;  // translation at the current heading
@@ -438,12 +472,12 @@ class Shortener {
   // Raised, move k flows from move k - 1 and into move k + 1 where those are at the nominal
   // posture: both pairs are checked.
   void raiseToNominal() {
-    const std::size_t m = w_.posture.size();
+    const std::size_t m = w_->posture.size();
     for (std::size_t k = 0; k < m; ++k) {
-      if (w_.posture[k] == nominal_) continue;
-      if (!moveFree(k, nominal_, k > 0 && w_.posture[k - 1] == nominal_)) continue;
-      if (k + 1 < m && w_.posture[k + 1] == nominal_ && !moveFree(k + 1, nominal_, true)) continue;
-      w_.posture[k] = nominal_;
+      if (w_->posture[k] == nominal_) continue;
+      if (!moveFree(k, nominal_, k > 0 && w_->posture[k - 1] == nominal_)) continue;
+      if (k + 1 < m && w_->posture[k + 1] == nominal_ && !moveFree(k + 1, nominal_, true)) continue;
+      w_->posture[k] = nominal_;
     }
   }
 
@@ -452,53 +486,53 @@ class Shortener {
   // several heights is then walked at its lowest, lowestOfRuns).
   void fillShortGaps() {
     constexpr std::size_t kMaxGap = 12;
-    const std::size_t m = w_.posture.size();
+    const std::size_t m = w_->posture.size();
     for (std::size_t g0 = 1; g0 < m; ++g0) {
-      if (w_.posture[g0] != nominal_ || w_.posture[g0 - 1] == nominal_) continue;
+      if (w_->posture[g0] != nominal_ || w_->posture[g0 - 1] == nominal_) continue;
       std::size_t g1 = g0;
-      while (g1 < m && w_.posture[g1] == nominal_) ++g1;
+      while (g1 < m && w_->posture[g1] == nominal_) ++g1;
       if (g1 == m || g1 - g0 > kMaxGap) continue;
-      const Posture& low = w_.posture[g0 - 1];
-      if (w_.posture[g1].joints != low.joints) continue;
+      const Posture& low = w_->posture[g0 - 1];
+      if (w_->posture[g1].joints != low.joints) continue;
       bool ok = true;
       for (std::size_t k = g0; ok && k < g1; ++k) ok = moveFree(k, low, true);
-      ok = ok && (w_.posture[g1] != low || moveFree(g1, low, true));
+      ok = ok && (w_->posture[g1] != low || moveFree(g1, low, true));
       if (ok)
-        for (std::size_t k = g0; k < g1; ++k) w_.posture[k] = low;
+        for (std::size_t k = g0; k < g1; ++k) w_->posture[k] = low;
     }
   }
 
   // A run of lowered moves at several heights is walked at its lowest, when that is free.
   void lowestOfRuns() {
-    const std::size_t m = w_.posture.size();
+    const std::size_t m = w_->posture.size();
     for (std::size_t r0 = 0; r0 < m;) {
       std::size_t r1 = r0;
-      while (r1 < m && w_.posture[r1] != nominal_) ++r1;
+      while (r1 < m && w_->posture[r1] != nominal_) ++r1;
       if (r1 > r0 + 1) tryCommonPosture(r0, r1);
       r0 = r1 + 1;
     }
   }
 
   void tryCommonPosture(std::size_t r0, std::size_t r1) {
-    Posture low = w_.posture[r0];
+    Posture low = w_->posture[r0];
     for (std::size_t k = r0; k < r1; ++k) {
-      if (w_.posture[k].joints != low.joints) return;
-      low.z = std::min(low.z, w_.posture[k].z);
+      if (w_->posture[k].joints != low.joints) return;
+      low.z = std::min(low.z, w_->posture[k].z);
     }
     // One walking segment at `low` (the moves around the run stay at other postures).
     for (std::size_t k = r0; k < r1; ++k)
       if (!moveFree(k, low, k > r0)) return;
-    for (std::size_t k = r0; k < r1; ++k) w_.posture[k] = low;
+    for (std::size_t k = r0; k < r1; ++k) w_->posture[k] = low;
   }
 
   // Posture before / after pose i (the start and end postures at the ends).
-  const Posture& before(std::size_t i) const { return i == 0 ? w_.start : w_.posture[i - 1]; }
+  const Posture& before(std::size_t i) const { return i == 0 ? w_->start : w_->posture[i - 1]; }
   const Posture& after(std::size_t i) const {
-    return i == w_.posture.size() ? w_.end : w_.posture[i];
+    return i == w_->posture.size() ? w_->end : w_->posture[i];
   }
 
   bool changeFree(std::size_t i) const {
-    return changeFreeAt(toGlobalState(w_.poses[i]), before(i), after(i));
+    return changeFreeAt(toGlobalState(w_->poses[i]), before(i), after(i));
   }
 
   // A posture change that is not free standing where it now happens: both neighbouring moves go
@@ -506,11 +540,11 @@ class Shortener {
   void keepFreePostureChanges(const std::vector<Posture>& tree) {
     for (bool changed = true; changed;) {
       changed = false;
-      for (std::size_t i = 0; i < w_.poses.size(); ++i) {
+      for (std::size_t i = 0; i < w_->poses.size(); ++i) {
         if (changeFree(i)) continue;
         for (std::size_t k : {i - 1, i})
-          if (k < w_.posture.size() && w_.posture[k] != tree[k]) {
-            w_.posture[k] = tree[k];
+          if (k < w_->posture.size() && w_->posture[k] != tree[k]) {
+            w_->posture[k] = tree[k];
             changed = true;
           }
       }
@@ -532,7 +566,7 @@ class Shortener {
   }
 
   const PlanningContext& ctx_;
-  Walk& w_;
+  Walk* w_;
   ShortWalkLimits limits_;
   Posture nominal_;
   double slack_ = 0.0;  // [m]
@@ -564,13 +598,15 @@ GlobalState toGlobalState(const PathState& p) {
   return g;
 }
 
-std::vector<PathState> shortenWalk(const PlanningContext& context,
-                                   const std::vector<PathState>& path,
-                                   const ShortWalkLimits& limits) {
-  Walk w;
-  if (path.size() < 2 || !split(path, w) || w.posture.empty()) return path;
-  Shortener sh(context, w, limits);
-  sh.run();
+namespace {
+
+// The short walk of sh's walk (its postures set): the states of its legs and posture changes,
+// consecutive legs merged; none when it cannot be walked.
+std::optional<std::vector<GlobalState>> walkStates(const PlanningContext& context,
+                                                   const std::vector<PathState>& path,
+                                                   const Shortener& sh,
+                                                   const ShortWalkLimits& limits) {
+  const Walk& w = sh.walk();
   const std::size_t m = w.posture.size();
   // The walk run by run; run k ends at the tree's heading when exact[k] (the last one always,
   // at the goal), else at a free one. Returns the index of the run it cannot walk (or whose
@@ -633,7 +669,7 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
     if (failed == m + 1) break;
     std::size_t k = failed;
     while (k > 0 && exact[k - 1]) --k;
-    if (k == 0) return path;
+    if (k == 0) return std::nullopt;
     exact[k - 1] = 1;
   }
   // Consecutive legs of one kind along one line (forward, backward, sideways) or turns in place
@@ -661,6 +697,30 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
     }
     out = merged;
   }
+  return out;
+}
+
+}  // namespace
+
+std::vector<PathState> shortenWalk(const PlanningContext& context,
+                                   const std::vector<PathState>& path,
+                                   const ShortWalkLimits& limits) {
+  Walk w;
+  if (path.size() < 2 || !split(path, w) || w.posture.empty()) return path;
+  Shortener sh(context, w, limits);
+  sh.run();
+  std::optional<std::vector<GlobalState>> best = walkStates(context, path, sh, limits);
+  // Raising the waist a little farther on than the tree did may let the walk stand up facing
+  // where it goes on (the tree stood up where its heading fitted): the cheapest walk.
+  for (std::size_t extra : kLaterRaise) {
+    Walk later = w;
+    sh.setWalk(&later);
+    if (!sh.raiseLater(extra)) continue;
+    std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
+    if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) best = alt;
+  }
+  if (!best) return path;
+  const std::vector<GlobalState>& out = *best;
   // Never more estimated footsteps than the tree's own moves.
   if (sh.chainCost(out) >= sh.treeCost(path)) return path;
   // Back to path states; the level of each is that of the tree state it stands at or nearest.
