@@ -1,4 +1,5 @@
 #include "humanoid_mldof/planning/short_walk.h"
+#include "humanoid_mldof/collision/whole_body_checker.h"
 
 #include <algorithm>
 #include <array>
@@ -6,6 +7,9 @@
 #include <cstddef>
 #include <limits>
 #include <map>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <optional>
 #include <utility>
 
@@ -73,6 +77,14 @@ bool split(const std::vector<PathState>& path, Walk& w) {
   return true;
 }
 
+// Legs walked one after the other, their estimated footsteps and their kinds.
+struct Option {
+  double cost = 0.0;
+  std::vector<GlobalState> legs;
+  std::vector<MotionKind> kinds;
+};
+using Options = std::vector<Option>;
+
 class Shortener {
  public:
   Shortener(const PlanningContext& ctx, Walk& w, const ShortWalkLimits& limits)
@@ -123,16 +135,17 @@ class Shortener {
                MotionKind& last, std::vector<GlobalState>& out) const {
     const Posture& q = w_->posture[r0];
     const std::size_t n = r1 - r0 + 1;
+    const double pq = postureIndex(toGlobalState(withPosture(w_->poses[r0], q)));
     // Three labels per pose: the cheapest arrival at any heading, the cheapest at the tree's
     // heading, and the arrival along the tree's own moves only (from which the tree's next move
     // continues with the kinds the planner checked: a cheaper arrival at the tree's heading may
-    // come with a leg of another kind before it).
+    // come with a leg of another kind before it). Legs and states point into the caches.
     struct Label {
       double cost = std::numeric_limits<double>::infinity();
       std::size_t pred = 0;
       int pred_label = 0;
-      std::vector<GlobalState> legs;
-      GlobalState at;
+      const Option* legs = nullptr;
+      const GlobalState* at = nullptr;
       MotionKind kind = MotionKind::Waist;  // of the last leg into this label
       double term = 0.0;  // the turn to next_bearing, at the run's end
     };
@@ -142,93 +155,108 @@ class Shortener {
       const double a = std::fabs(wrapAngle(next_bearing - g[kDofTheta])) - cone;
       return a > 1e-9 ? 2.0 * std::ceil(a / limits_.max_turn - 1e-9) : 0.0;
     };
-    std::vector<std::array<Label, 3>> label(n);
-    label[0][0].cost = 0.0;
-    label[0][0].at = c;
-    label[0][0].kind = last;
-    const bool c_exact = std::fabs(wrapAngle(c[kDofTheta] - w_->poses[r0].theta)) < 1e-9;
-    if (c_exact) {
-      label[0][1] = label[0][2] = label[0][0];
-    } else {
-      // At another heading (where the previous run ended): a turn in place to the tree's heading
-      // lets the tree's own moves be followed.
-      GlobalState t = c;
-      t[kDofTheta] = w_->poses[r0].theta;
-      if (legFree(last, c, t))
-        label[0][1] = {walkCost(c, {t}), 0, 0, {t}, t, MotionKind::Turn, 0.0};
-    }
     // The poses tried as ends of a move: about kCandidates along the run, its end included.
     const std::size_t stride = (n - 1 + kCandidates - 1) / kCandidates;
     std::vector<std::size_t> ends;
     for (std::size_t j = 0; j < n - 1; j += stride) ends.push_back(j);
     ends.push_back(n - 1);
-    auto relax = [&](std::size_t i, int li, std::size_t j, std::vector<GlobalState> legs,
-                     double lc, MotionKind kind, bool tree_only) {
-      const bool exact =
-          std::fabs(wrapAngle(legs.back()[kDofTheta] - w_->poses[r0 + j].theta)) < 1e-9;
-      const double total = label[i][li].cost + lc;
-      const double term = terminal(j, legs.back());
-      for (int lj : {0, 1, 2}) {
-        if (lj == 1 && !exact) continue;
-        if (lj == 2 && !tree_only) continue;
-        Label& l = label[j][lj];
-        if (total + term >= l.cost + l.term) continue;
-        l = {total, i, li, legs, legs.back(), kind, term};
+    const GlobalState start = c;
+    const bool c_exact = std::fabs(wrapAngle(c[kDofTheta] - w_->poses[r0].theta)) < 1e-9;
+    // At another heading (where the previous run ended): a turn in place to the tree's heading
+    // lets the tree's own moves be followed.
+    Option turn;
+    if (!c_exact) {
+      GlobalState t = c;
+      t[kDofTheta] = w_->poses[r0].theta;
+      if (legFree(last, c, t)) {
+        turn.cost = walkCost(c, {t});
+        turn.legs = {t};
+        turn.kinds = {MotionKind::Turn};
       }
-    };
-    const double inf = std::numeric_limits<double>::infinity();
-    for (std::size_t a = 0; a + 1 < ends.size(); ++a) {
-      const std::size_t i = ends[a];
-      for (int li : {0, 1, 2}) {
-        const Label& from = label[i][li];
-        if (from.cost == inf) continue;
-        if (li >= 1) {  // the tree's own moves to the next end
-          std::vector<GlobalState> tree;
-          GlobalState at = from.at;
-          MotionKind kind = from.kind;
-          bool ok = true;
-          for (std::size_t k = i + 1; ok && k <= ends[a + 1]; ++k) {
-            tree.push_back(toGlobalState(withPosture(w_->poses[r0 + k], q)));
-            ok = legFree(kind, at, tree.back());
-            kind = PlanningContext::moveKind(at, tree.back());
-            at = tree.back();
+    }
+    // Lazily: the cheapest chain over the legs not known to be blocked, then its legs checked;
+    // a blocked one is remembered and the chain found again (checking only the legs of chains
+    // that could be the cheapest, not every leg the programme weighs).
+    std::vector<std::array<Label, 3>> label(n);
+    for (;;) {
+      for (auto& l : label) l = {};
+      label[0][0].cost = 0.0;
+      label[0][0].at = &start;
+      label[0][0].kind = last;
+      if (c_exact)
+        label[0][1] = label[0][2] = label[0][0];
+      else if (!turn.legs.empty())
+        label[0][1] = {turn.cost, 0, 0, &turn, &turn.legs.back(), MotionKind::Turn, 0.0};
+      auto relax = [&](std::size_t i, int li, std::size_t j, const Option& o, bool tree_only) {
+        const GlobalState& to = o.legs.back();
+        const bool exact = std::fabs(wrapAngle(to[kDofTheta] - w_->poses[r0 + j].theta)) < 1e-9;
+        const double total = label[i][li].cost + o.cost;
+        const double term = terminal(j, to);
+        for (int lj : {0, 1, 2}) {
+          if (lj == 1 && !exact) continue;
+          if (lj == 2 && !tree_only) continue;
+          Label& l = label[j][lj];
+          if (total + term >= l.cost + l.term) continue;
+          l = {total, i, li, &o, &to, o.kinds.back(), term};
+        }
+      };
+      const double inf = std::numeric_limits<double>::infinity();
+      for (std::size_t a = 0; a + 1 < ends.size(); ++a) {
+        const std::size_t i = ends[a];
+        for (int li : {0, 1, 2}) {
+          const Label& from = label[i][li];
+          if (from.cost == inf) continue;
+          if (li >= 1) {  // the tree's own moves to the next end
+            const Option& tree = treeMoves(r0 + i, r0 + ends[a + 1], q);
+            if (optionMaybeFree(tree, from.kind, *from.at, pq)) relax(i, li, ends[a + 1], tree, li == 2);
           }
-          if (ok) relax(i, li, ends[a + 1], tree, walkCost(from.at, tree), kind, li == 2);
-        }
-        for (std::size_t b = ends.size() - 1; b > a; --b) {
-          const std::size_t j = ends[b];
-          const PathState& pj = w_->poses[r0 + j];
-          // The fewest steps of any way there (a stride is at most this long).
-          const double bound = 1.0 + std::hypot(pj.x - from.at[kDofX], pj.y - from.at[kDofY]) /
-                                         std::hypot(limits_.max_forward, slack_);
-          const bool want_exact = exact_end && j == n - 1;
-          const Label& best = label[j][want_exact ? 1 : 0];
-          const double budget = best.cost + best.term - from.cost;
-          if (bound >= budget) continue;
-          std::vector<GlobalState> l;
-          double lc = 0.0;
-          MotionKind kind = from.kind;
-          if (!reach(from.at, r0 + j, q, want_exact, budget, l, lc, kind)) continue;
-          relax(i, li, j, std::move(l), lc, kind, false);
+          for (std::size_t b = ends.size() - 1; b > a; --b) {
+            const std::size_t j = ends[b];
+            const PathState& pj = w_->poses[r0 + j];
+            // The fewest steps of any way there (a stride is at most this long).
+            const double bound =
+                1.0 + std::hypot(pj.x - (*from.at)[kDofX], pj.y - (*from.at)[kDofY]) /
+                          std::hypot(limits_.max_forward, slack_);
+            const bool want_exact = exact_end && j == n - 1;
+            const Label& best = label[j][want_exact ? 1 : 0];
+            const double budget = best.cost + best.term - from.cost;
+            if (bound >= budget) continue;
+            if (const Option* o = reach(*from.at, r0 + j, q, want_exact, budget, from.kind, pq))
+              relax(i, li, j, *o, false);
+          }
         }
       }
+      const int end = exact_end ? 1 : 0;
+      if (label[n - 1][end].cost == inf) return false;
+      std::vector<const Label*> chain;
+      std::size_t lj = end;
+      for (std::size_t j = n - 1; j != 0;) {
+        const Label& l = label[j][lj];
+        chain.push_back(&l);
+        lj = l.pred_label;
+        j = l.pred;
+      }
+      if (label[0][lj].legs) chain.push_back(&label[0][lj]);  // the turn to the tree's heading
+      std::reverse(chain.begin(), chain.end());
+      // The legs, checked now, in walking order (each with the kind of the leg before it).
+      bool free = true;
+      GlobalState at = start;
+      MotionKind kind = last;
+      for (const Label* l : chain) {
+        for (const GlobalState& leg : l->legs->legs) {
+          if (!(free = legFree(kind, at, leg))) break;
+          kind = PlanningContext::moveKind(at, leg);
+          at = leg;
+        }
+        if (!free) break;
+      }
+      ++dbg_iter;
+      if (!free) continue;  // that leg is known now: the cheapest chain again
+      for (const Label* l : chain) out.insert(out.end(), l->legs->legs.begin(), l->legs->legs.end());
+      c = *label[n - 1][end].at;
+      last = label[n - 1][end].kind;
+      return true;
     }
-    const int end = exact_end ? 1 : 0;
-    if (label[n - 1][end].cost == std::numeric_limits<double>::infinity()) return false;
-    std::vector<const Label*> chain;
-    std::size_t lj = end;
-    for (std::size_t j = n - 1; j != 0;) {
-      const Label& l = label[j][lj];
-      chain.push_back(&l);
-      lj = l.pred_label;
-      j = l.pred;
-    }
-    chain.push_back(&label[0][lj]);  // the turn to the tree's heading, if it starts the run
-    for (auto it = chain.rbegin(); it != chain.rend(); ++it)
-      out.insert(out.end(), (*it)->legs.begin(), (*it)->legs.end());
-    c = label[n - 1][end].at;
-    last = label[n - 1][end].kind;
-    return true;
   }
 
   // Turns in place at c to the tree's heading at pose i (checked after a leg of kind `last`);
@@ -352,8 +380,55 @@ class Shortener {
   // the last ones end at the heading they arrive with unless `exact` asks for j's heading
   // (then a turn in place follows).
   // `kind`: the kind of the leg walked before c on entry, of the last leg on success.
-  bool reach(const GlobalState& c, std::size_t j, const Posture& q, bool exact, double budget,
-             std::vector<GlobalState>& legs, double& legs_cost, MotionKind& kind) const {
+  // The cheapest of optionsFor(c, j) below `budget` that is not known to be blocked after a
+  // leg of kind `kind`; none if there is none.
+  const Option* reach(const GlobalState& c, std::size_t j, const Posture& q, bool exact,
+                      double budget, MotionKind kind, double pq) const {
+    for (const Option& o : optionsFor(c, j, q, exact)) {
+      if (o.cost >= budget) break;
+      if (optionMaybeFree(o, kind, c, pq)) return &o;
+    }
+    return nullptr;
+  }
+
+  // No leg of o (from c, after a leg of kind `kind`, at the posture of index pq) is known to be
+  // blocked.
+  bool optionMaybeFree(const Option& o, MotionKind kind, const GlobalState& c, double pq) const {
+    const GlobalState* from = &c;
+    for (std::size_t k = 0; k < o.legs.size(); ++k) {
+      if (!maybeFree(k == 0 ? kind : o.kinds[k - 1], pq, *from, o.legs[k])) return false;
+      from = &o.legs[k];
+    }
+    return true;
+  }
+
+  // The tree's own moves from pose i to pose j at posture q.
+  const Option& treeMoves(std::size_t i, std::size_t j, const Posture& q) const {
+    const GlobalState a = toGlobalState(withPosture(w_->poses[i], q));
+    const std::array<double, 3> key = {static_cast<double>(i), static_cast<double>(j),
+                                       postureIndex(a)};
+    auto found = tree_moves_.find(key);
+    if (found != tree_moves_.end()) return found->second;
+    Option o;
+    GlobalState from = a;
+    for (std::size_t k = i + 1; k <= j; ++k) {
+      o.legs.push_back(toGlobalState(withPosture(w_->poses[k], q)));
+      o.kinds.push_back(PlanningContext::moveKind(from, o.legs.back()));
+      from = o.legs.back();
+    }
+    o.cost = walkCost(a, o.legs);
+    return tree_moves_.emplace(key, std::move(o)).first->second;
+  }
+
+  // The ways from c to pose j (reach()), cheapest first, each with its estimated footsteps;
+  // built once per start state and pose.
+  const Options& optionsFor(const GlobalState& c, std::size_t j, const Posture& q,
+                            bool exact) const {
+    // c stands at the run's posture q.
+    const std::array<double, 6> key = {c[kDofX], c[kDofY], c[kDofTheta], postureIndex(c),
+                                       static_cast<double>(j), exact ? 1.0 : 0.0};
+    auto found = options_.find(key);
+    if (found != options_.end()) return found->second;
     const GlobalState target = toGlobalState(withPosture(w_->poses[j], q));
     std::vector<std::vector<GlobalState>> options;
     const bool turn = std::fabs(wrapAngle(target[kDofTheta] - c[kDofTheta])) > 1e-9;
@@ -400,28 +475,24 @@ class Shortener {
       if (kept.empty()) kept.push_back(target);
       o = kept;
     }
-    std::vector<std::pair<double, std::size_t>> order;
-    for (std::size_t k = 0; k < options.size(); ++k)
-      order.emplace_back(walkCost(c, options[k]), k);
-    std::sort(order.begin(), order.end());
-    for (const auto& [oc, k] : order) {
-      if (oc >= budget) break;
-      GlobalState from = c;
-      MotionKind prev = kind;
-      bool ok = true;
-      for (const GlobalState& leg : options[k]) {
-        ok = ok && legFree(prev, from, leg);
-        prev = PlanningContext::moveKind(from, leg);
-        from = leg;
+    Options sorted;
+    for (auto& legs : options) {
+      // The same legs twice are tried once.
+      if (std::any_of(sorted.begin(), sorted.end(), [&](const Option& e) { return e.legs == legs; }))
+        continue;
+      Option o;
+      o.cost = walkCost(c, legs);
+      const GlobalState* from = &c;
+      for (const GlobalState& leg : legs) {
+        o.kinds.push_back(PlanningContext::moveKind(*from, leg));
+        from = &leg;
       }
-      if (ok) {
-        legs = options[k];
-        legs_cost = oc;
-        kind = prev;
-        return true;
-      }
+      o.legs = std::move(legs);
+      sorted.push_back(std::move(o));
     }
-    return false;
+    std::stable_sort(sorted.begin(), sorted.end(),
+                     [](const Option& x, const Option& y) { return x.cost < y.cost; });
+    return options_.emplace(key, std::move(sorted)).first->second;
   }
 
   // Estimated footsteps of a chain of moves, as the footstep sequencer takes them (measured with
@@ -551,16 +622,39 @@ class Shortener {
     }
   }
 
+  // False only for a leg already checked and blocked.
+  // a and b at the posture of index pq.
+  bool maybeFree(MotionKind previous, double pq, const GlobalState& a, const GlobalState& b) const {
+    const LegKey key = {static_cast<double>(previous), pq, pq, a[kDofX], a[kDofY], a[kDofTheta],
+                        b[kDofX], b[kDofY], b[kDofTheta]};
+    const auto it = checked_.find(key);
+    return it == checked_.end() || it->second;
+  }
+
+  // A leg as a key: the kind before it, both base poses and both postures (by their index
+  // among the postures seen; exact comparison).
+  using LegKey = std::array<double, 9>;
+  LegKey legKey(MotionKind previous, const GlobalState& a, const GlobalState& b) const {
+    return {static_cast<double>(previous), postureIndex(a), postureIndex(b), a[kDofX], a[kDofY],
+            a[kDofTheta], b[kDofX], b[kDofY], b[kDofTheta]};
+  }
+  double postureIndex(const GlobalState& g) const {
+    for (std::size_t i = 0; i < postures_.size(); ++i)
+      if (std::equal(g.begin() + kDofZ, g.end(), postures_[i].begin())) return static_cast<double>(i);
+    postures_.emplace_back(g.begin() + kDofZ, g.end());
+    return static_cast<double>(postures_.size() - 1);
+  }
+
   // walkLegFree, each leg checked once: the same leg comes up from several poses and options.
   bool legFree(MotionKind previous, const GlobalState& a, const GlobalState& b) const {
-    std::vector<double> key;
-    key.reserve(1 + a.size() + b.size());
-    key.push_back(static_cast<double>(previous));
-    key.insert(key.end(), a.begin(), a.end());
-    key.insert(key.end(), b.begin(), b.end());
+    LegKey key = legKey(previous, a, b);
     const auto it = checked_.find(key);
+    ++dbg_calls;
     if (it != checked_.end()) return it->second;
+    const auto c0 = ctx_.checker->collisionChecks();
     const bool free = walkLegFree(ctx_, previous, a, b, limits_);
+    (free ? dbg_free : dbg_blocked) += ctx_.checker->collisionChecks() - c0;
+    ++(free ? dbg_nfree : dbg_nblocked);
     checked_.emplace(std::move(key), free);
     return free;
   }
@@ -570,7 +664,12 @@ class Shortener {
   ShortWalkLimits limits_;
   Posture nominal_;
   double slack_ = 0.0;  // [m]
-  mutable std::map<std::vector<double>, bool> checked_;
+  mutable std::map<LegKey, bool> checked_;
+  mutable std::vector<std::vector<double>> postures_;  // z and joints
+  mutable std::map<std::array<double, 6>, Options> options_;
+  mutable std::map<std::array<double, 3>, Option> tree_moves_;
+ public:
+  mutable unsigned long dbg_iter = 0, dbg_calls = 0, dbg_free = 0, dbg_blocked = 0, dbg_nfree = 0, dbg_nblocked = 0;
 };
 
 }  // namespace
@@ -707,18 +806,27 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
                                    const ShortWalkLimits& limits) {
   Walk w;
   if (path.size() < 2 || !split(path, w) || w.posture.empty()) return path;
+  const auto tdbg0 = std::chrono::steady_clock::now();
   Shortener sh(context, w, limits);
+  const auto dbg0 = context.checker->collisionChecks();
   sh.run();
+  const auto dbg1 = context.checker->collisionChecks();
   std::optional<std::vector<GlobalState>> best = walkStates(context, path, sh, limits);
+  const auto dbg2 = context.checker->collisionChecks();
+  if (std::getenv("SW_DEBUG")) std::fprintf(stderr, "m %zu run %lu base %lu\n", w.posture.size(), (unsigned long)(dbg1-dbg0), (unsigned long)(dbg2-dbg1));
   // Raising the waist a little farther on than the tree did may let the walk stand up facing
   // where it goes on (the tree stood up where its heading fitted): the cheapest walk.
   for (std::size_t extra : kLaterRaise) {
     Walk later = w;
     sh.setWalk(&later);
     if (!sh.raiseLater(extra)) continue;
+    const auto dbg3 = context.checker->collisionChecks();
     std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
+    if (std::getenv("SW_DEBUG")) std::fprintf(stderr, "variant %zu: %lu %g\n", extra, (unsigned long)(context.checker->collisionChecks()-dbg3), alt ? sh.chainCost(*alt) : -1.0);
     if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) best = alt;
   }
+  if (std::getenv("SW_DEBUG")) std::fprintf(stderr, "time %.3f ms ", std::chrono::duration<double>(std::chrono::steady_clock::now() - tdbg0).count() * 1e3);
+  if (std::getenv("SW_DEBUG")) std::fprintf(stderr, "iter %lu calls %lu free %lu (%lu checks) blocked %lu (%lu checks)\n", sh.dbg_iter, sh.dbg_calls, sh.dbg_nfree, sh.dbg_free, sh.dbg_nblocked, sh.dbg_blocked);
   if (!best) return path;
   const std::vector<GlobalState>& out = *best;
   // Never more estimated footsteps than the tree's own moves.
