@@ -22,6 +22,10 @@ namespace {
 constexpr std::size_t kCandidates = 10;
 // How many moves of the tree later than it a lowered stretch's raise is also tried.
 constexpr std::size_t kLaterRaise[] = {4, 8, 12};
+// How far on [tree moves] a run's end looks for the direction the walk goes on in.
+constexpr std::size_t kLookAhead = 10;
+// And how many earlier its lowering.
+constexpr std::size_t kEarlierLower[] = {4, 8, 12};
 
 using collision::MotionKind;
 
@@ -133,6 +137,35 @@ class Shortener {
   // slack) counts at the end, so the run ends facing where the next one goes.
   bool walkRun(std::size_t r0, std::size_t r1, bool exact_end, double next_bearing, GlobalState& c,
                MotionKind& last, std::vector<GlobalState>& out) const {
+    // The same run from the same state (in another variant of the walk) walks the same way.
+    const RunKey key = {static_cast<double>(r0),
+                        static_cast<double>(r1),
+                        exact_end ? 1.0 : 0.0,
+                        std::isfinite(next_bearing) ? next_bearing : 10.0,
+                        c[kDofX],
+                        c[kDofY],
+                        c[kDofTheta],
+                        postureIndex(c),
+                        static_cast<double>(last),
+                        postureIndex(toGlobalState(withPosture(w_->poses[r0], w_->posture[r0])))};
+    auto found = runs_.find(key);
+    if (found == runs_.end()) {
+      RunResult r;
+      r.c = c;
+      r.last = last;
+      r.ok = walkRunOnce(r0, r1, exact_end, next_bearing, r.c, r.last, r.legs);
+      found = runs_.emplace(key, std::move(r)).first;
+    }
+    const RunResult& r = found->second;
+    if (!r.ok) return false;
+    out.insert(out.end(), r.legs.begin(), r.legs.end());
+    c = r.c;
+    last = r.last;
+    return true;
+  }
+
+  bool walkRunOnce(std::size_t r0, std::size_t r1, bool exact_end, double next_bearing,
+                   GlobalState& c, MotionKind& last, std::vector<GlobalState>& out) const {
     const Posture& q = w_->posture[r0];
     const std::size_t n = r1 - r0 + 1;
     const double pq = postureIndex(toGlobalState(withPosture(w_->poses[r0], q)));
@@ -240,13 +273,14 @@ class Shortener {
       std::reverse(chain.begin(), chain.end());
       // The legs, checked now, in walking order (each with the kind of the leg before it).
       bool free = true;
-      GlobalState at = start;
+      const GlobalState* at = &start;
       MotionKind kind = last;
       for (const Label* l : chain) {
-        for (const GlobalState& leg : l->legs->legs) {
-          if (!(free = legFree(kind, at, leg))) break;
-          kind = PlanningContext::moveKind(at, leg);
-          at = leg;
+        for (std::size_t k = 0; free && k < l->legs->legs.size(); ++k) {
+          const GlobalState& leg = l->legs->legs[k];
+          free = legFree(kind, *at, leg);
+          kind = l->legs->kinds[k];
+          at = &leg;
         }
         if (!free) break;
       }
@@ -343,6 +377,31 @@ class Shortener {
   const Walk& walk() const { return *w_; }
   // The walk the other methods shorten (the cache of checked legs is kept).
   void setWalk(Walk* w) { w_ = w; }
+
+  // Every lowered run that a nominal one comes before starts lowered `extra` moves of that one
+  // earlier (while they are free lowered and leave it a move); false when none changed.
+  bool lowerEarlier(std::size_t extra) {
+    bool changed = false;
+    const std::size_t m = w_->posture.size();
+    for (std::size_t r0 = 0; r0 < m;) {
+      std::size_t r1 = r0 + 1;
+      while (r1 < m && w_->posture[r1] == w_->posture[r0]) ++r1;
+      std::size_t p0 = r0;
+      while (p0 > 0 && w_->posture[p0 - 1] == nominal_) --p0;
+      const Posture low = w_->posture[r0];
+      if (low != nominal_ && r0 - p0 > extra) {
+        bool ok = true;
+        for (std::size_t k = r0 - extra; ok && k < r0; ++k) ok = moveFree(k, low, k > r0 - extra);
+        ok = ok && moveFree(r0, low, true);
+        if (ok) {
+          for (std::size_t k = r0 - extra; k < r0; ++k) w_->posture[k] = low;
+          changed = true;
+        }
+      }
+      r0 = r1;
+    }
+    return changed;
+  }
 
   // Every lowered run that a nominal one follows goes on lowered over the first `extra` moves of
   // that one (while they are free lowered and leave it a move); false when none changed.
@@ -668,6 +727,14 @@ class Shortener {
   mutable std::vector<std::vector<double>> postures_;  // z and joints
   mutable std::map<std::array<double, 6>, Options> options_;
   mutable std::map<std::array<double, 3>, Option> tree_moves_;
+  using RunKey = std::array<double, 10>;
+  struct RunResult {
+    bool ok = false;
+    std::vector<GlobalState> legs;
+    GlobalState c;
+    MotionKind last = MotionKind::Waist;
+  };
+  mutable std::map<RunKey, RunResult> runs_;
  public:
   mutable unsigned long dbg_iter = 0, dbg_calls = 0, dbg_free = 0, dbg_blocked = 0, dbg_nfree = 0, dbg_nblocked = 0;
 };
@@ -739,13 +806,12 @@ std::optional<std::vector<GlobalState>> walkStates(const PlanningContext& contex
         last = collision::MotionKind::Waist;  // walking stopped for the change
       }
       current = q;
-      // Where the next run goes: from this run's end to the next one's.
+      // Where the walk goes on: from this run's end to the tree's pose kLookAhead moves on
+      // (not the next run's end: a run's result then stays the same when a later boundary moves).
       double next_bearing = std::numeric_limits<double>::quiet_NaN();
       if (r1 < m) {
-        std::size_t r2 = r1 + 1;
-        while (r2 < m && w.posture[r2] == w.posture[r1]) ++r2;
         const PathState& p1 = w.poses[r1];
-        const PathState& p2 = w.poses[r2];
+        const PathState& p2 = w.poses[std::min(m, r1 + kLookAhead)];
         if (std::hypot(p2.x - p1.x, p2.y - p1.y) > 1e-6)
           next_bearing = std::atan2(p2.y - p1.y, p2.x - p1.x);
       }
@@ -816,6 +882,7 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
   if (std::getenv("SW_DEBUG")) std::fprintf(stderr, "m %zu run %lu base %lu\n", w.posture.size(), (unsigned long)(dbg1-dbg0), (unsigned long)(dbg2-dbg1));
   // Raising the waist a little farther on than the tree did may let the walk stand up facing
   // where it goes on (the tree stood up where its heading fitted): the cheapest walk.
+  Walk chosen = w;
   for (std::size_t extra : kLaterRaise) {
     Walk later = w;
     sh.setWalk(&later);
@@ -823,6 +890,19 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
     const auto dbg3 = context.checker->collisionChecks();
     std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
     if (std::getenv("SW_DEBUG")) std::fprintf(stderr, "variant %zu: %lu %g\n", extra, (unsigned long)(context.checker->collisionChecks()-dbg3), alt ? sh.chainCost(*alt) : -1.0);
+    if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) {
+      best = alt;
+      chosen = later;
+    }
+  }
+  // Likewise lowering a little earlier (the tree lowered where its heading fitted, too).
+  for (std::size_t extra : kEarlierLower) {
+    Walk earlier = chosen;
+    sh.setWalk(&earlier);
+    if (!sh.lowerEarlier(extra)) continue;
+    const auto dbg3 = context.checker->collisionChecks();
+    std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
+    if (std::getenv("SW_DEBUG")) std::fprintf(stderr, "earlier %zu: %lu %g\n", extra, (unsigned long)(context.checker->collisionChecks()-dbg3), alt ? sh.chainCost(*alt) : -1.0);
     if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) best = alt;
   }
   if (std::getenv("SW_DEBUG")) std::fprintf(stderr, "time %.3f ms ", std::chrono::duration<double>(std::chrono::steady_clock::now() - tdbg0).count() * 1e3);
