@@ -1,5 +1,4 @@
 #include "humanoid_mldof/planning/short_walk.h"
-#include "humanoid_mldof/collision/whole_body_checker.h"
 
 #include <algorithm>
 #include <array>
@@ -7,9 +6,6 @@
 #include <cstddef>
 #include <limits>
 #include <map>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <utility>
 
@@ -284,7 +280,6 @@ class Shortener {
         }
         if (!free) break;
       }
-      ++dbg_iter;
       if (!free) continue;  // that leg is known now: the cheapest chain again
       for (const Label* l : chain) out.insert(out.end(), l->legs->legs.begin(), l->legs->legs.end());
       c = *label[n - 1][end].at;
@@ -708,12 +703,8 @@ class Shortener {
   bool legFree(MotionKind previous, const GlobalState& a, const GlobalState& b) const {
     LegKey key = legKey(previous, a, b);
     const auto it = checked_.find(key);
-    ++dbg_calls;
     if (it != checked_.end()) return it->second;
-    const auto c0 = ctx_.checker->collisionChecks();
     const bool free = walkLegFree(ctx_, previous, a, b, limits_);
-    (free ? dbg_free : dbg_blocked) += ctx_.checker->collisionChecks() - c0;
-    ++(free ? dbg_nfree : dbg_nblocked);
     checked_.emplace(std::move(key), free);
     return free;
   }
@@ -736,7 +727,6 @@ class Shortener {
   };
   mutable std::map<RunKey, RunResult> runs_;
  public:
-  mutable unsigned long dbg_iter = 0, dbg_calls = 0, dbg_free = 0, dbg_blocked = 0, dbg_nfree = 0, dbg_nblocked = 0;
 };
 
 }  // namespace
@@ -872,14 +862,9 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
                                    const ShortWalkLimits& limits) {
   Walk w;
   if (path.size() < 2 || !split(path, w) || w.posture.empty()) return path;
-  const auto tdbg0 = std::chrono::steady_clock::now();
   Shortener sh(context, w, limits);
-  const auto dbg0 = context.checker->collisionChecks();
   sh.run();
-  const auto dbg1 = context.checker->collisionChecks();
   std::optional<std::vector<GlobalState>> best = walkStates(context, path, sh, limits);
-  const auto dbg2 = context.checker->collisionChecks();
-  if (std::getenv("SW_DEBUG")) std::fprintf(stderr, "m %zu run %lu base %lu\n", w.posture.size(), (unsigned long)(dbg1-dbg0), (unsigned long)(dbg2-dbg1));
   // Raising the waist a little farther on than the tree did may let the walk stand up facing
   // where it goes on (the tree stood up where its heading fitted): the cheapest walk.
   Walk chosen = w;
@@ -887,9 +872,7 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
     Walk later = w;
     sh.setWalk(&later);
     if (!sh.raiseLater(extra)) continue;
-    const auto dbg3 = context.checker->collisionChecks();
     std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
-    if (std::getenv("SW_DEBUG")) std::fprintf(stderr, "variant %zu: %lu %g\n", extra, (unsigned long)(context.checker->collisionChecks()-dbg3), alt ? sh.chainCost(*alt) : -1.0);
     if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) {
       best = alt;
       chosen = later;
@@ -900,13 +883,9 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
     Walk earlier = chosen;
     sh.setWalk(&earlier);
     if (!sh.lowerEarlier(extra)) continue;
-    const auto dbg3 = context.checker->collisionChecks();
     std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
-    if (std::getenv("SW_DEBUG")) std::fprintf(stderr, "earlier %zu: %lu %g\n", extra, (unsigned long)(context.checker->collisionChecks()-dbg3), alt ? sh.chainCost(*alt) : -1.0);
     if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) best = alt;
   }
-  if (std::getenv("SW_DEBUG")) std::fprintf(stderr, "time %.3f ms ", std::chrono::duration<double>(std::chrono::steady_clock::now() - tdbg0).count() * 1e3);
-  if (std::getenv("SW_DEBUG")) std::fprintf(stderr, "iter %lu calls %lu free %lu (%lu checks) blocked %lu (%lu checks)\n", sh.dbg_iter, sh.dbg_calls, sh.dbg_nfree, sh.dbg_free, sh.dbg_nblocked, sh.dbg_blocked);
   if (!best) return path;
   const std::vector<GlobalState>& out = *best;
   // Never more estimated footsteps than the tree's own moves.
