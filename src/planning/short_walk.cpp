@@ -93,11 +93,7 @@ class Shortener {
     nominal_.z = n[kDofZ];
     nominal_.joints.assign(n.begin() + kNumBaseDofs, n.end());
     // The stance's lateral slack: how far the inner foot may step inwards of the nominal stance.
-    if (ctx.robot) {
-      const double separation = ctx.robot->legGeometry(model::Side::Left).hip.y() -
-                                ctx.robot->legGeometry(model::Side::Right).hip.y();
-      slack_ = std::clamp(separation - limits.min_foot_separation, 0.0, limits.max_lateral);
-    }
+    if (ctx.robot) slack_ = stanceSlack(*ctx.robot, limits);
   }
 
   void run() {
@@ -569,29 +565,7 @@ class Shortener {
   }
 
   double moveSteps(const GlobalState& from, const GlobalState& to) const {
-    constexpr double kTol = 1e-9;
-    const double cs = std::cos(from[kDofTheta]), sn = std::sin(from[kDofTheta]);
-    const double ex = to[kDofX] - from[kDofX], ey = to[kDofY] - from[kDofY];
-    const double dx = cs * ex + sn * ey, dy = -sn * ex + cs * ey;
-    const double w = wrapAngle(to[kDofTheta] - from[kDofTheta]);
-    auto along = [&](double x) {
-      return x >= 0.0 ? x / limits_.max_forward : -x / limits_.max_backward;
-    };
-    if (std::fabs(w) < kTol) {
-      const double n = std::ceil(std::max(along(dx), std::fabs(dy) / limits_.max_lateral) - kTol);
-      if (n <= 0.0) return 0.0;
-      return std::fabs(dy) / n <= slack_ + kTol ? n + 1.0 : 2.0 * n;
-    }
-    // The twist (vx, vy, w) of the arc: V(w)·v = (dx, dy).
-    const double va = std::sin(w) / w, vb = (1.0 - std::cos(w)) / w;
-    const double det = va * va + vb * vb;
-    const double vx = (va * dx + vb * dy) / det, vy = (-vb * dx + va * dy) / det;
-    const double drift = slack_ > kTol ? std::fabs(vy) / slack_
-                                       : (std::fabs(vy) > kTol ? 1e9 : 0.0);
-    const double n = std::ceil(std::max({along(vx), std::fabs(vy) / limits_.max_lateral, drift,
-                                         std::fabs(w) / limits_.max_turn}) -
-                               kTol);
-    return 2.0 * std::max(1.0, n);
+    return estimatedSteps(from, to, limits_, slack_);
   }
 
   // Raised, move k flows from move k - 1 and into move k + 1 where those are at the nominal
@@ -748,6 +722,36 @@ bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, con
   return ctx.arcMotionFree(m, b, after) && ctx.arcMotionFree(a, m, during);
 }
 
+double estimatedSteps(const GlobalState& from, const GlobalState& to,
+                      const ShortWalkLimits& limits, double slack) {
+  constexpr double kTol = 1e-9;
+  const double cs = std::cos(from[kDofTheta]), sn = std::sin(from[kDofTheta]);
+  const double ex = to[kDofX] - from[kDofX], ey = to[kDofY] - from[kDofY];
+  const double dx = cs * ex + sn * ey, dy = -sn * ex + cs * ey;
+  const double w = wrapAngle(to[kDofTheta] - from[kDofTheta]);
+  auto along = [&](double x) { return x >= 0.0 ? x / limits.max_forward : -x / limits.max_backward; };
+  if (std::fabs(w) < kTol) {
+    const double n = std::ceil(std::max(along(dx), std::fabs(dy) / limits.max_lateral) - kTol);
+    if (n <= 0.0) return 0.0;
+    return std::fabs(dy) / n <= slack + kTol ? n + 1.0 : 2.0 * n;
+  }
+  // The twist (vx, vy, w) of the arc: V(w)·v = (dx, dy).
+  const double va = std::sin(w) / w, vb = (1.0 - std::cos(w)) / w;
+  const double det = va * va + vb * vb;
+  const double vx = (va * dx + vb * dy) / det, vy = (-vb * dx + va * dy) / det;
+  const double drift = slack > kTol ? std::fabs(vy) / slack : (std::fabs(vy) > kTol ? 1e9 : 0.0);
+  const double n = std::ceil(std::max({along(vx), std::fabs(vy) / limits.max_lateral, drift,
+                                       std::fabs(w) / limits.max_turn}) -
+                             kTol);
+  return 2.0 * std::max(1.0, n);
+}
+
+double stanceSlack(const model::RobotModel& robot, const ShortWalkLimits& limits) {
+  const double separation = robot.legGeometry(model::Side::Left).hip.y() -
+                            robot.legGeometry(model::Side::Right).hip.y();
+  return std::clamp(separation - limits.min_foot_separation, 0.0, limits.max_lateral);
+}
+
 GlobalState toGlobalState(const PathState& p) {
   GlobalState g = {p.x, p.y, p.theta, p.z};
   g.insert(g.end(), p.joints.begin(), p.joints.end());
@@ -886,6 +890,7 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
     std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
     if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) best = alt;
   }
+  sh.setWalk(&w);  // the variants are gone
   if (!best) return path;
   const std::vector<GlobalState>& out = *best;
   // Never more estimated footsteps than the tree's own moves.

@@ -2,7 +2,9 @@
 // post-processed plan is shorter, still checked, and lowers the waist only where it must.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/common/share_directory.h"
@@ -251,4 +253,45 @@ TEST(WalkBound, StraightWalkAtMaxStride) {
       {0, 0, 0}, robot->halfSittingWaistHeight(), *robot, wc);
   EXPECT_GE(w.duration_s + 1e-9, w.lower_bound_s);
   EXPECT_GT(w.lower_bound_s, walking::walkDurationLowerBound({0, 0, 0}, {1, 0, 0}, 0.0, wc));
+}
+
+// The footstep estimate the short walk chooses its legs by is what the walker takes: straight,
+// diagonal within and beyond the stance's slack, sideways, turns in place and circular arcs
+// exactly; an arc that crabs sideways (the sequencer splits it finer) not below it.
+TEST(ShortWalk, FootstepEstimateMatchesTheSequencer) {
+  const auto robot = model::RobotModel::loadDefault();
+  const walking::WalkingConfig wc = walking::WalkingConfig::defaults();
+  const planning::ShortWalkLimits limits;  // config/walking.yaml's, as WalkingConfig's defaults
+  const double slack = planning::stanceSlack(*robot, limits);
+  EXPECT_NEAR(slack, 0.03, 1e-6);  // 2 x 0.095 m nominal, 0.16 m minimum separation
+  // A circular arc of length s turning th (tangent to the start heading).
+  auto arc = [](double s, double th_deg) {
+    const double th = th_deg * M_PI / 180.0, r = s / th;
+    return std::array<double, 3>{r * std::sin(th), r * (1.0 - std::cos(th)), th};
+  };
+  struct Move {
+    std::array<double, 3> m;
+    bool exact;
+  };
+  const std::vector<Move> moves = {
+      {{1.5, 0.0, 0.0}, true},           {{0.9, 0.1, 0.0}, true},
+      {{0.9, 0.18, 0.0}, true},          {{0.9, 0.19, 0.0}, true},
+      {{0.9, -0.3, 0.0}, true},          {{0.0, 0.3, 0.0}, true},
+      {{-0.3, 0.0, 0.0}, true},          {{0.0, 0.0, M_PI / 2}, true},
+      {{0.0, 0.0, -M_PI / 4}, true},     {arc(0.9, 90.0), true},
+      {arc(1.5, 60.0), true},            {arc(0.45, -45.0), true},
+      {{0.9, 0.0, 20 * M_PI / 180}, true}, {{0.9, 0.0, M_PI / 4}, false},
+      {{1.5, 0.0, M_PI / 6}, false}};
+  for (const Move& mv : moves) {
+    const auto& [dx, dy, dth] = mv.m;
+    const int steps =
+        walking::walkFigures({walking::WalkCommand::move(dx, dy, dth)}, {0, 0, 0},
+                             robot->halfSittingWaistHeight(), *robot, wc)
+            .steps;
+    const double est = planning::estimatedSteps({0, 0, 0, 0.6}, {dx, dy, dth, 0.6}, limits, slack);
+    if (mv.exact)
+      EXPECT_EQ(est, steps) << dx << " " << dy << " " << dth;
+    else
+      EXPECT_GE(est, steps) << dx << " " << dy << " " << dth;
+  }
 }

@@ -54,6 +54,21 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
 bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, const GlobalState& a,
                  const GlobalState& b, const ShortWalkLimits& limits = ShortWalkLimits());
 
+/// The footsteps the walker takes for the one move a→b (pose to pose), as shortenWalk estimates
+/// them from the footstep sequencer's rules: the move is split into the fewest equal sub-moves
+/// the step limits allow; a translation whose sub-moves drift sideways by at most `slack` (the
+/// inner foot's room inwards, stanceSlack) alternates the feet, one step per sub-move and the
+/// closing step, any other translation closes the inner foot up after every sub-move (two
+/// steps each); a move that turns takes two steps per sub-move (no toe-in), its sub-moves also
+/// drifting at most `slack` (a circular arc does not drift: it turns as fast as turning in
+/// place while it walks forward). Matches the sequencer on these moves (test_short_walk); a
+/// crabbing arc it may overestimate.
+double estimatedSteps(const GlobalState& a, const GlobalState& b, const ShortWalkLimits& limits,
+                      double slack);
+
+/// The stance's lateral slack: nominal foot separation minus limits.min_foot_separation [m].
+double stanceSlack(const model::RobotModel& robot, const ShortWalkLimits& limits);
+
 /// x^G of a path state.
 GlobalState toGlobalState(const PathState& p);
 
