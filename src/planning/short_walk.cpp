@@ -14,8 +14,11 @@ namespace planning {
 
 namespace {
 
-// End poses tried per shortcut from one pose.
+// End poses tried per shortcut from one pose: at least this many along a run, and one every
+// kMovesPerCandidate tree moves on a long one, at most kMaxCandidates.
 constexpr std::size_t kCandidates = 10;
+constexpr std::size_t kMovesPerCandidate = 6;
+constexpr std::size_t kMaxCandidates = 24;
 // How many moves of the tree later than it a lowered stretch's raise is also tried.
 constexpr std::size_t kLaterRaise[] = {4, 8, 12};
 // How far on [tree moves] a run's end looks for the direction the walk goes on in.
@@ -180,8 +183,10 @@ class Shortener {
       const double a = std::fabs(wrapAngle(next_bearing - g[kDofTheta])) - cone;
       return a > 1e-9 ? 2.0 * std::ceil(a / limits_.max_turn - 1e-9) : 0.0;
     };
-    // The poses tried as ends of a move: about kCandidates along the run, its end included.
-    const std::size_t stride = (n - 1 + kCandidates - 1) / kCandidates;
+    // The poses tried as ends of a move, evenly along the run, its end included.
+    const std::size_t count =
+        std::clamp((n - 1) / kMovesPerCandidate, kCandidates, kMaxCandidates);
+    const std::size_t stride = (n - 1 + count - 1) / count;
     std::vector<std::size_t> ends;
     for (std::size_t j = 0; j < n - 1; j += stride) ends.push_back(j);
     ends.push_back(n - 1);
