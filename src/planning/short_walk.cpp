@@ -5,7 +5,8 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
-#include <map>
+#include <functional>
+#include <unordered_map>
 #include <optional>
 #include <utility>
 
@@ -19,12 +20,13 @@ namespace {
 constexpr std::size_t kCandidates = 10;
 constexpr std::size_t kMovesPerCandidate = 6;
 constexpr std::size_t kMaxCandidates = 24;
-// How many moves of the tree later than it a lowered stretch's raise is also tried.
-constexpr std::size_t kLaterRaise[] = {4, 8, 12};
+// How many moves of the tree later than it a lowered stretch's raise is also tried (8 and 12
+// as well find a little more for twice the time).
+constexpr std::size_t kLaterRaise[] = {4};
 // How far on [tree moves] a run's end looks for the direction the walk goes on in.
 constexpr std::size_t kLookAhead = 10;
 // And how many earlier its lowering.
-constexpr std::size_t kEarlierLower[] = {4, 8, 12};
+constexpr std::size_t kEarlierLower[] = {4};
 
 using collision::MotionKind;
 
@@ -79,6 +81,16 @@ bool split(const std::vector<PathState>& path, Walk& w) {
   w.end = current;
   return true;
 }
+
+// The caches' keys: exact values (0.0 and -0.0 hash alike).
+template <std::size_t N>
+struct ArrayHash {
+  std::size_t operator()(const std::array<double, N>& a) const {
+    std::size_t h = 0;
+    for (double v : a) h ^= std::hash<double>{}(v) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    return h;
+  }
+};
 
 // Legs walked one after the other, their estimated footsteps and their kinds.
 struct Option {
@@ -693,10 +705,10 @@ class Shortener {
   ShortWalkLimits limits_;
   Posture nominal_;
   double slack_ = 0.0;  // [m]
-  mutable std::map<LegKey, bool> checked_;
+  mutable std::unordered_map<LegKey, bool, ArrayHash<9>> checked_;
   mutable std::vector<std::vector<double>> postures_;  // z and joints
-  mutable std::map<std::array<double, 6>, Options> options_;
-  mutable std::map<std::array<double, 3>, Option> tree_moves_;
+  mutable std::unordered_map<std::array<double, 6>, Options, ArrayHash<6>> options_;
+  mutable std::unordered_map<std::array<double, 3>, Option, ArrayHash<3>> tree_moves_;
   using RunKey = std::array<double, 10>;
   struct RunResult {
     bool ok = false;
@@ -704,7 +716,7 @@ class Shortener {
     GlobalState c;
     MotionKind last = MotionKind::Waist;
   };
-  mutable std::map<RunKey, RunResult> runs_;
+  mutable std::unordered_map<RunKey, RunResult, ArrayHash<10>> runs_;
  public:
 };
 
