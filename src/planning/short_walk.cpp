@@ -252,6 +252,9 @@ class Shortener {
             const Option& tree = treeMoves(r0 + i, r0 + ends[a + 1], q);
             if (optionMaybeFree(tree, from.kind, *from.at, pq)) relax(i, li, ends[a + 1], tree, li == 2);
           }
+          // The ways from this label's state to every end, found once (per run and state).
+          std::vector<const Options*>& row = rowFor(*from.at, pq, r0, r1, exact_end);
+          if (row.empty()) row.assign(ends.size(), nullptr);
           for (std::size_t b = ends.size() - 1; b > a; --b) {
             const std::size_t j = ends[b];
             const PathState& pj = w_->poses[r0 + j];
@@ -263,7 +266,8 @@ class Shortener {
             const Label& best = label[j][want_exact ? 1 : 0];
             const double budget = best.cost + best.term - from.cost;
             if (bound >= budget) continue;
-            if (const Option* o = reach(*from.at, r0 + j, q, want_exact, budget, from.kind, pq))
+            if (!row[b]) row[b] = &optionsFor(*from.at, r0 + j, q, want_exact);
+            if (const Option* o = reach(*row[b], *from.at, budget, from.kind, pq))
               relax(i, li, j, *o, false);
           }
         }
@@ -447,11 +451,11 @@ class Shortener {
   // the last ones end at the heading they arrive with unless `exact` asks for j's heading
   // (then a turn in place follows).
   // `kind`: the kind of the leg walked before c on entry, of the last leg on success.
-  // The cheapest of optionsFor(c, j) below `budget` that is not known to be blocked after a
-  // leg of kind `kind`; none if there is none.
-  const Option* reach(const GlobalState& c, std::size_t j, const Posture& q, bool exact,
-                      double budget, MotionKind kind, double pq) const {
-    for (const Option& o : optionsFor(c, j, q, exact)) {
+  // The cheapest of `options` (optionsFor(c, j)) below `budget` that is not known to be blocked
+  // after a leg of kind `kind`; none if there is none.
+  const Option* reach(const Options& options, const GlobalState& c, double budget,
+                      MotionKind kind, double pq) const {
+    for (const Option& o : options) {
       if (o.cost >= budget) break;
       if (optionMaybeFree(o, kind, c, pq)) return &o;
     }
@@ -709,6 +713,14 @@ class Shortener {
   mutable std::vector<std::vector<double>> postures_;  // z and joints
   mutable std::unordered_map<std::array<double, 6>, Options, ArrayHash<6>> options_;
   mutable std::unordered_map<std::array<double, 3>, Option, ArrayHash<3>> tree_moves_;
+  // Per run and state: optionsFor of each of the run's ends (null until asked).
+  mutable std::unordered_map<std::array<double, 7>, std::vector<const Options*>, ArrayHash<7>>
+      rows_;
+  std::vector<const Options*>& rowFor(const GlobalState& c, double pq, std::size_t r0,
+                                      std::size_t r1, bool exact_end) const {
+    return rows_[{c[kDofX], c[kDofY], c[kDofTheta], pq, static_cast<double>(r0),
+                  static_cast<double>(r1), exact_end ? 1.0 : 0.0}];
+  }
   using RunKey = std::array<double, 10>;
   struct RunResult {
     bool ok = false;
