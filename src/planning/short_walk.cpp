@@ -133,8 +133,9 @@ class Shortener {
   // The short walk along the run of moves [r0, r1) at one posture, from the actual pose c
   // (the tree's pose r0, or wherever the previous run ended): appends its poses to out and
   // returns false when not even the tree's own moves can be followed from c.
-  // Fewest estimated footsteps over the run's poses (dynamic programming in path order; from
-  // each pose the next one and about kCandidates later ones are tried, pruned by a lower bound).
+  // Fewest estimated footsteps over the run's poses (dynamic programming in path order over
+  // 10 to 24 of them; from each the later ones are tried, pruned by a lower bound; lazily, see
+  // short_walk.h). Walked the same from the same state, so memoised.
   // Headings in between are free (walking forward is faster than sideways); the run ends at the
   // tree's heading when `exact_end` (the goal). The run starts standing (after a posture change
   // or at the start); every leg, the tree's own moves included, is checked with the kind of the
@@ -566,15 +567,7 @@ class Shortener {
     return options_.emplace(key, std::move(sorted)).first->second;
   }
 
-  // Estimated footsteps of a chain of moves, as the footstep sequencer takes them (measured with
-  // `walk` on single commands): a move is split into the fewest equal sub-moves its step limits
-  // allow. A translation's sub-moves alternate the feet when their sideways part is within the
-  // stance's slack (nominal foot separation minus the minimum: the inner foot steps inwards at
-  // most that far), one step each plus the closing step; otherwise the inner foot closes up
-  // after every sub-move (two steps each). A move that turns always takes two steps per sub-move
-  // (no toe-in: the inner foot only comes parallel), and its sideways drift per sub-move (the
-  // crab of a non-circular arc) stays within the slack (the legs' joint limits split it finer);
-  // a circular arc (no drift) turns as fast as turning in place while it walks forward.
+  // Estimated footsteps of a chain of moves from c (estimatedSteps of each).
   double walkCost(const GlobalState& c, const std::vector<GlobalState>& legs) const {
     double steps = 0.0;
     GlobalState from = c;

@@ -10,13 +10,19 @@
 //     it, so the waist goes down only where an obstacle needs it and comes back up as soon as
 //     it clears; a run of lowered moves is walked at its lowest waist height when that is free,
 //     so it takes one change down and one back up;
-//  3. shortens each run of moves at one posture: from where the walk stands, the farthest later
-//     tree pose it can reach (found by bisection over the run), by the cheapest free one of: one
-//     arc to that pose, one forward arc to its position, or a turn in place to face it and a
-//     straight walk (every leg checked by walkLegFree: PlanningContext::arcMotionFree along the
-//     constant-curvature arc the footstep sequencer walks, Any only over the first sub-moves
-//     after a change of kind; cheapest = fewest estimated footsteps, as walking forward is
-//     faster than sideways); headings in between are free, the goal's is kept;
+//  3. shortens each run of moves at one posture: the fewest estimated footsteps
+//     (estimatedSteps) over about 10 to 24 of the run's tree poses, by dynamic programming;
+//     between two poses one arc to the pose, the circular arc to its position (tangent to the
+//     heading), a translation and a turn (or the turn first), or a turn to face it (or to face
+//     within the stance's slack of it) and a translation, every leg checked by walkLegFree
+//     (PlanningContext::arcMotionFree along the constant-curvature arc the footstep sequencer
+//     walks, Any only over the first sub-moves after a change of kind); headings in between are
+//     free (a run's end counts the turn towards where the walk goes on), the goal's is kept.
+//     Lazily: the cheapest chain over the legs not known to be blocked is found, then its legs
+//     are checked, and a blocked one makes it look again (each leg checked once per call);
+//     the walk is also tried with each lowered stretch raised a few tree moves later and then
+//     lowered a few earlier (the tree changes its waist where its heading happens to fit), and
+//     the cheapest estimate is kept;
 //  4. checks every posture change where it now happens (standing, PlanningContext::motionFree),
 //     else turns to the tree's heading there first; a run that cannot go on from where the one
 //     before it ended makes that one end at the tree's heading; where that fails too, the tree's
