@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <functional>
+#include <unordered_map>
+#include <optional>
 #include <utility>
 
 namespace humanoid_mldof {
@@ -12,8 +15,18 @@ namespace planning {
 
 namespace {
 
-// End poses tried per shortcut from one pose.
+// End poses tried per shortcut from one pose: at least this many along a run, and one every
+// kMovesPerCandidate tree moves on a long one, at most kMaxCandidates.
 constexpr std::size_t kCandidates = 10;
+constexpr std::size_t kMovesPerCandidate = 6;
+constexpr std::size_t kMaxCandidates = 24;
+// How many moves of the tree later than it a lowered stretch's raise is also tried (8 and 12
+// as well find a little more for twice the time).
+constexpr std::size_t kLaterRaise[] = {4};
+// How far on [tree moves] a run's end looks for the direction the walk goes on in.
+constexpr std::size_t kLookAhead = 10;
+// And how many earlier its lowering.
+constexpr std::size_t kEarlierLower[] = {4};
 
 using collision::MotionKind;
 
@@ -69,17 +82,37 @@ bool split(const std::vector<PathState>& path, Walk& w) {
   return true;
 }
 
+// The caches' keys: exact values (0.0 and -0.0 hash alike).
+template <std::size_t N>
+struct ArrayHash {
+  std::size_t operator()(const std::array<double, N>& a) const {
+    std::size_t h = 0;
+    for (double v : a) h ^= std::hash<double>{}(v) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    return h;
+  }
+};
+
+// Legs walked one after the other, their estimated footsteps and their kinds.
+struct Option {
+  double cost = 0.0;
+  std::vector<GlobalState> legs;
+  std::vector<MotionKind> kinds;
+};
+using Options = std::vector<Option>;
+
 class Shortener {
  public:
   Shortener(const PlanningContext& ctx, Walk& w, const ShortWalkLimits& limits)
-      : ctx_(ctx), w_(w), limits_(limits) {
+      : ctx_(ctx), w_(&w), limits_(limits) {
     const GlobalState n = ctx.nominalState(0.0, 0.0, 0.0);
     nominal_.z = n[kDofZ];
     nominal_.joints.assign(n.begin() + kNumBaseDofs, n.end());
+    // The stance's lateral slack: how far the inner foot may step inwards of the nominal stance.
+    if (ctx.robot) slack_ = stanceSlack(*ctx.robot, limits);
   }
 
   void run() {
-    const std::vector<Posture> tree = w_.posture;
+    const std::vector<Posture> tree = w_->posture;
     raiseToNominal();
     fillShortGaps();
     lowestOfRuns();
@@ -90,122 +123,187 @@ class Shortener {
   // move k - 1 flowing into it when `flows` (same posture, one walking segment), else from
   // standing. The final walk checks every leg again with the leg walked before it.
   bool moveFree(std::size_t k, const Posture& q, bool flows) const {
-    const GlobalState a = toGlobalState(withPosture(w_.poses[k], q));
-    const GlobalState b = toGlobalState(withPosture(w_.poses[k + 1], q));
-    const MotionKind prev = flows ? PlanningContext::moveKind(toGlobalState(w_.poses[k - 1]), a)
+    const GlobalState a = toGlobalState(withPosture(w_->poses[k], q));
+    const GlobalState b = toGlobalState(withPosture(w_->poses[k + 1], q));
+    const MotionKind prev = flows ? PlanningContext::moveKind(toGlobalState(w_->poses[k - 1]), a)
                                   : MotionKind::Waist;
-    return walkLegFree(ctx_, prev, a, b, limits_);
+    return legFree(prev, a, b);
   }
 
   // The short walk along the run of moves [r0, r1) at one posture, from the actual pose c
   // (the tree's pose r0, or wherever the previous run ended): appends its poses to out and
   // returns false when not even the tree's own moves can be followed from c.
-  // Fewest estimated footsteps over the run's poses (dynamic programming in path order; from
-  // each pose the next one and about kCandidates later ones are tried, pruned by a lower bound).
+  // Fewest estimated footsteps over the run's poses (dynamic programming in path order over
+  // 10 to 24 of them; from each the later ones are tried, pruned by a lower bound; lazily, see
+  // short_walk.h). Walked the same from the same state, so memoised.
   // Headings in between are free (walking forward is faster than sideways); the run ends at the
   // tree's heading when `exact_end` (the goal). The run starts standing (after a posture change
   // or at the start); every leg, the tree's own moves included, is checked with the kind of the
   // leg before it; `last` returns the kind of the run's last leg.
-  bool walkRun(std::size_t r0, std::size_t r1, bool exact_end, GlobalState& c, MotionKind& last,
-               std::vector<GlobalState>& out) const {
-    const Posture& q = w_.posture[r0];
+  // A run that does not end at the goal ends at a free heading; `next_bearing` (NaN: none) is
+  // the direction the walk goes on in after it, and the turn in place towards it (to within the
+  // slack) counts at the end, so the run ends facing where the next one goes.
+  bool walkRun(std::size_t r0, std::size_t r1, bool exact_end, double next_bearing, GlobalState& c,
+               MotionKind& last, std::vector<GlobalState>& out) const {
+    // The same run from the same state (in another variant of the walk) walks the same way.
+    const RunKey key = {static_cast<double>(r0),
+                        static_cast<double>(r1),
+                        exact_end ? 1.0 : 0.0,
+                        std::isfinite(next_bearing) ? next_bearing : 10.0,
+                        c[kDofX],
+                        c[kDofY],
+                        c[kDofTheta],
+                        postureIndex(c),
+                        static_cast<double>(last),
+                        postureIndex(toGlobalState(withPosture(w_->poses[r0], w_->posture[r0])))};
+    auto found = runs_.find(key);
+    if (found == runs_.end()) {
+      RunResult r;
+      r.c = c;
+      r.last = last;
+      r.ok = walkRunOnce(r0, r1, exact_end, next_bearing, r.c, r.last, r.legs);
+      found = runs_.emplace(key, std::move(r)).first;
+    }
+    const RunResult& r = found->second;
+    if (!r.ok) return false;
+    out.insert(out.end(), r.legs.begin(), r.legs.end());
+    c = r.c;
+    last = r.last;
+    return true;
+  }
+
+  bool walkRunOnce(std::size_t r0, std::size_t r1, bool exact_end, double next_bearing,
+                   GlobalState& c, MotionKind& last, std::vector<GlobalState>& out) const {
+    const Posture& q = w_->posture[r0];
     const std::size_t n = r1 - r0 + 1;
+    const double pq = postureIndex(toGlobalState(withPosture(w_->poses[r0], q)));
     // Three labels per pose: the cheapest arrival at any heading, the cheapest at the tree's
     // heading, and the arrival along the tree's own moves only (from which the tree's next move
     // continues with the kinds the planner checked: a cheaper arrival at the tree's heading may
-    // come with a leg of another kind before it).
+    // come with a leg of another kind before it). Legs and states point into the caches.
     struct Label {
       double cost = std::numeric_limits<double>::infinity();
       std::size_t pred = 0;
       int pred_label = 0;
-      std::vector<GlobalState> legs;
-      GlobalState at;
+      const Option* legs = nullptr;
+      const GlobalState* at = nullptr;
       MotionKind kind = MotionKind::Waist;  // of the last leg into this label
+      double term = 0.0;  // the turn to next_bearing, at the run's end
     };
-    std::vector<std::array<Label, 3>> label(n);
-    label[0][0].cost = 0.0;
-    label[0][0].at = c;
-    label[0][0].kind = last;
-    const bool c_exact = std::fabs(wrapAngle(c[kDofTheta] - w_.poses[r0].theta)) < 1e-9;
-    if (c_exact) {
-      label[0][1] = label[0][2] = label[0][0];
-    } else {
-      // At another heading (where the previous run ended): a turn in place to the tree's heading
-      // lets the tree's own moves be followed.
-      GlobalState t = c;
-      t[kDofTheta] = w_.poses[r0].theta;
-      if (walkLegFree(ctx_, last, c, t, limits_))
-        label[0][1] = {walkCost(c, {t}), 0, 0, {t}, t, MotionKind::Turn};
-    }
-    // The poses tried as ends of a move: about kCandidates along the run, its end included.
-    const std::size_t stride = (n - 1 + kCandidates - 1) / kCandidates;
+    const double cone = std::atan2(slack_, limits_.max_forward);
+    auto terminal = [&](std::size_t j, const GlobalState& g) {
+      if (j != n - 1 || exact_end || !std::isfinite(next_bearing)) return 0.0;
+      const double a = std::fabs(wrapAngle(next_bearing - g[kDofTheta])) - cone;
+      return a > 1e-9 ? 2.0 * std::ceil(a / limits_.max_turn - 1e-9) : 0.0;
+    };
+    // The poses tried as ends of a move, evenly along the run, its end included.
+    const std::size_t count =
+        std::clamp((n - 1) / kMovesPerCandidate, kCandidates, kMaxCandidates);
+    const std::size_t stride = (n - 1 + count - 1) / count;
     std::vector<std::size_t> ends;
     for (std::size_t j = 0; j < n - 1; j += stride) ends.push_back(j);
     ends.push_back(n - 1);
-    auto relax = [&](std::size_t i, int li, std::size_t j, std::vector<GlobalState> legs,
-                     double lc, MotionKind kind, bool tree_only) {
-      const bool exact =
-          std::fabs(wrapAngle(legs.back()[kDofTheta] - w_.poses[r0 + j].theta)) < 1e-9;
-      const double total = label[i][li].cost + lc;
-      for (int lj : {0, 1, 2}) {
-        if (lj == 1 && !exact) continue;
-        if (lj == 2 && !tree_only) continue;
-        Label& l = label[j][lj];
-        if (total >= l.cost) continue;
-        l = {total, i, li, legs, legs.back(), kind};
+    const GlobalState start = c;
+    const bool c_exact = std::fabs(wrapAngle(c[kDofTheta] - w_->poses[r0].theta)) < 1e-9;
+    // At another heading (where the previous run ended): a turn in place to the tree's heading
+    // lets the tree's own moves be followed.
+    Option turn;
+    if (!c_exact) {
+      GlobalState t = c;
+      t[kDofTheta] = w_->poses[r0].theta;
+      if (legFree(last, c, t)) {
+        turn.cost = walkCost(c, {t});
+        turn.legs = {t};
+        turn.kinds = {MotionKind::Turn};
       }
-    };
-    const double inf = std::numeric_limits<double>::infinity();
-    for (std::size_t a = 0; a + 1 < ends.size(); ++a) {
-      const std::size_t i = ends[a];
-      for (int li : {0, 1, 2}) {
-        const Label& from = label[i][li];
-        if (from.cost == inf) continue;
-        if (li >= 1) {  // the tree's own moves to the next end
-          std::vector<GlobalState> tree;
-          GlobalState at = from.at;
-          MotionKind kind = from.kind;
-          bool ok = true;
-          for (std::size_t k = i + 1; ok && k <= ends[a + 1]; ++k) {
-            tree.push_back(toGlobalState(withPosture(w_.poses[r0 + k], q)));
-            ok = walkLegFree(ctx_, kind, at, tree.back(), limits_);
-            kind = PlanningContext::moveKind(at, tree.back());
-            at = tree.back();
+    }
+    // Lazily: the cheapest chain over the legs not known to be blocked, then its legs checked;
+    // a blocked one is remembered and the chain found again (checking only the legs of chains
+    // that could be the cheapest, not every leg the programme weighs).
+    std::vector<std::array<Label, 3>> label(n);
+    for (;;) {
+      for (auto& l : label) l = {};
+      label[0][0].cost = 0.0;
+      label[0][0].at = &start;
+      label[0][0].kind = last;
+      if (c_exact)
+        label[0][1] = label[0][2] = label[0][0];
+      else if (!turn.legs.empty())
+        label[0][1] = {turn.cost, 0, 0, &turn, &turn.legs.back(), MotionKind::Turn, 0.0};
+      auto relax = [&](std::size_t i, int li, std::size_t j, const Option& o, bool tree_only) {
+        const GlobalState& to = o.legs.back();
+        const bool exact = std::fabs(wrapAngle(to[kDofTheta] - w_->poses[r0 + j].theta)) < 1e-9;
+        const double total = label[i][li].cost + o.cost;
+        const double term = terminal(j, to);
+        for (int lj : {0, 1, 2}) {
+          if (lj == 1 && !exact) continue;
+          if (lj == 2 && !tree_only) continue;
+          Label& l = label[j][lj];
+          if (total + term >= l.cost + l.term) continue;
+          l = {total, i, li, &o, &to, o.kinds.back(), term};
+        }
+      };
+      const double inf = std::numeric_limits<double>::infinity();
+      for (std::size_t a = 0; a + 1 < ends.size(); ++a) {
+        const std::size_t i = ends[a];
+        for (int li : {0, 1, 2}) {
+          const Label& from = label[i][li];
+          if (from.cost == inf) continue;
+          if (li >= 1) {  // the tree's own moves to the next end
+            const Option& tree = treeMoves(r0 + i, r0 + ends[a + 1], q);
+            if (optionMaybeFree(tree, from.kind, *from.at, pq)) relax(i, li, ends[a + 1], tree, li == 2);
           }
-          if (ok) relax(i, li, ends[a + 1], tree, walkCost(from.at, tree), kind, li == 2);
-        }
-        for (std::size_t b = ends.size() - 1; b > a; --b) {
-          const std::size_t j = ends[b];
-          const PathState& pj = w_.poses[r0 + j];
-          const double bound =
-              1.0 + std::hypot(pj.x - from.at[kDofX], pj.y - from.at[kDofY]) / limits_.max_forward;
-          const bool want_exact = exact_end && j == n - 1;
-          const double budget = label[j][want_exact ? 1 : 0].cost - from.cost;
-          if (bound >= budget) continue;
-          std::vector<GlobalState> l;
-          double lc = 0.0;
-          MotionKind kind = from.kind;
-          if (!reach(from.at, r0 + j, q, want_exact, budget, l, lc, kind)) continue;
-          relax(i, li, j, std::move(l), lc, kind, false);
+          // The ways from this label's state to every end, found once (per run and state).
+          std::vector<const Options*>& row = rowFor(*from.at, pq, r0, r1, exact_end);
+          if (row.empty()) row.assign(ends.size(), nullptr);
+          for (std::size_t b = ends.size() - 1; b > a; --b) {
+            const std::size_t j = ends[b];
+            const PathState& pj = w_->poses[r0 + j];
+            // The fewest steps of any way there (a stride is at most this long).
+            const double bound =
+                1.0 + std::hypot(pj.x - (*from.at)[kDofX], pj.y - (*from.at)[kDofY]) /
+                          std::hypot(limits_.max_forward, slack_);
+            const bool want_exact = exact_end && j == n - 1;
+            const Label& best = label[j][want_exact ? 1 : 0];
+            const double budget = best.cost + best.term - from.cost;
+            if (bound >= budget) continue;
+            if (!row[b]) row[b] = &optionsFor(*from.at, r0 + j, q, want_exact);
+            if (const Option* o = reach(*row[b], *from.at, budget, from.kind, pq))
+              relax(i, li, j, *o, false);
+          }
         }
       }
+      const int end = exact_end ? 1 : 0;
+      if (label[n - 1][end].cost == inf) return false;
+      std::vector<const Label*> chain;
+      std::size_t lj = end;
+      for (std::size_t j = n - 1; j != 0;) {
+        const Label& l = label[j][lj];
+        chain.push_back(&l);
+        lj = l.pred_label;
+        j = l.pred;
+      }
+      if (label[0][lj].legs) chain.push_back(&label[0][lj]);  // the turn to the tree's heading
+      std::reverse(chain.begin(), chain.end());
+      // The legs, checked now, in walking order (each with the kind of the leg before it).
+      bool free = true;
+      const GlobalState* at = &start;
+      MotionKind kind = last;
+      for (const Label* l : chain) {
+        for (std::size_t k = 0; free && k < l->legs->legs.size(); ++k) {
+          const GlobalState& leg = l->legs->legs[k];
+          free = legFree(kind, *at, leg);
+          kind = l->legs->kinds[k];
+          at = &leg;
+        }
+        if (!free) break;
+      }
+      if (!free) continue;  // that leg is known now: the cheapest chain again
+      for (const Label* l : chain) out.insert(out.end(), l->legs->legs.begin(), l->legs->legs.end());
+      c = *label[n - 1][end].at;
+      last = label[n - 1][end].kind;
+      return true;
     }
-    const int end = exact_end ? 1 : 0;
-    if (label[n - 1][end].cost == std::numeric_limits<double>::infinity()) return false;
-    std::vector<const Label*> chain;
-    std::size_t lj = end;
-    for (std::size_t j = n - 1; j != 0;) {
-      const Label& l = label[j][lj];
-      chain.push_back(&l);
-      lj = l.pred_label;
-      j = l.pred;
-    }
-    chain.push_back(&label[0][lj]);  // the turn to the tree's heading, if it starts the run
-    for (auto it = chain.rbegin(); it != chain.rend(); ++it)
-      out.insert(out.end(), (*it)->legs.begin(), (*it)->legs.end());
-    c = label[n - 1][end].at;
-    last = label[n - 1][end].kind;
-    return true;
   }
 
   // Turns in place at c to the tree's heading at pose i (checked after a leg of kind `last`);
@@ -213,9 +311,9 @@ class Shortener {
   bool alignTo(std::size_t i, GlobalState& c, MotionKind& last,
                std::vector<GlobalState>& out) const {
     GlobalState t = c;
-    t[kDofTheta] = w_.poses[i].theta;
+    t[kDofTheta] = w_->poses[i].theta;
     if (std::fabs(wrapAngle(t[kDofTheta] - c[kDofTheta])) < 1e-9) return true;
-    if (!walkLegFree(ctx_, last, c, t, limits_)) return false;
+    if (!legFree(last, c, t)) return false;
     out.push_back(t);
     last = MotionKind::Turn;
     c = t;
@@ -243,12 +341,15 @@ class Shortener {
     return g;
   }
 
-  const Posture& postureOfMove(std::size_t k) const { return w_.posture[k]; }
+  const Posture& postureOfMove(std::size_t k) const { return w_->posture[k]; }
 
   // Estimated footsteps of a chain of states; a posture change stops the walk and costs about
-  // kPostureChangeSteps step periods (transfers, standing, the change itself).
+  // kPostureChangeSteps step periods (transfers, standing), and a waist change as many more as
+  // it takes (config/walking.yaml: 0.1 m/s peak on the quintic profile, 1.875 × |dz| / 0.1 m/s,
+  // in 0.8 s step periods).
   double chainCost(const std::vector<GlobalState>& chain) const {
     constexpr double kPostureChangeSteps = 5.0;
+    constexpr double kWaistStepsPerMetre = 1.875 / 0.1 / 0.8;
     double steps = 0.0;
     for (std::size_t i = 1; i < chain.size(); ++i) {
       const GlobalState& a = chain[i - 1];
@@ -257,7 +358,7 @@ class Shortener {
           std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta])) > 1e-9)
         steps += walkCost(a, {b});
       else
-        steps += kPostureChangeSteps;
+        steps += kPostureChangeSteps + kWaistStepsPerMetre * std::fabs(b[kDofZ] - a[kDofZ]);
     }
     return steps;
   }
@@ -285,38 +386,153 @@ class Shortener {
     }
     return chainCost(merged);
   }
-  const Posture& endPosture() const { return w_.end; }
+  const Posture& endPosture() const { return w_->end; }
+  const Walk& walk() const { return *w_; }
+  // The walk the other methods shorten (the cache of checked legs is kept).
+  void setWalk(Walk* w) { w_ = w; }
+
+  // Every lowered run that a nominal one comes before starts lowered `extra` moves of that one
+  // earlier (while they are free lowered and leave it a move); false when none changed.
+  bool lowerEarlier(std::size_t extra) {
+    bool changed = false;
+    const std::size_t m = w_->posture.size();
+    for (std::size_t r0 = 0; r0 < m;) {
+      std::size_t r1 = r0 + 1;
+      while (r1 < m && w_->posture[r1] == w_->posture[r0]) ++r1;
+      std::size_t p0 = r0;
+      while (p0 > 0 && w_->posture[p0 - 1] == nominal_) --p0;
+      const Posture low = w_->posture[r0];
+      if (low != nominal_ && r0 - p0 > extra) {
+        bool ok = true;
+        for (std::size_t k = r0 - extra; ok && k < r0; ++k) ok = moveFree(k, low, k > r0 - extra);
+        ok = ok && moveFree(r0, low, true);
+        if (ok) {
+          for (std::size_t k = r0 - extra; k < r0; ++k) w_->posture[k] = low;
+          changed = true;
+        }
+      }
+      r0 = r1;
+    }
+    return changed;
+  }
+
+  // Every lowered run that a nominal one follows goes on lowered over the first `extra` moves of
+  // that one (while they are free lowered and leave it a move); false when none changed.
+  bool raiseLater(std::size_t extra) {
+    bool changed = false;
+    const std::size_t m = w_->posture.size();
+    for (std::size_t r0 = 0; r0 < m;) {
+      std::size_t r1 = r0 + 1;
+      while (r1 < m && w_->posture[r1] == w_->posture[r0]) ++r1;
+      std::size_t r2 = r1;
+      while (r2 < m && w_->posture[r2] == nominal_) ++r2;
+      const Posture low = w_->posture[r0];
+      if (low != nominal_ && r1 < m && r2 - r1 > extra) {
+        bool ok = true;
+        for (std::size_t k = r1; ok && k < r1 + extra; ++k) ok = moveFree(k, low, true);
+        if (ok) {
+          for (std::size_t k = r1; k < r1 + extra; ++k) w_->posture[k] = low;
+          changed = true;
+          r1 += extra;
+        }
+      }
+      r0 = r1;
+    }
+    return changed;
+  }
 
  private:
   // The cheapest free way from c to the tree's pose j (every leg one arc-checked move):
   //   direct   one arc to pose j (the tree's heading),
-  //   forward  one arc to j's position walking forward (its heading turns twice the bearing),
-  //   turn-go  turn in place to face j, then straight forward;
-  // the last two end at the heading they arrive with unless `exact` asks for j's heading
-  // (then a turn in place follows). The walk from i to i + 1 the tree took is the fallback.
+  //   arc      the circular arc to j's position (tangent to c's heading: it turns twice the
+  //            bearing, as fast as turning in place while it walks forward),
+  //   slide    a translation at c's heading and a turn to j's, or the turn first,
+  //   turn-go  turn in place to face j (or to within the stance's sideways slack of facing
+  //            it, either side: a smaller turn), then translate;
+  // the last ones end at the heading they arrive with unless `exact` asks for j's heading
+  // (then a turn in place follows).
   // `kind`: the kind of the leg walked before c on entry, of the last leg on success.
-  bool reach(const GlobalState& c, std::size_t j, const Posture& q, bool exact, double budget,
-             std::vector<GlobalState>& legs, double& legs_cost, MotionKind& kind) const {
-    const GlobalState target = toGlobalState(withPosture(w_.poses[j], q));
+  // The cheapest of `options` (optionsFor(c, j)) below `budget` that is not known to be blocked
+  // after a leg of kind `kind`; none if there is none.
+  const Option* reach(const Options& options, const GlobalState& c, double budget,
+                      MotionKind kind, double pq) const {
+    for (const Option& o : options) {
+      if (o.cost >= budget) break;
+      if (optionMaybeFree(o, kind, c, pq)) return &o;
+    }
+    return nullptr;
+  }
+
+  // No leg of o (from c, after a leg of kind `kind`, at the posture of index pq) is known to be
+  // blocked.
+  bool optionMaybeFree(const Option& o, MotionKind kind, const GlobalState& c, double pq) const {
+    const GlobalState* from = &c;
+    for (std::size_t k = 0; k < o.legs.size(); ++k) {
+      if (!maybeFree(k == 0 ? kind : o.kinds[k - 1], pq, *from, o.legs[k])) return false;
+      from = &o.legs[k];
+    }
+    return true;
+  }
+
+  // The tree's own moves from pose i to pose j at posture q.
+  const Option& treeMoves(std::size_t i, std::size_t j, const Posture& q) const {
+    const GlobalState a = toGlobalState(withPosture(w_->poses[i], q));
+    const std::array<double, 3> key = {static_cast<double>(i), static_cast<double>(j),
+                                       postureIndex(a)};
+    auto found = tree_moves_.find(key);
+    if (found != tree_moves_.end()) return found->second;
+    Option o;
+    GlobalState from = a;
+    for (std::size_t k = i + 1; k <= j; ++k) {
+      o.legs.push_back(toGlobalState(withPosture(w_->poses[k], q)));
+      o.kinds.push_back(PlanningContext::moveKind(from, o.legs.back()));
+      from = o.legs.back();
+    }
+    o.cost = walkCost(a, o.legs);
+    return tree_moves_.emplace(key, std::move(o)).first->second;
+  }
+
+  // The ways from c to pose j (reach()), cheapest first, each with its estimated footsteps;
+  // built once per start state and pose.
+  const Options& optionsFor(const GlobalState& c, std::size_t j, const Posture& q,
+                            bool exact) const {
+    // c stands at the run's posture q.
+    const std::array<double, 6> key = {c[kDofX], c[kDofY], c[kDofTheta], postureIndex(c),
+                                       static_cast<double>(j), exact ? 1.0 : 0.0};
+    auto found = options_.find(key);
+    if (found != options_.end()) return found->second;
+    const GlobalState target = toGlobalState(withPosture(w_->poses[j], q));
     std::vector<std::vector<GlobalState>> options;
     const bool turn = std::fabs(wrapAngle(target[kDofTheta] - c[kDofTheta])) > 1e-9;
     GlobalState slide = target;  // translation at the current heading
     slide[kDofTheta] = c[kDofTheta];
     GlobalState spin = c;  // turn in place to the target heading
     spin[kDofTheta] = target[kDofTheta];
-    if (!turn) {
-      options.push_back({target});
-    } else {
+    options.push_back({target});
+    if (turn) {
       options.push_back({slide, target});
       options.push_back({spin, target});
     }
     const double ex = target[kDofX] - c[kDofX], ey = target[kDofY] - c[kDofY];
     if (std::hypot(ex, ey) > 1e-6) {
-      GlobalState face = c, go = target;
-      face[kDofTheta] = go[kDofTheta] = std::atan2(ey, ex);
-      std::vector<GlobalState> tg = {face, go};
-      if (exact) tg.push_back(target);
-      options.push_back(tg);
+      const double bearing = std::atan2(ey, ex);
+      const double rel = wrapAngle(bearing - c[kDofTheta]);
+      if (std::fabs(rel) > 1e-9 && std::fabs(rel) < 0.5 * M_PI) {
+        GlobalState arc = target;
+        arc[kDofTheta] = wrapAngle(c[kDofTheta] + 2.0 * rel);
+        std::vector<GlobalState> o = {arc};
+        if (exact) o.push_back(target);
+        options.push_back(o);
+      }
+      // Within the slack the sub-moves of a full stride still alternate the feet.
+      const double cone = 0.999 * std::atan2(slack_, limits_.max_forward);
+      for (double off : {0.0, cone, -cone}) {
+        GlobalState face = c, go = target;
+        face[kDofTheta] = go[kDofTheta] = wrapAngle(bearing + off);
+        std::vector<GlobalState> tg = {face, go};
+        if (exact) tg.push_back(target);
+        options.push_back(tg);
+      }
     }
     // A leg that neither moves nor turns is dropped.
     for (auto& o : options) {
@@ -331,66 +547,50 @@ class Shortener {
       if (kept.empty()) kept.push_back(target);
       o = kept;
     }
-    std::vector<std::pair<double, std::size_t>> order;
-    for (std::size_t k = 0; k < options.size(); ++k)
-      order.emplace_back(walkCost(c, options[k]), k);
-    std::sort(order.begin(), order.end());
-    for (const auto& [oc, k] : order) {
-      if (oc >= budget) break;
-      GlobalState from = c;
-      MotionKind prev = kind;
-      bool ok = true;
-      for (const GlobalState& leg : options[k]) {
-        ok = ok && walkLegFree(ctx_, prev, from, leg, limits_);
-        prev = PlanningContext::moveKind(from, leg);
-        from = leg;
+    Options sorted;
+    for (auto& legs : options) {
+      // The same legs twice are tried once.
+      if (std::any_of(sorted.begin(), sorted.end(), [&](const Option& e) { return e.legs == legs; }))
+        continue;
+      Option o;
+      o.cost = walkCost(c, legs);
+      const GlobalState* from = &c;
+      for (const GlobalState& leg : legs) {
+        o.kinds.push_back(PlanningContext::moveKind(*from, leg));
+        from = &leg;
       }
-      if (ok) {
-        legs = options[k];
-        legs_cost = oc;
-        kind = prev;
-        return true;
-      }
+      o.legs = std::move(legs);
+      sorted.push_back(std::move(o));
     }
-    return false;
+    std::stable_sort(sorted.begin(), sorted.end(),
+                     [](const Option& x, const Option& y) { return x.cost < y.cost; });
+    return options_.emplace(key, std::move(sorted)).first->second;
   }
 
-  // Estimated footsteps of a chain of moves, as the footstep sequencer takes them: a
-  // translation needs the binding one of forward, backward and sideways strides (a sideways
-  // step is followed by the inner foot closing up), plus the closing step; a turn in place two
-  // steps per max_turn (the inner foot does not toe in); a move that turns while it translates
-  // makes the inner foot close up after every step, so it counts four times.
+  // Estimated footsteps of a chain of moves from c (estimatedSteps of each).
   double walkCost(const GlobalState& c, const std::vector<GlobalState>& legs) const {
     double steps = 0.0;
     GlobalState from = c;
     for (const GlobalState& to : legs) {
-      const double cs = std::cos(from[kDofTheta]), sn = std::sin(from[kDofTheta]);
-      const double ex = to[kDofX] - from[kDofX], ey = to[kDofY] - from[kDofY];
-      const double dx = cs * ex + sn * ey, dy = -sn * ex + cs * ey;
-      const double dth = std::fabs(wrapAngle(to[kDofTheta] - from[kDofTheta]));
-      const double trans = std::max(dx >= 0 ? dx / limits_.max_forward : -dx / limits_.max_backward,
-                                    2.0 * std::fabs(dy) / limits_.max_lateral);
-      const double rot = 2.0 * dth / limits_.max_turn;
-      if (rot < 1e-9)
-        steps += 1.0 + std::ceil(trans - 1e-9);
-      else if (trans < 1e-9)
-        steps += std::ceil(rot - 1e-9);
-      else
-        steps += 1.0 + 4.0 * std::ceil(std::max(trans, rot) - 1e-9);
+      steps += moveSteps(from, to);
       from = to;
     }
     return steps;
   }
 
+  double moveSteps(const GlobalState& from, const GlobalState& to) const {
+    return estimatedSteps(from, to, limits_, slack_);
+  }
+
   // Raised, move k flows from move k - 1 and into move k + 1 where those are at the nominal
   // posture: both pairs are checked.
   void raiseToNominal() {
-    const std::size_t m = w_.posture.size();
+    const std::size_t m = w_->posture.size();
     for (std::size_t k = 0; k < m; ++k) {
-      if (w_.posture[k] == nominal_) continue;
-      if (!moveFree(k, nominal_, k > 0 && w_.posture[k - 1] == nominal_)) continue;
-      if (k + 1 < m && w_.posture[k + 1] == nominal_ && !moveFree(k + 1, nominal_, true)) continue;
-      w_.posture[k] = nominal_;
+      if (w_->posture[k] == nominal_) continue;
+      if (!moveFree(k, nominal_, k > 0 && w_->posture[k - 1] == nominal_)) continue;
+      if (k + 1 < m && w_->posture[k + 1] == nominal_ && !moveFree(k + 1, nominal_, true)) continue;
+      w_->posture[k] = nominal_;
     }
   }
 
@@ -399,53 +599,53 @@ class Shortener {
   // several heights is then walked at its lowest, lowestOfRuns).
   void fillShortGaps() {
     constexpr std::size_t kMaxGap = 12;
-    const std::size_t m = w_.posture.size();
+    const std::size_t m = w_->posture.size();
     for (std::size_t g0 = 1; g0 < m; ++g0) {
-      if (w_.posture[g0] != nominal_ || w_.posture[g0 - 1] == nominal_) continue;
+      if (w_->posture[g0] != nominal_ || w_->posture[g0 - 1] == nominal_) continue;
       std::size_t g1 = g0;
-      while (g1 < m && w_.posture[g1] == nominal_) ++g1;
+      while (g1 < m && w_->posture[g1] == nominal_) ++g1;
       if (g1 == m || g1 - g0 > kMaxGap) continue;
-      const Posture& low = w_.posture[g0 - 1];
-      if (w_.posture[g1].joints != low.joints) continue;
+      const Posture& low = w_->posture[g0 - 1];
+      if (w_->posture[g1].joints != low.joints) continue;
       bool ok = true;
       for (std::size_t k = g0; ok && k < g1; ++k) ok = moveFree(k, low, true);
-      ok = ok && (w_.posture[g1] != low || moveFree(g1, low, true));
+      ok = ok && (w_->posture[g1] != low || moveFree(g1, low, true));
       if (ok)
-        for (std::size_t k = g0; k < g1; ++k) w_.posture[k] = low;
+        for (std::size_t k = g0; k < g1; ++k) w_->posture[k] = low;
     }
   }
 
   // A run of lowered moves at several heights is walked at its lowest, when that is free.
   void lowestOfRuns() {
-    const std::size_t m = w_.posture.size();
+    const std::size_t m = w_->posture.size();
     for (std::size_t r0 = 0; r0 < m;) {
       std::size_t r1 = r0;
-      while (r1 < m && w_.posture[r1] != nominal_) ++r1;
+      while (r1 < m && w_->posture[r1] != nominal_) ++r1;
       if (r1 > r0 + 1) tryCommonPosture(r0, r1);
       r0 = r1 + 1;
     }
   }
 
   void tryCommonPosture(std::size_t r0, std::size_t r1) {
-    Posture low = w_.posture[r0];
+    Posture low = w_->posture[r0];
     for (std::size_t k = r0; k < r1; ++k) {
-      if (w_.posture[k].joints != low.joints) return;
-      low.z = std::min(low.z, w_.posture[k].z);
+      if (w_->posture[k].joints != low.joints) return;
+      low.z = std::min(low.z, w_->posture[k].z);
     }
     // One walking segment at `low` (the moves around the run stay at other postures).
     for (std::size_t k = r0; k < r1; ++k)
       if (!moveFree(k, low, k > r0)) return;
-    for (std::size_t k = r0; k < r1; ++k) w_.posture[k] = low;
+    for (std::size_t k = r0; k < r1; ++k) w_->posture[k] = low;
   }
 
   // Posture before / after pose i (the start and end postures at the ends).
-  const Posture& before(std::size_t i) const { return i == 0 ? w_.start : w_.posture[i - 1]; }
+  const Posture& before(std::size_t i) const { return i == 0 ? w_->start : w_->posture[i - 1]; }
   const Posture& after(std::size_t i) const {
-    return i == w_.posture.size() ? w_.end : w_.posture[i];
+    return i == w_->posture.size() ? w_->end : w_->posture[i];
   }
 
   bool changeFree(std::size_t i) const {
-    return changeFreeAt(toGlobalState(w_.poses[i]), before(i), after(i));
+    return changeFreeAt(toGlobalState(w_->poses[i]), before(i), after(i));
   }
 
   // A posture change that is not free standing where it now happens: both neighbouring moves go
@@ -453,21 +653,76 @@ class Shortener {
   void keepFreePostureChanges(const std::vector<Posture>& tree) {
     for (bool changed = true; changed;) {
       changed = false;
-      for (std::size_t i = 0; i < w_.poses.size(); ++i) {
+      for (std::size_t i = 0; i < w_->poses.size(); ++i) {
         if (changeFree(i)) continue;
         for (std::size_t k : {i - 1, i})
-          if (k < w_.posture.size() && w_.posture[k] != tree[k]) {
-            w_.posture[k] = tree[k];
+          if (k < w_->posture.size() && w_->posture[k] != tree[k]) {
+            w_->posture[k] = tree[k];
             changed = true;
           }
       }
     }
   }
 
+  // False only for a leg already checked and blocked.
+  // a and b at the posture of index pq.
+  bool maybeFree(MotionKind previous, double pq, const GlobalState& a, const GlobalState& b) const {
+    const LegKey key = {static_cast<double>(previous), pq, pq, a[kDofX], a[kDofY], a[kDofTheta],
+                        b[kDofX], b[kDofY], b[kDofTheta]};
+    const auto it = checked_.find(key);
+    return it == checked_.end() || it->second;
+  }
+
+  // A leg as a key: the kind before it, both base poses and both postures (by their index
+  // among the postures seen; exact comparison).
+  using LegKey = std::array<double, 9>;
+  LegKey legKey(MotionKind previous, const GlobalState& a, const GlobalState& b) const {
+    return {static_cast<double>(previous), postureIndex(a), postureIndex(b), a[kDofX], a[kDofY],
+            a[kDofTheta], b[kDofX], b[kDofY], b[kDofTheta]};
+  }
+  double postureIndex(const GlobalState& g) const {
+    for (std::size_t i = 0; i < postures_.size(); ++i)
+      if (std::equal(g.begin() + kDofZ, g.end(), postures_[i].begin())) return static_cast<double>(i);
+    postures_.emplace_back(g.begin() + kDofZ, g.end());
+    return static_cast<double>(postures_.size() - 1);
+  }
+
+  // walkLegFree, each leg checked once: the same leg comes up from several poses and options.
+  bool legFree(MotionKind previous, const GlobalState& a, const GlobalState& b) const {
+    LegKey key = legKey(previous, a, b);
+    const auto it = checked_.find(key);
+    if (it != checked_.end()) return it->second;
+    const bool free = walkLegFree(ctx_, previous, a, b, limits_);
+    checked_.emplace(std::move(key), free);
+    return free;
+  }
+
   const PlanningContext& ctx_;
-  Walk& w_;
+  Walk* w_;
   ShortWalkLimits limits_;
   Posture nominal_;
+  double slack_ = 0.0;  // [m]
+  mutable std::unordered_map<LegKey, bool, ArrayHash<9>> checked_;
+  mutable std::vector<std::vector<double>> postures_;  // z and joints
+  mutable std::unordered_map<std::array<double, 6>, Options, ArrayHash<6>> options_;
+  mutable std::unordered_map<std::array<double, 3>, Option, ArrayHash<3>> tree_moves_;
+  // Per run and state: optionsFor of each of the run's ends (null until asked).
+  mutable std::unordered_map<std::array<double, 7>, std::vector<const Options*>, ArrayHash<7>>
+      rows_;
+  std::vector<const Options*>& rowFor(const GlobalState& c, double pq, std::size_t r0,
+                                      std::size_t r1, bool exact_end) const {
+    return rows_[{c[kDofX], c[kDofY], c[kDofTheta], pq, static_cast<double>(r0),
+                  static_cast<double>(r1), exact_end ? 1.0 : 0.0}];
+  }
+  using RunKey = std::array<double, 10>;
+  struct RunResult {
+    bool ok = false;
+    std::vector<GlobalState> legs;
+    GlobalState c;
+    MotionKind last = MotionKind::Waist;
+  };
+  mutable std::unordered_map<RunKey, RunResult, ArrayHash<10>> runs_;
+ public:
 };
 
 }  // namespace
@@ -489,19 +744,51 @@ bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, con
   return ctx.arcMotionFree(m, b, after) && ctx.arcMotionFree(a, m, during);
 }
 
+double estimatedSteps(const GlobalState& from, const GlobalState& to,
+                      const ShortWalkLimits& limits, double slack) {
+  constexpr double kTol = 1e-9;
+  const double cs = std::cos(from[kDofTheta]), sn = std::sin(from[kDofTheta]);
+  const double ex = to[kDofX] - from[kDofX], ey = to[kDofY] - from[kDofY];
+  const double dx = cs * ex + sn * ey, dy = -sn * ex + cs * ey;
+  const double w = wrapAngle(to[kDofTheta] - from[kDofTheta]);
+  auto along = [&](double x) { return x >= 0.0 ? x / limits.max_forward : -x / limits.max_backward; };
+  if (std::fabs(w) < kTol) {
+    const double n = std::ceil(std::max(along(dx), std::fabs(dy) / limits.max_lateral) - kTol);
+    if (n <= 0.0) return 0.0;
+    return std::fabs(dy) / n <= slack + kTol ? n + 1.0 : 2.0 * n;
+  }
+  // The twist (vx, vy, w) of the arc: V(w)·v = (dx, dy).
+  const double va = std::sin(w) / w, vb = (1.0 - std::cos(w)) / w;
+  const double det = va * va + vb * vb;
+  const double vx = (va * dx + vb * dy) / det, vy = (-vb * dx + va * dy) / det;
+  const double drift = slack > kTol ? std::fabs(vy) / slack : (std::fabs(vy) > kTol ? 1e9 : 0.0);
+  const double n = std::ceil(std::max({along(vx), std::fabs(vy) / limits.max_lateral, drift,
+                                       std::fabs(w) / limits.max_turn}) -
+                             kTol);
+  return 2.0 * std::max(1.0, n);
+}
+
+double stanceSlack(const model::RobotModel& robot, const ShortWalkLimits& limits) {
+  const double separation = robot.legGeometry(model::Side::Left).hip.y() -
+                            robot.legGeometry(model::Side::Right).hip.y();
+  return std::clamp(separation - limits.min_foot_separation, 0.0, limits.max_lateral);
+}
+
 GlobalState toGlobalState(const PathState& p) {
   GlobalState g = {p.x, p.y, p.theta, p.z};
   g.insert(g.end(), p.joints.begin(), p.joints.end());
   return g;
 }
 
-std::vector<PathState> shortenWalk(const PlanningContext& context,
-                                   const std::vector<PathState>& path,
-                                   const ShortWalkLimits& limits) {
-  Walk w;
-  if (path.size() < 2 || !split(path, w) || w.posture.empty()) return path;
-  Shortener sh(context, w, limits);
-  sh.run();
+namespace {
+
+// The short walk of sh's walk (its postures set): the states of its legs and posture changes,
+// consecutive legs merged; none when it cannot be walked.
+std::optional<std::vector<GlobalState>> walkStates(const PlanningContext& context,
+                                                   const std::vector<PathState>& path,
+                                                   const Shortener& sh,
+                                                   const ShortWalkLimits& limits) {
+  const Walk& w = sh.walk();
   const std::size_t m = w.posture.size();
   // The walk run by run; run k ends at the tree's heading when exact[k] (the last one always,
   // at the goal), else at a free one. Returns the index of the run it cannot walk (or whose
@@ -535,7 +822,16 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
         last = collision::MotionKind::Waist;  // walking stopped for the change
       }
       current = q;
-      if (!sh.walkRun(r0, r1, exact[run] != 0, c, last, out)) return run;
+      // Where the walk goes on: from this run's end to the tree's pose kLookAhead moves on
+      // (not the next run's end: a run's result then stays the same when a later boundary moves).
+      double next_bearing = std::numeric_limits<double>::quiet_NaN();
+      if (r1 < m) {
+        const PathState& p1 = w.poses[r1];
+        const PathState& p2 = w.poses[std::min(m, r1 + kLookAhead)];
+        if (std::hypot(p2.x - p1.x, p2.y - p1.y) > 1e-6)
+          next_bearing = std::atan2(p2.y - p1.y, p2.x - p1.x);
+      }
+      if (!sh.walkRun(r0, r1, exact[run] != 0, next_bearing, c, last, out)) return run;
       r0 = r1;
     }
     if (!sh.changeFreeAt(c, current, w.end)) return runs;
@@ -554,7 +850,7 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
     if (failed == m + 1) break;
     std::size_t k = failed;
     while (k > 0 && exact[k - 1]) --k;
-    if (k == 0) return path;
+    if (k == 0) return std::nullopt;
     exact[k - 1] = 1;
   }
   // Consecutive legs of one kind along one line (forward, backward, sideways) or turns in place
@@ -582,6 +878,43 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
     }
     out = merged;
   }
+  return out;
+}
+
+}  // namespace
+
+std::vector<PathState> shortenWalk(const PlanningContext& context,
+                                   const std::vector<PathState>& path,
+                                   const ShortWalkLimits& limits) {
+  Walk w;
+  if (path.size() < 2 || !split(path, w) || w.posture.empty()) return path;
+  Shortener sh(context, w, limits);
+  sh.run();
+  std::optional<std::vector<GlobalState>> best = walkStates(context, path, sh, limits);
+  // Raising the waist a little farther on than the tree did may let the walk stand up facing
+  // where it goes on (the tree stood up where its heading fitted): the cheapest walk.
+  Walk chosen = w;
+  for (std::size_t extra : kLaterRaise) {
+    Walk later = w;
+    sh.setWalk(&later);
+    if (!sh.raiseLater(extra)) continue;
+    std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
+    if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) {
+      best = alt;
+      chosen = later;
+    }
+  }
+  // Likewise lowering a little earlier (the tree lowered where its heading fitted, too).
+  for (std::size_t extra : kEarlierLower) {
+    Walk earlier = chosen;
+    sh.setWalk(&earlier);
+    if (!sh.lowerEarlier(extra)) continue;
+    std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
+    if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) best = alt;
+  }
+  sh.setWalk(&w);  // the variants are gone
+  if (!best) return path;
+  const std::vector<GlobalState>& out = *best;
   // Never more estimated footsteps than the tree's own moves.
   if (sh.chainCost(out) >= sh.treeCost(path)) return path;
   // Back to path states; the level of each is that of the tree state it stands at or nearest.
