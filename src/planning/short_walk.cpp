@@ -4,10 +4,10 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <limits>
 #include <functional>
-#include <unordered_map>
+#include <limits>
 #include <optional>
+#include <unordered_map>
 #include <utility>
 
 namespace humanoid_mldof {
@@ -125,8 +125,8 @@ class Shortener {
   bool moveFree(std::size_t k, const Posture& q, bool flows) const {
     const GlobalState a = toGlobalState(withPosture(w_->poses[k], q));
     const GlobalState b = toGlobalState(withPosture(w_->poses[k + 1], q));
-    const MotionKind prev = flows ? PlanningContext::moveKind(toGlobalState(w_->poses[k - 1]), a)
-                                  : MotionKind::Waist;
+    const MotionKind prev =
+        flows ? PlanningContext::moveKind(toGlobalState(w_->poses[k - 1]), a) : MotionKind::Waist;
     return legFree(prev, a, b);
   }
 
@@ -188,7 +188,7 @@ class Shortener {
       const Option* legs = nullptr;
       const GlobalState* at = nullptr;
       MotionKind kind = MotionKind::Waist;  // of the last leg into this label
-      double term = 0.0;  // the turn to next_bearing, at the run's end
+      double term = 0.0;                    // the turn to next_bearing, at the run's end
     };
     const double cone = std::atan2(slack_, limits_.max_forward);
     auto terminal = [&](std::size_t j, const GlobalState& g) {
@@ -197,8 +197,7 @@ class Shortener {
       return a > 1e-9 ? 2.0 * std::ceil(a / limits_.max_turn - 1e-9) : 0.0;
     };
     // The poses tried as ends of a move, evenly along the run, its end included.
-    const std::size_t count =
-        std::clamp((n - 1) / kMovesPerCandidate, kCandidates, kMaxCandidates);
+    const std::size_t count = std::clamp((n - 1) / kMovesPerCandidate, kCandidates, kMaxCandidates);
     const std::size_t stride = (n - 1 + count - 1) / count;
     std::vector<std::size_t> ends;
     for (std::size_t j = 0; j < n - 1; j += stride) ends.push_back(j);
@@ -251,7 +250,8 @@ class Shortener {
           if (from.cost == inf) continue;
           if (li >= 1) {  // the tree's own moves to the next end
             const Option& tree = treeMoves(r0 + i, r0 + ends[a + 1], q);
-            if (optionMaybeFree(tree, from.kind, *from.at, pq)) relax(i, li, ends[a + 1], tree, li == 2);
+            if (optionMaybeFree(tree, from.kind, *from.at, pq))
+              relax(i, li, ends[a + 1], tree, li == 2);
           }
           // The ways from this label's state to every end, found once (per run and state).
           std::vector<const Options*>& row = rowFor(*from.at, pq, r0, r1, exact_end);
@@ -299,7 +299,8 @@ class Shortener {
         if (!free) break;
       }
       if (!free) continue;  // that leg is known now: the cheapest chain again
-      for (const Label* l : chain) out.insert(out.end(), l->legs->legs.begin(), l->legs->legs.end());
+      for (const Label* l : chain)
+        out.insert(out.end(), l->legs->legs.begin(), l->legs->legs.end());
       c = *label[n - 1][end].at;
       last = label[n - 1][end].kind;
       return true;
@@ -454,8 +455,8 @@ class Shortener {
   // `kind`: the kind of the leg walked before c on entry, of the last leg on success.
   // The cheapest of `options` (optionsFor(c, j)) below `budget` that is not known to be blocked
   // after a leg of kind `kind`; none if there is none.
-  const Option* reach(const Options& options, const GlobalState& c, double budget,
-                      MotionKind kind, double pq) const {
+  const Option* reach(const Options& options, const GlobalState& c, double budget, MotionKind kind,
+                      double pq) const {
     for (const Option& o : options) {
       if (o.cost >= budget) break;
       if (optionMaybeFree(o, kind, c, pq)) return &o;
@@ -497,8 +498,9 @@ class Shortener {
   const Options& optionsFor(const GlobalState& c, std::size_t j, const Posture& q,
                             bool exact) const {
     // c stands at the run's posture q.
-    const std::array<double, 6> key = {c[kDofX], c[kDofY], c[kDofTheta], postureIndex(c),
-                                       static_cast<double>(j), exact ? 1.0 : 0.0};
+    const std::array<double, 6> key = {
+        c[kDofX],         c[kDofY], c[kDofTheta], postureIndex(c), static_cast<double>(j),
+        exact ? 1.0 : 0.0};
     auto found = options_.find(key);
     if (found != options_.end()) return found->second;
     const GlobalState target = toGlobalState(withPosture(w_->poses[j], q));
@@ -550,7 +552,8 @@ class Shortener {
     Options sorted;
     for (auto& legs : options) {
       // The same legs twice are tried once.
-      if (std::any_of(sorted.begin(), sorted.end(), [&](const Option& e) { return e.legs == legs; }))
+      if (std::any_of(sorted.begin(), sorted.end(),
+                      [&](const Option& e) { return e.legs == legs; }))
         continue;
       Option o;
       o.cost = walkCost(c, legs);
@@ -667,8 +670,15 @@ class Shortener {
   // False only for a leg already checked and blocked.
   // a and b at the posture of index pq.
   bool maybeFree(MotionKind previous, double pq, const GlobalState& a, const GlobalState& b) const {
-    const LegKey key = {static_cast<double>(previous), pq, pq, a[kDofX], a[kDofY], a[kDofTheta],
-                        b[kDofX], b[kDofY], b[kDofTheta]};
+    const LegKey key = {static_cast<double>(previous),
+                        pq,
+                        pq,
+                        a[kDofX],
+                        a[kDofY],
+                        a[kDofTheta],
+                        b[kDofX],
+                        b[kDofY],
+                        b[kDofTheta]};
     const auto it = checked_.find(key);
     return it == checked_.end() || it->second;
   }
@@ -677,12 +687,20 @@ class Shortener {
   // among the postures seen; exact comparison).
   using LegKey = std::array<double, 9>;
   LegKey legKey(MotionKind previous, const GlobalState& a, const GlobalState& b) const {
-    return {static_cast<double>(previous), postureIndex(a), postureIndex(b), a[kDofX], a[kDofY],
-            a[kDofTheta], b[kDofX], b[kDofY], b[kDofTheta]};
+    return {static_cast<double>(previous),
+            postureIndex(a),
+            postureIndex(b),
+            a[kDofX],
+            a[kDofY],
+            a[kDofTheta],
+            b[kDofX],
+            b[kDofY],
+            b[kDofTheta]};
   }
   double postureIndex(const GlobalState& g) const {
     for (std::size_t i = 0; i < postures_.size(); ++i)
-      if (std::equal(g.begin() + kDofZ, g.end(), postures_[i].begin())) return static_cast<double>(i);
+      if (std::equal(g.begin() + kDofZ, g.end(), postures_[i].begin()))
+        return static_cast<double>(i);
     postures_.emplace_back(g.begin() + kDofZ, g.end());
     return static_cast<double>(postures_.size() - 1);
   }
@@ -722,6 +740,7 @@ class Shortener {
     MotionKind last = MotionKind::Waist;
   };
   mutable std::unordered_map<RunKey, RunResult, ArrayHash<10>> runs_;
+
  public:
 };
 
@@ -744,33 +763,74 @@ bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, con
   return ctx.arcMotionFree(m, b, after) && ctx.arcMotionFree(a, m, during);
 }
 
-double estimatedSteps(const GlobalState& from, const GlobalState& to,
-                      const ShortWalkLimits& limits, double slack) {
+namespace {
+
+// The sub-move exp(twist / m) of a move's twist (vx, vy, w): the walker's equal split in m.
+std::array<double, 3> subMove(double vx, double vy, double w, int m) {
+  const double t = w / m, ux = vx / m, uy = vy / m;
+  if (std::fabs(t) < 1e-12) return {ux, uy, 0.0};
+  const double sa = std::sin(t) / t, ca = (1.0 - std::cos(t)) / t;
+  return {sa * ux - ca * uy, ca * ux + sa * uy, t};
+}
+
+// The footstep sequencer's landing test without the sole-rectangle clearance: foot `left` (else
+// the right one) landing at d·F(s) from the square stance, the other foot supporting (y and yaw
+// mirrored for the right foot, so positive = outward).
+bool landingOk(const std::array<double, 3>& d, bool left, double half_separation,
+               const ShortWalkLimits& l) {
+  constexpr double kEps = 1e-9;
+  const double h = left ? half_separation : -half_separation;
+  // F(other)^-1 · d · F(s): the support sits at (0, -h), the swing foot's offset is (0, h).
+  const double c = std::cos(d[2]), sn = std::sin(d[2]);
+  const double x = d[0] - sn * h, y = d[1] + c * h + h;
+  const double rx = x, ry = left ? y : -y, ryaw = left ? d[2] : -d[2];
+  return rx <= l.max_forward + kEps && rx >= -l.max_backward - kEps &&
+         ry >= l.min_foot_separation - kEps && ry <= 2.0 * half_separation + l.max_lateral + kEps &&
+         ryaw <= l.max_turn + kEps && ryaw >= -l.max_turn_inward - kEps;
+}
+
+}  // namespace
+
+double estimatedSteps(const GlobalState& from, const GlobalState& to, const ShortWalkLimits& limits,
+                      double slack) {
   constexpr double kTol = 1e-9;
+  constexpr int kMaxSplit = 400;
   const double cs = std::cos(from[kDofTheta]), sn = std::sin(from[kDofTheta]);
   const double ex = to[kDofX] - from[kDofX], ey = to[kDofY] - from[kDofY];
   const double dx = cs * ex + sn * ey, dy = -sn * ex + cs * ey;
   const double w = wrapAngle(to[kDofTheta] - from[kDofTheta]);
-  auto along = [&](double x) { return x >= 0.0 ? x / limits.max_forward : -x / limits.max_backward; };
-  if (std::fabs(w) < kTol) {
-    const double n = std::ceil(std::max(along(dx), std::fabs(dy) / limits.max_lateral) - kTol);
-    if (n <= 0.0) return 0.0;
-    return std::fabs(dy) / n <= slack + kTol ? n + 1.0 : 2.0 * n;
-  }
+  if (std::hypot(dx, dy) < kTol && std::fabs(w) < kTol) return 0.0;
   // The twist (vx, vy, w) of the arc: V(w)·v = (dx, dy).
-  const double va = std::sin(w) / w, vb = (1.0 - std::cos(w)) / w;
-  const double det = va * va + vb * vb;
-  const double vx = (va * dx + vb * dy) / det, vy = (-vb * dx + va * dy) / det;
-  const double drift = slack > kTol ? std::fabs(vy) / slack : (std::fabs(vy) > kTol ? 1e9 : 0.0);
-  const double n = std::ceil(std::max({along(vx), std::fabs(vy) / limits.max_lateral, drift,
-                                       std::fabs(w) / limits.max_turn}) -
-                             kTol);
-  return 2.0 * std::max(1.0, n);
+  double vx = dx, vy = dy;
+  if (std::fabs(w) >= kTol) {
+    const double va = std::sin(w) / w, vb = (1.0 - std::cos(w)) / w;
+    const double det = va * va + vb * vb;
+    vx = (va * dx + vb * dy) / det;
+    vy = (-vb * dx + va * dy) / det;
+  }
+  // As FootstepSequencer::stepLimitSplit: the fewest sub-moves one foot can take (the leading
+  // one, the other closing up beside it: two steps each), or, when fewer steps, a split that
+  // both feet can take in turn (the feet alternate, toeing in on a turn: one step per sub-move
+  // and the closing step).
+  const double h = 0.5 * (slack + limits.min_foot_separation);
+  auto one = [&](int m) {
+    const auto d = subMove(vx, vy, w, m);
+    return landingOk(d, true, h, limits) || landingOk(d, false, h, limits);
+  };
+  auto both = [&](int m) {
+    const auto d = subMove(vx, vy, w, m);
+    return landingOk(d, true, h, limits) && landingOk(d, false, h, limits);
+  };
+  int lead = 1;
+  while (lead < kMaxSplit && !one(lead)) ++lead;
+  for (int m = lead; m + 1 < 2 * lead; ++m)
+    if (both(m)) return m + 1.0;
+  return 2.0 * lead;
 }
 
 double stanceSlack(const model::RobotModel& robot, const ShortWalkLimits& limits) {
-  const double separation = robot.legGeometry(model::Side::Left).hip.y() -
-                            robot.legGeometry(model::Side::Right).hip.y();
+  const double separation =
+      robot.legGeometry(model::Side::Left).hip.y() - robot.legGeometry(model::Side::Right).hip.y();
   return std::clamp(separation - limits.min_foot_separation, 0.0, limits.max_lateral);
 }
 

@@ -61,14 +61,15 @@ bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, con
                  const GlobalState& b, const ShortWalkLimits& limits = ShortWalkLimits());
 
 /// The footsteps the walker takes for the one move a→b (pose to pose), as shortenWalk estimates
-/// them from the footstep sequencer's rules: the move is split into the fewest equal sub-moves
-/// the step limits allow; a translation whose sub-moves drift sideways by at most `slack` (the
-/// inner foot's room inwards, stanceSlack) alternates the feet, one step per sub-move and the
-/// closing step, any other translation closes the inner foot up after every sub-move (two
-/// steps each); a move that turns takes two steps per sub-move (no toe-in), its sub-moves also
-/// drifting at most `slack` (a circular arc does not drift: it turns as fast as turning in
-/// place while it walks forward). Matches the sequencer on these moves (test_short_walk); a
-/// crabbing arc it may overestimate.
+/// them from the footstep sequencer's rule (FootstepSequencer::stepLimitSplit): the move is
+/// split into the fewest equal sub-moves (along its constant-curvature arc) that one foot can
+/// take within the step limits, the other foot closing up beside it after each (two steps
+/// each), or, when that takes fewer steps, into a split that both feet can take in turn: the
+/// feet alternate (one step per sub-move and the closing step; the inner foot toes in on a turn
+/// up to max_turn_inward, and comes no nearer than min_foot_separation: `slack`, stanceSlack,
+/// is the stance's room inwards). Matches the sequencer on straight, diagonal, sideways,
+/// turning and circular-arc moves (test_short_walk); on an arc that crabs sideways it is not
+/// below the sequencer's count.
 double estimatedSteps(const GlobalState& a, const GlobalState& b, const ShortWalkLimits& limits,
                       double slack);
 
