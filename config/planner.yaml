@@ -2,7 +2,8 @@
 # Multi-Level DOF Exploitation based on Randomized Method") plus longer inputs in free space (one
 # departure from Table I, see levels below; config/planner_table1.yaml is the paper's set
 # exactly). Units: metres; angles in DEGREES (converted to radians at load).
-# Every key is required except joint_groups and free_space_inputs; unknown keys are rejected so
+# Every key is required except joint_groups, free_space_inputs and
+# free_space_inputs_near_obstacles; unknown keys are rejected so
 # that a typo cannot become a silent default.
 
 # Metric sqrt(dx^2 + dy^2 + w_z dz^2 + w_q sum_i dq_i^2 + w_joint sum djoint^2), q = the yaw
@@ -37,6 +38,11 @@ check_step:               # motion checks near obstacles, bridges, shortcuts (1 
 # lowered only where needed, runs of inputs merged into single moves checked along the arc the
 # walker executes. false: the tree's inputs are the commands (the paper's raw output).
 shortcut: true
+# Not in Table I: the free-space inputs are tried near obstacles too, their step checked coarse
+# to fine (PlanningContext::bisectedMotionFree, the whole swept volume covered); false: only
+# where the whole sweep is clear. Optional, default false (config/planner_table1.yaml has no
+# free-space inputs).
+free_space_inputs_near_obstacles: true
 
 # Joint groups a level may control, {name: [joint names]}: e.g. the torso for a later level.
 # Only groups some level names in its dofs become part of the planned state.
@@ -61,11 +67,11 @@ levels:
       - [0.0, -0.05, 0.0]
       - [0.0, 0.0, 10.0]
       - [0.0, 0.0, -10.0]
-    # Not in Table I: the same moves, longer, used only where nothing occupied lies within the
-    # step's largest body displacement (its whole swept volume is clear: one proximity query, no
-    # sub-steps). Far from obstacles the tree grows in long strides (as RRT-Connect's range
-    # does); near them GEN_STATE falls back to the Table I inputs. No free-space inputs at the
-    # head level: there the head is within D of an obstacle, so a long sweep is never clear.
+    # Not in Table I: the same moves, longer. Where nothing occupied lies within the step's
+    # largest body displacement (its whole swept volume is clear) one proximity query accepts
+    # them; near obstacles (free_space_inputs_near_obstacles) their step is checked like a
+    # Table I input's, so the tree grows in long strides wherever they fit (as RRT-Connect's
+    # range does) and takes the Table I inputs where they do not.
     free_space_inputs:
       - [0.2, 0.0, 0.0]
       - [0.6, 0.0, 0.0]

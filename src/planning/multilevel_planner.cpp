@@ -343,9 +343,9 @@ bool MultiLevelPlannerBase::checkStep(const TreeNode& near, const GlobalState& x
     *clearance = sweep;
     return true;
   }
-  if (free_space_only) return false;
+  if (free_space_only && !context_->config.free_space_inputs_near_obstacles) return false;
   if (!context_->isFree(x, 0.0, kind)) return false;
-  return context_->motionFree(from, x, kind);
+  return context_->bisectedMotionFree(from, x, kind);
 }
 
 double MultiLevelPlannerBase::poseDistance(const GlobalState& a, const GlobalState& b) const {

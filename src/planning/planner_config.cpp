@@ -60,6 +60,9 @@ void readSearch(const YamlReader& r, const YAML::Node& root, PlannerConfig* c) {
   c->check_step_rad = kDegToRad * r.positive(r.required(check, "check_step", "rotation_deg"),
                                              "check_step.rotation_deg");
   c->shortcut = r.boolean(r.required(root, "", "shortcut"), "shortcut");
+  // free_space_inputs_near_obstacles (optional, default false: only where the sweep is clear).
+  if (const YAML::Node n = r.optional(root, "", "free_space_inputs_near_obstacles"); n.IsDefined())
+    c->free_space_inputs_near_obstacles = r.boolean(n, "free_space_inputs_near_obstacles");
 }
 
 // joint_groups (optional, default none): every group the config declares, in file order.
@@ -159,7 +162,8 @@ DofLevel readLevel(const YamlReader& r, const YAML::Node& ln, std::size_t li,
   if (inputs.IsSequence() && inputs.size() == 0)
     r.fail(key + ".inputs", "empty input set", inputs);
   readInputs(r, inputs, key + ".inputs", &level.inputs);
-  // free_space_inputs (optional, default none): used only where the step's sweep is clear.
+  // free_space_inputs (optional, default none): used only where the step's sweep is clear, or
+  // everywhere with free_space_inputs_near_obstacles.
   if (const YAML::Node fs = r.optional(ln, key, "free_space_inputs"); fs.IsDefined()) {
     level.free_space_begin = level.inputs.size();
     readInputs(r, fs, key + ".free_space_inputs", &level.inputs);
@@ -249,7 +253,8 @@ PlannerConfig parse(const std::string& yaml_text, const std::string& source_name
   r.checkKeys(
       root, "",
       {"metric", "preview_distance", "waist_height", "near_enough", "goal_bias", "step_scale",
-       "max_connect_steps", "check_step", "shortcut", "joint_groups", "levels"});
+       "max_connect_steps", "check_step", "shortcut", "free_space_inputs_near_obstacles",
+       "joint_groups", "levels"});
   PlannerConfig c;
   c.source = source_name;
   readMetric(r, root, &c);

@@ -216,6 +216,45 @@ bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b,
   return true;
 }
 
+bool PlanningContext::bisectedMotionFree(const GlobalState& a, const GlobalState& b,
+                                         collision::MotionKind kind) const {
+  const double trans = std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]);
+  const double rot = std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta]));
+  double other = 0.0;
+  for (std::size_t i = kDofZ; i < a.size(); ++i) other = std::max(other, std::fabs(b[i] - a[i]));
+  // Pieces no longer than one check step are not split further (motionFree's resolution).
+  const double finest = std::max(
+      {trans / config.check_step_m, rot / config.check_step_rad, other / config.check_step_m, 1.0});
+  thread_local collision::PlacedShapes shapes;
+  checker->worldShapes(toBodyState(b), &shapes, kind);
+  const double sweep = sweepBound(a, b, horizontalReach(shapes, b[kDofX], b[kDofY]));
+  thread_local GlobalState s;
+  s.resize(a.size());
+  auto at = [&](double t) {
+    for (std::size_t i = 0; i < a.size(); ++i) s[i] = a[i] + (b[i] - a[i]) * t;
+    s[kDofTheta] = wrapAngle(a[kDofTheta] + wrapAngle(b[kDofTheta] - a[kDofTheta]) * t);
+  };
+  for (int k = 1, m = other > 0.0 ? 0 : probeCount(sweep); k <= m; ++k) {
+    at(vanDerCorput(static_cast<unsigned>(k)));
+    if (inBounds(s) && !checker->isFree(toBodyState(s), 0.0, kind)) return false;
+  }
+  // Every body point moves at most sweep·(t1 − t0) over the piece [t0, t1] (the motion is linear
+  // in t), so its midpoint free with half that clearance covers the piece.
+  thread_local std::vector<std::pair<double, double>> stack;
+  stack.assign(1, {0.0, 1.0});
+  while (!stack.empty()) {
+    const auto [t0, t1] = stack.back();
+    stack.pop_back();
+    at(0.5 * (t0 + t1));
+    if (isFree(s, 0.5 * (t1 - t0) * sweep + 1e-9, kind)) continue;
+    if ((t1 - t0) * finest <= 1.0) return false;
+    const double tm = 0.5 * (t0 + t1);
+    stack.emplace_back(tm, t1);
+    stack.emplace_back(t0, tm);
+  }
+  return true;
+}
+
 namespace {
 // Twist (v, ω) of the SE(2) arc from a to b: exp([v, ω]) = a⁻¹·b.
 struct ArcTwist {

@@ -15,6 +15,7 @@
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/goals/GoalSpace.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
@@ -302,6 +303,9 @@ TEST(Config, DefaultIsTableOnePlusFreeSpaceInputs) {
     EXPECT_FALSE(c.levels[0].freeSpaceOnly(i));
   }
   EXPECT_TRUE(c.levels[0].freeSpaceOnly(t.levels[0].inputs.size()));
+  // Tried near obstacles too (checked there like a Table I input); Table I has none.
+  EXPECT_TRUE(c.free_space_inputs_near_obstacles);
+  EXPECT_FALSE(t.free_space_inputs_near_obstacles);
   EXPECT_EQ(c.levels[1].inputs, t.levels[1].inputs);
   EXPECT_FALSE(c.levels[1].freeSpaceOnly(c.levels[1].inputs.size() - 1));
   // Degrees in the YAML here too, and the key of a bad free-space input is named.
@@ -479,7 +483,17 @@ TEST(Functions, GenStateKeepsTheFreeInputNearestToTheTarget) {
   }
   ASSERT_GT(x, -1.0);
   ASSERT_TRUE(p->genState(near, ctx->nominalState(3.0, 0.3, 0.0), false, out));
-  EXPECT_EQ(out.input, 1);  // +y sidestep: the free input nearest to a target ahead-left
+  // The long +y sidestep (a free-space input, tried near the wall too): the free input nearest
+  // to a target ahead-left.
+  EXPECT_EQ(out.input, 7);
+  EXPECT_TRUE(ctx->isFree(out.state, 0.0, humanoid_mldof::collision::MotionKind::Sideways));
+  // Free-space inputs only in the open: the Table I +y sidestep.
+  PlannerConfig open_only = defaultConfig();
+  open_only.free_space_inputs_near_obstacles = false;
+  PlanningContextPtr ctx_open = contextFor(s, open_only);
+  auto p_open = testable<MultiLevelRRT>(ctx_open);
+  ASSERT_TRUE(p_open->genState(near, ctx_open->nominalState(3.0, 0.3, 0.0), false, out));
+  EXPECT_EQ(out.input, 1);
   EXPECT_TRUE(ctx->isFree(out.state, 0.0, humanoid_mldof::collision::MotionKind::Sideways));
   // Enclosed in the base level: every input collides → Trapped.
   const Scene box_scene =
@@ -498,6 +512,49 @@ TEST(Functions, GenStateKeepsTheFreeInputNearestToTheTarget) {
     }
     EXPECT_EQ(p2->genState(near, ctx2->nominalState(2, 0, 0), false, out), any_free);
   }
+}
+
+TEST(Functions, BisectedMotionFreeCoversTheWholeMotion) {
+  // Straight motions in the cluttered room, long and short, with and without a waist change:
+  // where the coarse-to-fine check says free, exact checks every 5 mm / 0.5 deg along the motion
+  // all pass; motions whose end collides fail.
+  const Scene& s = scene(scenarioDir() + "/cluttered_room.yaml");
+  PlanningContextPtr ctx = contextFor(s);
+  ompl::RNG rng;
+  rng.setLocalSeed(7);
+  int free = 0, blocked = 0;
+  for (int i = 0; i < 300; ++i) {
+    const GlobalState a = ctx->nominalState(rng.uniformReal(-3.0, 3.0), rng.uniformReal(-2.0, 2.0),
+                                            rng.uniformReal(-M_PI, M_PI));
+    if (!ctx->isFree(a)) continue;
+    GlobalState b = ctx->nominalState(a[kDofX] + rng.uniformReal(-0.8, 0.8),
+                                      a[kDofY] + rng.uniformReal(-0.8, 0.8),
+                                      a[kDofTheta] + rng.uniformReal(-0.8, 0.8));
+    if (i % 3 == 0) b[kDofZ] = rng.uniformReal(ctx->config.waist_min, ctx->config.waist_max);
+    if (!ctx->inBounds(b)) continue;
+    const bool ok = ctx->bisectedMotionFree(a, b);
+    if (!ctx->isFree(b)) {
+      EXPECT_FALSE(ok);
+    }
+    if (!ok) {
+      ++blocked;
+      continue;
+    }
+    ++free;
+    const double n = std::ceil(
+        std::max({std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]) / 0.005,
+                  std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta])) / (0.5 * M_PI / 180),
+                  std::fabs(b[kDofZ] - a[kDofZ]) / 0.005, 1.0}));
+    for (int k = 0; k <= n; ++k) {
+      GlobalState g = a;
+      const double t = k / n;
+      for (std::size_t d = 0; d < g.size(); ++d) g[d] = a[d] + (b[d] - a[d]) * t;
+      g[kDofTheta] = wrapAngle(a[kDofTheta] + wrapAngle(b[kDofTheta] - a[kDofTheta]) * t);
+      ASSERT_TRUE(ctx->isFree(g)) << "motion " << i << " at t " << t;
+    }
+  }
+  EXPECT_GT(free, 20);
+  EXPECT_GT(blocked, 20);
 }
 
 TEST(Functions, ConnectOnAnEmptyTreeIsTrapped) {
@@ -680,39 +737,67 @@ double reachOf(const collision::PlacedShapes& shapes, double x, double y) {
 }
 }  // namespace
 
-TEST(FreeSpaceInputs, UsedOnlyWhereTheWholeSweepIsClear) {
-  for (const std::string name : {"paper_table1.yaml", "cluttered_room.yaml"}) {
-    const Scene& s = scene(scenarioDir() + "/" + name);
-    for (const std::string planner : {"multilevel-connect", "multilevel-rrt"}) {
-      PlanRequest req = request(s, planner, 3, 20.0);
-      req.keep_trees = true;
-      const PlanResult r = plan(req);
-      ASSERT_TRUE(r.solved) << r.error;
-      const auto& ctx = r.planner_object->context();
-      int long_edges = 0;
-      for (const SearchTree* t : {r.planner_object->startTree(), r.planner_object->goalTree()}) {
-        if (!t) continue;
-        for (const auto& node : t->nodes()) {
-          if (!node->parent || node->input < 0) continue;
-          if (!ctx.config.levels[node->input_level].freeSpaceOnly(node->input)) continue;
-          ++long_edges;
-          // Every body point on the way lies within the sweep bound of the new node's shapes
-          // (either tree): nothing occupied there.
-          const GlobalState& end = node->state;
-          const GlobalState& from = node->parent->state;
-          // With the kind GEN_STATE checked it with: this input after the parent's.
-          const collision::MotionKind kind =
-              collision::combine(ctx.inputKind(node->parent->input_level, node->parent->input),
-                                 ctx.inputKind(node->input_level, node->input));
-          const collision::PlacedShapes shapes =
-              ctx.checker->worldShapes(ctx.toBodyState(end), kind);
-          const double sweep =
-              PlanningContext::sweepBound(from, end, reachOf(shapes, end[kDofX], end[kDofY]));
-          EXPECT_GT(sweep, 0.1);
-          EXPECT_FALSE(ctx.checker->anyOccupiedNear(shapes, sweep)) << name << " " << planner;
+TEST(FreeSpaceInputs, UsedOnlyWhereTheWholeSweepIsClearOrTheStepIsFree) {
+  for (const bool near_obstacles : {false, true}) {
+    PlannerConfig config = defaultConfig();
+    config.free_space_inputs_near_obstacles = near_obstacles;
+    int near_total = 0;
+    for (const std::string name : {"paper_table1.yaml", "cluttered_room.yaml"}) {
+      const Scene& s = scene(scenarioDir() + "/" + name);
+      for (const std::string planner : {"multilevel-connect", "multilevel-rrt"}) {
+        PlanRequest req = request(s, planner, 3, 20.0);
+        req.config = config;
+        req.keep_trees = true;
+        const PlanResult r = plan(req);
+        ASSERT_TRUE(r.solved) << r.error;
+        const auto& ctx = r.planner_object->context();
+        int long_edges = 0, near = 0;
+        for (const SearchTree* t : {r.planner_object->startTree(), r.planner_object->goalTree()}) {
+          if (!t) continue;
+          for (const auto& node : t->nodes()) {
+            if (!node->parent || node->input < 0) continue;
+            if (!ctx.levels->level(node->input_level).freeSpaceOnly(node->input)) continue;
+            ++long_edges;
+            // Goal tree: the edge is walked from the node to its parent.
+            const GlobalState& end = node->goal_tree ? node->parent->state : node->state;
+            const GlobalState& from = node->goal_tree ? node->state : node->parent->state;
+            // With the kind GEN_STATE checked it with: this input after the parent's (goal tree:
+            // before it; the kinds combine either way round).
+            const collision::MotionKind kind =
+                collision::combine(ctx.inputKind(node->parent->input_level, node->parent->input),
+                                   ctx.inputKind(node->input_level, node->input));
+            const GlobalState& checked = node->state;  // GEN_STATE's shapes: the new node's
+            const collision::PlacedShapes shapes =
+                ctx.checker->worldShapes(ctx.toBodyState(checked), kind);
+            const double sweep = PlanningContext::sweepBound(
+                from, end, reachOf(shapes, checked[kDofX], checked[kDofY]));
+            EXPECT_GT(sweep, 0.1);
+            if (!ctx.checker->anyOccupiedNear(shapes, sweep)) continue;
+            ++near;
+            EXPECT_TRUE(near_obstacles) << name << " " << planner;
+            // Near obstacles: every state along the step is free (exact checks every 5 mm / 0.5°).
+            const double n = std::ceil(std::max(
+                std::hypot(end[kDofX] - from[kDofX], end[kDofY] - from[kDofY]) / 0.005,
+                std::fabs(wrapAngle(end[kDofTheta] - from[kDofTheta])) / (0.5 * M_PI / 180)));
+            for (int k = 0; k <= n; ++k) {
+              GlobalState g = from;
+              const double t = k / n;
+              for (std::size_t i = 0; i < g.size(); ++i) g[i] = from[i] + (end[i] - from[i]) * t;
+              g[kDofTheta] = wrapAngle(from[kDofTheta] + wrapAngle(end[kDofTheta] - from[kDofTheta]) * t);
+              EXPECT_TRUE(ctx.isFree(g, 0.0, kind)) << name << " " << planner << " t " << t;
+            }
+          }
         }
+        EXPECT_GT(long_edges, 0) << name << " " << planner;
+        if (!near_obstacles) {
+          EXPECT_EQ(near, 0);
+        }
+        near_total += near;
       }
-      EXPECT_GT(long_edges, 0) << name << " " << planner;
+    }
+    // With the option the long inputs do reach in near obstacles.
+    if (near_obstacles) {
+      EXPECT_GT(near_total, 0);
     }
   }
   // The Table I configuration has none.

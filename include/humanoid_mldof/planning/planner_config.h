@@ -46,7 +46,8 @@ struct DofLevel {
   /// Inputs: each one value per dof_indices entry (m, rad), applied over one step Δt.
   std::vector<std::vector<double>> inputs;
   /// inputs[i] with i >= free_space_begin came from the config's free_space_inputs: the planner
-  /// uses them only where the whole swept volume of the step is clear of obstacles.
+  /// uses them only where the whole swept volume of the step is clear of obstacles (unless
+  /// PlannerConfig::free_space_inputs_near_obstacles).
   std::size_t free_space_begin = std::numeric_limits<std::size_t>::max();
   bool freeSpaceOnly(std::size_t input) const { return input >= free_space_begin; }
 };
@@ -81,6 +82,10 @@ struct PlannerConfig {
   double check_step_m = 0.02;
   double check_step_rad = 0.0873;
   bool shortcut = false;  // post-process the path (keeps the command form, re-checks)
+  /// The free-space inputs near obstacles too: where their sweep is not clear, GEN_STATE checks
+  /// their step like a Table I input's (PlanningContext::bisectedMotionFree) instead of dropping
+  /// them. false: only where the whole sweep is clear (one proximity query, no sub-steps).
+  bool free_space_inputs_near_obstacles = false;
   /// The walking generator's step limits the collision step envelope covers (not a planner.yaml
   /// key): parsePlannerConfig/loadPlannerConfig read them from the packaged config/walking.yaml
   /// (common::loadStepLimits()); whoever walks with another walking.yaml sets them from it.
@@ -91,7 +96,7 @@ struct PlannerConfig {
 };
 
 /// Loads and validates the YAML (common/yaml_reader.h's policy; every key is required except
-/// joint_groups, default none). Throws PlanningError naming the file and key.
+/// joint_groups, default none, free_space_inputs and free_space_inputs_near_obstacles). Throws PlanningError naming the file and key.
 PlannerConfig loadPlannerConfig(const std::string& yaml_path);
 PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string& source_name);
 /// config/planner.yaml of this package.

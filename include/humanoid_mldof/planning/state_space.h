@@ -104,6 +104,14 @@ struct PlanningContext {
   /// a blocked motion fails sooner, with the same answer. arcMotionFree probes the same way.
   bool motionFree(const GlobalState& a, const GlobalState& b,
                   collision::MotionKind kind = collision::MotionKind::Any) const;
+  /// The same motion and the same guarantee as motionFree (the whole swept volume covered, down
+  /// to the check step), checked coarse to fine: a piece of the motion is free when its midpoint
+  /// is free with a clearance of half the piece's largest body displacement, else it is halved,
+  /// down to the check step (a finest piece that fails fails the motion). Far from obstacles one
+  /// check covers the whole step; motionFree's fixed sub-steps cost one check each. The same
+  /// exact probes first.
+  bool bisectedMotionFree(const GlobalState& a, const GlobalState& b,
+                          collision::MotionKind kind = collision::MotionKind::Any) const;
   /// One planner step a→b, b known free: free at once when nothing occupied lies within the
   /// largest displacement of any body point of b's shapes (every swept point is that close to
   /// them); otherwise motionFree(a, b, kind).
