@@ -213,7 +213,7 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
     // Goal tree: this input is walked right BEFORE near's own, whose step may still lag behind
     // it, so near's edge is rechecked for the pair when the kinds differ.
     if (reversed && near.parent && kind != before &&
-        !context_->motionFree(near.state, near.parent->state, kind))
+        !context_->bisectedMotionFree(near.state, near.parent->state, kind))
       continue;
     const int level = levelAt(cand, clearance);  // the level rule, at the new state
     int input = di.second, input_level = near.level;
