@@ -347,7 +347,7 @@ bool PlanningContext::stepFree(const GlobalState& a, const GlobalState& b,
   checker->worldShapes(toBodyState(b), &shapes, kind);
   const double sweep = sweepBound(a, b, horizontalReach(shapes, b[kDofX], b[kDofY]));
   if (!checker->anyOccupiedNear(shapes, sweep)) return true;
-  return motionFree(a, b, kind);
+  return bisectedMotionFree(a, b, kind);
 }
 
 PlanningContextPtr makePlanningContext(model::RobotModelConstPtr robot,

@@ -114,7 +114,8 @@ struct PlanningContext {
                           collision::MotionKind kind = collision::MotionKind::Any) const;
   /// One planner step a→b, b known free: free at once when nothing occupied lies within the
   /// largest displacement of any body point of b's shapes (every swept point is that close to
-  /// them); otherwise motionFree(a, b, kind).
+  /// them); otherwise bisectedMotionFree(a, b, kind) (as the multi-level planners check a step
+  /// near obstacles).
   bool stepFree(const GlobalState& a, const GlobalState& b,
                 collision::MotionKind kind = collision::MotionKind::Any) const;
   /// A move a→b as the walker executes it (same waist height and joints): base_link along the
