@@ -3,6 +3,7 @@
 #include "humanoid_mldof/common/format.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -270,6 +271,45 @@ WalkCommands mergeCommands(const WalkCommands& out) {
   return merged;
 }
 
+std::vector<PathState> mergeCollinearMoves(const std::vector<PathState>& path, double max_length) {
+  std::vector<PathState> out;
+  if (path.empty()) return out;
+  out.push_back(path.front());
+  constexpr double kTol = 1e-9;
+  std::array<double, 3> run{};  // the last move (robot frame at its start), when it can extend
+  bool in_run = false;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const PathState& a = path[i - 1];
+    const PathState& b = path[i];
+    const double c = std::cos(a.theta), s = std::sin(a.theta);
+    const double ex = b.x - a.x, ey = b.y - a.y;
+    const std::array<double, 3> rel = {c * ex + s * ey, -s * ex + c * ey,
+                                       wrapAngle(b.theta - a.theta)};
+    const bool turn = std::fabs(rel[2]) > kTol;
+    const bool moves = std::hypot(rel[0], rel[1]) > kTol;
+    const bool pure = !(turn && moves);
+    const bool same_posture = std::fabs(b.z - a.z) < kTol && b.joints == a.joints;
+    const bool run_turn = std::fabs(run[2]) > kTol;
+    // Same kind (turn or translation), same direction; a translation's heading is unchanged, so
+    // parallel robot-frame moves are collinear.
+    bool extends = in_run && pure && same_posture && turn == run_turn &&
+                   (turn ? rel[2] * run[2] > 0.0
+                         : std::fabs(rel[0] * run[1] - rel[1] * run[0]) < kTol &&
+                               rel[0] * run[0] + rel[1] * run[1] > 0.0);
+    if (extends && !turn && out.size() >= 2) {
+      const PathState& from = out[out.size() - 2];
+      extends = std::hypot(b.x - from.x, b.y - from.y) <= max_length + kTol;
+    }
+    if (extends)
+      out.back() = b;
+    else
+      out.push_back(b);
+    run = rel;
+    in_run = pure && same_posture && (turn || moves);
+  }
+  return out;
+}
+
 PlanResult plan(const PlanRequest& req) {
   PlanResult r;
   r.planner = req.planner;
@@ -374,7 +414,9 @@ PlanResult plan(const PlanRequest& req) {
     if (ctx->config.shortcut) {
       const std::uint64_t before = ctx->checker->collisionChecks();
       r.tree_path = r.path;
-      r.path = shortenWalk(*ctx, r.tree_path);
+      // Runs of equal inputs as single moves of at most the longest free-space input's length.
+      constexpr double kMaxMergedMove = 0.6;  // [m]
+      r.path = shortenWalk(*ctx, mergeCollinearMoves(r.tree_path, kMaxMergedMove));
       r.collision_checks += ctx->checker->collisionChecks() - before;
       for (std::size_t i = 1; i < r.path.size(); ++i) {
         for (const WalkCommand& c : relativeCommands(r.path[i - 1], r.path[i], joint_names))

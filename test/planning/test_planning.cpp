@@ -843,6 +843,40 @@ TEST(Determinism, SameSeedSameOutputDifferentSeedDifferentTree) {
 
 // --- commands ---------------------------------------------------------------------------------
 
+TEST(Commands, CollinearMovesMergeIntoTheSameMotion) {
+  // Four 5 cm steps forward, two 10 deg turns, a sidestep, a waist change, twenty steps forward.
+  std::vector<PathState> raw;
+  PathState p;
+  p.z = 0.6;
+  raw.push_back(p);
+  auto step = [&](double dx, double dy, double dth) {
+    p.x += std::cos(p.theta) * dx - std::sin(p.theta) * dy;
+    p.y += std::sin(p.theta) * dx + std::cos(p.theta) * dy;
+    p.theta = wrapAngle(p.theta + dth);
+    raw.push_back(p);
+  };
+  for (int i = 0; i < 4; ++i) step(0.05, 0.0, 0.0);
+  for (int i = 0; i < 2; ++i) step(0.0, 0.0, 10 * M_PI / 180);
+  step(0.0, 0.05, 0.0);
+  p.z = 0.5;
+  raw.push_back(p);
+  for (int i = 0; i < 20; ++i) step(0.05, 0.0, 0.0);
+  const std::vector<PathState> m = mergeCollinearMoves(raw, 0.6);
+  // Kept: the start, the run's end, the turns' end, the sidestep, the waist change, the 1 m run
+  // split at 0.6 m, the end.
+  const std::vector<std::size_t> kept = {0, 4, 6, 7, 8, 20, 28};
+  ASSERT_EQ(m.size(), kept.size());
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    EXPECT_NEAR(m[i].x, raw[kept[i]].x, 1e-9) << i;
+    EXPECT_NEAR(m[i].y, raw[kept[i]].y, 1e-9) << i;
+    EXPECT_NEAR(m[i].theta, raw[kept[i]].theta, 1e-9) << i;
+    EXPECT_DOUBLE_EQ(m[i].z, raw[kept[i]].z) << i;
+  }
+  // A turn and a step back in the middle of a run end it.
+  std::vector<PathState> zigzag = {raw[0], raw[1], raw[2], raw[1]};
+  EXPECT_EQ(mergeCollinearMoves(zigzag, 0.6).size(), 3u);
+}
+
 TEST(Commands, MergedAndReproduceThePath) {
   const Scene& s = scene(scenarioDir() + "/paper_table1.yaml");
   const PlanResult r = plan(request(s, "multilevel-connect", 2));

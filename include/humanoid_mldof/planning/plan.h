@@ -114,6 +114,12 @@ common::WalkCommands relativeCommands(const PathState& a, const PathState& b,
 std::vector<std::string> plannedJointNames(const PlannerConfig& config);
 /// Merges equal consecutive commands (pure translations and pure turns sum exactly).
 common::WalkCommands mergeCommands(const common::WalkCommands& commands);
+/// The same path with runs of moves along one line (pure translations in one direction at one
+/// heading and posture) or turns in place (one sign) joined into single moves of at most
+/// `max_length` [m] (turns unbounded): the states it drops lie on the moves that replace them, so
+/// the motion is the same. What plan() hands to shortenWalk (fewer poses to shorten from; the cap
+/// leaves it poses along long runs to end shortcuts at).
+std::vector<PathState> mergeCollinearMoves(const std::vector<PathState>& path, double max_length);
 
 }  // namespace planning
 }  // namespace humanoid_mldof
