@@ -271,6 +271,17 @@ WalkCommands mergeCommands(const WalkCommands& out) {
   return merged;
 }
 
+namespace {
+bool samePath(const std::vector<PathState>& a, const std::vector<PathState>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].x != b[i].x || a[i].y != b[i].y || a[i].theta != b[i].theta || a[i].z != b[i].z ||
+        a[i].joints != b[i].joints)
+      return false;
+  return true;
+}
+}  // namespace
+
 std::vector<PathState> mergeCollinearMoves(const std::vector<PathState>& path, double max_length) {
   std::vector<PathState> out;
   if (path.empty()) return out;
@@ -416,7 +427,12 @@ PlanResult plan(const PlanRequest& req) {
       r.tree_path = r.path;
       // Runs of equal inputs as single moves of at most the longest free-space input's length.
       constexpr double kMaxMergedMove = 0.6;  // [m]
-      r.path = shortenWalk(*ctx, mergeCollinearMoves(r.tree_path, kMaxMergedMove));
+      const std::vector<PathState> merged = mergeCollinearMoves(r.tree_path, kMaxMergedMove);
+      r.path = shortenWalk(*ctx, merged);
+      // shortenWalk keeps the path it was given where it finds nothing shorter: then the tree's
+      // own moves, as the planner checked them (a joined run walks with the kind of its first
+      // move's transition over more of its length).
+      if (samePath(r.path, merged)) r.path = r.tree_path;
       r.collision_checks += ctx->checker->collisionChecks() - before;
       for (std::size_t i = 1; i < r.path.size(); ++i) {
         for (const WalkCommand& c : relativeCommands(r.path[i - 1], r.path[i], joint_names))
