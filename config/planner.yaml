@@ -38,9 +38,10 @@ check_step:               # motion checks near obstacles, bridges, shortcuts (1 
 # lowered only where needed, runs of inputs merged into single moves checked along the arc the
 # walker executes. false: the tree's inputs are the commands (the paper's raw output).
 shortcut: true
-# Not in Table I: the free-space inputs are tried near obstacles too, their step checked coarse
-# to fine (PlanningContext::bisectedMotionFree, the whole swept volume covered); false: only
-# where the whole sweep is clear. Optional, default false (config/planner_table1.yaml has no
+# Not in Table I: the free-space inputs are tried near obstacles too (from nodes whose own step
+# showed some clearance around them, not in tight spots), their step checked coarse to fine
+# (PlanningContext::bisectedMotionFree, the whole swept volume covered); false: only where the
+# whole sweep is clear. Optional, default false (config/planner_table1.yaml has no
 # free-space inputs).
 free_space_inputs_near_obstacles: true
 

@@ -343,7 +343,11 @@ bool MultiLevelPlannerBase::checkStep(const TreeNode& near, const GlobalState& x
     *clearance = sweep;
     return true;
   }
-  if (free_space_only && !context_->config.free_space_inputs_near_obstacles) return false;
+  // Near obstacles a long input is tried only from a node whose own step showed some room around
+  // it: where even that was tight, long steps nearly always fail, after costly checks.
+  if (free_space_only &&
+      (!context_->config.free_space_inputs_near_obstacles || near.clearance <= 0.0))
+    return false;
   if (!context_->isFree(x, 0.0, kind)) return false;
   return context_->bisectedMotionFree(from, x, kind);
 }

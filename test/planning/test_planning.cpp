@@ -482,11 +482,16 @@ TEST(Functions, GenStateKeepsTheFreeInputNearestToTheTarget) {
       break;
   }
   ASSERT_GT(x, -1.0);
+  // near is 3 cm clear: the long +y sidestep (a free-space input, tried near the wall too) is the
+  // free input nearest to a target ahead-left.
+  near.clearance = 0.03;
   ASSERT_TRUE(p->genState(near, ctx->nominalState(3.0, 0.3, 0.0), false, out));
-  // The long +y sidestep (a free-space input, tried near the wall too): the free input nearest
-  // to a target ahead-left.
   EXPECT_EQ(out.input, 7);
   EXPECT_TRUE(ctx->isFree(out.state, 0.0, humanoid_mldof::collision::MotionKind::Sideways));
+  // From a node with no clearance shown (a tight spot) only the Table I inputs near obstacles.
+  near.clearance = 0.0;
+  ASSERT_TRUE(p->genState(near, ctx->nominalState(3.0, 0.3, 0.0), false, out));
+  EXPECT_EQ(out.input, 1);
   // Free-space inputs only in the open: the Table I +y sidestep.
   PlannerConfig open_only = defaultConfig();
   open_only.free_space_inputs_near_obstacles = false;

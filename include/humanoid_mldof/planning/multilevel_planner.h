@@ -94,7 +94,8 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   /// GEN_STATE: every input of near's level applied; the in-bounds, collision-free result nearest
   /// to target wins (collision checks in order of distance, so usually one). The motion of the
   /// step is checked too (checkStep). A free-space input counts only where its whole sweep is
-  /// clear (anywhere its step is free with free_space_inputs_near_obstacles). Goal tree (reversed): the new node x is walked forward to near by the input, so the
+  /// clear (with free_space_inputs_near_obstacles also where its step is free, from a node with
+  /// some clearance). Goal tree (reversed): the new node x is walked forward to near by the input, so the
   /// input must be one of x's own level (the level rule in the executed direction); out gets it
   /// as (input_level, input) of that level. out.level is set (the level rule at the new state).
   /// False = Trapped. max_distance: only candidates strictly nearer than this to target
@@ -131,7 +132,8 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   /// included: one proximity query at x's shapes (of that kind) with max(sweep, D) when near's
   /// clearance is at least D, else with the sweep (nothing that close: free; with D, no preview
   /// can fire at x either); else with the sweep; else (free-space inputs stop here unless
-  /// free_space_inputs_near_obstacles) isFree(x) and bisectedMotionFree (coarse to fine). clearance: what the queries proved clear around x's body (0 if
+  /// free_space_inputs_near_obstacles and near's clearance is above 0) isFree(x) and
+  /// bisectedMotionFree (coarse to fine). clearance: what the queries proved clear around x's body (0 if
   /// nothing).
   bool checkStep(const TreeNode& near, const GlobalState& x, bool free_space_only,
                  collision::MotionKind kind, double* clearance);

@@ -84,7 +84,8 @@ struct PlannerConfig {
   bool shortcut = false;  // post-process the path (keeps the command form, re-checks)
   /// The free-space inputs near obstacles too: where their sweep is not clear, GEN_STATE checks
   /// their step like a Table I input's (PlanningContext::bisectedMotionFree) instead of dropping
-  /// them. false: only where the whole sweep is clear (one proximity query, no sub-steps).
+  /// them, from nodes whose own step showed some clearance around them (not in tight spots).
+  /// false: only where the whole sweep is clear (one proximity query, no sub-steps).
   bool free_space_inputs_near_obstacles = false;
   /// The walking generator's step limits the collision step envelope covers (not a planner.yaml
   /// key): parsePlannerConfig/loadPlannerConfig read them from the packaged config/walking.yaml
