@@ -213,7 +213,7 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
     // Goal tree: this input is walked right BEFORE near's own, whose step may still lag behind
     // it, so near's edge is rechecked for the pair when the kinds differ.
     if (reversed && near.parent && kind != before &&
-        !context_->motionFree(near.state, near.parent->state, kind))
+        !context_->bisectedMotionFree(near.state, near.parent->state, kind))
       continue;
     const int level = levelAt(cand, clearance);  // the level rule, at the new state
     int input = di.second, input_level = near.level;
@@ -343,9 +343,13 @@ bool MultiLevelPlannerBase::checkStep(const TreeNode& near, const GlobalState& x
     *clearance = sweep;
     return true;
   }
-  if (free_space_only) return false;
+  // Near obstacles a long input is tried only from a node whose own step showed some room around
+  // it: where even that was tight, long steps nearly always fail, after costly checks.
+  if (free_space_only &&
+      (!context_->config.free_space_inputs_near_obstacles || near.clearance <= 0.0))
+    return false;
   if (!context_->isFree(x, 0.0, kind)) return false;
-  return context_->motionFree(from, x, kind);
+  return context_->bisectedMotionFree(from, x, kind);
 }
 
 double MultiLevelPlannerBase::poseDistance(const GlobalState& a, const GlobalState& b) const {
