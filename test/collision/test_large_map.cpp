@@ -15,6 +15,7 @@
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/planner_config.h"
+#include "humanoid_mldof/planning/state_space.h"
 #include "humanoid_mldof/world/octomap_io.h"
 #include "humanoid_mldof/world/scenario.h"
 
@@ -251,12 +252,14 @@ TEST(LargeMap, LiveUpdateWhilePlanning) {
     ++solved;
     // Every state of the path is free in the snapshot the plan started with, for the kind of
     // motion it was accepted with (test_planning checks which kind that is; here any kind that
-    // leaves it free: the other map's wall blocks every kind).
-    hc::WholeBodyChecker check(robot(), snap);
+    // leaves it free: the other map's wall blocks every kind), by the planner's own checker
+    // (walking.yaml's step limits, sway.yaml's margins; the defaults' 0.10 m sway all round is
+    // wider than what the planner accepts).
+    const auto ctx = hp::makePlanningContext(robot(), snap, config, sc.bounds);
     for (const hp::PathState& p : r.path) {
       bool free = false;
       for (const hc::MotionKind kind : hc::kAllMotionKinds)
-        free = free || check.isFree({p.x, p.y, p.theta, p.z, {}}, 0.0, kind);
+        free = free || ctx->checker->isFree({p.x, p.y, p.theta, p.z, {}}, 0.0, kind);
       EXPECT_TRUE(free) << p.x << " " << p.y;
     }
     if (seed > 40) break;
