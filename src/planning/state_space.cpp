@@ -179,75 +179,94 @@ double PlanningContext::sweepBound(const GlobalState& a, const GlobalState& b, d
          std::fabs(b[kDofZ] - a[kDofZ]) + joints * kMaxLeverArm;
 }
 
+namespace {
+
+// The straight motion a → b (x, y, z and joints linear, θ the short way) as motionFree and
+// bisectedMotionFree check it: the count of its finest pieces (one check step each), the bound
+// on how far any body point moves (sweep) and its states.
+class StraightMotion {
+ public:
+  StraightMotion(const PlanningContext& ctx, const GlobalState& a, const GlobalState& b,
+                 collision::MotionKind kind)
+      : ctx_(ctx), a_(a), b_(b), kind_(kind) {
+    const double trans = std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]);
+    const double rot = std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta]));
+    double other = 0.0;  // z and joints, at the translation step
+    for (std::size_t i = kDofZ; i < a.size(); ++i) other = std::max(other, std::fabs(b[i] - a[i]));
+    rigid_ = other == 0.0;
+    const PlannerConfig& c = ctx.config;
+    finest_ =
+        std::max({trans / c.check_step_m, rot / c.check_step_rad, other / c.check_step_m, 1.0});
+    thread_local collision::PlacedShapes shapes;  // GEN_STATE's hot path: no allocation per step
+    ctx.checker->worldShapes(ctx.toBodyState(b), &shapes, kind);
+    sweep_ = PlanningContext::sweepBound(a, b, horizontalReach(shapes, b[kDofX], b[kDofY]));
+    s_.resize(a.size());
+  }
+
+  double finest() const { return finest_; }
+  double sweep() const { return sweep_; }
+
+  // The state at t in [0, 1].
+  const GlobalState& at(double t) {
+    for (std::size_t i = 0; i < a_.size(); ++i) s_[i] = a_[i] + (b_[i] - a_[i]) * t;
+    s_[kDofTheta] = wrapAngle(a_[kDofTheta] + wrapAngle(b_[kDofTheta] - a_[kDofTheta]) * t);
+    return s_;
+  }
+
+  // A rigid motion (no waist or joint change: the step envelope's boxes change with the height)
+  // that collides at any instant fails the finest piece nearest to that instant (its check
+  // covers it), so exact probes along it find most blocked motions for the price of plain
+  // checks, and the answer is the same. False when a probe collides.
+  bool probesFree() {
+    for (int k = 1, m = rigid_ ? probeCount(sweep_) : 0; k <= m; ++k) {
+      at(vanDerCorput(static_cast<unsigned>(k)));
+      if (ctx_.inBounds(s_) && !ctx_.checker->isFree(ctx_.toBodyState(s_), 0.0, kind_))
+        return false;
+    }
+    return true;
+  }
+
+ private:
+  const PlanningContext& ctx_;
+  const GlobalState& a_;
+  const GlobalState& b_;
+  collision::MotionKind kind_;
+  bool rigid_ = true;
+  double finest_ = 1.0, sweep_ = 0.0;
+  static thread_local GlobalState s_;
+};
+
+thread_local GlobalState StraightMotion::s_;
+
+}  // namespace
+
 bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b,
                                  collision::MotionKind kind) const {
-  const double trans = std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]);
-  const double rot = std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta]));
-  double other = 0.0;  // z and joints, at the translation step
-  for (std::size_t i = kDofZ; i < a.size(); ++i) other = std::max(other, std::fabs(b[i] - a[i]));
-  // The finest pieces: no longer than one check step.
-  const double steps = std::max(
-      {trans / config.check_step_m, rot / config.check_step_rad, other / config.check_step_m, 1.0});
-  thread_local collision::PlacedShapes shapes;  // GEN_STATE's hot path: no allocation per step
-  checker->worldShapes(toBodyState(b), &shapes, kind);
-  const double sweep = sweepBound(a, b, horizontalReach(shapes, b[kDofX], b[kDofY]));
-  thread_local GlobalState s;
-  s.resize(a.size());
-  auto at = [&](double t) {
-    for (std::size_t i = 0; i < a.size(); ++i) s[i] = a[i] + (b[i] - a[i]) * t;
-    s[kDofTheta] = wrapAngle(a[kDofTheta] + wrapAngle(b[kDofTheta] - a[kDofTheta]) * t);
-  };
+  StraightMotion motion(*this, a, b, kind);
+  if (!motion.probesFree()) return false;
   // The sub-steps: every point swept between two neighbouring ones is within half their
   // displacement of one of them.
-  const int n = static_cast<int>(std::ceil(steps));
-  const double clearance = 0.5 * sweep / n;
-  // A rigid motion (no waist or joint change: the step envelope's boxes change with the height)
-  // that collides at any instant fails the sub-step nearest to that instant (its check covers
-  // it), so exact probes along it find most blocked motions for the price of plain checks, and
-  // the answer is the same.
-  for (int k = 1, m = other > 0.0 ? 0 : probeCount(sweep); k <= m; ++k) {
-    at(vanDerCorput(static_cast<unsigned>(k)));
-    if (inBounds(s) && !checker->isFree(toBodyState(s), 0.0, kind)) return false;
-  }
-  for (int k = 0; k <= n; ++k) {
-    at(static_cast<double>(k) / n);
-    if (!isFree(s, clearance, kind)) return false;
-  }
+  const int n = static_cast<int>(std::ceil(motion.finest()));
+  const double clearance = 0.5 * motion.sweep() / n;
+  for (int k = 0; k <= n; ++k)
+    if (!isFree(motion.at(static_cast<double>(k) / n), clearance, kind)) return false;
   return true;
 }
 
 bool PlanningContext::bisectedMotionFree(const GlobalState& a, const GlobalState& b,
                                          collision::MotionKind kind) const {
-  const double trans = std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]);
-  const double rot = std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta]));
-  double other = 0.0;
-  for (std::size_t i = kDofZ; i < a.size(); ++i) other = std::max(other, std::fabs(b[i] - a[i]));
-  // Pieces no longer than one check step are not split further (motionFree's resolution).
-  const double finest = std::max(
-      {trans / config.check_step_m, rot / config.check_step_rad, other / config.check_step_m, 1.0});
-  thread_local collision::PlacedShapes shapes;
-  checker->worldShapes(toBodyState(b), &shapes, kind);
-  const double sweep = sweepBound(a, b, horizontalReach(shapes, b[kDofX], b[kDofY]));
-  thread_local GlobalState s;
-  s.resize(a.size());
-  auto at = [&](double t) {
-    for (std::size_t i = 0; i < a.size(); ++i) s[i] = a[i] + (b[i] - a[i]) * t;
-    s[kDofTheta] = wrapAngle(a[kDofTheta] + wrapAngle(b[kDofTheta] - a[kDofTheta]) * t);
-  };
-  for (int k = 1, m = other > 0.0 ? 0 : probeCount(sweep); k <= m; ++k) {
-    at(vanDerCorput(static_cast<unsigned>(k)));
-    if (inBounds(s) && !checker->isFree(toBodyState(s), 0.0, kind)) return false;
-  }
+  StraightMotion motion(*this, a, b, kind);
+  if (!motion.probesFree()) return false;
   // Every body point moves at most sweep·(t1 − t0) over the piece [t0, t1] (the motion is linear
-  // in t), so its midpoint free with half that clearance covers the piece.
+  // in t), so its midpoint free with half that clearance covers the piece. Pieces no longer than
+  // one check step are not split further (motionFree's resolution).
   thread_local std::vector<std::pair<double, double>> stack;
   stack.assign(1, {0.0, 1.0});
   while (!stack.empty()) {
     const auto [t0, t1] = stack.back();
     stack.pop_back();
-    at(0.5 * (t0 + t1));
-    if (isFree(s, 0.5 * (t1 - t0) * sweep + 1e-9, kind)) continue;
-    if ((t1 - t0) * finest <= 1.0) return false;
+    if (isFree(motion.at(0.5 * (t0 + t1)), 0.5 * (t1 - t0) * motion.sweep() + 1e-9, kind)) continue;
+    if ((t1 - t0) * motion.finest() <= 1.0) return false;
     const double tm = 0.5 * (t0 + t1);
     stack.emplace_back(tm, t1);
     stack.emplace_back(t0, tm);
