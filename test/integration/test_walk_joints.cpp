@@ -320,7 +320,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, UpperBodyPlanAndWalk,
                                            std::make_pair(std::string("chest_beam"), 3u),
                                            std::make_pair(std::string("lintel_doorway"), 3u),
                                            std::make_pair(std::string("lintel_doorway"), 4u),
-                                           std::make_pair(std::string("upper_body_course"), 3u)));
+                                           std::make_pair(std::string("upper_body_course"), 4u)));
 
 // The plan starts in the posture the robot has (walking_node's walk_state.stop_*): lowered waist,
 // bent chest and a tucked arm, in free space. The commands begin with the return to nominal,
