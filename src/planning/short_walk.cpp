@@ -765,26 +765,17 @@ bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, con
 
 namespace {
 
-// The sub-move exp(twist / m) of a move's twist (vx, vy, w): the walker's equal split in m.
-std::array<double, 3> subMove(double vx, double vy, double w, int m) {
-  const double t = w / m, ux = vx / m, uy = vy / m;
-  if (std::fabs(t) < 1e-12) return {ux, uy, 0.0};
-  const double sa = std::sin(t) / t, ca = (1.0 - std::cos(t)) / t;
-  return {sa * ux - ca * uy, ca * ux + sa * uy, t};
-}
-
 // The footstep sequencer's landing test without the sole-rectangle clearance: foot `left` (else
-// the right one) landing at d·F(s) from the square stance, the other foot supporting (y and yaw
+// the right one) landing at d·F(s) from the square stance, F(other) supporting (y and yaw
 // mirrored for the right foot, so positive = outward).
-bool landingOk(const std::array<double, 3>& d, bool left, double half_separation,
+bool landingOk(const common::PlanarPose& d, bool left, double half_separation,
                const ShortWalkLimits& l) {
   constexpr double kEps = 1e-9;
   const double h = left ? half_separation : -half_separation;
-  // F(other)^-1 · d · F(s): the support sits at (0, -h), the swing foot's offset is (0, h).
-  const double c = std::cos(d[2]), sn = std::sin(d[2]);
-  const double x = d[0] - sn * h, y = d[1] + c * h + h;
-  const double rx = x, ry = left ? y : -y, ryaw = left ? d[2] : -d[2];
-  return rx <= l.max_forward + kEps && rx >= -l.max_backward - kEps &&
+  const common::PlanarPose rel =
+      common::relative({0.0, -h, 0.0}, common::compose(d, {0.0, h, 0.0}));
+  const double ry = left ? rel.y : -rel.y, ryaw = left ? rel.theta : -rel.theta;
+  return rel.x <= l.max_forward + kEps && rel.x >= -l.max_backward - kEps &&
          ry >= l.min_foot_separation - kEps && ry <= 2.0 * half_separation + l.max_lateral + kEps &&
          ryaw <= l.max_turn + kEps && ryaw >= -l.max_turn_inward - kEps;
 }
@@ -795,30 +786,20 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
                       double slack) {
   constexpr double kTol = 1e-9;
   constexpr int kMaxSplit = 400;
-  const double cs = std::cos(from[kDofTheta]), sn = std::sin(from[kDofTheta]);
-  const double ex = to[kDofX] - from[kDofX], ey = to[kDofY] - from[kDofY];
-  const double dx = cs * ex + sn * ey, dy = -sn * ex + cs * ey;
-  const double w = wrapAngle(to[kDofTheta] - from[kDofTheta]);
-  if (std::hypot(dx, dy) < kTol && std::fabs(w) < kTol) return 0.0;
-  // The twist (vx, vy, w) of the arc: V(w)·v = (dx, dy).
-  double vx = dx, vy = dy;
-  if (std::fabs(w) >= kTol) {
-    const double va = std::sin(w) / w, vb = (1.0 - std::cos(w)) / w;
-    const double det = va * va + vb * vb;
-    vx = (va * dx + vb * dy) / det;
-    vy = (-vb * dx + va * dy) / det;
-  }
-  // As FootstepSequencer::stepLimitSplit: the fewest sub-moves one foot can take (the leading
-  // one, the other closing up beside it: two steps each), or, when fewer steps, a split that
-  // both feet can take in turn (the feet alternate, toeing in on a turn: one step per sub-move
-  // and the closing step).
+  if (std::hypot(to[kDofX] - from[kDofX], to[kDofY] - from[kDofY]) < kTol &&
+      std::fabs(wrapAngle(to[kDofTheta] - from[kDofTheta])) < kTol)
+    return 0.0;
+  // As FootstepSequencer::stepLimitSplit: the fewest sub-moves (along the arc the walker walks,
+  // arcStep) one foot can take (the leading one, the other closing up beside it: two steps
+  // each), or, when fewer steps, a split that both feet can take in turn (the feet alternate,
+  // toeing in on a turn: one step per sub-move and the closing step).
   const double h = 0.5 * (slack + limits.min_foot_separation);
   auto one = [&](int m) {
-    const auto d = subMove(vx, vy, w, m);
+    const common::PlanarPose d = arcStep(from, to, 1.0 / m);
     return landingOk(d, true, h, limits) || landingOk(d, false, h, limits);
   };
   auto both = [&](int m) {
-    const auto d = subMove(vx, vy, w, m);
+    const common::PlanarPose d = arcStep(from, to, 1.0 / m);
     return landingOk(d, true, h, limits) && landingOk(d, false, h, limits);
   };
   int lead = 1;

@@ -320,6 +320,14 @@ GlobalState arcState(const GlobalState& a, const GlobalState& b, double t) {
   return out;
 }
 
+common::PlanarPose arcStep(const GlobalState& a, const GlobalState& b, double t) {
+  const ArcTwist tw = arcTwist(a, b);
+  common::PlanarPose d;
+  arcMatrixApply(tw.w * t, tw.vx * t, tw.vy * t, &d.x, &d.y);
+  d.theta = tw.w * t;
+  return d;
+}
+
 bool PlanningContext::arcMotionFree(const GlobalState& a, const GlobalState& b,
                                     collision::MotionKind kind) const {
   const ArcTwist tw = arcTwist(a, b);

@@ -12,6 +12,7 @@
 
 #include "humanoid_mldof/collision/motion_kind.h"
 #include "humanoid_mldof/common/angles.h"
+#include "humanoid_mldof/common/planar_pose.h"
 #include "humanoid_mldof/model/body_state.h"
 #include "humanoid_mldof/model/robot_model.h"
 #include "humanoid_mldof/planning/level_set.h"
@@ -48,6 +49,10 @@ using common::wrapAngle;  // to (-π, π]
 /// pose a·exp(t·log(a⁻¹·b)) in SE(2) (the walker's sub-moves δ with δⁿ = a⁻¹·b lie on it);
 /// the other components are a's.
 GlobalState arcState(const GlobalState& a, const GlobalState& b, double t);
+
+/// The base's motion from a to arcState(a, b, t), in a's frame: for t = 1/n, one of the n equal
+/// sub-moves the footstep sequencer divides the move a→b into.
+common::PlanarPose arcStep(const GlobalState& a, const GlobalState& b, double t);
 
 /// RealVectorStateSpace over x^G: bounds x, y from the scenario, θ ∈ [-π, π], z in the waist
 /// range, joints in their limits. distance() is the paper's metric; interpolate() takes the
