@@ -802,7 +802,20 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
     const common::PlanarPose d = arcStep(from, to, 1.0 / m);
     return landingOk(d, true, h, limits) && landingOk(d, false, h, limits);
   };
+  // No split below this can be taken (the search starts there; the same count, without the
+  // landing tests of the splits too coarse to pass): a landing moves the foot at most `stride`
+  // from where it stood, and the body's sub-move (a chord of the arc, the m chords summing to
+  // at least the whole move's) at most stride + h·|turn| with it; every sub-move turns |w| / m.
+  const double turn = std::max(limits.max_turn, limits.max_turn_inward);
+  const double stride =
+      std::hypot(std::max(limits.max_forward, limits.max_backward),
+                 std::max(limits.max_lateral, 2.0 * h - limits.min_foot_separation));
+  const double chord = std::hypot(to[kDofX] - from[kDofX], to[kDofY] - from[kDofY]);
+  const double w = std::fabs(wrapAngle(to[kDofTheta] - from[kDofTheta]));
   int lead = 1;
+  if (turn > 0.0 && stride > 0.0)
+    lead = static_cast<int>(std::clamp(0.999 * std::max(chord / (stride + h * turn), w / turn), 1.0,
+                                       static_cast<double>(kMaxSplit)));
   while (lead < kMaxSplit && !one(lead)) ++lead;
   for (int m = lead; m + 1 < 2 * lead; ++m)
     if (both(m)) return m + 1.0;
