@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -86,9 +88,16 @@ bool split(const std::vector<PathState>& path, Walk& w) {
 template <std::size_t N>
 struct ArrayHash {
   std::size_t operator()(const std::array<double, N>& a) const {
-    std::size_t h = 0;
-    for (double v : a) h ^= std::hash<double>{}(v) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
-    return h;
+    // The bits, mixed (std::hash<double> goes through _Hash_bytes: as much time as the lookup).
+    std::uint64_t h = 0;
+    for (double v : a) {
+      std::uint64_t b;
+      const double z = v == 0.0 ? 0.0 : v;
+      std::memcpy(&b, &z, sizeof b);
+      h = (h ^ b) * 0x9e3779b97f4a7c15ULL;
+      h ^= h >> 29;
+    }
+    return static_cast<std::size_t>(h);
   }
 };
 
