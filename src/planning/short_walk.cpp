@@ -106,6 +106,10 @@ struct Option {
   double cost = 0.0;
   std::vector<GlobalState> legs;
   std::vector<MotionKind> kinds;
+  // reach()'s answers per kind of the leg before it (the option's start state is fixed): known
+  // blocked, or maybe free while no more legs were found blocked than at known_at - 1.
+  mutable std::array<std::uint32_t, collision::kNumMotionKinds> known_at{};
+  mutable unsigned blocked_kinds = 0;
 };
 using Options = std::vector<Option>;
 
@@ -468,7 +472,15 @@ class Shortener {
                       double pq) const {
     for (const Option& o : options) {
       if (o.cost >= budget) break;
-      if (optionMaybeFree(o, kind, c, pq)) return &o;
+      const unsigned bit = 1u << static_cast<int>(kind);
+      std::uint32_t& at = o.known_at[static_cast<std::size_t>(kind)];
+      if (o.blocked_kinds & bit) continue;
+      if (at == blocked_ + 1) return &o;  // nothing found blocked since it was maybe free
+      if (optionMaybeFree(o, kind, c, pq)) {
+        at = blocked_ + 1;
+        return &o;
+      }
+      o.blocked_kinds |= bit;
     }
     return nullptr;
   }
@@ -720,6 +732,7 @@ class Shortener {
     const auto it = checked_.find(key);
     if (it != checked_.end()) return it->second;
     const bool free = walkLegFree(ctx_, previous, a, b, limits_);
+    if (!free) ++blocked_;
     checked_.emplace(std::move(key), free);
     return free;
   }
@@ -730,6 +743,7 @@ class Shortener {
   Posture nominal_;
   double slack_ = 0.0;  // [m]
   mutable std::unordered_map<LegKey, bool, ArrayHash<9>> checked_;
+  mutable std::uint32_t blocked_ = 0;                  // legs checked and found blocked
   mutable std::vector<std::vector<double>> postures_;  // z and joints
   mutable std::unordered_map<std::array<double, 6>, Options, ArrayHash<6>> options_;
   mutable std::unordered_map<std::array<double, 3>, Option, ArrayHash<3>> tree_moves_;
