@@ -790,13 +790,13 @@ namespace {
 
 // The footstep sequencer's landing test without the sole-rectangle clearance: foot `left` (else
 // the right one) landing at d·F(s) from the square stance, F(other) supporting (y and yaw
-// mirrored for the right foot, so positive = outward).
-bool landingOk(const common::PlanarPose& d, bool left, double half_separation,
+// mirrored for the right foot, so positive = outward). c, s: cos and sin of d.theta.
+bool landingOk(const common::PlanarPose& d, double c, double s, bool left, double half_separation,
                const ShortWalkLimits& l) {
   constexpr double kEps = 1e-9;
   const double h = left ? half_separation : -half_separation;
-  const common::PlanarPose rel =
-      common::relative({0.0, -h, 0.0}, common::compose(d, {0.0, h, 0.0}));
+  // common::relative({0, -h, 0}, common::compose(d, {0, h, 0})), written out.
+  const common::PlanarPose rel = {d.x - s * h, (d.y + c * h) + h, wrapAngle(d.theta)};
   const double ry = left ? rel.y : -rel.y, ryaw = left ? rel.theta : -rel.theta;
   return rel.x <= l.max_forward + kEps && rel.x >= -l.max_backward - kEps &&
          ry >= l.min_foot_separation - kEps && ry <= 2.0 * half_separation + l.max_lateral + kEps &&
@@ -817,13 +817,26 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
   // each), or, when fewer steps, a split that both feet can take in turn (the feet alternate,
   // toeing in on a turn: one step per sub-move and the closing step).
   const double h = 0.5 * (slack + limits.min_foot_separation);
+  const ArcSteps arc(from, to);
+  // Whether the left and the right foot can take the sub-move of split m (the last m's kept:
+  // one() and both() ask for the same m).
+  int tested = 0;
+  bool left_ok = false, right_ok = false;
+  auto feet = [&](int m) {
+    if (m == tested) return;
+    const common::PlanarPose d = arc.at(1.0 / m);
+    const double c = std::cos(d.theta), s = std::sin(d.theta);
+    left_ok = landingOk(d, c, s, true, h, limits);
+    right_ok = landingOk(d, c, s, false, h, limits);
+    tested = m;
+  };
   auto one = [&](int m) {
-    const common::PlanarPose d = arcStep(from, to, 1.0 / m);
-    return landingOk(d, true, h, limits) || landingOk(d, false, h, limits);
+    feet(m);
+    return left_ok || right_ok;
   };
   auto both = [&](int m) {
-    const common::PlanarPose d = arcStep(from, to, 1.0 / m);
-    return landingOk(d, true, h, limits) && landingOk(d, false, h, limits);
+    feet(m);
+    return left_ok && right_ok;
   };
   // No split below this can be taken (the search starts there; the same count, without the
   // landing tests of the splits too coarse to pass): a landing moves the foot at most `stride`

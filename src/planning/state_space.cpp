@@ -321,10 +321,20 @@ GlobalState arcState(const GlobalState& a, const GlobalState& b, double t) {
 }
 
 common::PlanarPose arcStep(const GlobalState& a, const GlobalState& b, double t) {
+  return ArcSteps(a, b).at(t);
+}
+
+ArcSteps::ArcSteps(const GlobalState& a, const GlobalState& b) {
   const ArcTwist tw = arcTwist(a, b);
+  vx_ = tw.vx;
+  vy_ = tw.vy;
+  w_ = tw.w;
+}
+
+common::PlanarPose ArcSteps::at(double t) const {
   common::PlanarPose d;
-  arcMatrixApply(tw.w * t, tw.vx * t, tw.vy * t, &d.x, &d.y);
-  d.theta = tw.w * t;
+  arcMatrixApply(w_ * t, vx_ * t, vy_ * t, &d.x, &d.y);
+  d.theta = w_ * t;
   return d;
 }
 

@@ -54,6 +54,16 @@ GlobalState arcState(const GlobalState& a, const GlobalState& b, double t);
 /// sub-moves the footstep sequencer divides the move a→b into.
 common::PlanarPose arcStep(const GlobalState& a, const GlobalState& b, double t);
 
+/// arcStep(a, b, t) for many t, the arc's twist found once (the same values).
+class ArcSteps {
+ public:
+  ArcSteps(const GlobalState& a, const GlobalState& b);
+  common::PlanarPose at(double t) const;
+
+ private:
+  double vx_ = 0.0, vy_ = 0.0, w_ = 0.0;
+};
+
 /// RealVectorStateSpace over x^G: bounds x, y from the scenario, θ ∈ [-π, π], z in the waist
 /// range, joints in their limits. distance() is the paper's metric; interpolate() takes the
 /// short way round in θ; enforceBounds() wraps θ.
