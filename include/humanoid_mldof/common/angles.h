@@ -12,6 +12,9 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 
 /// Wraps an angle to (-π, π].
 inline double wrapAngle(double a) {
+  // Inside already: remainder would return it unchanged (it is exact), at a libm call's cost
+  // (~4% of planning time).
+  if (a > -M_PI && a <= M_PI) return a;
   a = std::remainder(a, 2.0 * M_PI);  // [-π, π]
   return a <= -M_PI ? a + 2.0 * M_PI : a;
 }
