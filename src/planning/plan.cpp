@@ -429,10 +429,12 @@ PlanResult plan(const PlanRequest& req) {
       constexpr double kMaxMergedMove = 0.6;  // [m]
       const std::vector<PathState> merged = mergeCollinearMoves(r.tree_path, kMaxMergedMove);
       r.path = shortenWalk(*ctx, merged, ctx->config.step_limits);
-      // shortenWalk keeps the path it was given where it finds nothing shorter: then the tree's
-      // own moves, as the planner checked them (a joined run walks with the kind of its first
-      // move's transition over more of its length).
-      if (samePath(r.path, merged)) r.path = r.tree_path;
+      // shortenWalk keeps the path it was given where it finds nothing shorter. A joined run
+      // walks with the kind of its first move's transition over more of its length, so where
+      // the joined moves cannot be followed, the tree's own moves (as the planner checked them)
+      // are shortened instead, and kept as they are when that finds nothing shorter either.
+      if (samePath(r.path, merged))
+        r.path = shortenWalk(*ctx, r.tree_path, ctx->config.step_limits);
       r.collision_checks += ctx->checker->collisionChecks() - before;
       for (std::size_t i = 1; i < r.path.size(); ++i) {
         for (const WalkCommand& c : relativeCommands(r.path[i - 1], r.path[i], joint_names))
