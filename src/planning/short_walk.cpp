@@ -392,6 +392,45 @@ class Shortener {
   // The walk the other methods shorten (the cache of checked legs is kept).
   void setWalk(Walk* w) { w_ = w; }
 
+  // Two lowered runs with nominal moves between them cost two posture changes more than one
+  // lowered stretch across: every such span is walked at its lowest posture when each of its
+  // moves is free there (one walking segment); false when none changed. Staying low is not
+  // always free of cost (the lowered body may block a shortcut the nominal one takes), so the
+  // caller weighs the walk with and without it.
+  bool joinLowered() {
+    bool changed = false;
+    const std::size_t m = w_->posture.size();
+    for (std::size_t a0 = 0; a0 < m;) {
+      if (w_->posture[a0] == nominal_) {
+        ++a0;
+        continue;
+      }
+      std::size_t a1 = a0;  // the end of this lowered run (any lowered heights)
+      while (a1 < m && w_->posture[a1] != nominal_) ++a1;
+      std::size_t b0 = a1;  // the next lowered run
+      while (b0 < m && w_->posture[b0] == nominal_) ++b0;
+      if (b0 == m) break;
+      std::size_t b1 = b0;
+      while (b1 < m && w_->posture[b1] != nominal_) ++b1;
+      Posture low = w_->posture[a0];
+      bool same_joints = true;
+      for (std::size_t k = a0; k < b1; ++k) {
+        if (w_->posture[k] == nominal_) continue;
+        same_joints = same_joints && w_->posture[k].joints == low.joints;
+        low.z = std::min(low.z, w_->posture[k].z);
+      }
+      bool ok = same_joints;
+      for (std::size_t k = a0; ok && k < b1; ++k) ok = moveFree(k, low, k > a0);
+      if (ok) {
+        for (std::size_t k = a0; k < b1; ++k) w_->posture[k] = low;
+        changed = true;
+        continue;  // the joined run may join the next one too
+      }
+      a0 = b0;
+    }
+    return changed;
+  }
+
   // Every lowered run that a nominal one comes before starts lowered `extra` moves of that one
   // earlier (while they are free lowered and leave it a move); false when none changed.
   bool lowerEarlier(std::size_t extra) {
@@ -528,7 +567,9 @@ class Shortener {
       }
       // Within the slack the sub-moves of a full stride still alternate the feet.
       const double cone = 0.999 * std::atan2(slack_, limits_.max_forward);
-      for (double off : {0.0, cone, -cone}) {
+      // Facing across the way (the target on the left or the right): a sidestep, slow but the
+      // only way through an opening narrower than the robot is wide.
+      for (double off : {0.0, cone, -cone, -0.5 * M_PI, 0.5 * M_PI}) {
         GlobalState face = c, go = target;
         face[kDofTheta] = go[kDofTheta] = wrapAngle(bearing + off);
         std::vector<GlobalState> tg = {face, go};
@@ -935,8 +976,19 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
   // Raising the waist a little farther on than the tree did may let the walk stand up facing
   // where it goes on (the tree stood up where its heading fitted): the cheapest walk.
   Walk chosen = w;
+  {
+    Walk joined = w;
+    sh.setWalk(&joined);
+    if (sh.joinLowered()) {
+      std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
+      if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) {
+        best = alt;
+        chosen = joined;
+      }
+    }
+  }
   for (std::size_t extra : kLaterRaise) {
-    Walk later = w;
+    Walk later = chosen;
     sh.setWalk(&later);
     if (!sh.raiseLater(extra)) continue;
     std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);

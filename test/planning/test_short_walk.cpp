@@ -295,3 +295,120 @@ TEST(ShortWalk, FootstepEstimateMatchesTheSequencer) {
       EXPECT_GE(est, steps) << dx << " " << dy << " " << dth;
   }
 }
+
+namespace {
+
+// A beam across the way with its underside at 1.40 m (the paper's Obstacle 2: the head passes
+// under it only with the waist lowered), centred at x.
+world::Box beamAt(double x) {
+  world::Box beam;
+  beam.size = {0.1, 6.0, 0.2};
+  beam.center = {x, 0.0, 1.5};
+  return beam;
+}
+
+// A tree path straight along x in 0.05 m moves at the nominal waist, lowered by `drop` (a
+// standing change) over [x0, x1) and [x2, x3).
+std::vector<planning::PathState> twoDips(double nominal, double drop, double x0, double x1,
+                                         double x2, double x3, double length) {
+  std::vector<planning::PathState> path;
+  planning::PathState p;
+  p.z = nominal;
+  path.push_back(p);
+  for (int i = 1; i * 0.05 <= length + 1e-9; ++i) {
+    const double x = path.back().x;
+    const double z = (x >= x0 - 1e-9 && x < x1 - 1e-9) || (x >= x2 - 1e-9 && x < x3 - 1e-9)
+                         ? nominal - drop
+                         : nominal;
+    if (std::fabs(z - path.back().z) > 1e-9) {
+      p = path.back();
+      p.z = z;
+      path.push_back(p);
+    }
+    p = path.back();
+    p.x = i * 0.05;
+    path.push_back(p);
+  }
+  if (std::fabs(path.back().z - nominal) > 1e-9) {
+    p = path.back();
+    p.z = nominal;
+    path.push_back(p);
+  }
+  return path;
+}
+
+// The standing waist changes of a short walk, each leg checked as walked (with the leg before).
+int waistChanges(const planning::PlanningContext& ctx, const std::vector<planning::PathState>& w) {
+  int changes = 0;
+  collision::MotionKind last = collision::MotionKind::Waist;
+  for (std::size_t i = 1; i < w.size(); ++i) {
+    const GlobalState a = planning::toGlobalState(w[i - 1]);
+    const GlobalState b = planning::toGlobalState(w[i]);
+    if (std::fabs(a[3] - b[3]) > 1e-9) {
+      EXPECT_LT(std::hypot(a[0] - b[0], a[1] - b[1]), 1e-9) << "the waist changes standing";
+      EXPECT_TRUE(ctx.motionFree(a, b, collision::MotionKind::Waist));
+      ++changes;
+      last = collision::MotionKind::Waist;
+      continue;
+    }
+    EXPECT_TRUE(planning::walkLegFree(ctx, last, a, b)) << "leg " << i;
+    last = planning::PlanningContext::moveKind(a, b);
+  }
+  return changes;
+}
+
+}  // namespace
+
+// Two beams 1.6 m apart, each passed lowered, with a long nominal stretch between them (longer
+// than the gaps fillShortGaps fills): the walk stays low across it, one change down and one up
+// instead of two of each, because the moves between are free lowered and a stop costs more
+// than nothing. With a block beside the way that the lowered hands would hit (and the nominal
+// ones clear), the stretch between is walked upright again: two dips.
+TEST(ShortWalk, LoweredStretchesJoinedWhereFreeLow) {
+  const double drop = 0.2;
+  world::Scenario sc = emptyScene();
+  sc.goal = {3.6, 0.0, 0.0};
+  sc.obstacles.push_back(beamAt(1.0));
+  sc.obstacles.push_back(beamAt(2.6));
+  const auto ctx = contextFor(sc);
+  const double nominal = ctx->nominal_waist_height;
+  const auto path = twoDips(nominal, drop, 0.5, 1.5, 2.1, 3.1, 3.6);
+  const auto walk = planning::shortenWalk(*ctx, path, ctx->config.step_limits);
+  ASSERT_GE(walk.size(), 2u);
+  EXPECT_NEAR(walk.back().x, 3.6, 1e-9);
+  EXPECT_EQ(waistChanges(*ctx, walk), 2) << "one lowered stretch under both beams";
+
+  // A box on the floor beside x = 1.8, as high as blocks the lowered hands but not the nominal
+  // ones (found by a scan, so the case cannot be vacuous).
+  const GlobalState a = {1.6, 0.0, 0.0, nominal}, b = {2.0, 0.0, 0.0, nominal};
+  GlobalState al = a, bl = b;
+  al[3] = bl[3] = nominal - drop;
+  auto boxAt = [](double d, double h) {
+    world::Box box;
+    box.size = {0.2, 0.1, h};
+    box.center = {1.8, d, 0.5 * h};
+    return box;
+  };
+  double lateral = -1.0, height = -1.0;
+  for (double d = 0.36; d <= 0.47 && lateral < 0.0; d += 0.02)
+    for (double h = 0.4; h <= 1.0 && lateral < 0.0; h += 0.05) {
+      world::Scenario s2 = sc;
+      s2.obstacles.push_back(boxAt(d, h));
+      const auto c2 = contextFor(s2);
+      const bool nom = c2->arcMotionFree(a, b, collision::MotionKind::Forward);
+      const bool low = c2->arcMotionFree(al, bl, collision::MotionKind::Forward);
+      if (!nom) break;
+      if (!low) {
+        lateral = d;
+        height = h;
+      }
+    }
+  ASSERT_GT(lateral, 0.0) << "no block that the lowered body hits and the nominal one clears";
+  world::Scenario blocked = sc;
+  blocked.obstacles.push_back(boxAt(lateral, height));
+  const auto ctx2 = contextFor(blocked);
+  const auto walk2 = planning::shortenWalk(*ctx2, path, ctx2->config.step_limits);
+  ASSERT_GE(walk2.size(), 2u);
+  EXPECT_NEAR(walk2.back().x, 3.6, 1e-9);
+  EXPECT_EQ(waistChanges(*ctx2, walk2), 4) << "two dips: the stretch between is not free low";
+}

@@ -14,15 +14,20 @@
 //     (estimatedSteps) over about 10 to 24 of the run's tree poses, by dynamic programming;
 //     between two poses one arc to the pose, the circular arc to its position (tangent to the
 //     heading), a translation and a turn (or the turn first), or a turn to face it (or to face
-//     within the stance's slack of it) and a translation, every leg checked by walkLegFree
+//     within the stance's slack of it, or across the way: a sidestep, the slow way through an
+//     opening narrower than the robot) and a translation, every leg checked by walkLegFree
 //     (PlanningContext::arcMotionFree along the constant-curvature arc the footstep sequencer
 //     walks, Any only over the first sub-moves after a change of kind); headings in between are
 //     free (a run's end counts the turn towards where the walk goes on), the goal's is kept.
 //     Lazily: the cheapest chain over the legs not known to be blocked is found, then its legs
 //     are checked, and a blocked one makes it look again (each leg checked once per call);
-//     the walk is also tried with each lowered stretch raised a few tree moves later and then
-//     lowered a few earlier (the tree changes its waist where its heading happens to fit), and
-//     the cheapest estimate is kept;
+//     the walk is also tried with lowered stretches joined across the nominal moves between
+//     them (at the lowest posture of the span, where every move is free there: one stop down
+//     and one up instead of two of each; the tree often dips its waist for a single turn near
+//     an obstacle, and a standing change costs about 5 step periods and its change time), then
+//     with each lowered stretch raised a few tree moves later and then lowered a few earlier
+//     (the tree changes its waist where its heading happens to fit), and the cheapest estimate
+//     (chainCost: footsteps plus each posture change's stop and change time) is kept;
 //  4. checks every posture change where it now happens (standing, PlanningContext::motionFree),
 //     else turns to the tree's heading there first; a run that cannot go on from where the one
 //     before it ended makes that one end at the tree's heading; where that fails too, the tree's
