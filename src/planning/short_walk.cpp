@@ -113,10 +113,17 @@ struct Option {
 };
 using Options = std::vector<Option>;
 
+// The legs checked (walkLegFree: the kind before, both postures by their index, both poses) and
+// the postures seen, shared by shortenWalk's passes: a second pass meets the first one's legs.
+struct LegCache {
+  std::unordered_map<std::array<double, 9>, bool, ArrayHash<9>> checked;
+  std::vector<std::vector<double>> postures;  // z and joints
+};
+
 class Shortener {
  public:
-  Shortener(const PlanningContext& ctx, Walk& w, const ShortWalkLimits& limits)
-      : ctx_(ctx), w_(&w), limits_(limits) {
+  Shortener(const PlanningContext& ctx, Walk& w, const ShortWalkLimits& limits, LegCache& cache)
+      : ctx_(ctx), w_(&w), limits_(limits), checked_(cache.checked), postures_(cache.postures) {
     const GlobalState n = ctx.nominalState(0.0, 0.0, 0.0);
     nominal_.z = n[kDofZ];
     nominal_.joints.assign(n.begin() + kNumBaseDofs, n.end());
@@ -783,9 +790,9 @@ class Shortener {
   ShortWalkLimits limits_;
   Posture nominal_;
   double slack_ = 0.0;  // [m]
-  mutable std::unordered_map<LegKey, bool, ArrayHash<9>> checked_;
-  mutable std::uint32_t blocked_ = 0;                  // legs checked and found blocked
-  mutable std::vector<std::vector<double>> postures_;  // z and joints
+  std::unordered_map<LegKey, bool, ArrayHash<9>>& checked_;
+  mutable std::uint32_t blocked_ = 0;           // legs checked and found blocked
+  std::vector<std::vector<double>>& postures_;  // z and joints
   mutable std::unordered_map<std::array<double, 6>, Options, ArrayHash<6>> options_;
   mutable std::unordered_map<std::array<double, 3>, Option, ArrayHash<3>> tree_moves_;
   // Per run and state: optionsFor of each of the run's ends (null until asked).
@@ -1014,16 +1021,21 @@ std::optional<std::vector<GlobalState>> walkStates(const PlanningContext& contex
 
 }  // namespace
 
-std::vector<PathState> shortenWalk(const PlanningContext& context,
+namespace {
+
+// shortenWalk's pass over `path`; `cost` is the result's estimate (chainCost), infinite when it
+// is `path` itself (nothing shorter found: plan() then tries the tree's own moves).
+std::vector<PathState> shortenOnce(const PlanningContext& context,
                                    const std::vector<PathState>& path,
-                                   const ShortWalkLimits& limits) {
+                                   const ShortWalkLimits& limits, LegCache& cache, double& cost) {
+  cost = std::numeric_limits<double>::infinity();
   Walk w;
   if (path.size() < 2 || !split(path, w) || w.posture.empty()) return path;
-  Shortener sh(context, w, limits);
+  Shortener sh(context, w, limits, cache);
   sh.run();
   std::optional<std::vector<GlobalState>> best = walkStates(context, path, sh, limits);
-  // Raising the waist a little farther on than the tree did may let the walk stand up facing
-  // where it goes on (the tree stood up where its heading fitted): the cheapest walk.
+  // Variants of the posture, the cheapest walk kept: lowered stretches joined across the nominal
+  // moves between them (one stop down and one up instead of two of each) ...
   Walk chosen = w;
   {
     Walk joined = w;
@@ -1036,6 +1048,8 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
       }
     }
   }
+  // ... raising the waist a little farther on than the tree did (it may let the walk stand up
+  // facing where it goes on: the tree stood up where its heading fitted) ...
   for (std::size_t extra : kLaterRaise) {
     Walk later = chosen;
     sh.setWalk(&later);
@@ -1059,6 +1073,7 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
   const std::vector<GlobalState>& out = *best;
   // Never more estimated footsteps than the tree's own moves.
   if (sh.chainCost(out) >= sh.treeCost(path)) return path;
+  cost = sh.chainCost(out);
   // Back to path states; the level of each is that of the tree state it stands at or nearest.
   std::vector<PathState> result;
   for (const GlobalState& g : out) {
@@ -1080,6 +1095,53 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
     result.push_back(p);
   }
   return result;
+}
+
+// The walk with each long sideways translation (a leg of at least kSlowLateral sideways, slow:
+// two steps per max_lateral) cut into pieces of at most kSidestepPiece: poses along it at its
+// heading, where a second pass may turn to walk part of the way forward (the tree's poses
+// seldom lie where a sidestep is best begun, e.g. just before an opening narrower than the
+// robot).
+std::vector<PathState> splitSidesteps(const std::vector<PathState>& walk) {
+  constexpr double kSlowLateral = 0.2;     // [m]
+  constexpr double kSidestepPiece = 0.25;  // [m]
+  std::vector<PathState> out = {walk.front()};
+  for (std::size_t i = 1; i < walk.size(); ++i) {
+    const PathState& a = walk[i - 1];
+    const PathState& b = walk[i];
+    const double ex = b.x - a.x, ey = b.y - a.y;
+    const double lateral = -std::sin(a.theta) * ex + std::cos(a.theta) * ey;
+    const bool translation = std::fabs(wrapAngle(b.theta - a.theta)) < 1e-9 &&
+                             std::fabs(b.z - a.z) < 1e-9 && a.joints == b.joints;
+    if (translation && std::fabs(lateral) >= kSlowLateral) {
+      const int pieces = static_cast<int>(std::ceil(std::hypot(ex, ey) / kSidestepPiece - 1e-9));
+      for (int k = 1; k < pieces; ++k) {
+        PathState p = b;
+        p.x = a.x + ex * k / pieces;
+        p.y = a.y + ey * k / pieces;
+        out.push_back(p);
+      }
+    }
+    out.push_back(b);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<PathState> shortenWalk(const PlanningContext& context,
+                                   const std::vector<PathState>& path,
+                                   const ShortWalkLimits& limits) {
+  LegCache cache;
+  double cost = 0.0;
+  std::vector<PathState> first = shortenOnce(context, path, limits, cache, cost);
+  if (!std::isfinite(cost)) return first;
+  // A second pass where the first walk sidesteps far: along it, it may find where to turn.
+  const std::vector<PathState> dense = splitSidesteps(first);
+  if (dense.size() == first.size()) return first;
+  double second_cost = 0.0;
+  std::vector<PathState> second = shortenOnce(context, dense, limits, cache, second_cost);
+  return second_cost < cost - 1e-9 ? second : first;
 }
 
 }  // namespace planning

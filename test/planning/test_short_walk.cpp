@@ -412,3 +412,46 @@ TEST(ShortWalk, LoweredStretchesJoinedWhereFreeLow) {
   EXPECT_NEAR(walk2.back().x, 3.6, 1e-9);
   EXPECT_EQ(waistChanges(*ctx2, walk2), 4) << "two dips: the stretch between is not free low";
 }
+
+// A wall with an opening narrower than the robot is wide (narrow_opening's), and a walk that
+// turns at the start and sidesteps all 3 m: the tree's poses give the programme nothing to turn
+// at, so its first pass keeps the sidestep; cut into pieces, the sidestep gives it the poses to
+// walk forward to, so only the opening and its approaches are crossed sideways.
+TEST(ShortWalk, LongSidestepWalkedForwardWhereFree) {
+  world::Scenario sc = emptyScene();
+  sc.goal = {3.0, 0.0, 0.0};
+  for (double y : {-1.4, 1.4}) {
+    world::Box wall;
+    wall.size = {0.1, 2.2, 2.0};
+    wall.center = {1.55, y, 1.0};
+    sc.obstacles.push_back(wall);
+  }
+  const auto ctx = contextFor(sc);
+  const double z = ctx->nominal_waist_height;
+  // Facing forward the opening is blocked, so the crossing must be sideways (not vacuous).
+  ASSERT_FALSE(
+      ctx->arcMotionFree({1.0, 0.0, 0.0, z}, {2.1, 0.0, 0.0, z}, collision::MotionKind::Forward));
+  // The tree's way: 0.1 m forward and back (which the first pass drops, so it finds a shorter
+  // walk), the turn, the sidestep, the turn back.
+  std::vector<planning::PathState> path(6);
+  for (auto& p : path) p.z = z;
+  path[1].x = 0.1;
+  path[3].theta = path[4].theta = -M_PI / 2;
+  path[4].x = path[5].x = 3.0;
+  const auto walk = planning::shortenWalk(*ctx, path, ctx->config.step_limits);
+  ASSERT_GE(walk.size(), 2u);
+  EXPECT_NEAR(walk.back().x, 3.0, 1e-9);
+  EXPECT_NEAR(walk.back().y, 0.0, 1e-9);
+  EXPECT_NEAR(std::fabs(planning::wrapAngle(walk.back().theta)), 0.0, 1e-9);
+  EXPECT_EQ(waistChanges(*ctx, walk), 0);  // every leg walkLegFree as walked
+  double sideways = 0.0, forward = 0.0;
+  for (std::size_t i = 1; i < walk.size(); ++i) {
+    const double ex = walk[i].x - walk[i - 1].x, ey = walk[i].y - walk[i - 1].y;
+    const double c = std::cos(walk[i - 1].theta), s = std::sin(walk[i - 1].theta);
+    sideways += std::fabs(-s * ex + c * ey);
+    forward += std::fabs(c * ex + s * ey);
+  }
+  // Found: forward 1.5 m, sideways 1.5 m (the turns keep clear of the wall); 3 m sideways before.
+  EXPECT_LE(sideways, 1.5 + 1e-6) << "the sidestep is cut short";
+  EXPECT_GE(forward, 1.5 - 1e-6) << "the rest is walked forward";
+}

@@ -32,7 +32,13 @@
 //     else turns to the tree's heading there first; a run that cannot go on from where the one
 //     before it ended makes that one end at the tree's heading; where that fails too, the tree's
 //     path is returned unchanged;
-//  5. merges consecutive legs of one kind along one line (or turns at one spot) into one leg.
+//  5. merges consecutive legs of one kind along one line (or turns at one spot) into one leg;
+//  6. where that walk sidesteps far (a translation of 0.2 m or more sideways: two steps per
+//     max_lateral, about four times slower than walking forward), runs steps 1-5 again over
+//     the walk itself with each such leg cut into 0.25 m pieces, and keeps the cheaper: the
+//     tree's poses seldom lie where a sidestep is best begun (just before an opening narrower
+//     than the robot), the pieces give the programme the poses to walk forward to and turn at.
+//     The legs checked in the first pass are not checked again.
 // Every motion of the result is collision-checked with the same checker as the planner's, so
 // the guarantee of the raw path (the executed walk clears the map) carries over.
 #pragma once
