@@ -44,7 +44,11 @@ joint_limit_margin_deg: 2      # leg joints this far inside their limits at ever
 
 # --- swing foot, waist ------------------------------------------------------------------------
 swing_height: 0.05             # swing-foot apex [m]
-waist_change_speed: 0.1        # peak speed of a waist-height change (quintic profile) [m/s]
+waist_change_speed: 0.1        # peak speed of a waist-height change (quintic profile) [m/s],
+                               # standing (a waist command) or while walking (a move with dz:
+                               # one quintic over its steps, which must take long enough; a
+                               # 0.2 m ramp over 5-8 steps, forward or sideways, lowering or
+                               # raising: multibody ZMP >= 1.45 cm inside, as at a constant height)
 min_waist_change_time: 0.5     # shortest waist-height change [s]
 
 # --- upper-body joint motions (a Joints command: walking stops, the joints move, walking goes on)

@@ -24,7 +24,9 @@ json commandsJson(const common::WalkCommands& commands) {
   json a = json::array();
   for (const auto& c : commands) {
     if (c.type == common::WalkCommand::Type::Move) {
-      a.push_back({{"type", "move"}, {"dx", c.dx}, {"dy", c.dy}, {"dtheta", c.dtheta}});
+      json m = {{"type", "move"}, {"dx", c.dx}, {"dy", c.dy}, {"dtheta", c.dtheta}};
+      if (c.dz != 0.0) m["dz"] = c.dz;  // a waist ramp while walking (absent: 0)
+      a.push_back(std::move(m));
     } else if (c.type == common::WalkCommand::Type::WaistHeight) {
       a.push_back({{"type", "waist"}, {"dz", c.dz}});
     } else {
@@ -91,7 +93,8 @@ common::WalkCommands readCommands(const json& j, const std::string& source) {
       const double dx = number(c, "dx", where);
       const double dy = number(c, "dy", where);
       const double dtheta = number(c, "dtheta", where);
-      commands.push_back(common::WalkCommand::move(dx, dy, dtheta));
+      const double dz = c.contains("dz") ? number(c, "dz", where) : 0.0;
+      commands.push_back(common::WalkCommand::move(dx, dy, dtheta, dz));
     } else if (type == "waist") {
       commands.push_back(common::WalkCommand::waist(number(c, "dz", where)));
     } else if (type == "joints") {

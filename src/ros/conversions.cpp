@@ -18,7 +18,7 @@ walking::WalkCommands fromMsg(const std::vector<humanoid_mldof::WalkCommand>& ms
       throw std::invalid_argument(where + ": joint_names/joint_positions are for JOINTS only");
     switch (m.type) {
       case Msg::MOVE:
-        out.push_back(walking::WalkCommand::move(m.dx, m.dy, m.dtheta));
+        out.push_back(walking::WalkCommand::move(m.dx, m.dy, m.dtheta, m.dz));
         break;
       case Msg::WAIST_HEIGHT:
         out.push_back(walking::WalkCommand::waist(m.dz));

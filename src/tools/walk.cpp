@@ -3,14 +3,15 @@
 //   walk (--plan-json FILE | --commands FILE) [--scenario FILE] [--config walking.yaml]
 //        [--json] [--csv OUT.csv] [--png OUT.png] [--repeat N]
 //
-// --plan-json reads what `plan --json` prints: "commands" ([{type: move, dx, dy, dtheta[rad]} |
-// {type: waist, dz} | {type: joints, joints: {name: rad}}]) and "path"[0] (start x, y,
+// --plan-json reads what `plan --json` prints: "commands" ([{type: move, dx, dy, dtheta[rad], dz?}
+// | {type: waist, dz} | {type: joints, joints: {name: rad}}]) and "path"[0] (start x, y,
 // theta[rad], z = waist height).
 // --commands reads a YAML (or JSON) file: either a list of commands or a map
 //   start: {x: 0, y: 0, theta_deg: 0, z: 0.649}   # optional; default: the scenario's start (or
 //                                                 # the origin) at the half-sitting waist height
 //   commands:
-//     - {type: move, dx: 0.5, dy: 0.0, dtheta_deg: 10}   # or dtheta: <rad>
+//     - {type: move, dx: 0.5, dy: 0.0, dtheta_deg: 10}   # or dtheta: <rad>; dz: <m> changes
+//                                                       # the waist height while walking
 //     - {type: waist, dz: -0.1}
 //     - {type: joints, joints_deg: {l_shoulder_roll_joint: 5, r_shoulder_roll_joint: -5}}
 //                                  # or joints: {<name>: <rad>}: ABSOLUTE upper-body targets
@@ -131,7 +132,7 @@ hw::WalkCommand readCommand(const YamlReader& r, const YAML::Node& c, const std:
   if (!c.IsMap()) r.fail(key, "expected a map with 'type'", c);
   const std::string type = r.string(r.required(c, key, "type"), YamlReader::join(key, "type"));
   if (type == "move") {
-    r.checkKeys(c, key, {"type", "dx", "dy", "dtheta", "dtheta_deg"});
+    r.checkKeys(c, key, {"type", "dx", "dy", "dtheta", "dtheta_deg", "dz"});
     const bool deg = r.optional(c, key, "dtheta_deg").IsDefined();
     if (deg && r.optional(c, key, "dtheta").IsDefined())
       r.fail(key, "give dtheta [rad] or dtheta_deg, not both", c);
@@ -139,7 +140,7 @@ hw::WalkCommand readCommand(const YamlReader& r, const YAML::Node& c, const std:
     const double dy = r.number(c, key, "dy", 0.0);
     const double dtheta = deg ? r.number(c, key, "dtheta_deg", 0.0) * hm::common::kDegToRad
                               : r.number(c, key, "dtheta", 0.0);
-    return hw::WalkCommand::move(dx, dy, dtheta);
+    return hw::WalkCommand::move(dx, dy, dtheta, r.number(c, key, "dz", 0.0));
   }
   if (type == "waist") {
     r.checkKeys(c, key, {"type", "dz"});
@@ -173,10 +174,13 @@ Input readCommandsFile(const std::string& path) {
       r.load(hm::common::readTextFile(path, "file"), "commands file", /*allow_empty=*/true);
   Input in;
   if (root.IsNull()) return in;  // an empty file: no commands
-  YAML::Node list = root;
+  // reset(), not operator=: assigning a YAML::Node overwrites the node it refers to (here
+  // root), which lost the start.
+  YAML::Node list;
+  list.reset(root);
   if (root.IsMap()) {
     r.checkKeys(root, "", {"start", "commands"});
-    list = r.required(root, "", "commands");
+    list.reset(r.required(root, "", "commands"));
     if (!list.IsSequence()) r.fail("commands", "expected a list", list);
     const YAML::Node start = r.optional(root, "", "start");
     if (start.IsDefined()) readStart(r, start, &in);
@@ -384,7 +388,8 @@ Report evaluate(const Input& in, const hw::WalkResult& r,
   rep.yaw_err = std::fabs(hw::wrapAngle(fin.yaw - goal.yaw));
   if (scenario) {
     auto tree = hm::world::buildOctree(*scenario);
-    hm::collision::WholeBodyChecker checker(robot, hm::collision::MapSnapshot::create(tree, {scenario->floor_band}));
+    hm::collision::WholeBodyChecker checker(
+        robot, hm::collision::MapSnapshot::create(tree, {scenario->floor_band}));
     rep.hit = hw::checkMotion(checker, mo);
   }
   rep.vel_ratio = mo.maxJointVelocityRatio(*robot);

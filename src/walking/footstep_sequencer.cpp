@@ -29,7 +29,8 @@ std::string describe(const WalkCommands& commands, int i) {
   os.precision(4);
   os << "command " << i;
   if (c.type == WalkCommand::Type::Move)
-    os << " (move dx=" << c.dx << " dy=" << c.dy << " dtheta=" << c.dtheta << ")";
+    os << " (move dx=" << c.dx << " dy=" << c.dy << " dtheta=" << c.dtheta
+       << (c.dz != 0.0 ? " dz=" + fmt(c.dz) : std::string()) << ")";
   else if (c.type == WalkCommand::Type::WaistHeight)
     os << " (waist dz=" << c.dz << ")";
   else
@@ -85,9 +86,20 @@ struct FootstepSequencer::Walk {
   const WalkCommands* commands = nullptr;
   Stance stance;
   std::vector<SequenceItem> items;
-  bool check_joints = false;  // addStep checks the joint limits (a trial split)
-  int last_command = -1;      // the last Move walked
+  bool check_joints = false;   // addStep checks the joint limits (a trial split)
+  int last_command = -1;       // the last Move walked
   model::JointVector posture;  // the upper body in force (all joints, jointNames() order)
+  // The waist ramp of the Move being walked (a Move with dz): its steps' heights follow one
+  // quintic in time over the move's `count` steps.
+  struct Ramp {
+    bool active = false;
+    bool counting = false;  // only counting the move's steps: no reach or joint checks
+    int index = -1;         // into FootstepSequence::ramps
+    double from = 0.0, to = 0.0;
+    int first_step = 0;          // Stance::steps at the move's first step
+    int count = 0;               // the move's steps
+    bool segment_start = false;  // the move's first step starts a walking segment
+  } ramp;
 
   // A trial continuation of this walk: same stance, its own items, joint limits checked.
   Walk trial() const {
@@ -97,6 +109,7 @@ struct FootstepSequencer::Walk {
     t.check_joints = true;
     t.last_command = last_command;
     t.posture = posture;
+    t.ramp = ramp;
     return t;
   }
 };
@@ -181,9 +194,20 @@ FootstepSequencer::Failure FootstepSequencer::checkCommand(const Walk& walk, int
                          "] m");
     return std::nullopt;
   }
-  if (c.dz != 0.0)
-    return failure(R::Input, i,
-                   describe(commands, i) + ": a move must have dz = 0 (use a waist " + "command)");
+  if (c.dz != 0.0) {
+    const double hmin = model_.minWaistHeight(), hmax = model_.maxWaistHeight();
+    const double h = waist + c.dz;
+    if (h < hmin - 1e-9 || h > hmax + 1e-9)
+      return failure(R::Input, i,
+                     describe(commands, i) + ": waist height " + fmt(h) +
+                         " m at the move's end is outside the model's range [" + fmt(hmin) + ", " +
+                         fmt(hmax) + "] m");
+    if (c.dx == 0.0 && c.dy == 0.0 && c.dtheta == 0.0)
+      return failure(R::Input, i,
+                     describe(commands, i) +
+                         ": a move with dz must move (dx, dy or dtheta != 0); a waist change "
+                         "in place is a waist command");
+  }
   if (std::abs(c.dtheta) >= 2.0 * M_PI)
     return failure(R::Input, i, describe(commands, i) + ": |dtheta| must be below 360 deg");
   return std::nullopt;
@@ -409,26 +433,53 @@ FootstepSequencer::Failure FootstepSequencer::addStep(Walk& walk, Side swing, co
                    describe(commands, command) + ": internal error, step outside limits");
   const SolePose l = swing == Side::Left ? to : st.left;
   const SolePose r = swing == Side::Right ? to : st.right;
-  const double need = reachNeeded(l, r, waist);
-  if (need > reachLimit())
-    return failure(R::Reach, command,
-                   describe(commands, command) + ": footstep " + std::to_string(st.steps) +
-                       " exceeds the leg's reach at waist height " + fmt(waist) +
-                       " m: hip-ankle distance " + fmt(need) +
-                       " m > thigh + shank - reach_margin = " + fmt(reachLimit()) + " m");
-  if (walk.check_joints) {
-    if (auto v = stepOutsideLimits(swing, foot, to, support, waist, !st.after_step, squaring))
-      return failure(R::JointLimits, command,
-                     "footstep " + std::to_string(st.steps) + ": " + v->why, v->joint);
+  // In a waist ramp the step is checked at the heights where it starts and where it lands (the
+  // height is monotone in between).
+  double heights[2] = {waist, waist};
+  const bool ramp = walk.ramp.active;
+  if (ramp) rampHeights(walk, &heights[0], &heights[1]);
+  const int num_heights = heights[1] != heights[0] ? 2 : 1;
+  for (int k = 0; k < num_heights && !(ramp && walk.ramp.counting); ++k) {
+    const double h = heights[k];
+    const double need = reachNeeded(l, r, h);
+    if (need > reachLimit())
+      return failure(R::Reach, command,
+                     describe(commands, command) + ": footstep " + std::to_string(st.steps) +
+                         " exceeds the leg's reach at waist height " + fmt(h) +
+                         " m: hip-ankle distance " + fmt(need) +
+                         " m > thigh + shank - reach_margin = " + fmt(reachLimit()) + " m");
+    if (walk.check_joints) {
+      if (auto v = stepOutsideLimits(swing, foot, to, support, h, !st.after_step, squaring))
+        return failure(R::JointLimits, command,
+                       "footstep " + std::to_string(st.steps) + ": " + v->why +
+                           (ramp ? " (waist " + fmt(h) + " m in the ramp)" : std::string()),
+                       v->joint);
+    }
   }
   SequenceItem it;
   it.is_step = true;
-  it.step = {swing, foot, to, command, squaring};
+  it.step = {swing, foot, to, command, squaring, ramp ? walk.ramp.index : -1};
   walk.items.push_back(it);
   st.after_step = true;
   ++st.steps;
   foot = to;
   return std::nullopt;
+}
+
+void FootstepSequencer::rampHeights(const Walk& walk, double* h0, double* h1) const {
+  const Walk::Ramp& r = walk.ramp;
+  // planFootsteps' timeline: step j is a double support (a segment's first one the longer ZMP
+  // transfer) then a single support; the ramp runs from step 0's double support to the last
+  // touchdown.
+  const double lead = r.segment_start ? cfg_.start_stop_transfer_time : t_ds_;
+  const double period = t_ds_ + t_ss_;
+  const int j = walk.stance.steps - r.first_step;
+  const int count = std::max(r.count, j + 1);  // counting: the step count is not known yet
+  const double T = lead + t_ss_ + (count - 1) * period;
+  const double t0 = j == 0 ? 0.0 : lead + t_ss_ + (j - 1) * period;
+  const double t1 = lead + t_ss_ + j * period;
+  *h0 = r.from + (r.to - r.from) * quinticProfile(t0 / T).p;
+  *h1 = r.from + (r.to - r.from) * quinticProfile(t1 / T).p;
 }
 
 FootstepSequencer::Failure FootstepSequencer::squareUp(Walk& walk, int command,
@@ -528,17 +579,45 @@ FootstepSequencer::Failure FootstepSequencer::walkWithinJointLimits(Walk& walk, 
   const WalkCommand& c = (*walk.commands)[i];
   const WalkCommands& commands = *walk.commands;
   const int n_min = n;
+  const bool ramp = walk.ramp.active;
+  const double waist_after = ramp ? walk.ramp.to : waist;
   for (;; ++n) {
     const SolePose delta = rootOf(c.dx, c.dy, c.dtheta, n);
     // A trial on a copy of the walk: the move, then the stop after it (on a further copy, as
     // the next command may continue walking).
     Walk moved = walk.trial();
+    if (ramp) {
+      // The split's steps first (the geometry does not depend on the height), so that each
+      // step's heights on the ramp are known.
+      Walk counted = walk.trial();
+      counted.check_joints = false;
+      counted.ramp.counting = true;
+      if (Failure f = walkMove(counted, i, n, delta, waist)) return f;
+      moved.ramp.count = counted.stance.steps - walk.stance.steps;
+    }
     Failure f = walkMove(moved, i, n, delta, waist);
     if (!f) {
       Walk stopped = moved.trial();
-      f = squareUp(stopped, i, waist);
+      stopped.ramp.active = false;
+      f = squareUp(stopped, i, waist_after);
+    }
+    if (!f && ramp) {
+      // The ramp's time: the move's steps as planFootsteps times them.
+      const double lead = walk.ramp.segment_start ? cfg_.start_stop_transfer_time : t_ds_;
+      const int count = moved.ramp.count;
+      const double T = lead + t_ss_ + (count - 1) * (t_ds_ + t_ss_);
+      const double need = waistChangeTime(c.dz, cfg_);
+      if (T < need - 1e-9)
+        return failure(R::WaistRamp, i,
+                       describe(commands, i) + ": its " + std::to_string(count) + " steps take " +
+                           fmt(T) + " s, too short for the waist change of " + fmt(c.dz) +
+                           " m while walking, which needs " + fmt(need) +
+                           " s (waist_change_speed " + fmt(cfg_.waist_change_speed) +
+                           " m/s, min_waist_change_time " + fmt(cfg_.min_waist_change_time) +
+                           " s): a longer move, or a waist command (standing)");
     }
     if (!f) {
+      moved.ramp.active = false;
       walk.stance = moved.stance;
       walk.items.insert(walk.items.end(), moved.items.begin(), moved.items.end());
       walk.last_command = i;
@@ -547,12 +626,15 @@ FootstepSequencer::Failure FootstepSequencer::walkWithinJointLimits(Walk& walk, 
     if (f->reason != R::JointLimits) return f;
     // No split does better than stepping in place.
     if (n == n_min) {
-      if (auto v = stepInPlaceOutsideLimits(walk.stance.base, waist))
-        return failure(R::JointLimits, i,
-                       describe(commands, i) + ": cannot be walked within the joint " +
-                           "limits at waist height " + fmt(waist) +
-                           " m, not even a step in place: " + v->why,
-                       v->joint);
+      for (double h : {waist, waist_after}) {
+        if (auto v = stepInPlaceOutsideLimits(walk.stance.base, h))
+          return failure(R::JointLimits, i,
+                         describe(commands, i) + ": cannot be walked within the joint " +
+                             "limits at waist height " + fmt(h) +
+                             " m, not even a step in place: " + v->why,
+                         v->joint);
+        if (waist_after == waist) break;
+      }
     }
     // Shorter steps stop helping once they are this small (the leg cannot go lower).
     if (n >= kMaxSplit || (n > n_min && std::hypot(delta.x, delta.y) < 0.002 &&
@@ -647,7 +729,20 @@ FootstepSequence FootstepSequencer::sequence(const WalkCommands& commands,
     int n = 1;
     SolePose delta;
     if (auto f = stepLimitSplit(walk, i, &n, &delta)) return fail(*f);
+    if (c.dz != 0.0) {
+      Walk::Ramp& r = walk.ramp;
+      r = Walk::Ramp{};
+      r.active = true;
+      r.index = static_cast<int>(out.ramps.size());
+      r.from = waist;
+      r.to = waist + c.dz;
+      r.first_step = walk.stance.steps;
+      r.segment_start = !walk.stance.after_step;
+      out.ramps.push_back({waist, waist + c.dz, i});
+    }
     if (auto f = walkWithinJointLimits(walk, i, n, waist)) return fail(*f);
+    walk.ramp.active = false;
+    waist += c.dz;
   }
   if (auto f = squareUp(walk, walk.last_command, waist)) return fail(*f);
   out.items = std::move(walk.items);

@@ -49,6 +49,10 @@ Quintic quinticProfile(double s) {
           60.0 * s * (1.0 - 3.0 * s + 2.0 * s2)};
 }
 
+double waistChangeTime(double dz, const WalkingConfig& config) {
+  return std::max(config.min_waist_change_time, 1.875 * std::abs(dz) / config.waist_change_speed);
+}
+
 SolePose nominalFootOffset(const model::RobotModel& model, Side side) {
   const Eigen::Vector3d& hip = model.legGeometry(side).hip;
   return {hip.x(), hip.y(), 0.0};
@@ -115,7 +119,20 @@ int FootstepPlan::phaseIndexAtTick(int tick) const {
 double FootstepPlan::waistHeightAtTick(int tick, double* velocity, double* acceleration) const {
   const Phase& ph = phases[phaseIndexAtTick(tick)];
   double h = ph.waist_begin, v = 0.0, a = 0.0;
-  if (ph.waistChange()) {
+  if (ph.ramp.active()) {
+    // This phase's share of the ramp's quintic.
+    const WaistRampPart& r = ph.ramp;
+    const double u =
+        ph.tick_end > ph.tick_begin
+            ? static_cast<double>(std::clamp(tick, ph.tick_begin, ph.tick_end) - ph.tick_begin) /
+                  (ph.tick_end - ph.tick_begin)
+            : 1.0;
+    const Quintic q = quinticProfile(r.s_begin + u * (r.s_end - r.s_begin));
+    const double dz = r.to - r.from;
+    h = q.p == 1.0 ? r.to : r.from + dz * q.p;  // exactly the ramp's end height at its end
+    v = dz * q.dp / r.duration;
+    a = dz * q.ddp / (r.duration * r.duration);
+  } else if (ph.waistChange()) {
     const double T = ph.duration();
     const double s =
         static_cast<double>(std::clamp(tick, ph.tick_begin, ph.tick_end) - ph.tick_begin) /
@@ -239,6 +256,8 @@ FootstepPlan planFootsteps(const WalkCommands& commands, const SolePose& start_b
   const int t_ss = ticks(config.singleSupportTime());
   const int t_ss_transfer = ticks(config.start_stop_transfer_time);
   tl.stand(ticks(config.initial_standing_time));
+  int ramp_index = -1, ramp_begin = 0, ramp_ticks = 1;  // the waist ramp under way
+  WaistChange ramp;
   for (std::size_t k = 0; k < items.size(); ++k) {
     const SequenceItem& it = items[k];
     if (it.is_joint_motion) {
@@ -254,9 +273,7 @@ FootstepPlan planFootsteps(const WalkCommands& commands, const SolePose& start_b
       continue;
     }
     if (!it.is_step) {
-      const double T = std::max(config.min_waist_change_time,
-                                1.875 * std::abs(it.waist.to - it.waist.from) /
-                                    config.waist_change_speed);  // quintic peak speed
+      const double T = waistChangeTime(it.waist.to - it.waist.from, config);
       tl.stand(ticks(config.stop_standing_time));
       tl.add(static_cast<int>(std::ceil(T / dt - 1e-9)), Support::Double, tl.left(), tl.right(),
              it.waist.to, tl.midZmp(), -1, it.waist.command);
@@ -269,9 +286,37 @@ FootstepPlan planFootsteps(const WalkCommands& commands, const SolePose& start_b
     const Side support_side = s.swing == Side::Left ? Side::Right : Side::Left;
     const SolePose& support = tl.foot(support_side);
     const Eigen::Vector2d sup = singleSupportZmp(support, support_side, model, config);
-    const double waist = tl.waist();
-    tl.add(first ? t_ss_transfer : t_ds, Support::Double, tl.left(), tl.right(), waist, sup, -1,
-           s.command);
+    if (s.ramp >= 0 && s.ramp != ramp_index) {
+      // A waist ramp starts: one quintic over its steps (the sequencer checked them at the
+      // heights this timing gives).
+      ramp_index = s.ramp;
+      ramp = sequence.ramps[static_cast<std::size_t>(s.ramp)];
+      int m = 0;
+      for (std::size_t j = k; j < items.size() && items[j].is_step && items[j].step.ramp == s.ramp;
+           ++j)
+        ++m;
+      ramp_begin = tl.tick();
+      ramp_ticks = (first ? t_ss_transfer : t_ds) + (m - 1) * t_ds + m * t_ss;
+    }
+    const bool in_ramp = s.ramp >= 0;
+    // The waist at the end of a phase of `ticks` from now, and the ramp's share of that phase.
+    auto waistAfter = [&](int ticks) {
+      if (!in_ramp) return tl.waist();
+      const double u = static_cast<double>(tl.tick() + ticks - ramp_begin) / ramp_ticks;
+      return u >= 1.0 ? ramp.to : ramp.from + (ramp.to - ramp.from) * quinticProfile(u).p;
+    };
+    auto markRamp = [&]() {
+      if (!in_ramp) return;
+      Phase& ph = plan.phases.back();
+      ph.ramp.from = ramp.from;
+      ph.ramp.to = ramp.to;
+      ph.ramp.duration = ramp_ticks * dt;
+      ph.ramp.s_begin = static_cast<double>(ph.tick_begin - ramp_begin) / ramp_ticks;
+      ph.ramp.s_end = static_cast<double>(ph.tick_end - ramp_begin) / ramp_ticks;
+    };
+    const int lead = first ? t_ss_transfer : t_ds;
+    tl.add(lead, Support::Double, tl.left(), tl.right(), waistAfter(lead), sup, -1, s.command);
+    markRamp();
     Footstep fs;
     fs.swing = s.swing;
     fs.from = s.from;
@@ -282,10 +327,12 @@ FootstepPlan planFootsteps(const WalkCommands& commands, const SolePose& start_b
     fs.t_touchdown = (tl.tick() + t_ss) * dt;
     plan.footsteps.push_back(fs);
     const int idx = static_cast<int>(plan.footsteps.size()) - 1;
+    const double w1 = waistAfter(t_ss);
     if (s.swing == Side::Left)
-      tl.add(t_ss, Support::Right, s.to, tl.right(), waist, sup, idx, s.command);
+      tl.add(t_ss, Support::Right, s.to, tl.right(), w1, sup, idx, s.command);
     else
-      tl.add(t_ss, Support::Left, tl.left(), s.to, waist, sup, idx, s.command);
+      tl.add(t_ss, Support::Left, tl.left(), s.to, w1, sup, idx, s.command);
+    markRamp();
     if (last) tl.stand(t_ss_transfer, s.command);
   }
   tl.stand(ticks(config.final_standing_time));

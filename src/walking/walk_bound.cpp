@@ -8,9 +8,8 @@ namespace walking {
 
 namespace {
 // One waist change as the sequencer times it: stop, change on the quintic profile, stand.
-double waistChangeTime(double dz, const WalkingConfig& c) {
-  return 2.0 * c.stop_standing_time +
-         std::max(c.min_waist_change_time, 1.875 * std::fabs(dz) / c.waist_change_speed);
+double standingWaistChangeTime(double dz, const WalkingConfig& c) {
+  return 2.0 * c.stop_standing_time + waistChangeTime(dz, c);
 }
 }  // namespace
 
@@ -19,7 +18,7 @@ double walkDurationLowerBound(const SolePose& start, const SolePose& goal, doubl
   const double d = std::hypot(goal.x - start.x, goal.y - start.y);
   const double turn = std::fabs(wrapAngle(goal.yaw - start.yaw));
   double t = c.initial_standing_time + c.final_standing_time + std::max(0.0, joint_motion_s);
-  if (waist_drop > 1e-9) t += 2.0 * waistChangeTime(waist_drop, c);
+  if (waist_drop > 1e-9) t += 2.0 * standingWaistChangeTime(waist_drop, c);
   const double stride = std::hypot(c.max_forward, std::max(0.0, step_lateral));
   const int n =
       static_cast<int>(std::max(std::ceil(d / stride - 1e-9), std::ceil(turn / c.max_turn - 1e-9)));
@@ -78,7 +77,7 @@ WalkFigures walkFigures(const WalkCommands& commands, const SolePose& start, dou
   f.duration_s = plan.duration;
   double lowest = start_waist, z = start_waist;
   for (const WalkCommand& cmd : commands)
-    if (cmd.type == WalkCommand::Type::WaistHeight) lowest = std::min(lowest, z += cmd.dz);
+    if (cmd.type != WalkCommand::Type::Joints) lowest = std::min(lowest, z += cmd.dz);
   f.lower_bound_s =
       walkDurationLowerBound(plan.start_base, plan.final_base, start_waist - lowest, config,
                              jointMotionLowerBound(commands, plan.start_posture, model, config),

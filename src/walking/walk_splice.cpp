@@ -85,7 +85,7 @@ class SplicedPlan {
   // transfer of `transfer_ticks` to its reference first.
   void append(const FootstepPlan& fresh, int transfer_ticks) {
     const Phase& first = fresh.phases[1];
-    if ((first.jointMotion() || first.waistChange()) &&
+    if ((first.jointMotion() || first.standingWaistChange()) &&
         (tl_.zmp() - first.zmp_begin).norm() > 1e-12)
       transfer(transfer_ticks, first.zmp_begin);
     const int shift = tl_.tick() - fresh.phases[1].tick_begin;
@@ -241,7 +241,10 @@ WalkSplice PatternGenerator::stopWalk(const WalkResult& running, int from_tick,
   bool have = false;
   for (std::size_t p = static_cast<std::size_t>(old.phaseIndexAtTick(from_tick));
        p < old.phases.size(); ++p) {
-    if (old.phases[p].waistChange()) continue;  // it completes; the next phase end is a candidate
+    // A waist change completes (a ramp at its last touchdown): the next phase end is a
+    // candidate.
+    const Phase& ph = old.phases[p];
+    if (ph.waistChange() && !(ph.ramp.active() && ph.ramp.s_end >= 1.0)) continue;
     WalkSplice s = stopAt(running, from_tick, p);
     if (!s.changed) return s;  // the walk stops here anyway, balanced as it was made
     if (balanced(s, min_zmp_margin)) return s;

@@ -85,7 +85,7 @@ class FootstepsTest : public ::testing::Test {
         if (cfg_.zmp_inward_offset > 0.0) {  // nearer the other foot than the sole's centre
           EXPECT_LT((zmp - other.position()).norm(), (s0.position() - other.position()).norm());
         }
-        EXPECT_FALSE(ph.waistChange());
+        EXPECT_FALSE(ph.standingWaistChange());  // in a ramp the waist moves while walking
         ASSERT_GE(ph.footstep, 0);
       }
     }
@@ -504,11 +504,10 @@ TEST_F(FootstepsTest, RejectsAMoveNoSplitCanWalkWithinTheJointLimits) {
 
 TEST_F(FootstepsTest, RejectsMalformedCommands) {
   int index = -2;
-  WalkCommand bad = WalkCommand::move(0.1, 0, 0);
-  bad.dz = 0.1;
-  std::string msg = error({bad}, &index);
+  // A move's dz changes the waist while walking: in place it is a waist command.
+  std::string msg = error({WalkCommand::move(0, 0, 0, -0.1)}, &index);
   EXPECT_EQ(index, 0);
-  EXPECT_NE(msg.find("dz = 0"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("a move with dz must move"), std::string::npos) << msg;
   WalkCommand bad_waist = WalkCommand::waist(-0.05);
   bad_waist.dx = 0.1;
   msg = error({bad_waist}, &index);
@@ -845,4 +844,107 @@ TEST_F(FootstepsTest, NoWalkIsShorterThanTheBound) {
         ++walks;
       }
   EXPECT_EQ(walks, 95);
+}
+
+// --- waist ramps: a Move with dz changes the waist height while walking --------------------------
+
+TEST_F(FootstepsTest, WaistRampChangesTheHeightWhileWalkingWithoutAStop) {
+  const double z0 = model_->halfSittingWaistHeight();
+  // Lowering 0.2 m over a 6-step walk after a 2-step move (the ramp starts mid-segment), then
+  // a turn at the new height.
+  const WalkCommands cmds = {WalkCommand::move(0.3, 0, 0), WalkCommand::move(0.85, 0, 0, -0.2),
+                             WalkCommand::move(0.2, 0.05, 0.3)};
+  const FootstepPlan p = plan(cmds);
+  checkInvariants(p);
+  EXPECT_NEAR(p.final_waist, z0 - 0.2, 1e-12);
+  EXPECT_NEAR(p.waistHeightAtTick(p.num_ticks), z0 - 0.2, 1e-12);
+  // One walking segment: no standing waist change, no stop (the only standing phases are the
+  // first and the last ones).
+  int ramp_phases = 0, first_ramp = -1, last_ramp = -1;
+  for (std::size_t k = 0; k < p.phases.size(); ++k) {
+    const Phase& ph = p.phases[k];
+    EXPECT_FALSE(ph.standingWaistChange()) << k;
+    if (!ph.ramp.active()) continue;
+    ++ramp_phases;
+    if (first_ramp < 0) first_ramp = static_cast<int>(k);
+    last_ramp = static_cast<int>(k);
+    EXPECT_EQ(ph.command, 1) << k;
+  }
+  ASSERT_GT(ramp_phases, 0);
+  int stands = 0;
+  for (std::size_t k = 1; k + 1 < p.phases.size(); ++k)
+    stands += p.phases[k].support == Support::Double && p.phases[k].footstep < 0 &&
+              p.phases[k].duration() > cfg_.doubleSupportTime() + 1e-9;
+  EXPECT_EQ(stands, 2);  // the segment's start and stop transfers only
+  // The ramp: from the first step's double support of move 1 to its last touchdown, at least
+  // the quintic's time at waist_change_speed, one profile (the waist's first and second
+  // differences bounded, its velocity zero at both ends).
+  const Phase& a = p.phases[static_cast<std::size_t>(first_ramp)];
+  const Phase& b = p.phases[static_cast<std::size_t>(last_ramp)];
+  EXPECT_EQ(a.support, Support::Double);
+  EXPECT_NE(b.support, Support::Double);
+  EXPECT_NEAR(b.t_end - a.t_begin, a.ramp.duration, 1e-9);
+  EXPECT_GE(a.ramp.duration, waistChangeTime(-0.2, cfg_) - 1e-9);
+  EXPECT_DOUBLE_EQ(a.ramp.s_begin, 0.0);
+  EXPECT_DOUBLE_EQ(b.ramp.s_end, 1.0);
+  EXPECT_NEAR(a.waist_begin, z0, 1e-12);
+  EXPECT_NEAR(b.waist_end, z0 - 0.2, 1e-12);
+  double peak = 0.0;
+  for (int t = 1; t <= p.num_ticks; ++t) {
+    double v = 0.0, acc = 0.0;
+    const double h = p.waistHeightAtTick(t, &v, &acc);
+    const double dh = h - p.waistHeightAtTick(t - 1);
+    ASSERT_LE(dh, 1e-12) << t;  // monotone
+    ASSERT_LT(-dh, cfg_.waist_change_speed * cfg_.dt + 1e-9) << t;
+    peak = std::max(peak, std::abs(v));
+  }
+  EXPECT_LE(peak, cfg_.waist_change_speed + 1e-9);
+  double v0 = 1.0, v1 = 1.0;
+  p.waistHeightAtTick(a.tick_begin, &v0);
+  p.waistHeightAtTick(b.tick_end, &v1);
+  EXPECT_EQ(v0, 0.0);
+  EXPECT_EQ(v1, 0.0);
+  // The same walk standing for the change takes two walking segments and seconds longer.
+  const FootstepPlan stop = plan({WalkCommand::move(0.3, 0, 0), WalkCommand::move(0.85, 0, 0),
+                                  WalkCommand::waist(-0.2), WalkCommand::move(0.2, 0.05, 0.3)});
+  EXPECT_LT(p.duration + 5.0, stop.duration);
+}
+
+TEST_F(FootstepsTest, WaistRampStepsAreCheckedAtTheHeightsTheySpan) {
+  // Lowering to 0.40 m: the steps near the ramp's end are walked nearly that low, so the move
+  // takes the shorter steps of 0.40 m (the same split as walking it there), not those of the
+  // half-sitting height.
+  const double z0 = model_->halfSittingWaistHeight();
+  const WalkCommands flat = {WalkCommand::move(1.0, 0, 0)};
+  const std::size_t high = plan(flat).footsteps.size();
+  const std::size_t low = plan(flat, {}, 0.40).footsteps.size();
+  ASSERT_GT(low, high);
+  const FootstepPlan down = plan({WalkCommand::move(1.0, 0, 0, 0.40 - z0)});
+  checkInvariants(down);
+  EXPECT_GT(down.footsteps.size(), high);
+  EXPECT_NEAR(down.final_waist, 0.40, 1e-12);
+  // Raising from 0.40 m: the first steps are low.
+  const FootstepPlan up =
+      planFootsteps({WalkCommand::move(1.0, 0, 0, z0 - 0.40)}, {}, 0.40, *model_, cfg_);
+  EXPECT_GT(up.footsteps.size(), high);
+  EXPECT_NEAR(up.final_waist, z0, 1e-12);
+}
+
+TEST_F(FootstepsTest, WaistRampTooShortForItsChangeIsRejected) {
+  const double z0 = model_->halfSittingWaistHeight();
+  // 0.2 m needs 3.75 s at 0.1 m/s peak (quintic): 2 steps of 0.3 m take 2.24 s.
+  int index = -2;
+  std::string msg = error({WalkCommand::move(0.3, 0, 0, -0.2)}, &index);
+  EXPECT_EQ(index, 0);
+  EXPECT_NE(msg.find("too short for the waist change"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("needs 3.75 s"), std::string::npos) << msg;
+  // Mid-segment, 4 steps (3.2 s) are still too short, 5 (4.0 s) do it.
+  msg = error({WalkCommand::move(0.3, 0, 0), WalkCommand::move(0.6, 0, 0, -0.2)}, &index);
+  EXPECT_EQ(index, 1);
+  EXPECT_NE(msg.find("its 4 steps take 3.2 s"), std::string::npos) << msg;
+  EXPECT_NO_THROW(plan({WalkCommand::move(0.3, 0, 0), WalkCommand::move(0.75, 0, 0, -0.2)}));
+  // Out of the model's range at the move's end.
+  msg = error({WalkCommand::move(1.0, 0, 0, 0.2)}, &index);
+  EXPECT_NE(msg.find("outside the model's range"), std::string::npos) << msg;
+  EXPECT_LT(z0 + 0.2, 1.0);
 }

@@ -419,6 +419,49 @@ void expectRejected(const WalkCommands& c, double waist, int index, const std::s
 }
 }  // namespace
 
+// --- waist ramps: the height changes while walking -------------------------------------------
+
+// The multibody ZMP margin of a 0.2 m ramp over the move's steps, forward and sideways,
+// lowering and raising (`walk` on these commands prints the same): >= 1.4 cm, as walking at a
+// constant height (1.45-1.75 cm).
+TEST(PatternGenerator, WaistRampWalksKeepTheZmpInside) {
+  const double z0 = robot()->halfSittingWaistHeight();
+  for (double dz : {-0.2, 0.2}) {
+    const double start = dz < 0 ? z0 : z0 - 0.2;
+    checkWalk({WalkCommand::move(0.855, 0, 0, dz)}, kOrigin, start);  // 6 steps
+    checkWalk({WalkCommand::move(0.0, 0.2, 0, dz)}, kOrigin, start);  // sideways
+    checkWalk({WalkCommand::move(0.3, 0, 0), WalkCommand::move(0.8, 0.1, 0.2, dz),
+               WalkCommand::move(0.2, 0, -0.3)},
+              kOrigin, start);
+  }
+}
+
+TEST(PatternGenerator, WaistRampCoMHeightIsContinuousAndTheMarginHolds) {
+  const double z0 = robot()->halfSittingWaistHeight();
+  const hw::WalkResult r =
+      generator().walk({WalkCommand::move(0.3, 0, 0), WalkCommand::move(1.14, 0, 0, -0.2),
+                        WalkCommand::move(0.75, 0, 0, 0.2)},
+                       kOrigin, z0);
+  const hw::WalkMotion& mo = r.motion;
+  double low = 1.0;
+  for (std::size_t k = 1; k < mo.size(); ++k) {
+    // The CoM height moves by < 1 mm per tick (0.1 m/s peak) and without jumps in velocity.
+    ASSERT_LT(std::fabs(r.com.com[k].z() - r.com.com[k - 1].z()), 0.001) << k;
+    ASSERT_LT(std::fabs(r.com.com_vel[k].z() - r.com.com_vel[k - 1].z()), 0.005) << k;
+    low = std::min(low, mo.frames[k].base.translation().z());
+    // The waist moves while a foot swings (no stop for it).
+  }
+  EXPECT_NEAR(low, z0 - 0.2, 1e-9);
+  EXPECT_NEAR(mo.frames.back().base.translation().z(), z0, 1e-9);
+  bool swinging_while_moving = false;
+  for (std::size_t k = 1; k < mo.size(); ++k)
+    swinging_while_moving |= mo.frames[k].support != Support::Double &&
+                             r.com.waist_height[k] != r.com.waist_height[k - 1];
+  EXPECT_TRUE(swinging_while_moving);
+  EXPECT_GE(hw::minZmpSupportMargin(*robot(), mo), 0.014);
+  EXPECT_EQ(mo.joint_limit_violations, 0) << mo.first_limit_violation;
+}
+
 TEST(PatternGeneratorBadInput, NanInfWaistRangeAndReach) {
   const double z = robot()->halfSittingWaistHeight();
   expectRejected({WalkCommand::move(0.2, 0, 0), WalkCommand::move(NAN, 0, 0)}, z, 1, "finite");

@@ -231,6 +231,37 @@ TEST(StopWalk, StopsAtTheFirstBalancedDoubleSupportAfterTheRequest) {
   }
 }
 
+// A stop requested during a waist ramp: the ramp completes (the waist is never cut mid-profile),
+// then the walk stops at the ramp's final height, balanced and continuous.
+TEST(StopWalk, ARampUnderWayCompletesBeforeTheStop) {
+  const double z0 = robot()->halfSittingWaistHeight();
+  const hw::WalkResult run =
+      generator().walk({WalkCommand::move(0.3, 0, 0), WalkCommand::move(0.85, 0, 0, -0.2),
+                        WalkCommand::move(0.6, 0, 0)},
+                       SolePose{}, z0);
+  int ramp_begin = -1, ramp_end = -1;
+  for (const auto& ph : run.plan.phases)
+    if (ph.ramp.active()) {
+      if (ramp_begin < 0) ramp_begin = ph.tick_begin;
+      ramp_end = ph.tick_end;
+    }
+  ASSERT_GT(ramp_begin, 0);
+  int stops = 0;
+  for (int from = ramp_begin + 1; from < ramp_end; from += 97) {
+    const std::string what = "stop requested at frame " + std::to_string(from);
+    SCOPED_TRACE(what);
+    const hw::WalkSplice s = generator().stopWalk(run, from);
+    ASSERT_TRUE(s.changed);
+    ++stops;
+    EXPECT_GE(s.anchor_tick, ramp_end);
+    EXPECT_NEAR(s.waist, z0 - 0.2, 1e-12);
+    EXPECT_NEAR(s.walk.motion.frames.back().base.translation().z(), z0 - 0.2, 1e-12);
+    expectSamePrefix(run, s.walk, from);
+    checkContinuousAndBalanced(s.walk, what);
+  }
+  EXPECT_GT(stops, 5);
+}
+
 // A new walk while walking: stop at the next double support, then continue from that stance
 // with the new commands, the planner's answer arriving a little later (or much later).
 TEST(ContinueWalk, ANewWalkTakesOverAtTheNextDoubleSupport) {

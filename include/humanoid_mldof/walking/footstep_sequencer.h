@@ -29,9 +29,11 @@ struct SequencedStep {
   SolePose from, to;  // sole pose at lift-off and at touch-down (world)
   int command = -1;   // the Move command it belongs to
   bool squaring = false;
+  int ramp = -1;  // index into FootstepSequence::ramps when the waist changes during the step
 };
 
-/// A waist-height change (walking stopped, feet side by side).
+/// A waist-height change (walking stopped, feet side by side), or a waist ramp (the height
+/// changes while the steps of a Move with dz are walked).
 struct WaistChange {
   double from = 0.0, to = 0.0;  // [m]
   int command = -1;
@@ -54,6 +56,7 @@ struct SequenceFailure {
     StepLimits,   // no split of a move meets the step limits
     Reach,        // a step exceeds the leg's reach at the waist height
     JointLimits,  // no split of a move keeps the leg joints inside their limits
+    WaistRamp,    // a move's steps take too little time for its waist change (dz)
   };
   Reason reason = Reason::Input;
   int command = -1;     // index into the commands; -1: the start state or the configuration
@@ -64,6 +67,7 @@ struct SequenceFailure {
 /// The sequence, or why there is none.
 struct FootstepSequence {
   std::vector<SequenceItem> items;
+  std::vector<WaistChange> ramps;  // the waist ramps (SequencedStep::ramp indexes them)
   SolePose final_base, final_left, final_right;
   double final_waist = 0.0;
   model::JointVector final_posture;        // the start posture with the joint motions applied
@@ -129,6 +133,8 @@ class FootstepSequencer {
   // Sequencing, on the walk's state.
   Failure addStep(Walk& walk, model::Side swing, const SolePose& to, int command, bool squaring,
                   double waist) const;
+  /// The waist heights where the next step of the ramp under way starts and lands.
+  void rampHeights(const Walk& walk, double* h0, double* h1) const;
   Failure squareUp(Walk& walk, int command, double waist) const;
   Failure walkMove(Walk& walk, int i, int n, const SolePose& delta, double waist) const;
   /// The split of Move i that meets the step limits in the fewest steps: the smallest one,

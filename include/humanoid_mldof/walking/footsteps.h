@@ -10,8 +10,14 @@
 // lateral or turning sub-move (its landing violates the inward limits), it first steps beside
 // the support foot instead, so the outer foot always leads (no leg crossing). A segment ends
 // with the feet side by side. A WaistHeight command stops walking (both feet down), changes the
-// height with a quintic profile (peak speed <= waist_change_speed) and walking continues. A
-// Joints command stops walking the same way and moves the named upper-body joints to their
+// height with a quintic profile (peak speed <= waist_change_speed) and walking continues. A Move
+// with dz != 0 changes the height WHILE walking (a waist ramp): one quintic in time over the
+// move's steps, from the start of its first step's double support (its ZMP transfer) to its last
+// touchdown (the closing step of a segment that ends with the move comes after, at the new
+// height), so it lasts at least steps x step_period; it must last max(min_waist_change_time,
+// 1.875 |dz| / waist_change_speed), else the move is rejected (more steps are never added for
+// it). Each of its steps is checked (reach, joint limits) at the heights where it starts and ends.
+// A Joints command stops walking the same way and moves the named upper-body joints to their
 // ABSOLUTE targets, all at once on one quintic profile (zero velocity and acceleration at both
 // ends) whose duration keeps every joint's peak speed <= joint_speed_ratio times its URDF
 // velocity limit; joints not named keep their positions, and the posture persists through the
@@ -63,6 +69,14 @@ struct Footstep {
   bool squaring = false;  // true: steps beside the support foot (inner foot catching up)
 };
 
+/// The share of a waist ramp (a Move with dz, walked without stopping) one phase covers: the
+/// ramp's quintic from `from` to `to` over `duration` [s], of which the phase runs the profile's
+/// parameter s from s_begin to s_end. Inactive (duration 0) outside a ramp.
+struct WaistRampPart {
+  double from = 0.0, to = 0.0, duration = 0.0, s_begin = 0.0, s_end = 0.0;
+  bool active() const { return duration > 0.0; }
+};
+
 /// One interval of the timeline. Phases are contiguous, the first starts at t = 0, and every
 /// boundary is a whole number of ticks (tick = config dt).
 struct Phase {
@@ -73,8 +87,10 @@ struct Phase {
   // support; in double support begin == end.
   SolePose left_begin, left_end, right_begin, right_end;
   // Waist (base_link) height above the soles [m]; differs only in a waist-change phase (double
-  // support, walking stopped), following the quintic waistProfile().
+  // support, walking stopped, one quintic over the phase) or in a phase of a waist ramp (`ramp`:
+  // its share of the ramp's quintic).
   double waist_begin = 0.0, waist_end = 0.0;
+  WaistRampPart ramp;
   // ZMP reference [m, world]: linear from zmp_begin to zmp_end over the phase (constant in
   // single support at singleSupportZmp(), near the support sole's centre; a transfer in double
   // support).
@@ -86,7 +102,10 @@ struct Phase {
   int joint_motion = -1;
 
   double duration() const { return t_end - t_begin; }
+  /// The waist height changes in this phase (standing, or in a ramp while walking).
   bool waistChange() const { return waist_begin != waist_end; }
+  /// A waist change with the walk stopped (a WaistHeight command).
+  bool standingWaistChange() const { return waistChange() && !ramp.active(); }
   bool jointMotion() const { return joint_motion >= 0; }
 };
 
@@ -110,6 +129,10 @@ struct Quintic {
   double p, dp, ddp;
 };
 Quintic quinticProfile(double s);
+
+/// The shortest waist-height change by dz on the quintic (peak speed 1.875 |dz| / T <=
+/// waist_change_speed, at least min_waist_change_time) [s], standing or while walking.
+double waistChangeTime(double dz, const WalkingConfig& config);
 
 struct FootstepPlan {
   double dt = 0.005;
