@@ -38,6 +38,12 @@ check_step:               # motion checks near obstacles, bridges, shortcuts (1 
 # lowered only where needed, runs of inputs merged into single moves checked along the arc the
 # walker executes. false: the tree's inputs are the commands (the paper's raw output).
 shortcut: true
+# Not in Table I: after the post-processing, a standing waist change becomes a ramp walked on
+# the leg before it (lowering) or after it (raising) where that leg is free at every height in
+# between and takes long enough for the change (planning/waist_ramp.h; the walker changes the
+# height while walking a move with dz). Optional, default false (config/planner_table1.yaml:
+# every waist change standing, as in the paper).
+waist_change_while_walking: true
 # Not in Table I: the free-space inputs are tried near obstacles too (from nodes whose own step
 # showed some clearance around them, not in tight spots), their step checked coarse to fine
 # (PlanningContext::bisectedMotionFree, the whole swept volume covered); false: only where the

@@ -19,6 +19,7 @@
 #include "humanoid_mldof/planning/planner_factory.h"
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/state_space.h"
+#include "humanoid_mldof/planning/waist_ramp.h"
 
 namespace humanoid_mldof {
 namespace planning {
@@ -228,8 +229,10 @@ WalkCommands relativeCommands(const PathState& a, const PathState& b,
   bool posture = std::fabs(b.z - a.z) > 1e-9;
   for (std::size_t k = 0; k < a.joints.size() && k < b.joints.size(); ++k)
     posture = posture || std::fabs(b.joints[k] - a.joints[k]) > 1e-9;
-  if (moves && posture)
-    throw PlanningError("relativeCommands: a move and a posture change at once");
+  bool joints = false;
+  for (std::size_t k = 0; k < a.joints.size() && k < b.joints.size(); ++k)
+    joints = joints || std::fabs(b.joints[k] - a.joints[k]) > 1e-9;
+  if (moves && joints) throw PlanningError("relativeCommands: a move and a joint motion at once");
   WalkCommands out;
   if (!moves) {
     if (std::fabs(b.z - a.z) > 1e-9) out.push_back(WalkCommand::waist(b.z - a.z));
@@ -239,7 +242,8 @@ WalkCommands relativeCommands(const PathState& a, const PathState& b,
         targets.emplace_back(k < joint_names.size() ? joint_names[k] : "?", b.joints[k]);
     if (!targets.empty()) out.push_back(WalkCommand::jointTargets(targets));
   } else {
-    out.push_back(WalkCommand::move(d.x, d.y, d.theta));
+    // A waist change with the move: a ramp while walking (walkWaistChanges).
+    out.push_back(WalkCommand::move(d.x, d.y, d.theta, posture ? b.z - a.z : 0.0));
   }
   return out;
 }
@@ -435,6 +439,8 @@ PlanResult plan(const PlanRequest& req) {
       // are shortened instead, and kept as they are when that finds nothing shorter either.
       if (samePath(r.path, merged))
         r.path = shortenWalk(*ctx, r.tree_path, ctx->config.step_limits);
+      if (ctx->config.waist_change_while_walking)
+        r.path = walkWaistChanges(*ctx, r.path, ctx->config.step_limits);
       r.collision_checks += ctx->checker->collisionChecks() - before;
       for (std::size_t i = 1; i < r.path.size(); ++i) {
         for (const WalkCommand& c : relativeCommands(r.path[i - 1], r.path[i], joint_names))

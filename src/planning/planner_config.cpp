@@ -8,6 +8,7 @@
 #include "humanoid_mldof/common/yaml_reader.h"
 
 #include "humanoid_mldof/common/share_directory.h"
+#include "humanoid_mldof/planning/waist_ramp.h"
 
 namespace humanoid_mldof {
 namespace planning {
@@ -63,6 +64,9 @@ void readSearch(const YamlReader& r, const YAML::Node& root, PlannerConfig* c) {
   // free_space_inputs_near_obstacles (optional, default false: only where the sweep is clear).
   if (const YAML::Node n = r.optional(root, "", "free_space_inputs_near_obstacles"); n.IsDefined())
     c->free_space_inputs_near_obstacles = r.boolean(n, "free_space_inputs_near_obstacles");
+  // waist_change_while_walking (optional, default false: every waist change standing).
+  if (const YAML::Node n = r.optional(root, "", "waist_change_while_walking"); n.IsDefined())
+    c->waist_change_while_walking = r.boolean(n, "waist_change_while_walking");
 }
 
 // joint_groups (optional, default none): every group the config declares, in file order.
@@ -254,7 +258,7 @@ PlannerConfig parse(const std::string& yaml_text, const std::string& source_name
       root, "",
       {"metric", "preview_distance", "waist_height", "near_enough", "goal_bias", "step_scale",
        "max_connect_steps", "check_step", "shortcut", "free_space_inputs_near_obstacles",
-       "joint_groups", "levels"});
+       "waist_change_while_walking", "joint_groups", "levels"});
   PlannerConfig c;
   c.source = source_name;
   readMetric(r, root, &c);
@@ -273,6 +277,7 @@ PlannerConfig parse(const std::string& yaml_text, const std::string& source_name
   }
   expandLevels(r, levels, groups, used_groups, &c);
   c.step_limits = common::loadStepLimits();
+  c.waist_ramp_timing = loadWaistRampTiming(common::defaultWalkingConfigPath());
   c.sway = collision::loadSwayMargins();
   return c;
 }

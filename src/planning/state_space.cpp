@@ -339,7 +339,7 @@ common::PlanarPose ArcSteps::at(double t) const {
 }
 
 bool PlanningContext::arcMotionFree(const GlobalState& a, const GlobalState& b,
-                                    collision::MotionKind kind) const {
+                                    collision::MotionKind kind, double clearance) const {
   const ArcTwist tw = arcTwist(a, b);
   thread_local collision::PlacedShapes shapes;
   checker->worldShapes(toBodyState(a), &shapes, kind);
@@ -362,7 +362,7 @@ bool PlanningContext::arcMotionFree(const GlobalState& a, const GlobalState& b,
     const auto [t0, t1] = stack.back();
     stack.pop_back();
     arcPoint(a, tw, 0.5 * (t0 + t1), s);
-    if (isFree(s, 0.5 * (t1 - t0) * speed + 1e-6, kind)) continue;
+    if (isFree(s, 0.5 * (t1 - t0) * speed + 1e-6 + clearance, kind)) continue;
     if ((t1 - t0) * finest <= 1.0) return false;
     const double tm = 0.5 * (t0 + t1);
     stack.emplace_back(tm, t1);

@@ -17,16 +17,31 @@ double walkDurationLowerBound(const SolePose& start, const SolePose& goal, doubl
                               const WalkingConfig& c, double joint_motion_s, double step_lateral) {
   const double d = std::hypot(goal.x - start.x, goal.y - start.y);
   const double turn = std::fabs(wrapAngle(goal.yaw - start.yaw));
-  double t = c.initial_standing_time + c.final_standing_time + std::max(0.0, joint_motion_s);
-  if (waist_drop > 1e-9) t += 2.0 * standingWaistChangeTime(waist_drop, c);
+  const double t = c.initial_standing_time + c.final_standing_time + std::max(0.0, joint_motion_s);
   const double stride = std::hypot(c.max_forward, std::max(0.0, step_lateral));
   const int n =
       static_cast<int>(std::max(std::ceil(d / stride - 1e-9), std::ceil(turn / c.max_turn - 1e-9)));
-  if (n == 0) return t;
   // n steps of the base and the closing step that brings the feet side by side; the first and
   // the last transfer are the gentle start and stop.
-  return t + 2.0 * c.start_stop_transfer_time + (n + 1) * c.singleSupportTime() +
-         n * c.doubleSupportTime();
+  auto stepping = [&c](int steps) {
+    return steps == 0 ? 0.0
+                      : 2.0 * c.start_stop_transfer_time + (steps + 1) * c.singleSupportTime() +
+                            steps * c.doubleSupportTime();
+  };
+  if (waist_drop <= 1e-9) return t + stepping(n);
+  // The waist goes down and back up: standing (two stops), or walking two ramps (footsteps.h),
+  // each over the steps of one move and at least the change's quintic time long; a ramp's steps
+  // last a step period each, the first step of a segment its start transfer and single support,
+  // so a ramp takes at least this many steps. The walk takes the cheaper way.
+  const double change = waistChangeTime(waist_drop, c);
+  const int ramp_steps =
+      1 + std::max(
+              0, static_cast<int>(std::ceil(
+                     (change - c.start_stop_transfer_time - c.singleSupportTime()) / c.step_period -
+                     1e-9)));
+  const double standing = 2.0 * standingWaistChangeTime(waist_drop, c) + stepping(n);
+  const double walking = stepping(std::max(n, 2 * ramp_steps));
+  return t + std::min(standing, walking);
 }
 
 double stepLateralLimit(const model::RobotModel& model, const WalkingConfig& config) {

@@ -193,8 +193,14 @@ void expectValidPath(const Scene& s, const PlanResult& r) {
     } else {
       previous = hcol::MotionKind::Waist;
     }
-    // A move that also changes the posture is no walker motion: the straight interpolation.
-    const bool arc = move && other < 1e-9;
+    // A move that also changes the joints is no walker motion: the straight interpolation. A
+    // move that changes the waist alone is a ramp: its arc at heights every 5 mm between.
+    double joints = 0.0;
+    for (std::size_t d = kDofZ + 1; d < a.size(); ++d)
+      joints = std::max(joints, std::fabs(a[d] - b[d]));
+    const bool arc = move && joints < 1e-9;
+    const double dz = a[kDofZ] - b[kDofZ];
+    const int heights = arc ? static_cast<int>(std::ceil(std::fabs(dz) / 0.005)) : 0;
     // Finer than the planners' own motion checks (1 cm / 1 deg, config/planner.yaml).
     const int n = static_cast<int>(
         std::ceil(std::max({trans / 0.004, rot / (0.4 * kDeg), other / 0.004, 1.0})));
@@ -203,6 +209,12 @@ void expectValidPath(const Scene& s, const PlanResult& r) {
       GlobalState x = b;
       if (arc) {
         x = arcState(b, a, t);
+        for (int h = 0; h <= heights && heights > 0; ++h) {
+          GlobalState xh = x;
+          xh[kDofZ] = b[kDofZ] + dz * h / heights;
+          ASSERT_TRUE(ctx->isFree(xh, 0.0, t > transition ? beyond : kind))
+              << "ramp " << i - 1 << "->" << i << " collides at t=" << t << ", z=" << xh[kDofZ];
+        }
       } else {
         for (std::size_t d = 0; d < x.size(); ++d) x[d] = b[d] + (a[d] - b[d]) * t;
         x[kDofTheta] = wrapAngle(b[2] + wrapAngle(a[2] - b[2]) * t);
@@ -941,7 +953,7 @@ TEST(Commands, ShortcutKeepsTheCommandFormAndIsChecked) {
         EXPECT_EQ(c.dx, 0.0);
         z += c.dz;
       } else {
-        EXPECT_EQ(c.dz, 0.0);
+        z += c.dz;  // a ramp: the waist changes while walking
         x += std::cos(th) * c.dx - std::sin(th) * c.dy;
         y += std::sin(th) * c.dx + std::cos(th) * c.dy;
         th = wrapAngle(th + c.dtheta);

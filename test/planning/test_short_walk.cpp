@@ -11,6 +11,7 @@
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/state_space.h"
+#include "humanoid_mldof/planning/waist_ramp.h"
 #include "humanoid_mldof/walking/footsteps.h"
 #include "humanoid_mldof/walking/walk_bound.h"
 #include "humanoid_mldof/world/scenario.h"
@@ -178,6 +179,7 @@ TEST(ShortWalk, PaperScenePostProcessed) {
       world::loadScenario(common::shareDirectory() + "/config/scenarios/paper_table1.yaml");
   req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
   ASSERT_TRUE(req.config.shortcut) << "post-processing is on by default";
+  req.config.waist_change_while_walking = false;  // shortenWalk's own walk (ramps: below)
   const auto robot = model::RobotModel::loadDefault();
   req.robot = robot;
   req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
@@ -235,6 +237,69 @@ TEST(ShortWalk, PaperScenePostProcessed) {
   }
 }
 
+// Waist changes walked (waist_change_while_walking, on by default): on the paper's scene and
+// the low beam the waist goes down and up while walking (Moves with dz), each ramp's leg free
+// at every height it spans (rampLegFree), and the walk is shorter than with the stops.
+TEST(WaistRamp, BeamScenesWalkTheirWaistChanges) {
+  const auto robot = model::RobotModel::loadDefault();
+  const walking::WalkingConfig wc =
+      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  for (const char* name : {"paper_table1", "low_beam"}) {
+    planning::PlanRequest req;
+    req.scenario = world::loadScenario(common::shareDirectory() + "/config/scenarios/" +
+                                       std::string(name) + ".yaml");
+    req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
+    ASSERT_TRUE(req.config.waist_change_while_walking) << "on by default";
+    req.robot = robot;
+    req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
+    req.planner = "multilevel-connect";
+    req.time_limit_s = 5.0;
+    const auto ctx = planning::makePlanningContext(robot, req.map, req.config, req.scenario.bounds);
+    int ramps = 0, standing = 0;
+    double ramp_walk = 0.0, stop_walk = 0.0;  // [s] over the seeds
+    for (std::uint32_t seed : {1u, 2u, 3u}) {
+      SCOPED_TRACE(std::string(name) + " seed " + std::to_string(seed));
+      req.seed = seed;
+      const planning::PlanResult r = planning::plan(req);
+      ASSERT_TRUE(r.solved) << r.error;
+      for (const auto& c : r.commands) {
+        ramps += c.type == walking::WalkCommand::Type::Move && c.dz != 0.0;
+        standing += c.type == walking::WalkCommand::Type::WaistHeight;
+      }
+      collision::MotionKind last = collision::MotionKind::Waist;
+      for (std::size_t i = 1; i < r.path.size(); ++i) {
+        const GlobalState a = planning::toGlobalState(r.path[i - 1]);
+        const GlobalState b = planning::toGlobalState(r.path[i]);
+        const bool moves = std::hypot(a[0] - b[0], a[1] - b[1]) > 1e-9 ||
+                           std::fabs(planning::wrapAngle(a[2] - b[2])) > 1e-9;
+        if (!moves) {
+          last = collision::MotionKind::Waist;
+          continue;
+        }
+        EXPECT_TRUE(planning::rampLegFree(*ctx, last, a, b, std::min(a[3], b[3]),
+                                          std::max(a[3], b[3]), req.config.step_limits))
+            << "edge " << i;
+        last = planning::PlanningContext::moveKind(a, b);
+      }
+      const walking::WalkFigures f = walking::walkFigures(
+          r.commands, {r.path[0].x, r.path[0].y, r.path[0].theta}, r.path[0].z, *robot, wc);
+      EXPECT_GE(f.duration_s + 1e-9, f.lower_bound_s);
+      planning::PlanRequest stop_req = req;
+      stop_req.config.waist_change_while_walking = false;
+      const planning::PlanResult stop = planning::plan(stop_req);
+      ASSERT_TRUE(stop.solved) << stop.error;
+      const walking::WalkFigures fs = walking::walkFigures(
+          stop.commands, {r.path[0].x, r.path[0].y, r.path[0].theta}, r.path[0].z, *robot, wc);
+      EXPECT_LE(f.duration_s, fs.duration_s);
+      ramp_walk += f.duration_s;
+      stop_walk += fs.duration_s;
+    }
+    EXPECT_LT(ramp_walk + 5.0, stop_walk) << name;
+    EXPECT_GE(ramps, 3) << name;  // down and up on most seeds
+    EXPECT_LT(standing, ramps) << name;
+  }
+}
+
 // The bound is a bound: a straight walk at the walker's longest stride is not faster, and no
 // slower than 1.5 times it.
 TEST(WalkBound, StraightWalkAtMaxStride) {
@@ -252,7 +317,11 @@ TEST(WalkBound, StraightWalkAtMaxStride) {
        walking::WalkCommand::waist(0.15)},
       {0, 0, 0}, robot->halfSittingWaistHeight(), *robot, wc);
   EXPECT_GE(w.duration_s + 1e-9, w.lower_bound_s);
-  EXPECT_GT(w.lower_bound_s, walking::walkDurationLowerBound({0, 0, 0}, {1, 0, 0}, 0.0, wc));
+  // The walker can change the waist while walking: over a 1 m walk the two ramps fit in its
+  // steps; over 0.3 m they need more steps than the distance.
+  EXPECT_GE(w.lower_bound_s, walking::walkDurationLowerBound({0, 0, 0}, {1, 0, 0}, 0.0, wc));
+  EXPECT_GT(walking::walkDurationLowerBound({0, 0, 0}, {0.3, 0, 0}, 0.15, wc),
+            walking::walkDurationLowerBound({0, 0, 0}, {0.3, 0, 0}, 0.0, wc));
 }
 
 // The footstep estimate the short walk chooses its legs by is what the walker takes: straight,

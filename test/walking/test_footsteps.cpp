@@ -948,3 +948,39 @@ TEST_F(FootstepsTest, WaistRampTooShortForItsChangeIsRejected) {
   EXPECT_NE(msg.find("outside the model's range"), std::string::npos) << msg;
   EXPECT_LT(z0 + 0.2, 1.0);
 }
+
+TEST_F(FootstepsTest, WalkBoundCountsWaistRampsNotStops) {
+  const double z0 = model_->halfSittingWaistHeight();
+  const double lateral = stepLateralLimit(*model_, cfg_);
+  // Down and back up while walking, from the first step on: the walk is never shorter than
+  // the bound, and the bound counts no standing time for the changes.
+  for (const WalkCommands& cmds :
+       {WalkCommands{WalkCommand::move(0.6, 0, 0, -0.2), WalkCommand::move(0.75, 0, 0, 0.2)},
+        WalkCommands{WalkCommand::move(0.3, 0, 0), WalkCommand::move(0.75, 0, 0, -0.2),
+                     WalkCommand::move(0.3, 0.1, 0.2), WalkCommand::move(0.8, -0.1, 0, 0.2)},
+        WalkCommands{WalkCommand::move(0.2, 0, 0), WalkCommand::waist(-0.2),
+                     WalkCommand::move(0.2, 0, 0), WalkCommand::waist(0.2)}}) {
+    const WalkFigures f = walkFigures(cmds, {}, z0, *model_, cfg_);
+    EXPECT_LE(f.lower_bound_s, f.duration_s + 1e-9);
+    const FootstepPlan p = plan(cmds);
+    const double flat = walkDurationLowerBound(p.start_base, p.final_base, 0.0, cfg_, 0.0, lateral);
+    const double stops = 2.0 * (2.0 * cfg_.stop_standing_time + waistChangeTime(0.2, cfg_));
+    EXPECT_GE(f.lower_bound_s, flat);
+    EXPECT_LT(f.lower_bound_s, flat + stops);  // no stop
+  }
+  // A ramp needs its steps: a 0.4 m walk (3 steps) down and up needs 2 x 4.
+  EXPECT_NEAR(walkDurationLowerBound({}, {0.4, 0, 0}, 0.2, cfg_, 0.0, lateral),
+              walkDurationLowerBound({}, {8 * cfg_.max_forward, 0, 0}, 0.0, cfg_, 0.0, lateral),
+              1e-9);
+  // The shortest ramp walk down and up: 4 steps from the start (its long first transfer), 5
+  // mid-segment, the closing step: within 2 steps of the bound's 8 + 1.
+  const WalkCommands shortest = {WalkCommand::move(0.6, 0, 0, -0.2),
+                                 WalkCommand::move(0.75, 0, 0, 0.2)};
+  const WalkFigures f = walkFigures(shortest, {}, z0, *model_, cfg_);
+  EXPECT_EQ(f.steps, 10);
+  EXPECT_LE(f.duration_s, f.lower_bound_s + 2 * cfg_.step_period + 1e-9);
+  // Too short for the first ramp by a step.
+  EXPECT_NE(error({WalkCommand::move(0.45, 0, 0, -0.2), WalkCommand::move(0.75, 0, 0, 0.2)})
+                .find("too short"),
+            std::string::npos);
+}

@@ -52,6 +52,13 @@ struct DofLevel {
   bool freeSpaceOnly(std::size_t input) const { return input >= free_space_begin; }
 };
 
+/// The walker's timing a waist ramp needs (config/walking.yaml's keys of these names).
+struct WaistRampTiming {
+  double step_period = 0.8;            // [s]
+  double waist_change_speed = 0.1;     // quintic peak speed [m/s]
+  double min_waist_change_time = 0.5;  // [s]
+};
+
 struct PlannerConfig {
   std::string source;  // file it came from (for messages)
   /// Ordered levels. Rule: among the base-type levels (DOFs x, y, theta, z only) the active one at
@@ -87,6 +94,13 @@ struct PlannerConfig {
   /// them, from nodes whose own step showed some clearance around them (not in tight spots).
   /// false: only where the whole sweep is clear (one proximity query, no sub-steps).
   bool free_space_inputs_near_obstacles = false;
+  /// A standing waist change that the walker can walk instead (a Move with dz: the height
+  /// changes while walking) becomes a ramp on the leg before it (lowering) or after it
+  /// (raising), checked at every height in between (planning/waist_ramp.h). Optional, default
+  /// false (config/planner_table1.yaml: the paper's stops).
+  bool waist_change_while_walking = false;
+  /// The walker's timing of a waist ramp (not planner.yaml keys: config/walking.yaml's).
+  WaistRampTiming waist_ramp_timing;
   /// The walking generator's step limits the collision step envelope covers (not a planner.yaml
   /// key): parsePlannerConfig/loadPlannerConfig read them from the packaged config/walking.yaml
   /// (common::loadStepLimits()); whoever walks with another walking.yaml sets them from it.
@@ -97,7 +111,8 @@ struct PlannerConfig {
 };
 
 /// Loads and validates the YAML (common/yaml_reader.h's policy; every key is required except
-/// joint_groups, default none, free_space_inputs and free_space_inputs_near_obstacles). Throws PlanningError naming the file and key.
+/// joint_groups, default none, free_space_inputs, free_space_inputs_near_obstacles and
+/// waist_change_while_walking). Throws PlanningError naming the file and key.
 PlannerConfig loadPlannerConfig(const std::string& yaml_path);
 PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string& source_name);
 /// config/planner.yaml of this package.

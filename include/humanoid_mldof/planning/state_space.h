@@ -140,8 +140,11 @@ struct PlanningContext {
   /// before it when the two flow into one walking segment). Pieces of the arc are bisected until
   /// a piece's midpoint is free with a clearance that covers every point the piece sweeps, down
   /// to the check step, so the whole swept volume is covered (conservative at the finest pieces).
+  /// clearance > 0: that much more room around every piece (a waist ramp: the heights between
+  /// the checked ones).
   bool arcMotionFree(const GlobalState& a, const GlobalState& b,
-                     collision::MotionKind kind = collision::MotionKind::Any) const;
+                     collision::MotionKind kind = collision::MotionKind::Any,
+                     double clearance = 0.0) const;
   /// The kind of motion the walker executes for input `input` of level `level` (a move along
   /// one axis, a turn, a waist step; anything else Any); -1 (a tree's root: standing) is Waist.
   collision::MotionKind inputKind(int level, int input) const;

@@ -24,9 +24,12 @@ struct WalkFigures {
 /// and after the last step, the start and stop transfers, one step period per step of the
 /// fewest steps that cover the straight-line distance at max_forward (a diagonal step:
 /// hypot(max_forward, step_lateral)) AND the heading change at max_turn (walked at the same
-/// time; the feet alternate, the inner one toeing in), and, for a waist drop, the two changes
-/// (stopped, with their standing time before and after, at the configured peak speed on the quintic
-/// profile). Obstacles are ignored, so the true shortest walk is at least this long.
+/// time; the feet alternate, the inner one toeing in), and, for a waist drop, the two changes:
+/// the cheaper of standing (stopped, with their standing time before and after, at the
+/// configured peak speed on the quintic profile) and walking them (two waist ramps, each over
+/// the steps of one move and at least the quintic's time long: at least 2 x that many steps,
+/// a segment's first step counted with its long start transfer; no standing time).
+/// Obstacles are ignored, so the true shortest walk is at least this long.
 /// joint_motion_s: the least time the walk spends moving upper-body joints (standing: this walker
 /// moves them only while stopped), added as it is. step_lateral: the base's largest sideways move
 /// in a step whose feet alternate (stepLateralLimit); a diagonal step covers hypot(max_forward,

@@ -1,0 +1,144 @@
+#include "humanoid_mldof/planning/waist_ramp.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "humanoid_mldof/collision/motion_kind.h"
+#include "humanoid_mldof/common/angles.h"
+#include "humanoid_mldof/common/planar_pose.h"
+#include "humanoid_mldof/common/yaml_reader.h"
+
+namespace humanoid_mldof {
+namespace planning {
+
+using collision::MotionKind;
+using common::wrapAngle;
+
+WaistRampTiming loadWaistRampTiming(const std::string& walking_yaml) {
+  try {
+    const common::YamlReader r(walking_yaml);
+    const YAML::Node root =
+        r.load(common::readTextFile(walking_yaml, "the walking configuration file"),
+               "walking configuration", true);
+    WaistRampTiming t;
+    if (!root.IsDefined() || root.IsNull()) return t;
+    auto read = [&](const char* key, double* v) {
+      if (const YAML::Node n = r.optional(root, "", key); n.IsDefined()) *v = r.positive(n, key);
+    };
+    read("step_period", &t.step_period);
+    read("waist_change_speed", &t.waist_change_speed);
+    read("min_waist_change_time", &t.min_waist_change_time);
+    return t;
+  } catch (const std::exception& e) {
+    throw PlanningError(e.what());
+  }
+}
+
+double waistRampTime(double dz, const WaistRampTiming& t) {
+  return std::max(t.min_waist_change_time, 1.875 * std::fabs(dz) / t.waist_change_speed);
+}
+
+namespace {
+
+// walkLegFree with `clearance` more room around every piece of the arc.
+bool legFree(const PlanningContext& ctx, MotionKind previous, const GlobalState& a,
+             const GlobalState& b, const ShortWalkLimits& limits, double clearance) {
+  const MotionKind kind = PlanningContext::moveKind(a, b);
+  const MotionKind during = collision::combine(previous, kind);
+  const MotionKind after = collision::kindAfterTransition(previous, kind);
+  if (during == after) return ctx.arcMotionFree(a, b, during, clearance);
+  const double c = std::cos(a[kDofTheta]), s = std::sin(a[kDofTheta]);
+  const double ex = b[kDofX] - a[kDofX], ey = b[kDofY] - a[kDofY];
+  const double f = collision::transitionFraction(c * ex + s * ey, -s * ex + c * ey,
+                                                 wrapAngle(b[kDofTheta] - a[kDofTheta]), limits);
+  if (f >= 1.0) return ctx.arcMotionFree(a, b, during, clearance);
+  const GlobalState m = arcState(a, b, f);
+  return ctx.arcMotionFree(m, b, after, clearance) && ctx.arcMotionFree(a, m, during, clearance);
+}
+
+bool moves(const PathState& a, const PathState& b) {
+  const common::PlanarPose d = common::relative({a.x, a.y, a.theta}, {b.x, b.y, b.theta});
+  return std::hypot(d.x, d.y) > 1e-9 || std::fabs(d.theta) > 1e-9;
+}
+
+// A standing change of the waist alone (same pose, same joints).
+bool standingWaistChange(const PathState& a, const PathState& b) {
+  return !moves(a, b) && std::fabs(b.z - a.z) > 1e-9 && a.joints == b.joints;
+}
+
+// A leg at one posture (the pose changes, waist and joints do not).
+bool flatLeg(const PathState& a, const PathState& b) {
+  return moves(a, b) && a.z == b.z && a.joints == b.joints;
+}
+
+// The kind the motion into p[i] (from p[i - 1]) leaves the walk in: a move's, else standing.
+MotionKind kindInto(const std::vector<PathState>& p, std::size_t i) {
+  if (i == 0 || !moves(p[i - 1], p[i])) return MotionKind::Waist;
+  return PlanningContext::moveKind(toGlobalState(p[i - 1]), toGlobalState(p[i]));
+}
+
+}  // namespace
+
+bool rampLegFree(const PlanningContext& ctx, MotionKind previous, const GlobalState& a,
+                 const GlobalState& b, double z_lo, double z_hi, const ShortWalkLimits& limits) {
+  const int n =
+      std::max(1, static_cast<int>(std::ceil((z_hi - z_lo) / ctx.config.check_step_m - 1e-9)));
+  const double gap = (z_hi - z_lo) / n;
+  GlobalState ak = a, bk = b;
+  // Every height of [z_lo, z_hi] is within half a gap of a checked one, and a waist change
+  // moves no body point farther than itself (sweepBound).
+  for (int k = 0; k <= n; ++k) {
+    ak[kDofZ] = bk[kDofZ] = k == n ? z_hi : z_lo + k * gap;
+    if (!legFree(ctx, previous, ak, bk, limits, n > 0 ? 0.5 * gap : 0.0)) return false;
+  }
+  return true;
+}
+
+std::vector<PathState> walkWaistChanges(const PlanningContext& ctx,
+                                        const std::vector<PathState>& path,
+                                        const ShortWalkLimits& limits, int* ramps) {
+  std::vector<PathState> p = path;
+  int count = 0;
+  const double slack = stanceSlack(*ctx.robot, limits);
+  const WaistRampTiming& timing = ctx.config.waist_ramp_timing;
+  // The leg's steps but the closing one, at a step period each, against the change's time.
+  auto longEnough = [&](const PathState& a, const PathState& b, double dz) {
+    const double steps = estimatedSteps(toGlobalState(a), toGlobalState(b), limits, slack) - 1.0;
+    return steps * timing.step_period >= waistRampTime(dz, timing) - 1e-9;
+  };
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    if (!standingWaistChange(p[i - 1], p[i])) continue;
+    const double z_lo = std::min(p[i - 1].z, p[i].z), z_hi = std::max(p[i - 1].z, p[i].z);
+    const double dz = p[i].z - p[i - 1].z;
+    if (dz < 0.0) {
+      // Lowering: on the leg p[i-2] -> p[i-1] that ends at the change.
+      if (i < 2 || !flatLeg(p[i - 2], p[i - 1]) || !longEnough(p[i - 2], p[i - 1], dz)) continue;
+      const MotionKind before = kindInto(p, i - 2);
+      const GlobalState a = toGlobalState(p[i - 2]), b = toGlobalState(p[i - 1]);
+      if (!rampLegFree(ctx, before, a, b, z_lo, z_hi, limits)) continue;
+      // The leg after the change now flows from the ramp (it started from standing).
+      if (i + 1 < p.size() && moves(p[i], p[i + 1]) &&
+          !walkLegFree(ctx, PlanningContext::moveKind(a, b), toGlobalState(p[i]),
+                       toGlobalState(p[i + 1]), limits))
+        continue;
+      p.erase(p.begin() + static_cast<std::ptrdiff_t>(i - 1));  // p[i-2] -> (P, low) now
+      ++count;
+      --i;
+    } else {
+      // Raising: on the leg p[i] -> p[i+1] that starts at the change.
+      if (i + 1 >= p.size() || !flatLeg(p[i], p[i + 1]) || !longEnough(p[i], p[i + 1], dz))
+        continue;
+      const MotionKind before = kindInto(p, i - 1);
+      if (!rampLegFree(ctx, before, toGlobalState(p[i]), toGlobalState(p[i + 1]), z_lo, z_hi,
+                       limits))
+        continue;
+      p.erase(p.begin() + static_cast<std::ptrdiff_t>(i));  // (P, low) -> p[i+1] now
+      ++count;
+    }
+  }
+  if (ramps) *ramps = count;
+  return p;
+}
+
+}  // namespace planning
+}  // namespace humanoid_mldof
