@@ -7,6 +7,7 @@
 
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/state_space.h"
+#include "humanoid_mldof/planning/waist_ramp.h"
 #include "humanoid_mldof/walking/motion_check.h"
 
 namespace humanoid_mldof {
@@ -102,6 +103,9 @@ PeerWalk peerWalk(const planning::PlanningContext& context, const std::vector<Xy
     return w;
   }
   w.path = planning::shortenWalk(context, states, limits);
+  // The same post-processing as ours to the end: waist changes walked where they fit.
+  if (context.config.waist_change_while_walking)
+    w.path = planning::walkWaistChanges(context, w.path, limits);
   const std::vector<std::string> names = planning::plannedJointNames(context.config);
   walking::WalkCommands commands;
   for (std::size_t i = 1; i < w.path.size(); ++i)

@@ -106,35 +106,71 @@ std::vector<PathState> walkWaistChanges(const PlanningContext& ctx,
     const double steps = estimatedSteps(toGlobalState(a), toGlobalState(b), limits, slack) - 1.0;
     return steps * timing.step_period >= waistRampTime(dz, timing) - 1e-9;
   };
+  auto at = [](const PathState& s, double z) {
+    GlobalState g = toGlobalState(s);
+    g[kDofZ] = z;
+    return g;
+  };
+  auto kindOf = [](const PathState& a, const PathState& b) {
+    return PlanningContext::moveKind(toGlobalState(a), toGlobalState(b));
+  };
   for (std::size_t i = 1; i < p.size(); ++i) {
     if (!standingWaistChange(p[i - 1], p[i])) continue;
     const double z_lo = std::min(p[i - 1].z, p[i].z), z_hi = std::max(p[i - 1].z, p[i].z);
     const double dz = p[i].z - p[i - 1].z;
-    if (dz < 0.0) {
-      // Lowering: on the leg p[i-2] -> p[i-1] that ends at the change.
-      if (i < 2 || !flatLeg(p[i - 2], p[i - 1]) || !longEnough(p[i - 2], p[i - 1], dz)) continue;
-      const MotionKind before = kindInto(p, i - 2);
-      const GlobalState a = toGlobalState(p[i - 2]), b = toGlobalState(p[i - 1]);
-      if (!rampLegFree(ctx, before, a, b, z_lo, z_hi, limits)) continue;
-      // The leg after the change now flows from the ramp (it started from standing).
-      if (i + 1 < p.size() && moves(p[i], p[i + 1]) &&
-          !walkLegFree(ctx, PlanningContext::moveKind(a, b), toGlobalState(p[i]),
-                       toGlobalState(p[i + 1]), limits))
-        continue;
-      p.erase(p.begin() + static_cast<std::ptrdiff_t>(i - 1));  // p[i-2] -> (P, low) now
-      ++count;
-      --i;
-    } else {
-      // Raising: on the leg p[i] -> p[i+1] that starts at the change.
-      if (i + 1 >= p.size() || !flatLeg(p[i], p[i + 1]) || !longEnough(p[i], p[i + 1], dz))
-        continue;
-      const MotionKind before = kindInto(p, i - 1);
-      if (!rampLegFree(ctx, before, toGlobalState(p[i]), toGlobalState(p[i + 1]), z_lo, z_hi,
-                       limits))
-        continue;
-      p.erase(p.begin() + static_cast<std::ptrdiff_t>(i));  // (P, low) -> p[i+1] now
-      ++count;
+    bool done = false;
+    // The ramp on the leg next to the change, else up to kMaxShift legs farther away, the legs
+    // in between walked low (the change sooner when lowering, later when raising).
+    constexpr std::size_t kMaxShift = 2;
+    for (std::size_t shift = 0; shift <= kMaxShift && !done; ++shift) {
+      if (dz < 0.0) {
+        // Lowering: the ramp on p[j-1] -> p[j], the legs from p[j] to P (= p[i-1]) low.
+        if (i < 2 + shift) break;
+        const std::size_t j = i - 1 - shift;
+        bool flat = true;
+        for (std::size_t m = j; m <= i - 1 && flat; ++m) flat = flatLeg(p[m - 1], p[m]);
+        if (!flat) break;  // farther away crosses a stop or a ramp
+        if (!longEnough(p[j - 1], p[j], dz)) continue;
+        if (!rampLegFree(ctx, kindInto(p, j - 1), toGlobalState(p[j - 1]), toGlobalState(p[j]),
+                         z_lo, z_hi, limits))
+          continue;
+        bool free = true;
+        for (std::size_t m = j; m + 1 <= i - 1 && free; ++m)
+          free =
+              walkLegFree(ctx, kindOf(p[m - 1], p[m]), at(p[m], z_lo), at(p[m + 1], z_lo), limits);
+        // The leg after the change now flows from the one before it (it started standing).
+        if (free && i + 1 < p.size() && moves(p[i], p[i + 1]))
+          free = walkLegFree(ctx, kindOf(p[i - 2], p[i - 1]), toGlobalState(p[i]),
+                             toGlobalState(p[i + 1]), limits);
+        if (!free) continue;
+        for (std::size_t m = j; m <= i - 1; ++m) p[m].z = p[i].z;
+        p.erase(p.begin() + static_cast<std::ptrdiff_t>(i));  // (P, low) twice
+        --i;
+        done = true;
+      } else {
+        // Raising: the ramp on p[j] -> p[j+1], the legs from P (= p[i]) to p[j] low.
+        const std::size_t j = i + shift;
+        if (j + 1 >= p.size()) break;
+        bool flat = true;
+        for (std::size_t m = i; m <= j && flat; ++m) flat = flatLeg(p[m], p[m + 1]);
+        if (!flat) break;
+        if (!longEnough(p[j], p[j + 1], dz)) continue;
+        // The legs from P on now flow from the one before the change (no stop).
+        MotionKind before = kindInto(p, i - 1);
+        bool free = true;
+        for (std::size_t m = i; m < j && free; ++m) {
+          free = walkLegFree(ctx, before, at(p[m], z_lo), at(p[m + 1], z_lo), limits);
+          before = kindOf(p[m], p[m + 1]);
+        }
+        if (!free || !rampLegFree(ctx, before, toGlobalState(p[j]), toGlobalState(p[j + 1]), z_lo,
+                                  z_hi, limits))
+          continue;
+        for (std::size_t m = i; m <= j; ++m) p[m].z = p[i - 1].z;
+        p.erase(p.begin() + static_cast<std::ptrdiff_t>(i));  // (P, low) twice
+        done = true;
+      }
     }
+    count += done;
   }
   if (ramps) *ramps = count;
   return p;

@@ -44,6 +44,7 @@ Xytz walkThrough(const WalkCommands& commands, Xytz p) {
       p[3] += c.dz;
       continue;
     }
+    p[3] += c.dz;  // a move with dz: the waist changes while walking
     const double co = std::cos(p[2]), si = std::sin(p[2]);
     p[0] += co * c.dx - si * c.dy;
     p[1] += si * c.dx + co * c.dy;

@@ -108,7 +108,8 @@ TEST_F(Pipeline, GoalCallPlansPublishesAndWalks) {
   EXPECT_GT(r.nodes, 0);
   EXPECT_GT(r.collision_checks, 0);
   bool lowered = false;  // the paper's beam at 1.4 m: the waist must go down somewhere
-  for (const auto& c : r.plan.commands) lowered |= c.type == WalkCommand::WAIST_HEIGHT && c.dz < 0;
+  for (const auto& c : r.plan.commands)  // standing, or while walking (a MOVE with dz)
+    lowered |= (c.type == WalkCommand::WAIST_HEIGHT || c.type == WalkCommand::MOVE) && c.dz < 0;
   EXPECT_TRUE(lowered);
   for (int i = 0; i < 50 && (plans == 0 || markers == 0); ++i) ros::Duration(0.1).sleep();
   EXPECT_GT(plans.load(), 0);

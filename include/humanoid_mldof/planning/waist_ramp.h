@@ -10,7 +10,10 @@
 // monotone profile along it is free; and when its estimated steps (estimatedSteps, less the
 // closing step) take at least the change's time (waistChangeTime at the walker's
 // waist_change_speed). The leg after a lowering ramp now flows from it (no stop): it is
-// re-checked with that transition. Else the standing change stays.
+// re-checked with that transition. When the leg next to the change does not fit (too short,
+// or blocked at some height), up to two legs farther away are tried, the legs in between
+// walked at the low height (the change sooner when lowering, later when raising; each checked
+// by walkLegFree there). Else the standing change stays.
 #pragma once
 
 #include <string>
