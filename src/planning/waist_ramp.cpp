@@ -77,6 +77,56 @@ MotionKind kindInto(const std::vector<PathState>& p, std::size_t i) {
   return PlanningContext::moveKind(toGlobalState(p[i - 1]), toGlobalState(p[i]));
 }
 
+// The ramp of the standing change p[i-1] -> p[i] on part of the low leg next to it: lowering,
+// the head P -> M of p[i] -> p[i+1]; raising, the tail M -> P of p[i-2] -> p[i-1]. M is the
+// arc's point after the fewest of the leg's sub-moves whose estimate takes the change's time
+// (or one more); the rest of the leg is walked low from M (lowering) or up to M (raising).
+bool splitRamp(const PlanningContext& ctx, const ShortWalkLimits& limits,
+               const WaistRampTiming& timing, double slack, std::vector<PathState>& p,
+               std::size_t i, bool lowering) {
+  const double dz = p[i].z - p[i - 1].z;
+  const double z_lo = std::min(p[i - 1].z, p[i].z), z_hi = std::max(p[i - 1].z, p[i].z);
+  const PathState& from = lowering ? p[i] : p[i - 2];
+  const PathState& to = lowering ? p[i + 1] : p[i - 1];
+  const GlobalState a = toGlobalState(from), b = toGlobalState(to);
+  const int subs = static_cast<int>(std::lround(estimatedSteps(a, b, limits, slack))) - 1;
+  const double need = waistRampTime(dz, timing);
+  int tried = 0;
+  for (int k = 1; k <= subs && tried < 2; ++k) {
+    const double f = lowering ? static_cast<double>(k) / subs : 1.0 - static_cast<double>(k) / subs;
+    const GlobalState m = arcState(a, b, f);
+    const GlobalState& r0 = lowering ? a : m;
+    const GlobalState& r1 = lowering ? m : b;
+    if ((estimatedSteps(r0, r1, limits, slack) - 1.0) * timing.step_period < need - 1e-9) continue;
+    ++tried;
+    const MotionKind kind = PlanningContext::moveKind(a, b);
+    if (lowering) {
+      // P (high) -> M ramp, flowing from the leg into P; then M -> end low, flowing from it.
+      if (!rampLegFree(ctx, kindInto(p, i - 1), r0, r1, z_lo, z_hi, limits)) continue;
+      if (k < subs && !walkLegFree(ctx, kind, m, b, limits)) continue;
+    } else {
+      // start -> M low; M -> P ramp; the leg after P now flows from it.
+      if (k < subs && !walkLegFree(ctx, kindInto(p, i - 2), a, m, limits)) continue;
+      if (!rampLegFree(ctx, k < subs ? kind : kindInto(p, i - 2), r0, r1, z_lo, z_hi, limits))
+        continue;
+      if (i + 1 < p.size() && moves(p[i], p[i + 1]) &&
+          !walkLegFree(ctx, kind, toGlobalState(p[i]), toGlobalState(p[i + 1]), limits))
+        continue;
+    }
+    PathState mid = lowering ? p[i] : p[i - 1];  // low, the leg's posture
+    mid.x = m[kDofX];
+    mid.y = m[kDofY];
+    mid.theta = m[kDofTheta];
+    const std::size_t low = lowering ? i : i - 1;  // (P, low): M instead, or gone at the end
+    if (k < subs)
+      p[low] = mid;
+    else
+      p.erase(p.begin() + static_cast<std::ptrdiff_t>(low));
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 bool rampLegFree(const PlanningContext& ctx, MotionKind previous, const GlobalState& a,
@@ -87,7 +137,8 @@ bool rampLegFree(const PlanningContext& ctx, MotionKind previous, const GlobalSt
   GlobalState ak = a, bk = b;
   // Every height of [z_lo, z_hi] is within half a gap of a checked one, and a waist change
   // moves no body point farther than itself (sweepBound).
-  for (int k = 0; k <= n; ++k) {
+  // From the top: a beam blocks the high end first, so a blocked ramp fails with one check.
+  for (int k = n; k >= 0; --k) {
     ak[kDofZ] = bk[kDofZ] = k == n ? z_hi : z_lo + k * gap;
     if (!legFree(ctx, previous, ak, bk, limits, n > 0 ? 0.5 * gap : 0.0)) return false;
   }
@@ -170,6 +221,13 @@ std::vector<PathState> walkWaistChanges(const PlanningContext& ctx,
         done = true;
       }
     }
+    // Else the ramp on the first steps of the low leg after the change when lowering (its last
+    // steps before it when raising), split off at the fewest of its sub-moves that take the
+    // change's time: where the tree changed the waist earlier than the obstacle needs.
+    if (!done && dz < 0.0 && i + 1 < p.size() && flatLeg(p[i], p[i + 1]))
+      done = splitRamp(ctx, limits, timing, slack, p, i, true);
+    else if (!done && dz > 0.0 && i >= 2 && flatLeg(p[i - 2], p[i - 1]))
+      done = splitRamp(ctx, limits, timing, slack, p, i, false);
     count += done;
   }
   if (ramps) *ramps = count;
