@@ -1,0 +1,238 @@
+#include "humanoid_mldof/planning/waist_ramp.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "humanoid_mldof/collision/motion_kind.h"
+#include "humanoid_mldof/common/angles.h"
+#include "humanoid_mldof/common/planar_pose.h"
+#include "humanoid_mldof/common/yaml_reader.h"
+
+namespace humanoid_mldof {
+namespace planning {
+
+using collision::MotionKind;
+using common::wrapAngle;
+
+WaistRampTiming loadWaistRampTiming(const std::string& walking_yaml) {
+  try {
+    const common::YamlReader r(walking_yaml);
+    const YAML::Node root =
+        r.load(common::readTextFile(walking_yaml, "the walking configuration file"),
+               "walking configuration", true);
+    WaistRampTiming t;
+    if (!root.IsDefined() || root.IsNull()) return t;
+    auto read = [&](const char* key, double* v) {
+      if (const YAML::Node n = r.optional(root, "", key); n.IsDefined()) *v = r.positive(n, key);
+    };
+    read("step_period", &t.step_period);
+    read("waist_change_speed", &t.waist_change_speed);
+    read("min_waist_change_time", &t.min_waist_change_time);
+    return t;
+  } catch (const std::exception& e) {
+    throw PlanningError(e.what());
+  }
+}
+
+double waistRampTime(double dz, const WaistRampTiming& t) {
+  return std::max(t.min_waist_change_time, 1.875 * std::fabs(dz) / t.waist_change_speed);
+}
+
+namespace {
+
+// walkLegFree with `clearance` more room around every piece of the arc.
+bool legFree(const PlanningContext& ctx, MotionKind previous, const GlobalState& a,
+             const GlobalState& b, const ShortWalkLimits& limits, double clearance) {
+  const MotionKind kind = PlanningContext::moveKind(a, b);
+  const MotionKind during = collision::combine(previous, kind);
+  const MotionKind after = collision::kindAfterTransition(previous, kind);
+  if (during == after) return ctx.arcMotionFree(a, b, during, clearance);
+  const double c = std::cos(a[kDofTheta]), s = std::sin(a[kDofTheta]);
+  const double ex = b[kDofX] - a[kDofX], ey = b[kDofY] - a[kDofY];
+  const double f = collision::transitionFraction(c * ex + s * ey, -s * ex + c * ey,
+                                                 wrapAngle(b[kDofTheta] - a[kDofTheta]), limits);
+  if (f >= 1.0) return ctx.arcMotionFree(a, b, during, clearance);
+  const GlobalState m = arcState(a, b, f);
+  return ctx.arcMotionFree(m, b, after, clearance) && ctx.arcMotionFree(a, m, during, clearance);
+}
+
+bool moves(const PathState& a, const PathState& b) {
+  const common::PlanarPose d = common::relative({a.x, a.y, a.theta}, {b.x, b.y, b.theta});
+  return std::hypot(d.x, d.y) > 1e-9 || std::fabs(d.theta) > 1e-9;
+}
+
+// A standing change of the waist alone (same pose, same joints).
+bool standingWaistChange(const PathState& a, const PathState& b) {
+  return !moves(a, b) && std::fabs(b.z - a.z) > 1e-9 && a.joints == b.joints;
+}
+
+// A leg at one posture (the pose changes, waist and joints do not).
+bool flatLeg(const PathState& a, const PathState& b) {
+  return moves(a, b) && a.z == b.z && a.joints == b.joints;
+}
+
+// The kind the motion into p[i] (from p[i - 1]) leaves the walk in: a move's, else standing.
+MotionKind kindInto(const std::vector<PathState>& p, std::size_t i) {
+  if (i == 0 || !moves(p[i - 1], p[i])) return MotionKind::Waist;
+  return PlanningContext::moveKind(toGlobalState(p[i - 1]), toGlobalState(p[i]));
+}
+
+// The ramp of the standing change p[i-1] -> p[i] on part of the low leg next to it: lowering,
+// the head P -> M of p[i] -> p[i+1]; raising, the tail M -> P of p[i-2] -> p[i-1]. M is the
+// arc's point after the fewest of the leg's sub-moves whose estimate takes the change's time
+// (or one more); the rest of the leg is walked low from M (lowering) or up to M (raising).
+bool splitRamp(const PlanningContext& ctx, const ShortWalkLimits& limits,
+               const WaistRampTiming& timing, double slack, std::vector<PathState>& p,
+               std::size_t i, bool lowering) {
+  const double dz = p[i].z - p[i - 1].z;
+  const double z_lo = std::min(p[i - 1].z, p[i].z), z_hi = std::max(p[i - 1].z, p[i].z);
+  const PathState& from = lowering ? p[i] : p[i - 2];
+  const PathState& to = lowering ? p[i + 1] : p[i - 1];
+  const GlobalState a = toGlobalState(from), b = toGlobalState(to);
+  const int subs = static_cast<int>(std::lround(estimatedSteps(a, b, limits, slack))) - 1;
+  const double need = waistRampTime(dz, timing);
+  int tried = 0;
+  for (int k = 1; k <= subs && tried < 2; ++k) {
+    const double f = lowering ? static_cast<double>(k) / subs : 1.0 - static_cast<double>(k) / subs;
+    const GlobalState m = arcState(a, b, f);
+    const GlobalState& r0 = lowering ? a : m;
+    const GlobalState& r1 = lowering ? m : b;
+    if ((estimatedSteps(r0, r1, limits, slack) - 1.0) * timing.step_period < need - 1e-9) continue;
+    ++tried;
+    const MotionKind kind = PlanningContext::moveKind(a, b);
+    if (lowering) {
+      // P (high) -> M ramp, flowing from the leg into P; then M -> end low, flowing from it.
+      if (!rampLegFree(ctx, kindInto(p, i - 1), r0, r1, z_lo, z_hi, limits)) continue;
+      if (k < subs && !walkLegFree(ctx, kind, m, b, limits)) continue;
+    } else {
+      // start -> M low; M -> P ramp; the leg after P now flows from it.
+      if (k < subs && !walkLegFree(ctx, kindInto(p, i - 2), a, m, limits)) continue;
+      if (!rampLegFree(ctx, k < subs ? kind : kindInto(p, i - 2), r0, r1, z_lo, z_hi, limits))
+        continue;
+      if (i + 1 < p.size() && moves(p[i], p[i + 1]) &&
+          !walkLegFree(ctx, kind, toGlobalState(p[i]), toGlobalState(p[i + 1]), limits))
+        continue;
+    }
+    PathState mid = lowering ? p[i] : p[i - 1];  // low, the leg's posture
+    mid.x = m[kDofX];
+    mid.y = m[kDofY];
+    mid.theta = m[kDofTheta];
+    const std::size_t low = lowering ? i : i - 1;  // (P, low): M instead, or gone at the end
+    if (k < subs)
+      p[low] = mid;
+    else
+      p.erase(p.begin() + static_cast<std::ptrdiff_t>(low));
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool rampLegFree(const PlanningContext& ctx, MotionKind previous, const GlobalState& a,
+                 const GlobalState& b, double z_lo, double z_hi, const ShortWalkLimits& limits) {
+  const int n =
+      std::max(1, static_cast<int>(std::ceil((z_hi - z_lo) / ctx.config.check_step_m - 1e-9)));
+  const double gap = (z_hi - z_lo) / n;
+  GlobalState ak = a, bk = b;
+  // Every height of [z_lo, z_hi] is within half a gap of a checked one, and a waist change
+  // moves no body point farther than itself (sweepBound).
+  // From the top: a beam blocks the high end first, so a blocked ramp fails with one check.
+  for (int k = n; k >= 0; --k) {
+    ak[kDofZ] = bk[kDofZ] = k == n ? z_hi : z_lo + k * gap;
+    if (!legFree(ctx, previous, ak, bk, limits, n > 0 ? 0.5 * gap : 0.0)) return false;
+  }
+  return true;
+}
+
+std::vector<PathState> walkWaistChanges(const PlanningContext& ctx,
+                                        const std::vector<PathState>& path,
+                                        const ShortWalkLimits& limits, int* ramps) {
+  std::vector<PathState> p = path;
+  int count = 0;
+  const double slack = stanceSlack(*ctx.robot, limits);
+  const WaistRampTiming& timing = ctx.config.waist_ramp_timing;
+  // The leg's steps but the closing one, at a step period each, against the change's time.
+  auto longEnough = [&](const PathState& a, const PathState& b, double dz) {
+    const double steps = estimatedSteps(toGlobalState(a), toGlobalState(b), limits, slack) - 1.0;
+    return steps * timing.step_period >= waistRampTime(dz, timing) - 1e-9;
+  };
+  auto at = [](const PathState& s, double z) {
+    GlobalState g = toGlobalState(s);
+    g[kDofZ] = z;
+    return g;
+  };
+  auto kindOf = [](const PathState& a, const PathState& b) {
+    return PlanningContext::moveKind(toGlobalState(a), toGlobalState(b));
+  };
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    if (!standingWaistChange(p[i - 1], p[i])) continue;
+    const double z_lo = std::min(p[i - 1].z, p[i].z), z_hi = std::max(p[i - 1].z, p[i].z);
+    const double dz = p[i].z - p[i - 1].z;
+    bool done = false;
+    // The ramp on the leg next to the change, else up to kMaxShift legs farther away, the legs
+    // in between walked low (the change sooner when lowering, later when raising).
+    constexpr std::size_t kMaxShift = 2;
+    for (std::size_t shift = 0; shift <= kMaxShift && !done; ++shift) {
+      if (dz < 0.0) {
+        // Lowering: the ramp on p[j-1] -> p[j], the legs from p[j] to P (= p[i-1]) low.
+        if (i < 2 + shift) break;
+        const std::size_t j = i - 1 - shift;
+        bool flat = true;
+        for (std::size_t m = j; m <= i - 1 && flat; ++m) flat = flatLeg(p[m - 1], p[m]);
+        if (!flat) break;  // farther away crosses a stop or a ramp
+        if (!longEnough(p[j - 1], p[j], dz)) continue;
+        if (!rampLegFree(ctx, kindInto(p, j - 1), toGlobalState(p[j - 1]), toGlobalState(p[j]),
+                         z_lo, z_hi, limits))
+          continue;
+        bool free = true;
+        for (std::size_t m = j; m + 1 <= i - 1 && free; ++m)
+          free =
+              walkLegFree(ctx, kindOf(p[m - 1], p[m]), at(p[m], z_lo), at(p[m + 1], z_lo), limits);
+        // The leg after the change now flows from the one before it (it started standing).
+        if (free && i + 1 < p.size() && moves(p[i], p[i + 1]))
+          free = walkLegFree(ctx, kindOf(p[i - 2], p[i - 1]), toGlobalState(p[i]),
+                             toGlobalState(p[i + 1]), limits);
+        if (!free) continue;
+        for (std::size_t m = j; m <= i - 1; ++m) p[m].z = p[i].z;
+        p.erase(p.begin() + static_cast<std::ptrdiff_t>(i));  // (P, low) twice
+        --i;
+        done = true;
+      } else {
+        // Raising: the ramp on p[j] -> p[j+1], the legs from P (= p[i]) to p[j] low.
+        const std::size_t j = i + shift;
+        if (j + 1 >= p.size()) break;
+        bool flat = true;
+        for (std::size_t m = i; m <= j && flat; ++m) flat = flatLeg(p[m], p[m + 1]);
+        if (!flat) break;
+        if (!longEnough(p[j], p[j + 1], dz)) continue;
+        // The legs from P on now flow from the one before the change (no stop).
+        MotionKind before = kindInto(p, i - 1);
+        bool free = true;
+        for (std::size_t m = i; m < j && free; ++m) {
+          free = walkLegFree(ctx, before, at(p[m], z_lo), at(p[m + 1], z_lo), limits);
+          before = kindOf(p[m], p[m + 1]);
+        }
+        if (!free || !rampLegFree(ctx, before, toGlobalState(p[j]), toGlobalState(p[j + 1]), z_lo,
+                                  z_hi, limits))
+          continue;
+        for (std::size_t m = i; m <= j; ++m) p[m].z = p[i - 1].z;
+        p.erase(p.begin() + static_cast<std::ptrdiff_t>(i));  // (P, low) twice
+        done = true;
+      }
+    }
+    // Else the ramp on the first steps of the low leg after the change when lowering (its last
+    // steps before it when raising), split off at the fewest of its sub-moves that take the
+    // change's time: where the tree changed the waist earlier than the obstacle needs.
+    if (!done && dz < 0.0 && i + 1 < p.size() && flatLeg(p[i], p[i + 1]))
+      done = splitRamp(ctx, limits, timing, slack, p, i, true);
+    else if (!done && dz > 0.0 && i >= 2 && flatLeg(p[i - 2], p[i - 1]))
+      done = splitRamp(ctx, limits, timing, slack, p, i, false);
+    count += done;
+  }
+  if (ramps) *ramps = count;
+  return p;
+}
+
+}  // namespace planning
+}  // namespace humanoid_mldof
