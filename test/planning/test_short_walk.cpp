@@ -53,6 +53,13 @@ world::Scenario postOnArc(const GlobalState& a, const GlobalState& b) {
   return sc;
 }
 
+// The figures of the walk `commands` make from the path state `start`.
+walking::WalkFigures walkFrom(const walking::WalkCommands& commands,
+                              const planning::PathState& start, const model::RobotModel& robot,
+                              const walking::WalkingConfig& wc) {
+  return walking::walkFigures(commands, {start.x, start.y, start.theta}, start.z, robot, wc);
+}
+
 }  // namespace
 
 // The footstep sequencer splits a move into equal sub-moves delta with delta^n = g: every
@@ -222,16 +229,14 @@ TEST(ShortWalk, PaperScenePostProcessed) {
       last = previous_move = planning::PlanningContext::moveKind(a, b);
     }
     EXPECT_TRUE(lowered) << "Obstacle 2 spans the width: the walk must pass under it";
-    const walking::WalkFigures f = walking::walkFigures(
-        r.commands, {r.path[0].x, r.path[0].y, r.path[0].theta}, r.path[0].z, *robot, wc);
+    const walking::WalkFigures f = walkFrom(r.commands, r.path[0], *robot, wc);
     EXPECT_GE(f.duration_s, f.lower_bound_s);
     // Never a longer walk than the tree's own inputs (the same tree: same seed).
     planning::PlanRequest raw_req = req;
     raw_req.config.shortcut = false;
     const planning::PlanResult raw = planning::plan(raw_req);
     ASSERT_TRUE(raw.solved) << raw.error;
-    const walking::WalkFigures fr = walking::walkFigures(
-        raw.commands, {r.path[0].x, r.path[0].y, r.path[0].theta}, r.path[0].z, *robot, wc);
+    const walking::WalkFigures fr = walkFrom(raw.commands, r.path[0], *robot, wc);
     EXPECT_LE(f.duration_s, fr.duration_s) << "seed " << seed;
     EXPECT_LT(r.commands.size(), raw.commands.size()) << "seed " << seed;
   }
@@ -281,15 +286,13 @@ TEST(WaistRamp, BeamScenesWalkTheirWaistChanges) {
             << "edge " << i;
         last = planning::PlanningContext::moveKind(a, b);
       }
-      const walking::WalkFigures f = walking::walkFigures(
-          r.commands, {r.path[0].x, r.path[0].y, r.path[0].theta}, r.path[0].z, *robot, wc);
+      const walking::WalkFigures f = walkFrom(r.commands, r.path[0], *robot, wc);
       EXPECT_GE(f.duration_s + 1e-9, f.lower_bound_s);
       planning::PlanRequest stop_req = req;
       stop_req.config.waist_change_while_walking = false;
       const planning::PlanResult stop = planning::plan(stop_req);
       ASSERT_TRUE(stop.solved) << stop.error;
-      const walking::WalkFigures fs = walking::walkFigures(
-          stop.commands, {r.path[0].x, r.path[0].y, r.path[0].theta}, r.path[0].z, *robot, wc);
+      const walking::WalkFigures fs = walkFrom(stop.commands, r.path[0], *robot, wc);
       EXPECT_LE(f.duration_s, fs.duration_s);
       ramp_walk += f.duration_s;
       stop_walk += fs.duration_s;
