@@ -226,12 +226,10 @@ WalkCommands relativeCommands(const PathState& a, const PathState& b,
                               const std::vector<std::string>& joint_names) {
   const common::PlanarPose d = common::relative({a.x, a.y, a.theta}, {b.x, b.y, b.theta});
   const bool moves = std::hypot(d.x, d.y) > 1e-9 || std::fabs(d.theta) > 1e-9;
-  bool posture = std::fabs(b.z - a.z) > 1e-9;
-  for (std::size_t k = 0; k < a.joints.size() && k < b.joints.size(); ++k)
-    posture = posture || std::fabs(b.joints[k] - a.joints[k]) > 1e-9;
   bool joints = false;
   for (std::size_t k = 0; k < a.joints.size() && k < b.joints.size(); ++k)
     joints = joints || std::fabs(b.joints[k] - a.joints[k]) > 1e-9;
+  const bool posture = joints || std::fabs(b.z - a.z) > 1e-9;
   if (moves && joints) throw PlanningError("relativeCommands: a move and a joint motion at once");
   WalkCommands out;
   if (!moves) {

@@ -366,11 +366,10 @@ class Shortener {
 
   // Estimated footsteps of a chain of states; a posture change stops the walk and costs about
   // kPostureChangeSteps step periods (transfers, standing), and a waist change as many more as
-  // it takes (config/walking.yaml: 0.1 m/s peak on the quintic profile, 1.875 × |dz| / 0.1 m/s,
-  // in 0.8 s step periods).
+  // its quintic takes at the walker's speed (walking.yaml's, in its step periods).
   double chainCost(const std::vector<GlobalState>& chain) const {
     constexpr double kPostureChangeSteps = 5.0;
-    constexpr double kWaistStepsPerMetre = 1.875 / 0.1 / 0.8;
+    const WaistRampTiming& timing = ctx_.config.waist_ramp_timing;
     double steps = 0.0;
     for (std::size_t i = 1; i < chain.size(); ++i) {
       const GlobalState& a = chain[i - 1];
@@ -379,7 +378,8 @@ class Shortener {
           std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta])) > 1e-9)
         steps += walkCost(a, {b});
       else
-        steps += kPostureChangeSteps + kWaistStepsPerMetre * std::fabs(b[kDofZ] - a[kDofZ]);
+        steps += kPostureChangeSteps + 1.875 * std::fabs(b[kDofZ] - a[kDofZ]) /
+                                           timing.waist_change_speed / timing.step_period;
     }
     return steps;
   }
@@ -818,20 +818,20 @@ class Shortener {
 }  // namespace
 
 bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, const GlobalState& a,
-                 const GlobalState& b, const ShortWalkLimits& limits) {
+                 const GlobalState& b, const ShortWalkLimits& limits, double clearance) {
   const MotionKind kind = PlanningContext::moveKind(a, b);
   const MotionKind during = collision::combine(previous, kind);
   const MotionKind after = collision::kindAfterTransition(previous, kind);
-  if (during == after) return ctx.arcMotionFree(a, b, during);
+  if (during == after) return ctx.arcMotionFree(a, b, during, clearance);
   const double c = std::cos(a[kDofTheta]), s = std::sin(a[kDofTheta]);
   const double ex = b[kDofX] - a[kDofX], ey = b[kDofY] - a[kDofY];
   const double f = collision::transitionFraction(c * ex + s * ey, -s * ex + c * ey,
                                                  wrapAngle(b[kDofTheta] - a[kDofTheta]), limits);
-  if (f >= 1.0) return ctx.arcMotionFree(a, b, during);
+  if (f >= 1.0) return ctx.arcMotionFree(a, b, during, clearance);
   // The part beyond the transition first: it is the longer one, and as a sub-arc of a→b it is
   // the arc the walker walks there.
   const GlobalState m = arcState(a, b, f);
-  return ctx.arcMotionFree(m, b, after) && ctx.arcMotionFree(a, m, during);
+  return ctx.arcMotionFree(m, b, after, clearance) && ctx.arcMotionFree(a, m, during, clearance);
 }
 
 namespace {

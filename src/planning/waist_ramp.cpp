@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "humanoid_mldof/collision/motion_kind.h"
-#include "humanoid_mldof/common/angles.h"
 #include "humanoid_mldof/common/planar_pose.h"
 #include "humanoid_mldof/common/yaml_reader.h"
 
@@ -12,7 +11,6 @@ namespace humanoid_mldof {
 namespace planning {
 
 using collision::MotionKind;
-using common::wrapAngle;
 
 WaistRampTiming loadWaistRampTiming(const std::string& walking_yaml) {
   try {
@@ -39,22 +37,6 @@ double waistRampTime(double dz, const WaistRampTiming& t) {
 }
 
 namespace {
-
-// walkLegFree with `clearance` more room around every piece of the arc.
-bool legFree(const PlanningContext& ctx, MotionKind previous, const GlobalState& a,
-             const GlobalState& b, const ShortWalkLimits& limits, double clearance) {
-  const MotionKind kind = PlanningContext::moveKind(a, b);
-  const MotionKind during = collision::combine(previous, kind);
-  const MotionKind after = collision::kindAfterTransition(previous, kind);
-  if (during == after) return ctx.arcMotionFree(a, b, during, clearance);
-  const double c = std::cos(a[kDofTheta]), s = std::sin(a[kDofTheta]);
-  const double ex = b[kDofX] - a[kDofX], ey = b[kDofY] - a[kDofY];
-  const double f = collision::transitionFraction(c * ex + s * ey, -s * ex + c * ey,
-                                                 wrapAngle(b[kDofTheta] - a[kDofTheta]), limits);
-  if (f >= 1.0) return ctx.arcMotionFree(a, b, during, clearance);
-  const GlobalState m = arcState(a, b, f);
-  return ctx.arcMotionFree(m, b, after, clearance) && ctx.arcMotionFree(a, m, during, clearance);
-}
 
 bool moves(const PathState& a, const PathState& b) {
   const common::PlanarPose d = common::relative({a.x, a.y, a.theta}, {b.x, b.y, b.theta});
@@ -140,7 +122,7 @@ bool rampLegFree(const PlanningContext& ctx, MotionKind previous, const GlobalSt
   // From the top: a beam blocks the high end first, so a blocked ramp fails with one check.
   for (int k = n; k >= 0; --k) {
     ak[kDofZ] = bk[kDofZ] = k == n ? z_hi : z_lo + k * gap;
-    if (!legFree(ctx, previous, ak, bk, limits, n > 0 ? 0.5 * gap : 0.0)) return false;
+    if (!walkLegFree(ctx, previous, ak, bk, limits, 0.5 * gap)) return false;
   }
   return true;
 }

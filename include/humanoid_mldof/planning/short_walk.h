@@ -67,9 +67,11 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
 /// in one walking segment (Waist: from standing): arcMotionFree with combine(previous, kind)
 /// over the first collision::transitionFraction of its arc (the feet still where the previous
 /// motion left them) and collision::kindAfterTransition beyond; the whole arc with its own kind
-/// when the kinds agree. Every leg of shortenWalk's result is free by this check.
+/// when the kinds agree. Every leg of shortenWalk's result is free by this check. `clearance`:
+/// extra room around every piece of the arc (arcMotionFree's; waist ramps use it).
 bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, const GlobalState& a,
-                 const GlobalState& b, const ShortWalkLimits& limits = ShortWalkLimits());
+                 const GlobalState& b, const ShortWalkLimits& limits = ShortWalkLimits(),
+                 double clearance = 0.0);
 
 /// The footsteps the walker takes for the one move a→b (pose to pose), as shortenWalk estimates
 /// them from the footstep sequencer's rule (FootstepSequencer::stepLimitSplit): the move is
