@@ -378,8 +378,9 @@ class Shortener {
           std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta])) > 1e-9)
         steps += walkCost(a, {b});
       else
-        steps += kPostureChangeSteps + 1.875 * std::fabs(b[kDofZ] - a[kDofZ]) /
-                                           timing.waist_change_speed / timing.step_period;
+        steps += kPostureChangeSteps +
+                 common::quinticChangeTime(b[kDofZ] - a[kDofZ], timing.waist_change_speed, 0.0) /
+                     timing.step_period;
     }
     return steps;
   }

@@ -33,7 +33,7 @@ WaistRampTiming loadWaistRampTiming(const std::string& walking_yaml) {
 }
 
 double waistRampTime(double dz, const WaistRampTiming& t) {
-  return std::max(t.min_waist_change_time, 1.875 * std::fabs(dz) / t.waist_change_speed);
+  return common::quinticChangeTime(dz, t.waist_change_speed, t.min_waist_change_time);
 }
 
 namespace {

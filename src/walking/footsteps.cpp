@@ -50,7 +50,7 @@ Quintic quinticProfile(double s) {
 }
 
 double waistChangeTime(double dz, const WalkingConfig& config) {
-  return std::max(config.min_waist_change_time, 1.875 * std::abs(dz) / config.waist_change_speed);
+  return common::quinticChangeTime(dz, config.waist_change_speed, config.min_waist_change_time);
 }
 
 SolePose nominalFootOffset(const model::RobotModel& model, Side side) {

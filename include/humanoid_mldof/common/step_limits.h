@@ -3,6 +3,8 @@
 // walking.yaml (loadStepLimits), so an edited file changes the planner's leg envelope too.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 #include <string>
 
@@ -31,6 +33,13 @@ struct StepLimits {
   double joint_limit_margin = 0.03490658503988659;  // 2 deg
   double swing_height = 0.05;                       // swing-foot apex above the ground [m]
 };
+
+/// The shortest change of `d` (a waist height [m]) on the walker's quintic profile, whose peak
+/// speed is 1.875 |d| / T, at peak_speed and lasting at least min_time [s]: the one rule of the
+/// walker (walking::waistChangeTime) and of the planner's estimates of it.
+inline double quinticChangeTime(double d, double peak_speed, double min_time) {
+  return std::max(min_time, 1.875 * std::fabs(d) / peak_speed);
+}
 
 /// The package's config/walking.yaml.
 std::string defaultWalkingConfigPath();
