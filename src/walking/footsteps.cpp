@@ -186,10 +186,10 @@ double jointMotionDuration(const JointMotion& motion, const model::RobotModel& m
   double T = config.min_joint_motion_time;
   for (std::size_t k = 0; k < motion.joints.size(); ++k) {
     const model::JointInfo& j = model.joints()[static_cast<std::size_t>(motion.joints[k])];
-    // The quintic's peak speed is 1.875 |d| / T; a joint without a velocity limit gets none.
+    // A joint without a velocity limit sets no duration.
     if (j.velocity > 0.0)
-      T = std::max(T, 1.875 * std::abs(motion.to[k] - motion.from[k]) /
-                          (config.joint_speed_ratio * j.velocity));
+      T = std::max(T, common::quinticChangeTime(motion.to[k] - motion.from[k],
+                                                config.joint_speed_ratio * j.velocity, 0.0));
   }
   return std::ceil(T / config.dt - 1e-9) * config.dt;
 }

@@ -34,9 +34,10 @@ struct StepLimits {
   double swing_height = 0.05;                       // swing-foot apex above the ground [m]
 };
 
-/// The shortest change of `d` (a waist height [m]) on the walker's quintic profile, whose peak
-/// speed is 1.875 |d| / T, at peak_speed and lasting at least min_time [s]: the one rule of the
-/// walker (walking::waistChangeTime) and of the planner's estimates of it.
+/// The shortest change of `d` (a waist height [m] or a joint angle [rad]) on the walker's
+/// quintic profile, whose peak speed is 1.875 |d| / T, at peak_speed and lasting at least
+/// min_time [s]: the one rule of the walker (walking::waistChangeTime, jointMotionDuration) and
+/// of the planner's estimates of it.
 inline double quinticChangeTime(double d, double peak_speed, double min_time) {
   return std::max(min_time, 1.875 * std::fabs(d) / peak_speed);
 }
