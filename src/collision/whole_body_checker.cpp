@@ -1,6 +1,7 @@
 #include "humanoid_mldof/collision/whole_body_checker.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -113,8 +114,22 @@ void transformAabb(const Eigen::Isometry3d& T, const Eigen::Vector3d& lo, const 
 
 }  // namespace
 
+struct WholeBodyChecker::SwayedSet {
+  // One posture shape grown by the sway, in base_link: `box` (boxSwayed), and `round`
+  // (roundSwayed) where the box alone does not decide; lo/hi bound the box.
+  struct Shape {
+    PlacedShape box, round;
+    bool try_round = false;
+    Eigen::Vector3d lo, hi;
+  };
+  std::vector<Shape, Eigen::aligned_allocator<Shape>> shapes;
+  Eigen::Vector3d lo, hi;  // the posture's AABB grown by the whole body's sway growth
+};
+
 struct WholeBodyChecker::Posture {
   PlacedShapes shapes;  // in base_link
+  // Per motion kind, built on first use (see swayed()).
+  mutable std::array<std::unique_ptr<SwayedSet>, kNumMotionKinds> swayed;
   Eigen::Vector3d lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9};
   std::array<Eigen::Vector3d, kNumBodyParts> part_lo, part_hi;
   std::array<bool, kNumBodyParts> has_part{};
@@ -541,13 +556,12 @@ PlacedShape roundSwayed(PlacedShape s, const Eigen::Vector2d& g) {
 }
 }  // namespace
 
-bool WholeBodyChecker::isFree(const model::BodyState& s, double clearance, MotionKind kind) {
-  ++collision_checks_;
-  validate(s);
-  const bool envelope = options_.step_envelope;
-  const Sway sway = envelope ? options_.step_limits.sway[kind] : Sway{0.0, 0.0, 0.0};
-  const Posture& p = posture(s, envelope);
-  const Eigen::Isometry3d T = stateTransform(s);
+const WholeBodyChecker::SwayedSet& WholeBodyChecker::swayed(const Posture& p,
+                                                            MotionKind kind) const {
+  std::unique_ptr<SwayedSet>& slot = p.swayed[static_cast<int>(kind)];
+  if (slot) return *slot;
+  const Sway sway = options_.step_envelope ? options_.step_limits.sway[kind] : Sway{0.0, 0.0, 0.0};
+  auto set = std::make_unique<SwayedSet>();
   // The whole body's growth bounds every shape's (the reach of the body's AABB).
   PlacedShape body;
   body.type = CollisionShape::Type::Box;
@@ -555,7 +569,29 @@ bool WholeBodyChecker::isFree(const model::BodyState& s, double clearance, Motio
   body.half = 0.5 * (p.hi - p.lo);
   const Eigen::Vector2d gb = swayGrowth(body, sway);
   const Eigen::Vector3d grow(gb.x(), gb.y(), 0.0);
-  Eigen::Vector3d lo = p.lo - grow, hi = p.hi + grow;
+  set->lo = p.lo - grow;
+  set->hi = p.hi + grow;
+  for (const PlacedShape& b : p.shapes) {
+    SwayedSet::Shape e;
+    const Eigen::Vector2d g = swayGrowth(b, sway);
+    e.box = boxSwayed(b, g);
+    shapeAabb(e.box, &e.lo, &e.hi);
+    e.try_round = b.type != CollisionShape::Type::Box && !g.isZero();
+    if (e.try_round) e.round = roundSwayed(b, g);
+    set->shapes.push_back(e);
+  }
+  slot = std::move(set);
+  return *slot;
+}
+
+bool WholeBodyChecker::isFree(const model::BodyState& s, double clearance, MotionKind kind) {
+  ++collision_checks_;
+  validate(s);
+  const bool envelope = options_.step_envelope;
+  const Posture& p = posture(s, envelope);
+  const SwayedSet& sw = swayed(p, kind);
+  const Eigen::Isometry3d T = stateTransform(s);
+  Eigen::Vector3d lo = sw.lo, hi = sw.hi;
   const Eigen::Vector3d margin = Eigen::Vector3d::Constant(clearance);
   std::array<PlacedShape, 2> env;
   if (envelope) {
@@ -571,7 +607,8 @@ bool WholeBodyChecker::isFree(const model::BodyState& s, double clearance, Motio
       hi = hi.cwiseMax(boxes[i].max - Eigen::Vector3d(0, 0, s.waist_height));
     }
   }
-  if (map_->hasGrid()) {
+  const bool grid = map_->hasGrid();
+  if (grid) {
     Eigen::Vector3d wlo, whi;
     transformAabb(T, lo - margin, hi + margin, &wlo, &whi);
     if (!map_->mayBeOccupied(map_->voxelRange(wlo, whi))) return true;
@@ -584,14 +621,21 @@ bool WholeBodyChecker::isFree(const model::BodyState& s, double clearance, Motio
       if (shapeHits(w, clearance)) return false;
     }
   }
-  for (const PlacedShape& b : p.shapes) {
-    const Eigen::Vector2d g = swayGrowth(b, sway);
-    w = boxSwayed(b, g);
-    w.pose = T * b.pose;
+  // A little more than the clearance: the AABB of the base_link AABB must contain the world AABB
+  // that shapeHits computes, rounding included.
+  const Eigen::Vector3d pad = margin.array() + 1e-9;
+  for (const SwayedSet::Shape& b : sw.shapes) {
+    if (grid) {  // the shape's base_link box, placed: a cheap superset of shapeHits' first test
+      Eigen::Vector3d wlo, whi;
+      transformAabb(T, b.lo - pad, b.hi + pad, &wlo, &whi);
+      if (!map_->mayBeOccupied(map_->voxelRange(wlo, whi))) continue;
+    }
+    w = b.box;
+    w.pose = T * b.box.pose;
     if (!shapeHits(w, clearance)) continue;
-    if (b.type == CollisionShape::Type::Box || g.isZero()) return false;
-    w = roundSwayed(b, g);
-    w.pose = T * b.pose;
+    if (!b.try_round) return false;
+    w = b.round;
+    w.pose = T * b.round.pose;
     if (shapeHits(w, clearance)) return false;
   }
   return true;
@@ -650,8 +694,7 @@ PlacedShapes WholeBodyChecker::worldShapes(const model::BodyState& s, MotionKind
   return out;
 }
 
-void WholeBodyChecker::worldShapes(const model::BodyState& s, PlacedShapes* out,
-                                   MotionKind kind) {
+void WholeBodyChecker::worldShapes(const model::BodyState& s, PlacedShapes* out, MotionKind kind) {
   validate(s);
   const bool envelope = options_.step_envelope;
   const Posture& p = posture(s, envelope);
@@ -670,11 +713,9 @@ void WholeBodyChecker::worldShapes(const model::BodyState& s, PlacedShapes* out,
       out->push_back(e);
     }
   }
-  const Sway sway = envelope ? options_.step_limits.sway[kind] : Sway{0.0, 0.0, 0.0};
-  for (const PlacedShape& b : p.shapes) {
-    PlacedShape w = boxSwayed(b, swayGrowth(b, sway));
-    w.pose = T * b.pose;
-    out->push_back(w);
+  for (const SwayedSet::Shape& b : swayed(p, kind).shapes) {
+    out->push_back(b.box);
+    out->back().pose = T * b.box.pose;
   }
 }
 

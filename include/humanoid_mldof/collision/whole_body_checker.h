@@ -34,8 +34,8 @@
 #include <Eigen/Geometry>
 
 #include "humanoid_mldof/collision/map_snapshot.h"
-#include "humanoid_mldof/common/body_part.h"
 #include "humanoid_mldof/collision/step_envelope.h"
+#include "humanoid_mldof/common/body_part.h"
 #include "humanoid_mldof/model/body_state.h"
 #include "humanoid_mldof/model/robot_model.h"
 #include "humanoid_mldof/model/standing_balance.h"
@@ -47,7 +47,8 @@ namespace collision {
 using common::BodyPart;
 using common::kNumBodyParts;
 using common::toString;
-/// "head", "torso", "left_hand", "right_hand", "left_elbow", "right_elbow". Throws CollisionError naming an unknown name.
+/// "head", "torso", "left_hand", "right_hand", "left_elbow", "right_elbow". Throws CollisionError
+/// naming an unknown name.
 BodyPart bodyPartFromName(const std::string& name);
 
 struct CheckerOptions {
@@ -89,8 +90,7 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
   /// height outside the robot's range or an override index out of range.
   /// With clearance > 0: no occupied voxel within `clearance` of those shapes either (motion
   /// checks use it to cover the gap between their sub-steps).
-  bool isFree(const model::BodyState& s, double clearance = 0.0,
-              MotionKind kind = MotionKind::Any);
+  bool isFree(const model::BodyState& s, double clearance = 0.0, MotionKind kind = MotionKind::Any);
   /// Is an occupied voxel within D of body part p (at the exact posture)? Counts one preview.
   bool previewFires(const model::BodyState& s, BodyPart p);
   /// The same with another preview distance [m] (a level's own D).
@@ -105,8 +105,7 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
   /// shapes as boxes), in the world: a superset of the body isFree() accepts.
   PlacedShapes worldShapes(const model::BodyState& s, MotionKind kind = MotionKind::Any);
   /// Same into `out` (cleared first), so hot loops reuse one buffer.
-  void worldShapes(const model::BodyState& s, PlacedShapes* out,
-                   MotionKind kind = MotionKind::Any);
+  void worldShapes(const model::BodyState& s, PlacedShapes* out, MotionKind kind = MotionKind::Any);
   /// The exact-posture shapes of the state (no envelope), in the world.
   PlacedShapes exactWorldShapes(const model::BodyState& s);
   /// Same for an arbitrary base pose and posture.
@@ -133,7 +132,11 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
 
  private:
   struct Posture;
+  struct SwayedSet;
   const Posture& posture(const model::BodyState& s, bool envelope);
+  /// The posture's shapes grown by the kind's sway (as isFree tests them), built once per
+  /// posture and kind: the sway is fixed per checker, the shapes are in base_link.
+  const SwayedSet& swayed(const Posture& p, MotionKind kind) const;
   bool shapeHits(const PlacedShape& s, double inflation) const;
   void validate(const model::BodyState& s) const;
 
