@@ -320,8 +320,9 @@ struct GridSearch {
   const PlacedShape& shape;
   double inflation;
   const fcl::detail::GJKSolver_libccd<double>& solver;
-  Eigen::Matrix3d Rt;
+  Eigen::Matrix3d Rt, Rt_abs;
   Eigen::Vector3d t;
+  Eigen::Vector3d reach;  // half extents, in the shape's axes, of a box holding the inflated shape
   double res, near_r, far_r, brick_half_diag;
 
   GridSearch(const MapSnapshot& m, const PlacedShape& s, double infl,
@@ -333,6 +334,27 @@ struct GridSearch {
     near_r = infl + 0.5 * res;                  // the voxel's inscribed ball reaches the shape
     far_r = infl + 0.5 * res * std::sqrt(3.0);  // its circumscribed ball does not
     brick_half_diag = 2.0 * res * std::sqrt(3.0);
+    Rt_abs = Rt.cwiseAbs();
+    switch (s.type) {
+      case CollisionShape::Type::Box:
+        reach = s.half;
+        break;
+      case CollisionShape::Type::Cylinder:
+        reach = Eigen::Vector3d(s.half.x(), s.half.x(), s.half.z());
+        break;
+      case CollisionShape::Type::Sphere:
+        reach.setConstant(s.half.x());
+        break;
+    }
+    // 0.1 mm more: a voxel that close to the bound still goes to the exact tests.
+    reach.array() += infl + 1e-4;
+  }
+
+  // The world box (centre c, half extents e) and the box `reach` around the inflated shape are
+  // separated along one of the shape's axes: no point of the box is within reach of the shape.
+  bool outOfReach(const Eigen::Vector3d& c, const Eigen::Vector3d& e) const {
+    const Eigen::Vector3d cl = Rt * (c - t);
+    return ((cl.cwiseAbs() - Rt_abs * e - reach).array() > 0.0).any();
   }
 
   double distance(const Eigen::Vector3d& world) const {
@@ -439,18 +461,30 @@ struct GridSearch {
     const int b0[3] = {r.lo[0] >> 2, r.lo[1] >> 2, r.lo[2] >> 2};
     const int b1[3] = {r.hi[0] >> 2, r.hi[1] >> 2, r.hi[2] >> 2};
     const int nb[3] = {b1[0] - b0[0] + 1, b1[1] - b0[1] + 1, b1[2] - b0[2] + 1};
-    if (nb[0] * nb[1] * nb[2] <= 8) {
+    // (Up to 3³ bricks a leaf: fewer splits, each a prefix-sum test and a sphere test; fewer
+    // instructions in the tree than 8 or 64, callgrind.)
+    if (nb[0] * nb[1] * nb[2] <= 27) {
+      // r's voxels as one box, wholly beside the inflated shape's box: the sphere tests miss
+      // that for long or thin shapes.
+      const Eigen::Vector3d lo =
+          map.gridOrigin() + Eigen::Vector3d(r.lo[0], r.lo[1], r.lo[2]) * res;
+      const Eigen::Vector3d e =
+          0.5 * res *
+          Eigen::Vector3d(r.hi[0] - r.lo[0] + 1, r.hi[1] - r.lo[1] + 1, r.hi[2] - r.lo[2] + 1);
+      if (outOfReach(lo + e, e)) return false;
       // A few bricks: visit their occupied voxels inside r bit by bit.
       for (int bk = b0[2]; bk <= b1[2]; ++bk)
         for (int bj = b0[1]; bj <= b1[1]; ++bj)
           for (int bi = b0[0]; bi <= b1[0]; ++bi) {
             std::uint64_t m = map.brick(bi, bj, bk);
             if (!m) continue;
-            const double d =
-                distance(map.gridOrigin() +
-                         (Eigen::Vector3d(bi, bj, bk) * 4 + Eigen::Vector3d::Constant(2)) * res);
+            const Eigen::Vector3d bc =
+                map.gridOrigin() +
+                (Eigen::Vector3d(bi, bj, bk) * 4 + Eigen::Vector3d::Constant(2)) * res;
+            const double d = distance(bc);
             if (d > inflation + brick_half_diag) continue;
             if (d <= inflation - brick_half_diag) return true;  // the brick is inside the shape
+            if (outOfReach(bc, Eigen::Vector3d::Constant(2 * res))) continue;
             m &= map.rangeMask(r, bi, bj, bk);
             while (m) {
               const int bit = __builtin_ctzll(m);

@@ -85,6 +85,66 @@ TEST(WholeBodyChecker, PreviewAgreesWithBruteForceDistance) {
     }
 }
 
+// anyOccupiedNear of single long, thin shapes at random 3-D rotations, inflated by 0 to 0.3 m
+// (where the grid search prunes by the shape's own axes as well as by distance), against the
+// brute-force distance: outside the one-voxel band around the inflation they agree, within it
+// the checker finds the voxel.
+TEST(WholeBodyChecker, InflatedThinShapesAgreeWithBruteForceDistance) {
+  for (const double res : {0.05, 0.02}) {
+    SCOPED_TRACE(res);
+    const hw::Scenario sc = hw::loadScenario("config/scenarios/cluttered_room.yaml");
+    auto map = hc::MapSnapshot::create(hw::buildOctree(sc, res));
+    hc::WholeBodyChecker checker(robot(), map);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    int hits = 0, n = 0;
+    for (int i = 0; i < (res < 0.03 ? 600 : 2000); ++i) {
+      hc::PlacedShape s;
+      const int type = i % 3;
+      RefShape ref;
+      if (type == 0) {
+        s.type = hm::CollisionShape::Type::Box;
+        s.half = Eigen::Vector3d(0.05 + 0.4 * u01(rng), 0.005 + 0.03 * u01(rng), 0.02);
+        ref.geom = std::make_shared<fcl::Box<double>>(2.0 * s.half);
+      } else if (type == 1) {
+        s.type = hm::CollisionShape::Type::Cylinder;
+        const double r = 0.01 + 0.03 * u01(rng);
+        s.half = Eigen::Vector3d(r, r, 0.05 + 0.4 * u01(rng));
+        ref.geom = std::make_shared<fcl::Cylinder<double>>(r, 2.0 * s.half.z());
+      } else {
+        s.type = hm::CollisionShape::Type::Sphere;
+        s.half.setConstant(0.02 + 0.1 * u01(rng));
+        ref.geom = std::make_shared<fcl::Sphere<double>>(s.half.x());
+      }
+      const hw::Box& b = sc.obstacles[rng() % sc.obstacles.size()];
+      const Eigen::Vector3d off(2 * u01(rng) - 1, 2 * u01(rng) - 1, 2 * u01(rng) - 1);
+      s.pose.setIdentity();
+      s.pose.translation() = b.center + (0.5 * b.size.array() + 0.4).matrix().cwiseProduct(off);
+      s.pose.linear() =
+          Eigen::Quaterniond(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5)
+              .normalized()
+              .toRotationMatrix();
+      ref.pose = s.pose;
+      ref.link = -1;
+      const double inflation = (i % 4 == 0) ? 0.0 : 0.3 * u01(rng);
+      const double d =
+          referenceDistance(map->octree(), ref, inflation + res, -1.0, map->floorBand());
+      const bool near = checker.anyOccupiedNear({s}, inflation);
+      ++n;
+      hits += near;
+      if (std::abs(d - inflation) >= res) {
+        ASSERT_EQ(near, d <= inflation)
+            << "shape " << i << " at distance " << d << ", inflation " << inflation;
+      }
+      if (d <= inflation) {
+        ASSERT_TRUE(near) << "shape " << i << " at distance " << d << ", inflation " << inflation;
+      }
+    }
+    EXPECT_GT(hits, n / 10);
+    EXPECT_LT(hits, n - n / 10);
+  }
+}
+
 TEST(WholeBodyChecker, PreviewDistanceIsD) {
   // One wall in front of the head: its near face at a known distance from the head box.
   const hm::BodyState s{0.0, 0.0, 0.0, robot()->halfSittingWaistHeight(), {}};
