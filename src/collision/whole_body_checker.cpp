@@ -533,8 +533,18 @@ bool WholeBodyChecker::shapeHits(const PlacedShape& s, double inflation) const {
 }
 
 bool WholeBodyChecker::anyOccupiedNear(const PlacedShapes& world_shapes, double inflation) const {
-  for (const PlacedShape& s : world_shapes)
-    if (shapeHits(s, inflation)) return true;
+  // The shape that hit last time first: queries come in runs of nearby states, and a hit ends
+  // the query before the (costlier) free shapes are searched. The answer does not depend on the
+  // order.
+  const std::size_t n = world_shapes.size();
+  const std::size_t first = near_hint_ < n ? near_hint_ : 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = k == 0 ? first : (k <= first ? k - 1 : k);
+    if (shapeHits(world_shapes[i], inflation)) {
+      near_hint_ = i;
+      return true;
+    }
+  }
   return false;
 }
 
@@ -648,30 +658,40 @@ bool WholeBodyChecker::isFree(const model::BodyState& s, double clearance, Motio
     if (!map_->mayBeOccupied(map_->voxelRange(wlo, whi))) return true;
   }
   PlacedShape w;
-  if (envelope) {
-    for (const PlacedShape& e : env) {
-      w = e;
-      w.pose = T * e.pose;
-      if (shapeHits(w, clearance)) return false;
-    }
-  }
   // A little more than the clearance: the AABB of the base_link AABB must contain the world AABB
   // that shapeHits computes, rounding included.
   const Eigen::Vector3d pad = margin.array() + 1e-9;
-  for (const SwayedSet::Shape& b : sw.shapes) {
+  // Shape i: 0, 1 the envelope boxes, 2 + j the posture's shape j.
+  auto hits = [&](std::size_t i) {
+    if (i < 2) {
+      w = env[i];
+      w.pose = T * env[i].pose;
+      return shapeHits(w, clearance);
+    }
+    const SwayedSet::Shape& b = sw.shapes[i - 2];
     if (grid) {  // the shape's base_link box, placed: a cheap superset of shapeHits' first test
       Eigen::Vector3d wlo, whi;
       transformAabb(T, b.lo - pad, b.hi + pad, &wlo, &whi);
-      if (!map_->mayBeOccupied(map_->voxelRange(wlo, whi))) continue;
+      if (!map_->mayBeOccupied(map_->voxelRange(wlo, whi))) return false;
     }
     w = b.box;
     w.pose = T * b.box.pose;
-    if (!shapeHits(w, clearance)) continue;
-    if (!b.try_round) return false;
+    if (!shapeHits(w, clearance)) return false;
+    if (!b.try_round) return true;
     w = b.round;
     w.pose = T * b.round.pose;
-    if (shapeHits(w, clearance)) return false;
-  }
+    return shapeHits(w, clearance);
+  };
+  // The shape that collided last time first (as in anyOccupiedNear): motion checks ask about
+  // runs of nearby states. Free or not does not depend on the order.
+  const std::size_t n = sw.shapes.size() + 2, start = envelope ? 0 : 2;
+  const std::size_t first = free_hint_ >= start && free_hint_ < n ? free_hint_ : start;
+  if (hits(first)) return false;
+  for (std::size_t i = start; i < n; ++i)
+    if (i != first && hits(i)) {
+      free_hint_ = i;
+      return false;
+    }
   return true;
 }
 

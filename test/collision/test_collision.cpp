@@ -145,6 +145,33 @@ TEST(WholeBodyChecker, InflatedThinShapesAgreeWithBruteForceDistance) {
   }
 }
 
+// isFree and anyOccupiedNear try the shape that hit last first: one checker asked about a
+// sequence of states answers each as a fresh checker does.
+TEST(WholeBodyChecker, AnswersDoNotDependOnQueryHistory) {
+  const hw::Scenario sc = hw::loadScenario("config/scenarios/cluttered_room.yaml");
+  auto map = hc::MapSnapshot::create(hw::buildOctree(sc, 0.02));
+  hc::WholeBodyChecker used(robot(), map);
+  const std::vector<hm::BodyState> states = randomStates(sc, 400, 17);
+  int colliding = 0, near = 0;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const hm::BodyState& s = states[i];
+    const auto kind = hc::kAllMotionKinds[i % hc::kNumMotionKinds];
+    const double clearance = (i % 3) * 0.05;
+    hc::WholeBodyChecker fresh(robot(), map);
+    const bool free = used.isFree(s, clearance, kind);
+    ASSERT_EQ(free, fresh.isFree(s, clearance, kind)) << "state " << i;
+    colliding += !free;
+    const hc::PlacedShapes shapes = fresh.worldShapes(s, kind);
+    const bool hit = used.anyOccupiedNear(shapes, clearance);
+    ASSERT_EQ(hit, hc::WholeBodyChecker(robot(), map).anyOccupiedNear(shapes, clearance))
+        << "state " << i;
+    near += hit;
+  }
+  EXPECT_GT(colliding, 40);
+  EXPECT_LT(colliding, 360);
+  EXPECT_GT(near, 40);
+}
+
 TEST(WholeBodyChecker, PreviewDistanceIsD) {
   // One wall in front of the head: its near face at a known distance from the head box.
   const hm::BodyState s{0.0, 0.0, 0.0, robot()->halfSittingWaistHeight(), {}};

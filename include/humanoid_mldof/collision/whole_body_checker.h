@@ -155,6 +155,8 @@ class WholeBodyChecker {  // one per thread: the caches and counters are not syn
   std::uint64_t collision_checks_ = 0;
   std::uint64_t preview_checks_ = 0;
   mutable std::uint64_t fallback_queries_ = 0;
+  mutable std::size_t near_hint_ = 0;  // anyOccupiedNear: the shape that hit last
+  std::size_t free_hint_ = 0;          // isFree: the shape that collided last (0, 1: envelope)
   double min_waist_ = 0.0, max_waist_ = 0.0;
   struct Fcl;
   std::unique_ptr<Fcl> fcl_;
