@@ -1,6 +1,7 @@
 #include "humanoid_mldof/collision/whole_body_checker.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -113,8 +114,22 @@ void transformAabb(const Eigen::Isometry3d& T, const Eigen::Vector3d& lo, const 
 
 }  // namespace
 
+struct WholeBodyChecker::SwayedSet {
+  // One posture shape grown by the sway, in base_link: `box` (boxSwayed), and `round`
+  // (roundSwayed) where the box alone does not decide; lo/hi bound the box.
+  struct Shape {
+    PlacedShape box, round;
+    bool try_round = false;
+    Eigen::Vector3d lo, hi;
+  };
+  std::vector<Shape, Eigen::aligned_allocator<Shape>> shapes;
+  Eigen::Vector3d lo, hi;  // the posture's AABB grown by the whole body's sway growth
+};
+
 struct WholeBodyChecker::Posture {
   PlacedShapes shapes;  // in base_link
+  // Per motion kind, built on first use (see swayed()).
+  mutable std::array<std::unique_ptr<SwayedSet>, kNumMotionKinds> swayed;
   Eigen::Vector3d lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9};
   std::array<Eigen::Vector3d, kNumBodyParts> part_lo, part_hi;
   std::array<bool, kNumBodyParts> has_part{};
@@ -305,8 +320,9 @@ struct GridSearch {
   const PlacedShape& shape;
   double inflation;
   const fcl::detail::GJKSolver_libccd<double>& solver;
-  Eigen::Matrix3d Rt;
+  Eigen::Matrix3d Rt, Rt_abs;
   Eigen::Vector3d t;
+  Eigen::Vector3d reach;  // half extents, in the shape's axes, of a box holding the inflated shape
   double res, near_r, far_r, brick_half_diag;
 
   GridSearch(const MapSnapshot& m, const PlacedShape& s, double infl,
@@ -318,6 +334,27 @@ struct GridSearch {
     near_r = infl + 0.5 * res;                  // the voxel's inscribed ball reaches the shape
     far_r = infl + 0.5 * res * std::sqrt(3.0);  // its circumscribed ball does not
     brick_half_diag = 2.0 * res * std::sqrt(3.0);
+    Rt_abs = Rt.cwiseAbs();
+    switch (s.type) {
+      case CollisionShape::Type::Box:
+        reach = s.half;
+        break;
+      case CollisionShape::Type::Cylinder:
+        reach = Eigen::Vector3d(s.half.x(), s.half.x(), s.half.z());
+        break;
+      case CollisionShape::Type::Sphere:
+        reach.setConstant(s.half.x());
+        break;
+    }
+    // 0.1 mm more: a voxel that close to the bound still goes to the exact tests.
+    reach.array() += infl + 1e-4;
+  }
+
+  // The world box (centre c, half extents e) and the box `reach` around the inflated shape are
+  // separated along one of the shape's axes: no point of the box is within reach of the shape.
+  bool outOfReach(const Eigen::Vector3d& c, const Eigen::Vector3d& e) const {
+    const Eigen::Vector3d cl = Rt * (c - t);
+    return ((cl.cwiseAbs() - Rt_abs * e - reach).array() > 0.0).any();
   }
 
   double distance(const Eigen::Vector3d& world) const {
@@ -424,18 +461,30 @@ struct GridSearch {
     const int b0[3] = {r.lo[0] >> 2, r.lo[1] >> 2, r.lo[2] >> 2};
     const int b1[3] = {r.hi[0] >> 2, r.hi[1] >> 2, r.hi[2] >> 2};
     const int nb[3] = {b1[0] - b0[0] + 1, b1[1] - b0[1] + 1, b1[2] - b0[2] + 1};
-    if (nb[0] * nb[1] * nb[2] <= 8) {
+    // (Up to 3³ bricks a leaf: fewer splits, each a prefix-sum test and a sphere test; fewer
+    // instructions in the tree than 8 or 64, callgrind.)
+    if (nb[0] * nb[1] * nb[2] <= 27) {
+      // r's voxels as one box, wholly beside the inflated shape's box: the sphere tests miss
+      // that for long or thin shapes.
+      const Eigen::Vector3d lo =
+          map.gridOrigin() + Eigen::Vector3d(r.lo[0], r.lo[1], r.lo[2]) * res;
+      const Eigen::Vector3d e =
+          0.5 * res *
+          Eigen::Vector3d(r.hi[0] - r.lo[0] + 1, r.hi[1] - r.lo[1] + 1, r.hi[2] - r.lo[2] + 1);
+      if (outOfReach(lo + e, e)) return false;
       // A few bricks: visit their occupied voxels inside r bit by bit.
       for (int bk = b0[2]; bk <= b1[2]; ++bk)
         for (int bj = b0[1]; bj <= b1[1]; ++bj)
           for (int bi = b0[0]; bi <= b1[0]; ++bi) {
             std::uint64_t m = map.brick(bi, bj, bk);
             if (!m) continue;
-            const double d =
-                distance(map.gridOrigin() +
-                         (Eigen::Vector3d(bi, bj, bk) * 4 + Eigen::Vector3d::Constant(2)) * res);
+            const Eigen::Vector3d bc =
+                map.gridOrigin() +
+                (Eigen::Vector3d(bi, bj, bk) * 4 + Eigen::Vector3d::Constant(2)) * res;
+            const double d = distance(bc);
             if (d > inflation + brick_half_diag) continue;
             if (d <= inflation - brick_half_diag) return true;  // the brick is inside the shape
+            if (outOfReach(bc, Eigen::Vector3d::Constant(2 * res))) continue;
             m &= map.rangeMask(r, bi, bj, bk);
             while (m) {
               const int bit = __builtin_ctzll(m);
@@ -484,8 +533,18 @@ bool WholeBodyChecker::shapeHits(const PlacedShape& s, double inflation) const {
 }
 
 bool WholeBodyChecker::anyOccupiedNear(const PlacedShapes& world_shapes, double inflation) const {
-  for (const PlacedShape& s : world_shapes)
-    if (shapeHits(s, inflation)) return true;
+  // The shape that hit last time first: queries come in runs of nearby states, and a hit ends
+  // the query before the (costlier) free shapes are searched. The answer does not depend on the
+  // order.
+  const std::size_t n = world_shapes.size();
+  const std::size_t first = near_hint_ < n ? near_hint_ : 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = k == 0 ? first : (k <= first ? k - 1 : k);
+    if (shapeHits(world_shapes[i], inflation)) {
+      near_hint_ = i;
+      return true;
+    }
+  }
   return false;
 }
 
@@ -541,13 +600,12 @@ PlacedShape roundSwayed(PlacedShape s, const Eigen::Vector2d& g) {
 }
 }  // namespace
 
-bool WholeBodyChecker::isFree(const model::BodyState& s, double clearance, MotionKind kind) {
-  ++collision_checks_;
-  validate(s);
-  const bool envelope = options_.step_envelope;
-  const Sway sway = envelope ? options_.step_limits.sway[kind] : Sway{0.0, 0.0, 0.0};
-  const Posture& p = posture(s, envelope);
-  const Eigen::Isometry3d T = stateTransform(s);
+const WholeBodyChecker::SwayedSet& WholeBodyChecker::swayed(const Posture& p,
+                                                            MotionKind kind) const {
+  std::unique_ptr<SwayedSet>& slot = p.swayed[static_cast<int>(kind)];
+  if (slot) return *slot;
+  const Sway sway = options_.step_envelope ? options_.step_limits.sway[kind] : Sway{0.0, 0.0, 0.0};
+  auto set = std::make_unique<SwayedSet>();
   // The whole body's growth bounds every shape's (the reach of the body's AABB).
   PlacedShape body;
   body.type = CollisionShape::Type::Box;
@@ -555,7 +613,29 @@ bool WholeBodyChecker::isFree(const model::BodyState& s, double clearance, Motio
   body.half = 0.5 * (p.hi - p.lo);
   const Eigen::Vector2d gb = swayGrowth(body, sway);
   const Eigen::Vector3d grow(gb.x(), gb.y(), 0.0);
-  Eigen::Vector3d lo = p.lo - grow, hi = p.hi + grow;
+  set->lo = p.lo - grow;
+  set->hi = p.hi + grow;
+  for (const PlacedShape& b : p.shapes) {
+    SwayedSet::Shape e;
+    const Eigen::Vector2d g = swayGrowth(b, sway);
+    e.box = boxSwayed(b, g);
+    shapeAabb(e.box, &e.lo, &e.hi);
+    e.try_round = b.type != CollisionShape::Type::Box && !g.isZero();
+    if (e.try_round) e.round = roundSwayed(b, g);
+    set->shapes.push_back(e);
+  }
+  slot = std::move(set);
+  return *slot;
+}
+
+bool WholeBodyChecker::isFree(const model::BodyState& s, double clearance, MotionKind kind) {
+  ++collision_checks_;
+  validate(s);
+  const bool envelope = options_.step_envelope;
+  const Posture& p = posture(s, envelope);
+  const SwayedSet& sw = swayed(p, kind);
+  const Eigen::Isometry3d T = stateTransform(s);
+  Eigen::Vector3d lo = sw.lo, hi = sw.hi;
   const Eigen::Vector3d margin = Eigen::Vector3d::Constant(clearance);
   std::array<PlacedShape, 2> env;
   if (envelope) {
@@ -571,29 +651,47 @@ bool WholeBodyChecker::isFree(const model::BodyState& s, double clearance, Motio
       hi = hi.cwiseMax(boxes[i].max - Eigen::Vector3d(0, 0, s.waist_height));
     }
   }
-  if (map_->hasGrid()) {
+  const bool grid = map_->hasGrid();
+  if (grid) {
     Eigen::Vector3d wlo, whi;
     transformAabb(T, lo - margin, hi + margin, &wlo, &whi);
     if (!map_->mayBeOccupied(map_->voxelRange(wlo, whi))) return true;
   }
   PlacedShape w;
-  if (envelope) {
-    for (const PlacedShape& e : env) {
-      w = e;
-      w.pose = T * e.pose;
-      if (shapeHits(w, clearance)) return false;
+  // A little more than the clearance: the AABB of the base_link AABB must contain the world AABB
+  // that shapeHits computes, rounding included.
+  const Eigen::Vector3d pad = margin.array() + 1e-9;
+  // Shape i: 0, 1 the envelope boxes, 2 + j the posture's shape j.
+  auto hits = [&](std::size_t i) {
+    if (i < 2) {
+      w = env[i];
+      w.pose = T * env[i].pose;
+      return shapeHits(w, clearance);
     }
-  }
-  for (const PlacedShape& b : p.shapes) {
-    const Eigen::Vector2d g = swayGrowth(b, sway);
-    w = boxSwayed(b, g);
-    w.pose = T * b.pose;
-    if (!shapeHits(w, clearance)) continue;
-    if (b.type == CollisionShape::Type::Box || g.isZero()) return false;
-    w = roundSwayed(b, g);
-    w.pose = T * b.pose;
-    if (shapeHits(w, clearance)) return false;
-  }
+    const SwayedSet::Shape& b = sw.shapes[i - 2];
+    if (grid) {  // the shape's base_link box, placed: a cheap superset of shapeHits' first test
+      Eigen::Vector3d wlo, whi;
+      transformAabb(T, b.lo - pad, b.hi + pad, &wlo, &whi);
+      if (!map_->mayBeOccupied(map_->voxelRange(wlo, whi))) return false;
+    }
+    w = b.box;
+    w.pose = T * b.box.pose;
+    if (!shapeHits(w, clearance)) return false;
+    if (!b.try_round) return true;
+    w = b.round;
+    w.pose = T * b.round.pose;
+    return shapeHits(w, clearance);
+  };
+  // The shape that collided last time first (as in anyOccupiedNear): motion checks ask about
+  // runs of nearby states. Free or not does not depend on the order.
+  const std::size_t n = sw.shapes.size() + 2, start = envelope ? 0 : 2;
+  const std::size_t first = free_hint_ >= start && free_hint_ < n ? free_hint_ : start;
+  if (hits(first)) return false;
+  for (std::size_t i = start; i < n; ++i)
+    if (i != first && hits(i)) {
+      free_hint_ = i;
+      return false;
+    }
   return true;
 }
 
@@ -650,8 +748,7 @@ PlacedShapes WholeBodyChecker::worldShapes(const model::BodyState& s, MotionKind
   return out;
 }
 
-void WholeBodyChecker::worldShapes(const model::BodyState& s, PlacedShapes* out,
-                                   MotionKind kind) {
+void WholeBodyChecker::worldShapes(const model::BodyState& s, PlacedShapes* out, MotionKind kind) {
   validate(s);
   const bool envelope = options_.step_envelope;
   const Posture& p = posture(s, envelope);
@@ -670,11 +767,9 @@ void WholeBodyChecker::worldShapes(const model::BodyState& s, PlacedShapes* out,
       out->push_back(e);
     }
   }
-  const Sway sway = envelope ? options_.step_limits.sway[kind] : Sway{0.0, 0.0, 0.0};
-  for (const PlacedShape& b : p.shapes) {
-    PlacedShape w = boxSwayed(b, swayGrowth(b, sway));
-    w.pose = T * b.pose;
-    out->push_back(w);
+  for (const SwayedSet::Shape& b : swayed(p, kind).shapes) {
+    out->push_back(b.box);
+    out->back().pose = T * b.box.pose;
   }
 }
 
