@@ -820,19 +820,10 @@ class Shortener {
 
 bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, const GlobalState& a,
                  const GlobalState& b, const ShortWalkLimits& limits, double clearance) {
-  const MotionKind kind = PlanningContext::moveKind(a, b);
-  const MotionKind during = collision::combine(previous, kind);
-  const MotionKind after = collision::kindAfterTransition(previous, kind);
-  if (during == after) return ctx.arcMotionFree(a, b, during, clearance);
-  const double c = std::cos(a[kDofTheta]), s = std::sin(a[kDofTheta]);
-  const double ex = b[kDofX] - a[kDofX], ey = b[kDofY] - a[kDofY];
-  const double f = collision::transitionFraction(c * ex + s * ey, -s * ex + c * ey,
-                                                 wrapAngle(b[kDofTheta] - a[kDofTheta]), limits);
-  if (f >= 1.0) return ctx.arcMotionFree(a, b, during, clearance);
-  // The part beyond the transition first: it is the longer one, and as a sub-arc of a→b it is
-  // the arc the walker walks there.
-  const GlobalState m = arcState(a, b, f);
-  return ctx.arcMotionFree(m, b, after, clearance) && ctx.arcMotionFree(a, m, during, clearance);
+  return forEachWalkLegPart(previous, a, b, limits,
+                            [&](const GlobalState& from, const GlobalState& to, MotionKind kind) {
+                              return ctx.arcMotionFree(from, to, kind, clearance);
+                            });
 }
 
 namespace {

@@ -371,6 +371,57 @@ bool PlanningContext::arcMotionFree(const GlobalState& a, const GlobalState& b,
   return inBounds(b);
 }
 
+bool PlanningContext::arcMotionFreeOverHeights(const GlobalState& a, const GlobalState& b,
+                                               collision::MotionKind kind, double z0, double gap,
+                                               int count) const {
+  if (count <= 0) return true;
+  const ArcTwist tw = arcTwist(a, b);
+  const double finest = std::max(std::hypot(tw.vx, tw.vy) / config.check_step_m,
+                                 std::fabs(tw.w) / config.check_step_rad);
+  // Each height's body speed along the arc, as arcMotionFree finds it there.
+  thread_local collision::PlacedShapes shapes;
+  std::vector<double> speed(static_cast<std::size_t>(count));
+  GlobalState s = a;
+  for (int k = 0; k < count; ++k) {
+    s[kDofZ] = z0 + k * gap;
+    checker->worldShapes(toBodyState(s), &shapes, kind);
+    speed[static_cast<std::size_t>(k)] =
+        std::hypot(tw.vx, tw.vy) + std::fabs(tw.w) * horizontalReach(shapes, a[kDofX], a[kDofY]);
+  }
+  struct Piece {
+    double t0, t1;
+    int k0, k1;  // the heights z0 + k·gap, k0..k1
+  };
+  std::vector<Piece> stack = {{0.0, 1.0, 0, count - 1}};
+  while (!stack.empty()) {
+    const Piece p = stack.back();
+    stack.pop_back();
+    const double v = *std::max_element(speed.begin() + p.k0, speed.begin() + p.k1 + 1);
+    const double along = 0.5 * (p.t1 - p.t0) * v, across = 0.5 * (p.k1 - p.k0) * gap;
+    arcPoint(a, tw, 0.5 * (p.t0 + p.t1), s);
+    s[kDofZ] = z0 + 0.5 * (p.k0 + p.k1) * gap;
+    if (isFree(s, along + 1e-6 + 0.5 * gap + across, kind)) continue;
+    const bool t_finest = (p.t1 - p.t0) * finest <= 1.0;
+    if (t_finest && p.k0 == p.k1) return false;
+    if (p.k0 != p.k1 && (t_finest || across >= along)) {
+      const int km = (p.k0 + p.k1) / 2;
+      stack.push_back({p.t0, p.t1, km + 1, p.k1});
+      stack.push_back({p.t0, p.t1, p.k0, km});
+    } else {
+      const double tm = 0.5 * (p.t0 + p.t1);
+      stack.push_back({tm, p.t1, p.k0, p.k1});
+      stack.push_back({p.t0, tm, p.k0, p.k1});
+    }
+  }
+  // The ends of the heights in bounds (as arcMotionFree's b at each).
+  GlobalState e = b;
+  for (double z : {z0, z0 + (count - 1) * gap}) {
+    e[kDofZ] = z;
+    if (!inBounds(e)) return false;
+  }
+  return true;
+}
+
 collision::MotionKind PlanningContext::moveKind(const GlobalState& a, const GlobalState& b) {
   const double c = std::cos(a[kDofTheta]), s = std::sin(a[kDofTheta]);
   const double ex = b[kDofX] - a[kDofX], ey = b[kDofY] - a[kDofY];

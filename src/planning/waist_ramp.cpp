@@ -116,15 +116,17 @@ bool rampLegFree(const PlanningContext& ctx, MotionKind previous, const GlobalSt
   const int n =
       std::max(1, static_cast<int>(std::ceil((z_hi - z_lo) / ctx.config.check_step_m - 1e-9)));
   const double gap = (z_hi - z_lo) / n;
-  GlobalState ak = a, bk = b;
   // Every height of [z_lo, z_hi] is within half a gap of a checked one, and a waist change
   // moves no body point farther than itself (sweepBound).
-  // From the top: a beam blocks the high end first, so a blocked ramp fails with one check.
-  for (int k = n; k >= 0; --k) {
-    ak[kDofZ] = bk[kDofZ] = k == n ? z_hi : z_lo + k * gap;
-    if (!walkLegFree(ctx, previous, ak, bk, limits, 0.5 * gap)) return false;
-  }
-  return true;
+  // The top first: a beam blocks the high end first, so a blocked ramp fails with one check.
+  GlobalState ak = a, bk = b;
+  ak[kDofZ] = bk[kDofZ] = z_hi;
+  if (!walkLegFree(ctx, previous, ak, bk, limits, 0.5 * gap)) return false;
+  // The heights below it together: where they have room, one check covers several.
+  return forEachWalkLegPart(previous, a, b, limits,
+                            [&](const GlobalState& from, const GlobalState& to, MotionKind kind) {
+                              return ctx.arcMotionFreeOverHeights(from, to, kind, z_lo, gap, n);
+                            });
 }
 
 std::vector<PathState> walkWaistChanges(const PlanningContext& ctx,

@@ -4,9 +4,11 @@
 
 #include <array>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "humanoid_mldof/collision/map_snapshot.h"
+#include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/common/share_directory.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/short_walk.h"
@@ -301,6 +303,60 @@ TEST(WaistRamp, BeamScenesWalkTheirWaistChanges) {
     EXPECT_GE(ramps, 3) << name;  // down and up on most seeds
     EXPECT_LT(standing, ramps) << name;
   }
+}
+
+// rampLegFree checks the heights below the top together (arcMotionFreeOverHeights): where they
+// have room one check covers several of them, and the answer is each height's arcMotionFree
+// (with half the gap of clearance), on legs near and under the low beam, turning or not, both
+// answers coming up.
+TEST(WaistRamp, HeightsCheckedTogetherAnswerAsEachHeight) {
+  const world::Scenario sc =
+      world::loadScenario(common::shareDirectory() + "/config/scenarios/low_beam.yaml");
+  const auto ctx = contextFor(sc);
+  const double nominal = ctx->nominal_waist_height;
+  const double lowest = ctx->robot->minWaistHeight();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> x0(0.2, 1.9), len(0.05, 0.7), side(-0.3, 0.3),
+      turn(-0.6, 0.6), frac(0.0, 1.0);
+  int free = 0, blocked = 0;
+  std::uint64_t checks_each = 0, checks_together = 0;
+  const collision::MotionKind kinds[] = {collision::MotionKind::Forward,
+                                         collision::MotionKind::Turn, collision::MotionKind::Any};
+  for (int i = 0; i < 150; ++i) {
+    const double x = x0(rng), th = turn(rng);
+    GlobalState a = {x, side(rng), 0.5 * th, nominal}, b = a;
+    const double l = len(rng);
+    b[0] += l * std::cos(a[2]);
+    b[1] += l * std::sin(a[2]);
+    b[2] = th;
+    const double z_lo = lowest + (nominal - lowest) * 0.5 * frac(rng);
+    const double f = frac(rng);
+    const double z_hi = z_lo + (nominal - z_lo) * f * f;
+    const double step = ctx->config.check_step_m;
+    const int n = std::max(1, static_cast<int>(std::ceil((z_hi - z_lo) / step - 1e-9)));
+    const double gap = (z_hi - z_lo) / n;
+    const collision::MotionKind kind = kinds[i % 3];
+    const std::uint64_t c0 = ctx->checker->collisionChecks();
+    bool each = true;
+    for (int k = 0; k < n && each; ++k) {
+      GlobalState ak = a, bk = b;
+      ak[3] = bk[3] = z_lo + k * gap;
+      each = ctx->arcMotionFree(ak, bk, kind, 0.5 * gap);
+    }
+    const std::uint64_t c1 = ctx->checker->collisionChecks();
+    EXPECT_EQ(ctx->arcMotionFreeOverHeights(a, b, kind, z_lo, gap, n), each)
+        << "leg " << i << " x " << x << " z " << z_lo << ".." << z_hi;
+    if (each) {
+      ++free;
+      checks_each += c1 - c0;
+      checks_together += ctx->checker->collisionChecks() - c1;
+    } else {
+      ++blocked;
+    }
+  }
+  EXPECT_GE(free, 20);
+  EXPECT_GE(blocked, 20);
+  EXPECT_LT(2 * checks_together, checks_each) << "free ramps: fewer checks";
 }
 
 // The bound is a bound: a straight walk at the walker's longest stride is not faster, and no

@@ -43,6 +43,7 @@
 // the guarantee of the raw path (the executed walk clears the map) carries over.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "humanoid_mldof/collision/motion_kind.h"
@@ -72,6 +73,27 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
 bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, const GlobalState& a,
                  const GlobalState& b, const ShortWalkLimits& limits = ShortWalkLimits(),
                  double clearance = 0.0);
+
+/// walkLegFree's arcs, each with the kind it is checked with: the part of a→b beyond the
+/// transition (kindAfterTransition) with `free(from, to, kind)`, then, if that is true, the part
+/// within it (combine(previous, kind)); or the whole arc with one kind. True when every call is.
+template <class Free>
+bool forEachWalkLegPart(collision::MotionKind previous, const GlobalState& a, const GlobalState& b,
+                        const ShortWalkLimits& limits, Free&& free) {
+  const collision::MotionKind kind = PlanningContext::moveKind(a, b);
+  const collision::MotionKind during = collision::combine(previous, kind);
+  const collision::MotionKind after = collision::kindAfterTransition(previous, kind);
+  if (during == after) return free(a, b, during);
+  const double c = std::cos(a[kDofTheta]), s = std::sin(a[kDofTheta]);
+  const double ex = b[kDofX] - a[kDofX], ey = b[kDofY] - a[kDofY];
+  const double f = collision::transitionFraction(c * ex + s * ey, -s * ex + c * ey,
+                                                 wrapAngle(b[kDofTheta] - a[kDofTheta]), limits);
+  if (f >= 1.0) return free(a, b, during);
+  // The part beyond the transition first: it is the longer one, and as a sub-arc of a→b it is
+  // the arc the walker walks there.
+  const GlobalState m = arcState(a, b, f);
+  return free(m, b, after) && free(a, m, during);
+}
 
 /// The footsteps the walker takes for the one move a→b (pose to pose), as shortenWalk estimates
 /// them from the footstep sequencer's rule (FootstepSequencer::stepLimitSplit): the move is

@@ -145,6 +145,15 @@ struct PlanningContext {
   bool arcMotionFree(const GlobalState& a, const GlobalState& b,
                      collision::MotionKind kind = collision::MotionKind::Any,
                      double clearance = 0.0) const;
+  /// arcMotionFree(a_k, b_k, kind, gap / 2) for every height z_k = z0 + k·gap, k = 0..count-1
+  /// (a_k, b_k: a and b at waist height z_k), the pieces bisected over the heights as well: a
+  /// piece of the arc over a span of heights is free when its midpoint at the span's middle
+  /// height is free with a clearance that also covers the span (a waist change moves no body
+  /// point farther than itself, sweepBound), else the longer side is halved, down to one height
+  /// and the check step. The finest pieces are arcMotionFree's at each height, so the checked
+  /// volume is the same; where the heights have room, one check covers several of them.
+  bool arcMotionFreeOverHeights(const GlobalState& a, const GlobalState& b,
+                                collision::MotionKind kind, double z0, double gap, int count) const;
   /// The kind of motion the walker executes for input `input` of level `level` (a move along
   /// one axis, a turn, a waist step; anything else Any); -1 (a tree's root: standing) is Waist.
   collision::MotionKind inputKind(int level, int input) const;

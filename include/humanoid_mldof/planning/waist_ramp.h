@@ -7,13 +7,14 @@
 // its arc (walkLegFree's kinds) checked at heights at most check_step apart, each with the
 // clearance of half the gap to the next height (sweepBound's rule: a waist change moves no body
 // point farther than the change), so the whole rectangle leg x [z_lo, z_hi] is covered and any
-// monotone profile along it is free; and when its estimated steps (estimatedSteps, less the
-// closing step) take at least the change's time (waistChangeTime at the walker's
-// waist_change_speed). The leg after a lowering ramp now flows from it (no stop): it is
-// re-checked with that transition. When the leg next to the change does not fit (too short,
-// or blocked at some height), up to two legs farther away are tried, the legs in between
-// walked at the low height (the change sooner when lowering, later when raising; each checked
-// by walkLegFree there). Else the standing change stays.
+// monotone profile along it is free (the top height alone first, the ones below it together:
+// PlanningContext::arcMotionFreeOverHeights, one check for several where they have room); and when
+// its estimated steps (estimatedSteps, less the closing step) take at least the change's time
+// (waistChangeTime at the walker's waist_change_speed). The leg after a lowering ramp now flows
+// from it (no stop): it is re-checked with that transition. When the leg next to the change does
+// not fit (too short, or blocked at some height), up to two legs farther away are tried, the legs
+// in between walked at the low height (the change sooner when lowering, later when raising; each
+// checked by walkLegFree there). Else the standing change stays.
 #pragma once
 
 #include <string>
