@@ -10,6 +10,7 @@
 #include <limits>
 #include <optional>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 
 namespace humanoid_mldof {
@@ -117,13 +118,19 @@ using Options = std::vector<Option>;
 // the postures seen, shared by shortenWalk's passes: a second pass meets the first one's legs.
 struct LegCache {
   std::unordered_map<std::array<double, 9>, bool, ArrayHash<9>> checked;
-  std::vector<std::vector<double>> postures;  // z and joints
+  std::unordered_set<std::array<double, 9>, ArrayHash<9>> probed;  // probes passed, not checked
+  std::vector<std::vector<double>> postures;                       // z and joints
 };
 
 class Shortener {
  public:
   Shortener(const PlanningContext& ctx, Walk& w, const ShortWalkLimits& limits, LegCache& cache)
-      : ctx_(ctx), w_(&w), limits_(limits), checked_(cache.checked), postures_(cache.postures) {
+      : ctx_(ctx),
+        w_(&w),
+        limits_(limits),
+        checked_(cache.checked),
+        probed_(cache.probed),
+        postures_(cache.postures) {
     const GlobalState n = ctx.nominalState(0.0, 0.0, 0.0);
     nominal_.z = n[kDofZ];
     nominal_.joints.assign(n.begin() + kNumBaseDofs, n.end());
@@ -305,16 +312,22 @@ class Shortener {
       }
       if (label[0][lj].legs) chain.push_back(&label[0][lj]);  // the turn to the tree's heading
       std::reverse(chain.begin(), chain.end());
-      // The legs, checked now, in walking order (each with the kind of the leg before it).
+      // The legs, checked now, in walking order (each with the kind of the leg before it):
+      // first all of them by their exact probes (a few checks each: a blocked leg is most often
+      // found so, without checking in full the legs before it on a chain that is then dropped),
+      // then in full.
       bool free = true;
-      const GlobalState* at = &start;
-      MotionKind kind = last;
-      for (const Label* l : chain) {
-        for (std::size_t k = 0; free && k < l->legs->legs.size(); ++k) {
-          const GlobalState& leg = l->legs->legs[k];
-          free = legFree(kind, *at, leg);
-          kind = l->legs->kinds[k];
-          at = &leg;
+      for (bool probes : {true, false}) {
+        const GlobalState* at = &start;
+        MotionKind kind = last;
+        for (const Label* l : chain) {
+          for (std::size_t k = 0; free && k < l->legs->legs.size(); ++k) {
+            const GlobalState& leg = l->legs->legs[k];
+            free = probes ? legProbesFree(kind, *at, leg) : legFree(kind, *at, leg);
+            kind = l->legs->kinds[k];
+            at = &leg;
+          }
+          if (!free) break;
         }
         if (!free) break;
       }
@@ -780,9 +793,34 @@ class Shortener {
     LegKey key = legKey(previous, a, b);
     const auto it = checked_.find(key);
     if (it != checked_.end()) return it->second;
-    const bool free = walkLegFree(ctx_, previous, a, b, limits_);
+    // Its probes already passed (legProbesFree): not made again, the answer is the same.
+    const bool probed = probed_.count(key) > 0;
+    const bool free = forEachWalkLegPart(
+        previous, a, b, limits_, [&](const GlobalState& from, const GlobalState& to, MotionKind k) {
+          return ctx_.arcMotionFree(from, to, k, 0.0, probed);
+        });
     if (!free) ++blocked_;
     checked_.emplace(std::move(key), free);
+    return free;
+  }
+
+  // False when walkLegFree is: the exact probes of its arcs (PlanningContext::arcProbesFree)
+  // fail, or it is known blocked. A leg they find blocked is known blocked.
+  bool legProbesFree(MotionKind previous, const GlobalState& a, const GlobalState& b) const {
+    LegKey key = legKey(previous, a, b);
+    const auto it = checked_.find(key);
+    if (it != checked_.end()) return it->second;
+    if (probed_.count(key) > 0) return true;
+    const bool free = forEachWalkLegPart(
+        previous, a, b, limits_, [&](const GlobalState& from, const GlobalState& to, MotionKind k) {
+          return ctx_.arcProbesFree(from, to, k);
+        });
+    if (free) {
+      probed_.insert(std::move(key));
+    } else {
+      ++blocked_;
+      checked_.emplace(std::move(key), false);
+    }
     return free;
   }
 
@@ -792,6 +830,7 @@ class Shortener {
   Posture nominal_;
   double slack_ = 0.0;  // [m]
   std::unordered_map<LegKey, bool, ArrayHash<9>>& checked_;
+  std::unordered_set<LegKey, ArrayHash<9>>& probed_;
   mutable std::uint32_t blocked_ = 0;           // legs checked and found blocked
   std::vector<std::vector<double>>& postures_;  // z and joints
   mutable std::unordered_map<std::array<double, 6>, Options, ArrayHash<6>> options_;

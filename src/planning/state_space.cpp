@@ -338,8 +338,24 @@ common::PlanarPose ArcSteps::at(double t) const {
   return d;
 }
 
+bool PlanningContext::arcProbesFree(const GlobalState& a, const GlobalState& b,
+                                    collision::MotionKind kind) const {
+  const ArcTwist tw = arcTwist(a, b);
+  thread_local collision::PlacedShapes shapes;
+  checker->worldShapes(toBodyState(a), &shapes, kind);
+  const double speed =
+      std::hypot(tw.vx, tw.vy) + std::fabs(tw.w) * horizontalReach(shapes, a[kDofX], a[kDofY]);
+  GlobalState s;
+  for (int k = 0, n = std::max(1, probeCount(speed)); k < n; ++k) {
+    arcPoint(a, tw, k == 0 ? 1.0 : vanDerCorput(static_cast<unsigned>(k)), s);
+    if (inBounds(s) && !checker->isFree(toBodyState(s), 0.0, kind)) return false;
+  }
+  return true;
+}
+
 bool PlanningContext::arcMotionFree(const GlobalState& a, const GlobalState& b,
-                                    collision::MotionKind kind, double clearance) const {
+                                    collision::MotionKind kind, double clearance,
+                                    bool probed) const {
   const ArcTwist tw = arcTwist(a, b);
   thread_local collision::PlacedShapes shapes;
   checker->worldShapes(toBodyState(a), &shapes, kind);
@@ -352,7 +368,7 @@ bool PlanningContext::arcMotionFree(const GlobalState& a, const GlobalState& b,
   GlobalState s;
   // Exact probes first (b, then along the arc): a collision at any instant fails the finest
   // piece that holds it below, so they only find the blocked arcs sooner.
-  for (int k = 0, n = std::max(1, probeCount(speed)); k < n; ++k) {
+  for (int k = 0, n = probed ? 0 : std::max(1, probeCount(speed)); k < n; ++k) {
     arcPoint(a, tw, k == 0 ? 1.0 : vanDerCorput(static_cast<unsigned>(k)), s);
     if (inBounds(s) && !checker->isFree(toBodyState(s), 0.0, kind)) return false;
   }

@@ -305,6 +305,42 @@ TEST(WaistRamp, BeamScenesWalkTheirWaistChanges) {
   }
 }
 
+// shortenWalk's lazy programme probes a chain's legs before it checks them in full
+// (arcProbesFree): a leg whose probes fail is blocked, and one whose probes passed is checked
+// in full without them (probed) with the same answer; on random arcs in the cluttered room,
+// both answers and probe failures coming up.
+TEST(Arc, ProbesFailOnlyBlockedArcsAndProbedChecksAnswerTheSame) {
+  const world::Scenario sc =
+      world::loadScenario(common::shareDirectory() + "/config/scenarios/cluttered_room.yaml");
+  const auto ctx = contextFor(sc);
+  const double z = ctx->nominal_waist_height;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> px(sc.bounds.x_min, sc.bounds.x_max),
+      py(sc.bounds.y_min, sc.bounds.y_max), heading(-M_PI, M_PI), len(0.05, 1.5),
+      turn(-1.0, 1.0);
+  const collision::MotionKind kinds[] = {collision::MotionKind::Forward,
+                                         collision::MotionKind::Turn, collision::MotionKind::Any};
+  int free = 0, blocked = 0, probe_failed = 0;
+  for (int i = 0; i < 300; ++i) {
+    const GlobalState a = {px(rng), py(rng), heading(rng), z};
+    const double l = len(rng);
+    const GlobalState b = {a[0] + l * std::cos(a[2]), a[1] + l * std::sin(a[2]),
+                           planning::wrapAngle(a[2] + turn(rng)), z};
+    const collision::MotionKind kind = kinds[i % 3];
+    const bool full = ctx->arcMotionFree(a, b, kind);
+    if (!ctx->arcProbesFree(a, b, kind)) {
+      EXPECT_FALSE(full) << "arc " << i;
+      ++probe_failed;
+    } else {
+      EXPECT_EQ(ctx->arcMotionFree(a, b, kind, 0.0, true), full) << "arc " << i;
+    }
+    (full ? free : blocked) += 1;
+  }
+  EXPECT_GE(free, 20);
+  EXPECT_GE(blocked - probe_failed, 10) << "blocked arcs whose probes pass";
+  EXPECT_GE(probe_failed, 20);
+}
+
 // rampLegFree checks the heights below the top together (arcMotionFreeOverHeights): where they
 // have room one check covers several of them, and the answer is each height's arcMotionFree
 // (with half the gap of clearance), on legs near and under the low beam, turning or not, both

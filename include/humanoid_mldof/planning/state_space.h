@@ -142,9 +142,14 @@ struct PlanningContext {
   /// to the check step, so the whole swept volume is covered (conservative at the finest pieces).
   /// clearance > 0: that much more room around every piece (a waist ramp: the heights between
   /// the checked ones).
+  /// `probed`: arcProbesFree(a, b, kind) is known true (its checks are not made again).
   bool arcMotionFree(const GlobalState& a, const GlobalState& b,
                      collision::MotionKind kind = collision::MotionKind::Any,
-                     double clearance = 0.0) const;
+                     double clearance = 0.0, bool probed = false) const;
+  /// arcMotionFree's exact probes alone (b, then states along the arc, one per 0.2 m of body
+  /// displacement): false proves arcMotionFree false, for a few checks.
+  bool arcProbesFree(const GlobalState& a, const GlobalState& b,
+                     collision::MotionKind kind = collision::MotionKind::Any) const;
   /// arcMotionFree(a_k, b_k, kind, gap / 2) for every height z_k = z0 + k·gap, k = 0..count-1
   /// (a_k, b_k: a and b at waist height z_k), the pieces bisected over the heights as well: a
   /// piece of the arc over a span of heights is free when its midpoint at the span's middle
