@@ -316,8 +316,7 @@ TEST(Arc, ProbesFailOnlyBlockedArcsAndProbedChecksAnswerTheSame) {
   const double z = ctx->nominal_waist_height;
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> px(sc.bounds.x_min, sc.bounds.x_max),
-      py(sc.bounds.y_min, sc.bounds.y_max), heading(-M_PI, M_PI), len(0.05, 1.5),
-      turn(-1.0, 1.0);
+      py(sc.bounds.y_min, sc.bounds.y_max), heading(-M_PI, M_PI), len(0.05, 1.5), turn(-1.0, 1.0);
   const collision::MotionKind kinds[] = {collision::MotionKind::Forward,
                                          collision::MotionKind::Turn, collision::MotionKind::Any};
   int free = 0, blocked = 0, probe_failed = 0;
