@@ -247,6 +247,7 @@ class Shortener {
     // a blocked one is remembered and the chain found again (checking only the legs of chains
     // that could be the cheapest, not every leg the programme weighs).
     std::vector<std::array<Label, 3>> label(n);
+    const double stride_bound = std::hypot(limits_.max_forward, slack_);  // the longest stride
     for (;;) {
       for (auto& l : label) l = {};
       label[0][0].cost = 0.0;
@@ -288,8 +289,7 @@ class Shortener {
             const PathState& pj = w_->poses[r0 + j];
             // The fewest steps of any way there (a stride is at most this long).
             const double bound =
-                1.0 + std::hypot(pj.x - (*from.at)[kDofX], pj.y - (*from.at)[kDofY]) /
-                          std::hypot(limits_.max_forward, slack_);
+                1.0 + std::hypot(pj.x - (*from.at)[kDofX], pj.y - (*from.at)[kDofY]) / stride_bound;
             const bool want_exact = exact_end && j == n - 1;
             const Label& best = label[j][want_exact ? 1 : 0];
             const double budget = best.cost + best.term - from.cost;
@@ -586,6 +586,7 @@ class Shortener {
     if (found != options_.end()) return found->second;
     const GlobalState target = toGlobalState(withPosture(w_->poses[j], q));
     std::vector<std::vector<GlobalState>> options;
+    options.reserve(9);
     const bool turn = std::fabs(wrapAngle(target[kDofTheta] - c[kDofTheta])) > 1e-9;
     GlobalState slide = target;  // translation at the current heading
     slide[kDofTheta] = c[kDofTheta];
@@ -605,34 +606,38 @@ class Shortener {
         arc[kDofTheta] = wrapAngle(c[kDofTheta] + 2.0 * rel);
         std::vector<GlobalState> o = {arc};
         if (exact) o.push_back(target);
-        options.push_back(o);
+        options.push_back(std::move(o));
       }
       // Within the slack the sub-moves of a full stride still alternate the feet.
       const double cone = 0.999 * std::atan2(slack_, limits_.max_forward);
       // Facing across the way (the target on the left or the right): a sidestep, slow but the
       // only way through an opening narrower than the robot is wide.
       for (double off : {0.0, cone, -cone, -0.5 * M_PI, 0.5 * M_PI}) {
-        GlobalState face = c, go = target;
-        face[kDofTheta] = go[kDofTheta] = wrapAngle(bearing + off);
-        std::vector<GlobalState> tg = {face, go};
+        std::vector<GlobalState> tg = {c, target};  // face the way, then go
+        tg[0][kDofTheta] = tg[1][kDofTheta] = wrapAngle(bearing + off);
         if (exact) tg.push_back(target);
-        options.push_back(tg);
+        options.push_back(std::move(tg));
       }
     }
     // A leg that neither moves nor turns is dropped.
     for (auto& o : options) {
-      GlobalState from = c;
-      std::vector<GlobalState> kept;
-      for (const GlobalState& leg : o) {
-        if (std::hypot(leg[kDofX] - from[kDofX], leg[kDofY] - from[kDofY]) > 1e-9 ||
-            std::fabs(wrapAngle(leg[kDofTheta] - from[kDofTheta])) > 1e-9)
-          kept.push_back(leg);
-        from = leg;
+      std::array<bool, 4> keep{};  // an option has at most 3 legs
+      for (std::size_t i = 0; i < o.size(); ++i) {
+        const GlobalState& from = i == 0 ? c : o[i - 1];
+        keep[i] = std::hypot(o[i][kDofX] - from[kDofX], o[i][kDofY] - from[kDofY]) > 1e-9 ||
+                  std::fabs(wrapAngle(o[i][kDofTheta] - from[kDofTheta])) > 1e-9;
       }
-      if (kept.empty()) kept.push_back(target);
-      o = kept;
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < o.size(); ++i)
+        if (keep[i]) {
+          if (kept != i) o[kept] = std::move(o[i]);
+          ++kept;
+        }
+      o.resize(kept);
+      if (o.empty()) o.push_back(target);
     }
     Options sorted;
+    sorted.reserve(options.size());
     for (auto& legs : options) {
       // The same legs twice are tried once.
       if (std::any_of(sorted.begin(), sorted.end(),
@@ -640,6 +645,7 @@ class Shortener {
         continue;
       Option o;
       o.cost = walkCost(c, legs);
+      o.kinds.reserve(legs.size());
       const GlobalState* from = &c;
       for (const GlobalState& leg : legs) {
         o.kinds.push_back(PlanningContext::moveKind(*from, leg));
@@ -656,10 +662,10 @@ class Shortener {
   // Estimated footsteps of a chain of moves from c (estimatedSteps of each).
   double walkCost(const GlobalState& c, const std::vector<GlobalState>& legs) const {
     double steps = 0.0;
-    GlobalState from = c;
+    const GlobalState* from = &c;
     for (const GlobalState& to : legs) {
-      steps += moveSteps(from, to);
-      from = to;
+      steps += moveSteps(*from, to);
+      from = &to;
     }
     return steps;
   }
