@@ -356,14 +356,15 @@ class Shortener {
 
   /// A posture change standing at c from posture a to b is free: the walker has stopped with
   /// its feet side by side (the walk's last steps are its last leg's), so the waist kind; the
-  /// waist first, then the joints (the walker makes them one command after the other).
+  /// waist first, then the joints (the walker makes them one command after the other). Coarse
+  /// to fine (bisectedMotionFree): a waist change of 0.3 m is 30 fixed sub-steps of motionFree.
   bool changeFreeAt(const GlobalState& c, const Posture& a, const Posture& b) const {
     if (a == b) return true;
     const Posture mid = midPosture(a, b);
     if (mid != a && mid != b)
-      return ctx_.motionFree(withPostureG(c, a), withPostureG(c, mid), MotionKind::Waist) &&
-             ctx_.motionFree(withPostureG(c, mid), withPostureG(c, b), MotionKind::Waist);
-    return ctx_.motionFree(withPostureG(c, a), withPostureG(c, b), MotionKind::Waist);
+      return ctx_.bisectedMotionFree(withPostureG(c, a), withPostureG(c, mid), MotionKind::Waist) &&
+             ctx_.bisectedMotionFree(withPostureG(c, mid), withPostureG(c, b), MotionKind::Waist);
+    return ctx_.bisectedMotionFree(withPostureG(c, a), withPostureG(c, b), MotionKind::Waist);
   }
 
   /// After the waist change of a posture change a → b, before its joint motion.

@@ -28,10 +28,11 @@
 //     with each lowered stretch raised a few tree moves later and then lowered a few earlier
 //     (the tree changes its waist where its heading happens to fit), and the cheapest estimate
 //     (chainCost: footsteps plus each posture change's stop and change time) is kept;
-//  4. checks every posture change where it now happens (standing, PlanningContext::motionFree),
-//     else turns to the tree's heading there first; a run that cannot go on from where the one
-//     before it ended makes that one end at the tree's heading; where that fails too, the tree's
-//     path is returned unchanged;
+//  4. checks every posture change where it now happens (standing,
+//     PlanningContext::bisectedMotionFree: motionFree's guarantee, coarse to fine), else turns to
+//     the tree's heading there first; a run that cannot go on from where the one before it ended
+//     makes that one end at the tree's heading; where that fails too, the tree's path is returned
+//     unchanged;
 //  5. merges consecutive legs of one kind along one line (or turns at one spot) into one leg;
 //  6. where that walk sidesteps far (a translation of 0.2 m or more sideways: two steps per
 //     max_lateral, about four times slower than walking forward), runs steps 1-5 again over
