@@ -10,6 +10,7 @@
 #include <limits>
 #include <optional>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 
 namespace humanoid_mldof {
@@ -117,13 +118,19 @@ using Options = std::vector<Option>;
 // the postures seen, shared by shortenWalk's passes: a second pass meets the first one's legs.
 struct LegCache {
   std::unordered_map<std::array<double, 9>, bool, ArrayHash<9>> checked;
-  std::vector<std::vector<double>> postures;  // z and joints
+  std::unordered_set<std::array<double, 9>, ArrayHash<9>> probed;  // probes passed, not checked
+  std::vector<std::vector<double>> postures;                       // z and joints
 };
 
 class Shortener {
  public:
   Shortener(const PlanningContext& ctx, Walk& w, const ShortWalkLimits& limits, LegCache& cache)
-      : ctx_(ctx), w_(&w), limits_(limits), checked_(cache.checked), postures_(cache.postures) {
+      : ctx_(ctx),
+        w_(&w),
+        limits_(limits),
+        checked_(cache.checked),
+        probed_(cache.probed),
+        postures_(cache.postures) {
     const GlobalState n = ctx.nominalState(0.0, 0.0, 0.0);
     nominal_.z = n[kDofZ];
     nominal_.joints.assign(n.begin() + kNumBaseDofs, n.end());
@@ -240,6 +247,7 @@ class Shortener {
     // a blocked one is remembered and the chain found again (checking only the legs of chains
     // that could be the cheapest, not every leg the programme weighs).
     std::vector<std::array<Label, 3>> label(n);
+    const double stride_bound = std::hypot(limits_.max_forward, slack_);  // the longest stride
     for (;;) {
       for (auto& l : label) l = {};
       label[0][0].cost = 0.0;
@@ -281,8 +289,7 @@ class Shortener {
             const PathState& pj = w_->poses[r0 + j];
             // The fewest steps of any way there (a stride is at most this long).
             const double bound =
-                1.0 + std::hypot(pj.x - (*from.at)[kDofX], pj.y - (*from.at)[kDofY]) /
-                          std::hypot(limits_.max_forward, slack_);
+                1.0 + std::hypot(pj.x - (*from.at)[kDofX], pj.y - (*from.at)[kDofY]) / stride_bound;
             const bool want_exact = exact_end && j == n - 1;
             const Label& best = label[j][want_exact ? 1 : 0];
             const double budget = best.cost + best.term - from.cost;
@@ -305,16 +312,22 @@ class Shortener {
       }
       if (label[0][lj].legs) chain.push_back(&label[0][lj]);  // the turn to the tree's heading
       std::reverse(chain.begin(), chain.end());
-      // The legs, checked now, in walking order (each with the kind of the leg before it).
+      // The legs, checked now, in walking order (each with the kind of the leg before it):
+      // first all of them by their exact probes (a few checks each: a blocked leg is most often
+      // found so, without checking in full the legs before it on a chain that is then dropped),
+      // then in full.
       bool free = true;
-      const GlobalState* at = &start;
-      MotionKind kind = last;
-      for (const Label* l : chain) {
-        for (std::size_t k = 0; free && k < l->legs->legs.size(); ++k) {
-          const GlobalState& leg = l->legs->legs[k];
-          free = legFree(kind, *at, leg);
-          kind = l->legs->kinds[k];
-          at = &leg;
+      for (bool probes : {true, false}) {
+        const GlobalState* at = &start;
+        MotionKind kind = last;
+        for (const Label* l : chain) {
+          for (std::size_t k = 0; free && k < l->legs->legs.size(); ++k) {
+            const GlobalState& leg = l->legs->legs[k];
+            free = probes ? legProbesFree(kind, *at, leg) : legFree(kind, *at, leg);
+            kind = l->legs->kinds[k];
+            at = &leg;
+          }
+          if (!free) break;
         }
         if (!free) break;
       }
@@ -343,14 +356,15 @@ class Shortener {
 
   /// A posture change standing at c from posture a to b is free: the walker has stopped with
   /// its feet side by side (the walk's last steps are its last leg's), so the waist kind; the
-  /// waist first, then the joints (the walker makes them one command after the other).
+  /// waist first, then the joints (the walker makes them one command after the other). Coarse
+  /// to fine (bisectedMotionFree): a waist change of 0.3 m is 30 fixed sub-steps of motionFree.
   bool changeFreeAt(const GlobalState& c, const Posture& a, const Posture& b) const {
     if (a == b) return true;
     const Posture mid = midPosture(a, b);
     if (mid != a && mid != b)
-      return ctx_.motionFree(withPostureG(c, a), withPostureG(c, mid), MotionKind::Waist) &&
-             ctx_.motionFree(withPostureG(c, mid), withPostureG(c, b), MotionKind::Waist);
-    return ctx_.motionFree(withPostureG(c, a), withPostureG(c, b), MotionKind::Waist);
+      return ctx_.bisectedMotionFree(withPostureG(c, a), withPostureG(c, mid), MotionKind::Waist) &&
+             ctx_.bisectedMotionFree(withPostureG(c, mid), withPostureG(c, b), MotionKind::Waist);
+    return ctx_.bisectedMotionFree(withPostureG(c, a), withPostureG(c, b), MotionKind::Waist);
   }
 
   /// After the waist change of a posture change a → b, before its joint motion.
@@ -573,6 +587,7 @@ class Shortener {
     if (found != options_.end()) return found->second;
     const GlobalState target = toGlobalState(withPosture(w_->poses[j], q));
     std::vector<std::vector<GlobalState>> options;
+    options.reserve(9);
     const bool turn = std::fabs(wrapAngle(target[kDofTheta] - c[kDofTheta])) > 1e-9;
     GlobalState slide = target;  // translation at the current heading
     slide[kDofTheta] = c[kDofTheta];
@@ -592,34 +607,38 @@ class Shortener {
         arc[kDofTheta] = wrapAngle(c[kDofTheta] + 2.0 * rel);
         std::vector<GlobalState> o = {arc};
         if (exact) o.push_back(target);
-        options.push_back(o);
+        options.push_back(std::move(o));
       }
       // Within the slack the sub-moves of a full stride still alternate the feet.
       const double cone = 0.999 * std::atan2(slack_, limits_.max_forward);
       // Facing across the way (the target on the left or the right): a sidestep, slow but the
       // only way through an opening narrower than the robot is wide.
       for (double off : {0.0, cone, -cone, -0.5 * M_PI, 0.5 * M_PI}) {
-        GlobalState face = c, go = target;
-        face[kDofTheta] = go[kDofTheta] = wrapAngle(bearing + off);
-        std::vector<GlobalState> tg = {face, go};
+        std::vector<GlobalState> tg = {c, target};  // face the way, then go
+        tg[0][kDofTheta] = tg[1][kDofTheta] = wrapAngle(bearing + off);
         if (exact) tg.push_back(target);
-        options.push_back(tg);
+        options.push_back(std::move(tg));
       }
     }
     // A leg that neither moves nor turns is dropped.
     for (auto& o : options) {
-      GlobalState from = c;
-      std::vector<GlobalState> kept;
-      for (const GlobalState& leg : o) {
-        if (std::hypot(leg[kDofX] - from[kDofX], leg[kDofY] - from[kDofY]) > 1e-9 ||
-            std::fabs(wrapAngle(leg[kDofTheta] - from[kDofTheta])) > 1e-9)
-          kept.push_back(leg);
-        from = leg;
+      std::array<bool, 4> keep{};  // an option has at most 3 legs
+      for (std::size_t i = 0; i < o.size(); ++i) {
+        const GlobalState& from = i == 0 ? c : o[i - 1];
+        keep[i] = std::hypot(o[i][kDofX] - from[kDofX], o[i][kDofY] - from[kDofY]) > 1e-9 ||
+                  std::fabs(wrapAngle(o[i][kDofTheta] - from[kDofTheta])) > 1e-9;
       }
-      if (kept.empty()) kept.push_back(target);
-      o = kept;
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < o.size(); ++i)
+        if (keep[i]) {
+          if (kept != i) o[kept] = std::move(o[i]);
+          ++kept;
+        }
+      o.resize(kept);
+      if (o.empty()) o.push_back(target);
     }
     Options sorted;
+    sorted.reserve(options.size());
     for (auto& legs : options) {
       // The same legs twice are tried once.
       if (std::any_of(sorted.begin(), sorted.end(),
@@ -627,6 +646,7 @@ class Shortener {
         continue;
       Option o;
       o.cost = walkCost(c, legs);
+      o.kinds.reserve(legs.size());
       const GlobalState* from = &c;
       for (const GlobalState& leg : legs) {
         o.kinds.push_back(PlanningContext::moveKind(*from, leg));
@@ -643,10 +663,10 @@ class Shortener {
   // Estimated footsteps of a chain of moves from c (estimatedSteps of each).
   double walkCost(const GlobalState& c, const std::vector<GlobalState>& legs) const {
     double steps = 0.0;
-    GlobalState from = c;
+    const GlobalState* from = &c;
     for (const GlobalState& to : legs) {
-      steps += moveSteps(from, to);
-      from = to;
+      steps += moveSteps(*from, to);
+      from = &to;
     }
     return steps;
   }
@@ -780,9 +800,34 @@ class Shortener {
     LegKey key = legKey(previous, a, b);
     const auto it = checked_.find(key);
     if (it != checked_.end()) return it->second;
-    const bool free = walkLegFree(ctx_, previous, a, b, limits_);
+    // Its probes already passed (legProbesFree): not made again, the answer is the same.
+    const bool probed = probed_.count(key) > 0;
+    const bool free = forEachWalkLegPart(
+        previous, a, b, limits_, [&](const GlobalState& from, const GlobalState& to, MotionKind k) {
+          return ctx_.arcMotionFree(from, to, k, 0.0, probed);
+        });
     if (!free) ++blocked_;
     checked_.emplace(std::move(key), free);
+    return free;
+  }
+
+  // False when walkLegFree is: the exact probes of its arcs (PlanningContext::arcProbesFree)
+  // fail, or it is known blocked. A leg they find blocked is known blocked.
+  bool legProbesFree(MotionKind previous, const GlobalState& a, const GlobalState& b) const {
+    LegKey key = legKey(previous, a, b);
+    const auto it = checked_.find(key);
+    if (it != checked_.end()) return it->second;
+    if (probed_.count(key) > 0) return true;
+    const bool free = forEachWalkLegPart(
+        previous, a, b, limits_, [&](const GlobalState& from, const GlobalState& to, MotionKind k) {
+          return ctx_.arcProbesFree(from, to, k);
+        });
+    if (free) {
+      probed_.insert(std::move(key));
+    } else {
+      ++blocked_;
+      checked_.emplace(std::move(key), false);
+    }
     return free;
   }
 
@@ -792,6 +837,7 @@ class Shortener {
   Posture nominal_;
   double slack_ = 0.0;  // [m]
   std::unordered_map<LegKey, bool, ArrayHash<9>>& checked_;
+  std::unordered_set<LegKey, ArrayHash<9>>& probed_;
   mutable std::uint32_t blocked_ = 0;           // legs checked and found blocked
   std::vector<std::vector<double>>& postures_;  // z and joints
   mutable std::unordered_map<std::array<double, 6>, Options, ArrayHash<6>> options_;
@@ -820,19 +866,10 @@ class Shortener {
 
 bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, const GlobalState& a,
                  const GlobalState& b, const ShortWalkLimits& limits, double clearance) {
-  const MotionKind kind = PlanningContext::moveKind(a, b);
-  const MotionKind during = collision::combine(previous, kind);
-  const MotionKind after = collision::kindAfterTransition(previous, kind);
-  if (during == after) return ctx.arcMotionFree(a, b, during, clearance);
-  const double c = std::cos(a[kDofTheta]), s = std::sin(a[kDofTheta]);
-  const double ex = b[kDofX] - a[kDofX], ey = b[kDofY] - a[kDofY];
-  const double f = collision::transitionFraction(c * ex + s * ey, -s * ex + c * ey,
-                                                 wrapAngle(b[kDofTheta] - a[kDofTheta]), limits);
-  if (f >= 1.0) return ctx.arcMotionFree(a, b, during, clearance);
-  // The part beyond the transition first: it is the longer one, and as a sub-arc of a→b it is
-  // the arc the walker walks there.
-  const GlobalState m = arcState(a, b, f);
-  return ctx.arcMotionFree(m, b, after, clearance) && ctx.arcMotionFree(a, m, during, clearance);
+  return forEachWalkLegPart(previous, a, b, limits,
+                            [&](const GlobalState& from, const GlobalState& to, MotionKind kind) {
+                              return ctx.arcMotionFree(from, to, kind, clearance);
+                            });
 }
 
 namespace {
