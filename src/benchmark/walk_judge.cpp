@@ -5,6 +5,7 @@
 #include <exception>
 #include <sstream>
 
+#include "humanoid_mldof/planning/crouch_depth.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/state_space.h"
 #include "humanoid_mldof/planning/waist_ramp.h"
@@ -103,6 +104,7 @@ PeerWalk peerWalk(const planning::PlanningContext& context, const std::vector<Xy
     return w;
   }
   w.path = planning::shortenWalk(context, states, limits);
+  w.path = planning::shallowestCrouch(context, w.path, limits);
   // The same post-processing as ours to the end: waist changes walked where they fit.
   if (context.config.waist_change_while_walking)
     w.path = planning::walkWaistChanges(context, w.path, limits);

@@ -16,6 +16,7 @@
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/common/planar_pose.h"
+#include "humanoid_mldof/planning/crouch_depth.h"
 #include "humanoid_mldof/planning/planner_factory.h"
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/state_space.h"
@@ -437,6 +438,8 @@ PlanResult plan(const PlanRequest& req) {
       // are shortened instead, and kept as they are when that finds nothing shorter either.
       if (samePath(r.path, merged))
         r.path = shortenWalk(*ctx, r.tree_path, ctx->config.step_limits);
+      // Each lowered stretch no deeper than its obstacle needs, before its changes are ramped.
+      r.path = shallowestCrouch(*ctx, r.path, ctx->config.step_limits);
       if (ctx->config.waist_change_while_walking)
         r.path = walkWaistChanges(*ctx, r.path, ctx->config.step_limits);
       r.collision_checks += ctx->checker->collisionChecks() - before;

@@ -1,0 +1,159 @@
+// Crouch no deeper than needed (planning/crouch_depth.h): a lowered stretch of the short walk is
+// raised to the shallowest height its motions are free at, and the executed walk stays free.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "humanoid_mldof/collision/map_snapshot.h"
+#include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/planning/crouch_depth.h"
+#include "humanoid_mldof/planning/plan.h"
+#include "humanoid_mldof/planning/short_walk.h"
+#include "humanoid_mldof/planning/waist_ramp.h"
+#include "humanoid_mldof/walking/motion_check.h"
+#include "humanoid_mldof/walking/pattern_generator.h"
+#include "humanoid_mldof/world/scenario.h"
+
+using namespace humanoid_mldof;
+using planning::PathState;
+
+namespace {
+
+// A beam across the way with its underside at 1.40 m (the paper's Obstacle 2: the head top is at
+// 1.54 m at the nominal waist), centred at x = 1.5, and a block far away (a map is never empty).
+world::Scenario beamScene() {
+  world::Scenario sc;
+  sc.name = "beam";
+  sc.bounds = {-5.0, 5.0, -5.0, 5.0};
+  sc.resolution = 0.02;
+  sc.start = {0.0, 0.0, 0.0};
+  sc.goal = {3.0, 0.0, 0.0};
+  world::Box far;
+  far.size = {0.1, 0.1, 0.1};
+  far.center = {4.8, 4.8, 0.05};
+  world::Box beam;
+  beam.size = {0.2, 6.0, 0.2};
+  beam.center = {1.5, 0.0, 1.5};
+  sc.obstacles = {far, beam};
+  return sc;
+}
+
+// A tree's path straight along x in 0.05 m moves, lowered by `drop` in 0.05 m standing steps at
+// x = 0.8 and back up at x = 2.2 (as the tree lowers its waist: Table I's z inputs).
+std::vector<PathState> treePath(double nominal, double drop) {
+  std::vector<PathState> path;
+  PathState p;
+  p.z = nominal;
+  path.push_back(p);
+  const int steps = static_cast<int>(std::lround(drop / 0.05));
+  auto change = [&](double sign) {
+    for (int k = 1; k <= steps; ++k) {
+      p.z += sign * 0.05;
+      path.push_back(p);
+    }
+    p.z = sign < 0.0 ? nominal - drop : nominal;
+    path.back().z = p.z;
+  };
+  for (int i = 1; i <= 60; ++i) {
+    if (i == 17) change(-1.0);
+    if (i == 45) change(1.0);
+    p.x = i * 0.05;
+    path.push_back(p);
+  }
+  return path;
+}
+
+// The lowered heights of a walk (distinct, lowest first).
+std::vector<double> loweredHeights(const std::vector<PathState>& w, double nominal) {
+  std::vector<double> z;
+  for (const PathState& p : w)
+    if (p.z < nominal - 1e-9 && (z.empty() || std::fabs(z.back() - p.z) > 1e-9)) z.push_back(p.z);
+  return z;
+}
+
+walking::WalkCommands commandsOf(const std::vector<PathState>& w) {
+  walking::WalkCommands out;
+  for (std::size_t i = 1; i < w.size(); ++i)
+    for (const walking::WalkCommand& c : planning::relativeCommands(w[i - 1], w[i], {}))
+      out.push_back(c);
+  return planning::mergeCommands(out);
+}
+
+}  // namespace
+
+// The tree goes 0.25 m down under a beam that 0.15 m clears; shortenWalk keeps that depth,
+// shallowestCrouch walks the stretch at the highest grid height that is free: strictly above the
+// tree's depth, and one grid step higher is blocked. The executed walk (the walker's frames, the
+// world model's checker) stays free, and is shorter than at the tree's depth (the stride shrinks
+// deep down, the ramps are shorter).
+TEST(CrouchDepth, LoweredStretchRaisedToTheShallowestFreeHeight) {
+  const world::Scenario sc = beamScene();
+  const auto robot = model::RobotModel::loadDefault();
+  const auto map = collision::MapSnapshot::create(world::buildOctree(sc));
+  const auto ctx = planning::makePlanningContext(
+      robot, map, planning::loadPlannerConfig(planning::defaultPlannerConfigPath()), sc.bounds);
+  const double nominal = ctx->nominal_waist_height;
+  const double drop = 0.25;
+  const auto& limits = ctx->config.step_limits;
+  const std::vector<PathState> tree = treePath(nominal, drop);
+  const std::vector<PathState> walk = planning::shortenWalk(*ctx, tree, limits);
+  ASSERT_EQ(loweredHeights(walk, nominal).size(), 1u);
+  ASSERT_NEAR(loweredHeights(walk, nominal).front(), nominal - drop, 1e-9)
+      << "shortenWalk walks the stretch at the tree's depth";
+  int raised = 0;
+  const std::vector<PathState> shallow = planning::shallowestCrouch(*ctx, walk, limits, &raised);
+  EXPECT_EQ(raised, 1);
+  const std::vector<double> z = loweredHeights(shallow, nominal);
+  ASSERT_EQ(z.size(), 1u);
+  EXPECT_GT(z.front(), nominal - drop + 0.05) << "strictly shallower than the tree's depth";
+  EXPECT_LT(z.front(), nominal - 0.1) << "the beam needs the head more than 0.1 m lower";
+  ASSERT_TRUE(planning::crouchStretchFree(*ctx, shallow, 0, shallow.size() - 1, limits));
+  // One grid step higher, some motion of the stretch is blocked.
+  std::vector<PathState> higher = shallow;
+  for (PathState& p : higher)
+    if (p.z < nominal - 1e-9) p.z += planning::kCrouchGrid;
+  EXPECT_FALSE(planning::crouchStretchFree(*ctx, higher, 0, higher.size() - 1, limits));
+  // The same poses: only the height changed.
+  ASSERT_EQ(shallow.size(), walk.size());
+  for (std::size_t i = 0; i < walk.size(); ++i) {
+    EXPECT_DOUBLE_EQ(shallow[i].x, walk[i].x);
+    EXPECT_DOUBLE_EQ(shallow[i].theta, walk[i].theta);
+  }
+
+  // Executed, with the ramps walked (as plan() does next): free frame by frame, and faster.
+  const walking::WalkingConfig wc =
+      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  walking::PatternGenerator generator(robot, wc);
+  collision::WholeBodyChecker checker(robot, map);
+  double duration[2] = {0.0, 0.0};
+  int k = 0;
+  for (const std::vector<PathState>* w : {&walk, &shallow}) {
+    const std::vector<PathState> ramped = planning::walkWaistChanges(*ctx, *w, limits);
+    const walking::WalkResult r = generator.walk(commandsOf(ramped), {0.0, 0.0, 0.0}, nominal);
+    const auto hit = walking::checkMotion(checker, r.motion);
+    EXPECT_FALSE(hit) << (k ? "raised" : "tree depth") << ": " << hit->link << " at " << hit->time_s
+                      << " s";
+    EXPECT_EQ(r.motion.joint_limit_violations, 0);
+    duration[k++] = r.motion.duration();
+  }
+  EXPECT_LT(duration[1], duration[0]);
+}
+
+// A stretch already as shallow as it can be is kept as it is.
+TEST(CrouchDepth, ShallowestStretchKept) {
+  const world::Scenario sc = beamScene();
+  const auto robot = model::RobotModel::loadDefault();
+  const auto map = collision::MapSnapshot::create(world::buildOctree(sc));
+  const auto ctx = planning::makePlanningContext(
+      robot, map, planning::loadPlannerConfig(planning::defaultPlannerConfigPath()), sc.bounds);
+  const auto& limits = ctx->config.step_limits;
+  const double nominal = ctx->nominal_waist_height;
+  const std::vector<PathState> walk = planning::shortenWalk(*ctx, treePath(nominal, 0.25), limits);
+  const std::vector<PathState> once = planning::shallowestCrouch(*ctx, walk, limits);
+  int raised = -1;
+  const std::vector<PathState> twice = planning::shallowestCrouch(*ctx, once, limits, &raised);
+  EXPECT_EQ(raised, 0);
+  ASSERT_EQ(twice.size(), once.size());
+  for (std::size_t i = 0; i < once.size(); ++i) EXPECT_DOUBLE_EQ(twice[i].z, once[i].z);
+}
