@@ -20,6 +20,7 @@
 #include "humanoid_mldof/planning/planner_factory.h"
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/state_space.h"
+#include "humanoid_mldof/planning/turn_blend.h"
 #include "humanoid_mldof/planning/waist_ramp.h"
 
 namespace humanoid_mldof {
@@ -440,6 +441,7 @@ PlanResult plan(const PlanRequest& req) {
         r.path = shortenWalk(*ctx, r.tree_path, ctx->config.step_limits);
       // Each lowered stretch no deeper than its obstacle needs, before its changes are ramped.
       r.path = shallowestCrouch(*ctx, r.path, ctx->config.step_limits);
+      r.path = blendTurns(*ctx, r.path, ctx->config.step_limits);
       if (ctx->config.waist_change_while_walking)
         r.path = walkWaistChanges(*ctx, r.path, ctx->config.step_limits);
       r.collision_checks += ctx->checker->collisionChecks() - before;

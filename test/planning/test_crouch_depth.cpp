@@ -10,9 +10,11 @@
 #include "humanoid_mldof/planning/crouch_depth.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/short_walk.h"
+#include "humanoid_mldof/planning/turn_blend.h"
 #include "humanoid_mldof/planning/waist_ramp.h"
 #include "humanoid_mldof/walking/motion_check.h"
 #include "humanoid_mldof/walking/pattern_generator.h"
+#include "humanoid_mldof/walking/walk_bound.h"
 #include "humanoid_mldof/world/scenario.h"
 
 using namespace humanoid_mldof;
@@ -156,4 +158,77 @@ TEST(CrouchDepth, ShallowestStretchKept) {
   EXPECT_EQ(raised, 0);
   ASSERT_EQ(twice.size(), once.size());
   for (std::size_t i = 0; i < once.size(); ++i) EXPECT_DOUBLE_EQ(twice[i].z, once[i].z);
+}
+
+// Turns in place blended (planning/turn_blend.h). Its estimate of a blended arc is the walker's
+// count while the arc crabs no more than kMaxCrab sideways; beyond, the walker's leg joint
+// limits take more steps than estimatedSteps counts (why blendTurns stays within it).
+TEST(TurnBlend, EstimateIsTheWalkersWithinTheCrabLimit) {
+  const auto robot = model::RobotModel::loadDefault();
+  const auto limits = planning::loadPlannerConfig(planning::defaultPlannerConfigPath()).step_limits;
+  const double slack = planning::stanceSlack(*robot, limits);
+  const walking::WalkingConfig wc =
+      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  const double z = robot->halfSittingWaistHeight();
+  auto compare = [&](double dx, double dy, double turn, int* estimated, int* walked) {
+    PathState a, b;
+    b.x = dx;
+    b.y = dy;
+    b.theta = turn;
+    *estimated = static_cast<int>(std::lround(planning::estimatedSteps(
+        planning::toGlobalState(a), planning::toGlobalState(b), limits, slack)));
+    *walked = walking::walkFigures({walking::WalkCommand::move(dx, dy, turn)}, {0.0, 0.0, 0.0}, z,
+                                   *robot, wc)
+                  .steps;
+    return planning::arcCrab(a, b);
+  };
+  int e = 0, w = 0;
+  for (double turn : {0.3, 0.67, 1.0, 1.52})
+    for (double sign : {-1.0, 1.0})
+      for (double d : {0.05, 0.1, 0.2, 0.3, 0.5}) {
+        // Straight ahead: d sin(|turn| / 2) of crab.
+        if (d * std::sin(0.5 * turn) > planning::kMaxCrab) continue;
+        EXPECT_LE(compare(d, 0.0, sign * turn, &e, &w), planning::kMaxCrab);
+        EXPECT_EQ(e, w) << "turn " << sign * turn << " over " << d << " m ahead";
+      }
+  EXPECT_GT(compare(0.2, 0.0, -1.52, &e, &w), planning::kMaxCrab);
+  EXPECT_GT(w, e) << "beyond the limit the walker takes more steps than estimated";
+}
+
+// A translation, a turn in place of -0.67 rad and a translation on: the turn is walked with the
+// start of the translation after it (or the end of the one before), fewer steps, same ends,
+// every leg free as walked.
+TEST(TurnBlend, TurnInPlaceBlendedIntoTheNextMove) {
+  world::Scenario sc = beamScene();
+  sc.obstacles.resize(1);  // the far block only
+  const auto robot = model::RobotModel::loadDefault();
+  const auto map = collision::MapSnapshot::create(world::buildOctree(sc));
+  const auto ctx = planning::makePlanningContext(
+      robot, map, planning::loadPlannerConfig(planning::defaultPlannerConfigPath()), sc.bounds);
+  const auto& limits = ctx->config.step_limits;
+  std::vector<PathState> path(4);
+  for (PathState& p : path) p.z = ctx->nominal_waist_height;
+  path[1].x = path[2].x = 1.0;
+  path[2].theta = path[3].theta = -0.67;
+  path[3].x = 1.0 + std::cos(-0.67);
+  path[3].y = std::sin(-0.67);
+  int blended = 0;
+  const std::vector<PathState> out = planning::blendTurns(*ctx, path, limits, &blended);
+  EXPECT_EQ(blended, 1);
+  ASSERT_EQ(out.size(), path.size());
+  EXPECT_DOUBLE_EQ(out.back().x, path.back().x);
+  EXPECT_DOUBLE_EQ(out.back().theta, path.back().theta);
+  collision::MotionKind last = collision::MotionKind::Waist;
+  for (std::size_t i = 1; i < out.size(); ++i) {
+    const auto a = planning::toGlobalState(out[i - 1]), b = planning::toGlobalState(out[i]);
+    EXPECT_TRUE(planning::walkLegFree(*ctx, last, a, b, limits)) << "leg " << i;
+    EXPECT_FALSE(std::hypot(a[0] - b[0], a[1] - b[1]) < 1e-9) << "no turn in place left";
+    last = planning::PlanningContext::moveKind(a, b);
+  }
+  const walking::WalkingConfig wc =
+      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  const double z = ctx->nominal_waist_height;
+  const int before = walking::walkFigures(commandsOf(path), {0.0, 0.0, 0.0}, z, *robot, wc).steps;
+  const int after = walking::walkFigures(commandsOf(out), {0.0, 0.0, 0.0}, z, *robot, wc).steps;
+  EXPECT_LT(after, before);
 }
