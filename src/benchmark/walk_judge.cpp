@@ -109,7 +109,7 @@ PeerWalk peerWalk(const planning::PlanningContext& context, const std::vector<Xy
   w.path = planning::blendTurns(context, w.path, limits);
   // The same post-processing as ours to the end: waist changes walked where they fit.
   if (context.config.waist_change_while_walking)
-    w.path = planning::walkWaistChanges(context, w.path, limits);
+    w.path = planning::walkCrouchedWaistChanges(context, w.path, limits);
   const std::vector<std::string> names = planning::plannedJointNames(context.config);
   walking::WalkCommands commands;
   for (std::size_t i = 1; i < w.path.size(); ++i)

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "humanoid_mldof/collision/motion_kind.h"
+#include "humanoid_mldof/planning/waist_ramp.h"
 
 namespace humanoid_mldof {
 namespace planning {
@@ -124,6 +125,136 @@ std::vector<PathState> shallowestCrouch(const PlanningContext& ctx,
   }
   if (raised) *raised = count;
   return out;
+}
+
+namespace {
+
+int standingWaistChanges(const std::vector<PathState>& p) {
+  int n = 0;
+  for (std::size_t i = 1; i < p.size(); ++i)
+    n += samePose(p[i - 1], p[i]) && std::fabs(p[i].z - p[i - 1].z) > kTol;
+  return n;
+}
+
+}  // namespace
+
+std::vector<PathState> profiledCrouch(const PlanningContext& ctx,
+                                      const std::vector<PathState>& path,
+                                      const ShortWalkLimits& limits, int* profiled) {
+  constexpr double kMinLength = 1.5;  // [m] a leg shorter passes one obstacle at most
+  constexpr double kPiece = 0.25;     // [m]
+  const double nominal = ctx.nominal_waist_height;
+  std::vector<PathState> out;
+  int count = 0;
+  std::size_t i = 0;
+  while (i < path.size()) {
+    // (P0, nominal) -> (P0, z) -> (P1, z) -> (P1, nominal): one lowered leg.
+    const bool one_leg =
+        i + 3 < path.size() && path[i].z >= nominal - kTol && path[i + 1].z < nominal - kTol &&
+        samePose(path[i], path[i + 1]) && std::fabs(path[i + 2].z - path[i + 1].z) < kTol &&
+        !samePose(path[i + 1], path[i + 2]) && samePose(path[i + 2], path[i + 3]) &&
+        path[i + 3].z >= nominal - kTol && path[i].joints == path[i + 1].joints &&
+        path[i + 1].joints == path[i + 2].joints && path[i + 2].joints == path[i + 3].joints;
+    const double length =
+        one_leg ? std::hypot(path[i + 2].x - path[i + 1].x, path[i + 2].y - path[i + 1].y) : 0.0;
+    if (!one_leg || length < kMinLength) {
+      out.push_back(path[i++]);
+      continue;
+    }
+    const double z = path[i + 1].z;
+    const GlobalState g0 = toGlobalState(path[i + 1]), g1 = toGlobalState(path[i + 2]);
+    const MotionKind kind = PlanningContext::moveKind(g0, g1);
+    const int n = static_cast<int>(std::ceil(length / kPiece - 1e-9));
+    const int top = static_cast<int>(std::ceil((nominal - z) / kCrouchGrid - 1e-6)) - 1;
+    // Per piece of the leg, the highest grid height it is free at (bisection as above).
+    std::vector<int> h(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      GlobalState a = arcState(g0, g1, static_cast<double>(k) / n);
+      GlobalState b = arcState(g0, g1, static_cast<double>(k + 1) / n);
+      auto freeAt = [&](int j) {
+        a[kDofZ] = b[kDofZ] = z + j * kCrouchGrid;
+        return walkLegFree(ctx, k == 0 ? MotionKind::Waist : kind, a, b, limits);
+      };
+      int lo = 0, hi = top + 1;
+      if (freeAt(top)) lo = top;
+      while (hi - lo > 1) {
+        const int mid = lo + (hi - lo) / 2;
+        (freeAt(mid) ? lo : hi) = mid;
+      }
+      h[static_cast<std::size_t>(k)] = lo;
+    }
+    // Groups: runs of pieces blocked at the top height, each at its lowest; a free run between
+    // two groups goes with the shallower one (the change at the deeper one's edge), the free
+    // pieces before the first and after the last with them.
+    std::vector<int> group(static_cast<std::size_t>(n), -1);
+    std::vector<int> depth;
+    for (int k = 0; k < n; ++k) {
+      if (h[static_cast<std::size_t>(k)] >= top) continue;
+      if (k == 0 || group[static_cast<std::size_t>(k - 1)] < 0) depth.push_back(top);
+      group[static_cast<std::size_t>(k)] = static_cast<int>(depth.size()) - 1;
+      depth.back() = std::min(depth.back(), h[static_cast<std::size_t>(k)]);
+    }
+    if (depth.size() < 2) {
+      out.push_back(path[i++]);
+      continue;
+    }
+    std::vector<int> height(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      const int g = group[static_cast<std::size_t>(k)];
+      if (g >= 0) {
+        height[static_cast<std::size_t>(k)] = depth[static_cast<std::size_t>(g)];
+        continue;
+      }
+      int prev = -1, next = -1;
+      for (int j = k - 1; j >= 0 && prev < 0; --j) prev = group[static_cast<std::size_t>(j)];
+      for (int j = k + 1; j < n && next < 0; ++j) next = group[static_cast<std::size_t>(j)];
+      const int hp = prev >= 0 ? depth[static_cast<std::size_t>(prev)] : -1;
+      const int hn = next >= 0 ? depth[static_cast<std::size_t>(next)] : -1;
+      height[static_cast<std::size_t>(k)] = std::max(hp, hn);
+    }
+    // The leg as segments at their heights, standing changes between them (walkWaistChanges
+    // then walks what fits as ramps).
+    std::vector<PathState> r = {path[i]};
+    auto state = [&](int k, int j) {
+      const GlobalState g = arcState(g0, g1, static_cast<double>(k) / n);
+      PathState p = path[i + 1];
+      p.x = g[kDofX];
+      p.y = g[kDofY];
+      p.theta = g[kDofTheta];
+      p.z = z + j * kCrouchGrid;
+      return p;
+    };
+    r.push_back(state(0, height[0]));
+    for (int k = 1; k < n; ++k)
+      if (height[static_cast<std::size_t>(k)] != height[static_cast<std::size_t>(k - 1)]) {
+        r.push_back(state(k, height[static_cast<std::size_t>(k - 1)]));
+        r.push_back(state(k, height[static_cast<std::size_t>(k)]));
+      }
+    PathState end = path[i + 2];
+    end.z = z + height.back() * kCrouchGrid;
+    r.push_back(end);
+    r.push_back(path[i + 3]);
+    if (!crouchStretchFree(ctx, r, 0, r.size() - 1, limits)) {
+      out.push_back(path[i++]);
+      continue;
+    }
+    out.insert(out.end(), r.begin(), r.end() - 1);  // path[i + 3] comes next
+    i += 3;
+    ++count;
+  }
+  if (profiled) *profiled = count;
+  return out;
+}
+
+std::vector<PathState> walkCrouchedWaistChanges(const PlanningContext& ctx,
+                                                const std::vector<PathState>& path,
+                                                const ShortWalkLimits& limits) {
+  std::vector<PathState> walked = walkWaistChanges(ctx, path, limits);
+  int profiled = 0;
+  const std::vector<PathState> profile = profiledCrouch(ctx, path, limits, &profiled);
+  if (profiled == 0) return walked;
+  std::vector<PathState> alt = walkWaistChanges(ctx, profile, limits);
+  return standingWaistChanges(alt) <= standingWaistChanges(walked) ? alt : walked;
 }
 
 }  // namespace planning

@@ -443,7 +443,7 @@ PlanResult plan(const PlanRequest& req) {
       r.path = shallowestCrouch(*ctx, r.path, ctx->config.step_limits);
       r.path = blendTurns(*ctx, r.path, ctx->config.step_limits);
       if (ctx->config.waist_change_while_walking)
-        r.path = walkWaistChanges(*ctx, r.path, ctx->config.step_limits);
+        r.path = walkCrouchedWaistChanges(*ctx, r.path, ctx->config.step_limits);
       r.collision_checks += ctx->checker->collisionChecks() - before;
       for (std::size_t i = 1; i < r.path.size(); ++i) {
         for (const WalkCommand& c : relativeCommands(r.path[i - 1], r.path[i], joint_names))

@@ -232,3 +232,63 @@ TEST(TurnBlend, TurnInPlaceBlendedIntoTheNextMove) {
   const int after = walking::walkFigures(commandsOf(out), {0.0, 0.0, 0.0}, z, *robot, wc).steps;
   EXPECT_LT(after, before);
 }
+
+// Two beams 1.5 m apart, the first with its underside at 1.40 m, the second at 1.30 m (the
+// corridor_beams scene's first two): one lowered leg under both is walked at each beam's own
+// depth (two heights, the shallower first), every motion free as walked, the executed walk free
+// frame by frame and shorter than at the deeper beam's depth all through.
+TEST(CrouchDepth, LongStretchWalkedAtEachObstaclesDepth) {
+  world::Scenario sc = beamScene();
+  sc.goal = {4.0, 0.0, 0.0};
+  sc.obstacles[1].center = {1.2, 0.0, 1.5};
+  world::Box low = sc.obstacles[1];
+  low.center = {2.7, 0.0, 1.4};
+  sc.obstacles.push_back(low);
+  const auto robot = model::RobotModel::loadDefault();
+  const auto map = collision::MapSnapshot::create(world::buildOctree(sc));
+  const auto ctx = planning::makePlanningContext(
+      robot, map, planning::loadPlannerConfig(planning::defaultPlannerConfigPath()), sc.bounds);
+  const auto& limits = ctx->config.step_limits;
+  const double nominal = ctx->nominal_waist_height;
+  // Down at x = 0.6, one leg to x = 3.4 at the second beam's depth, up.
+  std::vector<PathState> walk(5);
+  for (PathState& p : walk) p.z = nominal;
+  walk[1].x = walk[2].x = 0.6;
+  walk[3].x = walk[4].x = 3.4;
+  walk[2].z = walk[3].z = nominal - 0.25;
+  walk.push_back(walk.back());
+  walk.back().x = 4.0;
+  ASSERT_TRUE(planning::crouchStretchFree(*ctx, walk, 0, walk.size() - 1, limits));
+  std::vector<PathState> higher = walk;
+  higher[2].z = higher[3].z = nominal - 0.15;
+  ASSERT_FALSE(planning::crouchStretchFree(*ctx, higher, 0, higher.size() - 1, limits))
+      << "the second beam needs more than the first";
+  int profiled = 0;
+  const std::vector<PathState> p = planning::profiledCrouch(*ctx, walk, limits, &profiled);
+  EXPECT_EQ(profiled, 1);
+  const std::vector<double> z = loweredHeights(p, nominal);
+  ASSERT_EQ(z.size(), 2u);
+  EXPECT_GT(z[0], z[1]) << "the first beam passed shallower";
+  EXPECT_NEAR(z[1], nominal - 0.25, 0.015);
+  EXPECT_TRUE(planning::crouchStretchFree(*ctx, p, 0, p.size() - 1, limits));
+  const walking::WalkingConfig wc =
+      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  walking::PatternGenerator generator(robot, wc);
+  collision::WholeBodyChecker checker(robot, map);
+  double duration[2] = {0.0, 0.0};
+  int k = 0;
+  const std::vector<PathState>* walks[] = {&walk, &p};
+  for (const std::vector<PathState>* w : walks) {
+    const std::vector<PathState> ramped = planning::walkWaistChanges(*ctx, *w, limits);
+    const walking::WalkResult r = generator.walk(commandsOf(ramped), {0.0, 0.0, 0.0}, nominal);
+    const auto hit = walking::checkMotion(checker, r.motion);
+    EXPECT_FALSE(hit) << (k ? "profiled" : "uniform") << ": " << hit->link << " at " << hit->time_s
+                      << " s";
+    EXPECT_EQ(r.motion.joint_limit_violations, 0);
+    duration[k++] = r.motion.duration();
+  }
+  EXPECT_LT(duration[1], duration[0]);
+  // walkCrouchedWaistChanges keeps the profile (no more standing changes than uniform).
+  const std::vector<PathState> chosen = planning::walkCrouchedWaistChanges(*ctx, walk, limits);
+  EXPECT_GT(loweredHeights(chosen, nominal).size(), 1u);
+}

@@ -16,8 +16,8 @@
 // The benchmark gives the peers' walks the same post-processing as the multi-level planners':
 // peerWalk() takes that conversion as path states (peerPathToPathStates: the states the walker
 // stands at, in order) through planning::shortenWalk, planning::shallowestCrouch,
-// planning::blendTurns and (with waist_change_while_walking) planning::walkWaistChanges on the
-// same PlanningContext, and its commands are made from the result exactly as planning::plan
+// planning::blendTurns and (with waist_change_while_walking) planning::walkCrouchedWaistChanges
+// on the same PlanningContext, and its commands are made from the result exactly as planning::plan
 // makes the multi-level planners'.
 #pragma once
 

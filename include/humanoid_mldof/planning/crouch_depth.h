@@ -40,5 +40,20 @@ std::vector<PathState> shallowestCrouch(const PlanningContext& ctx,
 bool crouchStretchFree(const PlanningContext& ctx, const std::vector<PathState>& path,
                        std::size_t first, std::size_t last, const ShortWalkLimits& limits);
 
+/// `path` (after shallowestCrouch) with each lowered stretch that is one leg of at least 1.5 m
+/// (entered and left standing) walked at several heights where it passes obstacles that need
+/// different depths: per 0.25 m piece the highest free grid height; runs of pieces blocked
+/// below nominal, each at its lowest, the pieces between two with the shallower one; standing
+/// changes between the segments, every motion checked (crouchStretchFree). *profiled counts.
+std::vector<PathState> profiledCrouch(const PlanningContext& ctx,
+                                      const std::vector<PathState>& path,
+                                      const ShortWalkLimits& limits, int* profiled = nullptr);
+
+/// walkWaistChanges of `path`, or of profiledCrouch(path) when that has no more standing waist
+/// changes left (the segments' changes walked as ramps).
+std::vector<PathState> walkCrouchedWaistChanges(const PlanningContext& ctx,
+                                                const std::vector<PathState>& path,
+                                                const ShortWalkLimits& limits);
+
 }  // namespace planning
 }  // namespace humanoid_mldof
