@@ -472,10 +472,18 @@ struct GridSearch {
           0.5 * res *
           Eigen::Vector3d(r.hi[0] - r.lo[0] + 1, r.hi[1] - r.lo[1] + 1, r.hi[2] - r.lo[2] + 1);
       if (outOfReach(lo + e, e)) return false;
-      // A few bricks: visit their occupied voxels inside r bit by bit.
-      for (int bk = b0[2]; bk <= b1[2]; ++bk)
-        for (int bj = b0[1]; bj <= b1[1]; ++bj)
-          for (int bi = b0[0]; bi <= b1[0]; ++bi) {
+      // A few bricks: visit their occupied voxels inside r bit by bit, each axis from the side
+      // of the shape's centre (as the halves above).
+      int from[3], step[3], count[3];
+      for (int a = 0; a < 3; ++a) {
+        const bool down = t[a] >= map.gridOrigin()[a] + 2 * (b0[a] + b1[a] + 1) * res;
+        from[a] = down ? b1[a] : b0[a];
+        step[a] = down ? -1 : 1;
+        count[a] = nb[a];
+      }
+      for (int ik = 0, bk = from[2]; ik < count[2]; ++ik, bk += step[2])
+        for (int ij = 0, bj = from[1]; ij < count[1]; ++ij, bj += step[1])
+          for (int ii = 0, bi = from[0]; ii < count[0]; ++ii, bi += step[0]) {
             std::uint64_t m = map.brick(bi, bj, bk);
             if (!m) continue;
             const Eigen::Vector3d bc =
@@ -509,6 +517,9 @@ struct GridSearch {
     VoxelRange a = r, b = r;
     a.hi[axis] = 4 * mid + 3;
     b.lo[axis] = 4 * mid + 4;
+    // The half holding the shape's centre first: a hit ends the search, and hits lie nearer the
+    // shape (the answer does not depend on the order).
+    if (t[axis] >= map.gridOrigin()[axis] + (4 * mid + 4) * res) return search(b) || search(a);
     return search(a) || search(b);
   }
 };
