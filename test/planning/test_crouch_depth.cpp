@@ -82,6 +82,31 @@ walking::WalkCommands commandsOf(const std::vector<PathState>& w) {
   return planning::mergeCommands(out);
 }
 
+// Walks each path with its waist changes as ramps (as plan() does next) and returns the executed
+// durations, each walk checked free frame by frame and within the joint limits.
+std::vector<double> executedDurations(const planning::PlanningContext& ctx,
+                                      const model::RobotModelConstPtr& robot,
+                                      const collision::MapSnapshotConstPtr& map,
+                                      const std::vector<const std::vector<PathState>*>& walks,
+                                      double nominal) {
+  const walking::WalkingConfig wc =
+      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  walking::PatternGenerator generator(robot, wc);
+  collision::WholeBodyChecker checker(robot, map);
+  std::vector<double> duration;
+  for (const std::vector<PathState>* w : walks) {
+    const std::vector<PathState> ramped =
+        planning::walkWaistChanges(ctx, *w, ctx.config.step_limits);
+    const walking::WalkResult r = generator.walk(commandsOf(ramped), {0.0, 0.0, 0.0}, nominal);
+    const auto hit = walking::checkMotion(checker, r.motion);
+    EXPECT_FALSE(hit) << "walk " << duration.size() << ": " << hit->link << " at " << hit->time_s
+                      << " s";
+    EXPECT_EQ(r.motion.joint_limit_violations, 0);
+    duration.push_back(r.motion.duration());
+  }
+  return duration;
+}
+
 }  // namespace
 
 // The tree goes 0.25 m down under a beam that 0.15 m clears; shortenWalk keeps that depth,
@@ -124,22 +149,9 @@ TEST(CrouchDepth, LoweredStretchRaisedToTheShallowestFreeHeight) {
   }
 
   // Executed, with the ramps walked (as plan() does next): free frame by frame, and faster.
-  const walking::WalkingConfig wc =
-      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
-  walking::PatternGenerator generator(robot, wc);
-  collision::WholeBodyChecker checker(robot, map);
-  double duration[2] = {0.0, 0.0};
-  int k = 0;
-  for (const std::vector<PathState>* w : {&walk, &shallow}) {
-    const std::vector<PathState> ramped = planning::walkWaistChanges(*ctx, *w, limits);
-    const walking::WalkResult r = generator.walk(commandsOf(ramped), {0.0, 0.0, 0.0}, nominal);
-    const auto hit = walking::checkMotion(checker, r.motion);
-    EXPECT_FALSE(hit) << (k ? "raised" : "tree depth") << ": " << hit->link << " at " << hit->time_s
-                      << " s";
-    EXPECT_EQ(r.motion.joint_limit_violations, 0);
-    duration[k++] = r.motion.duration();
-  }
-  EXPECT_LT(duration[1], duration[0]);
+  const std::vector<double> duration =
+      executedDurations(*ctx, robot, map, {&walk, &shallow}, nominal);
+  EXPECT_LT(duration[1], duration[0]) << "raised vs the tree's depth";
 }
 
 // A stretch already as shallow as it can be is kept as it is.
@@ -271,23 +283,8 @@ TEST(CrouchDepth, LongStretchWalkedAtEachObstaclesDepth) {
   EXPECT_GT(z[0], z[1]) << "the first beam passed shallower";
   EXPECT_NEAR(z[1], nominal - 0.25, 0.015);
   EXPECT_TRUE(planning::crouchStretchFree(*ctx, p, 0, p.size() - 1, limits));
-  const walking::WalkingConfig wc =
-      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
-  walking::PatternGenerator generator(robot, wc);
-  collision::WholeBodyChecker checker(robot, map);
-  double duration[2] = {0.0, 0.0};
-  int k = 0;
-  const std::vector<PathState>* walks[] = {&walk, &p};
-  for (const std::vector<PathState>* w : walks) {
-    const std::vector<PathState> ramped = planning::walkWaistChanges(*ctx, *w, limits);
-    const walking::WalkResult r = generator.walk(commandsOf(ramped), {0.0, 0.0, 0.0}, nominal);
-    const auto hit = walking::checkMotion(checker, r.motion);
-    EXPECT_FALSE(hit) << (k ? "profiled" : "uniform") << ": " << hit->link << " at " << hit->time_s
-                      << " s";
-    EXPECT_EQ(r.motion.joint_limit_violations, 0);
-    duration[k++] = r.motion.duration();
-  }
-  EXPECT_LT(duration[1], duration[0]);
+  const std::vector<double> duration = executedDurations(*ctx, robot, map, {&walk, &p}, nominal);
+  EXPECT_LT(duration[1], duration[0]) << "profiled vs uniform";
   // walkCrouchedWaistChanges keeps the profile (no more standing changes than uniform).
   const std::vector<PathState> chosen = planning::walkCrouchedWaistChanges(*ctx, walk, limits);
   EXPECT_GT(loweredHeights(chosen, nominal).size(), 1u);
