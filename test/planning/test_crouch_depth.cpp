@@ -82,6 +82,19 @@ walking::WalkCommands commandsOf(const std::vector<PathState>& w) {
   return planning::mergeCommands(out);
 }
 
+// The robot, the scene's map and the default planner's context on it.
+struct World {
+  explicit World(const world::Scenario& sc)
+      : robot(model::RobotModel::loadDefault()),
+        map(collision::MapSnapshot::create(world::buildOctree(sc))),
+        ctx(planning::makePlanningContext(
+            robot, map, planning::loadPlannerConfig(planning::defaultPlannerConfigPath()),
+            sc.bounds)) {}
+  model::RobotModelConstPtr robot;
+  collision::MapSnapshotConstPtr map;
+  planning::PlanningContextPtr ctx;
+};
+
 // Walks each path with its waist changes as ramps (as plan() does next) and returns the executed
 // durations, each walk checked free frame by frame and within the joint limits.
 std::vector<double> executedDurations(const planning::PlanningContext& ctx,
@@ -116,10 +129,10 @@ std::vector<double> executedDurations(const planning::PlanningContext& ctx,
 // deep down, the ramps are shorter).
 TEST(CrouchDepth, LoweredStretchRaisedToTheShallowestFreeHeight) {
   const world::Scenario sc = beamScene();
-  const auto robot = model::RobotModel::loadDefault();
-  const auto map = collision::MapSnapshot::create(world::buildOctree(sc));
-  const auto ctx = planning::makePlanningContext(
-      robot, map, planning::loadPlannerConfig(planning::defaultPlannerConfigPath()), sc.bounds);
+  const World w(sc);
+  const auto& robot = w.robot;
+  const auto& map = w.map;
+  const auto& ctx = w.ctx;
   const double nominal = ctx->nominal_waist_height;
   const double drop = 0.25;
   const auto& limits = ctx->config.step_limits;
@@ -157,10 +170,8 @@ TEST(CrouchDepth, LoweredStretchRaisedToTheShallowestFreeHeight) {
 // A stretch already as shallow as it can be is kept as it is.
 TEST(CrouchDepth, ShallowestStretchKept) {
   const world::Scenario sc = beamScene();
-  const auto robot = model::RobotModel::loadDefault();
-  const auto map = collision::MapSnapshot::create(world::buildOctree(sc));
-  const auto ctx = planning::makePlanningContext(
-      robot, map, planning::loadPlannerConfig(planning::defaultPlannerConfigPath()), sc.bounds);
+  const World w(sc);
+  const auto& ctx = w.ctx;
   const auto& limits = ctx->config.step_limits;
   const double nominal = ctx->nominal_waist_height;
   const std::vector<PathState> walk = planning::shortenWalk(*ctx, treePath(nominal, 0.25), limits);
@@ -213,10 +224,9 @@ TEST(TurnBlend, EstimateIsTheWalkersWithinTheCrabLimit) {
 TEST(TurnBlend, TurnInPlaceBlendedIntoTheNextMove) {
   world::Scenario sc = beamScene();
   sc.obstacles.resize(1);  // the far block only
-  const auto robot = model::RobotModel::loadDefault();
-  const auto map = collision::MapSnapshot::create(world::buildOctree(sc));
-  const auto ctx = planning::makePlanningContext(
-      robot, map, planning::loadPlannerConfig(planning::defaultPlannerConfigPath()), sc.bounds);
+  const World w(sc);
+  const auto& robot = w.robot;
+  const auto& ctx = w.ctx;
   const auto& limits = ctx->config.step_limits;
   std::vector<PathState> path(4);
   for (PathState& p : path) p.z = ctx->nominal_waist_height;
@@ -256,10 +266,10 @@ TEST(CrouchDepth, LongStretchWalkedAtEachObstaclesDepth) {
   world::Box low = sc.obstacles[1];
   low.center = {2.7, 0.0, 1.4};
   sc.obstacles.push_back(low);
-  const auto robot = model::RobotModel::loadDefault();
-  const auto map = collision::MapSnapshot::create(world::buildOctree(sc));
-  const auto ctx = planning::makePlanningContext(
-      robot, map, planning::loadPlannerConfig(planning::defaultPlannerConfigPath()), sc.bounds);
+  const World w(sc);
+  const auto& robot = w.robot;
+  const auto& map = w.map;
+  const auto& ctx = w.ctx;
   const auto& limits = ctx->config.step_limits;
   const double nominal = ctx->nominal_waist_height;
   // Down at x = 0.6, one leg to x = 3.4 at the second beam's depth, up.
