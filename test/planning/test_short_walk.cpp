@@ -420,7 +420,8 @@ TEST(WalkBound, StraightWalkAtMaxStride) {
 
 // The footstep estimate the short walk chooses its legs by is what the walker takes: straight,
 // diagonal within and beyond the stance's slack, sideways, turns in place and circular arcs
-// exactly; an arc that crabs sideways (the sequencer splits it finer) not below it.
+// exactly; two arcs that turn little as they crab not below it (arcs that turn more as they
+// crab can be counted short: short_walk.h).
 TEST(ShortWalk, FootstepEstimateMatchesTheSequencer) {
   const auto robot = model::RobotModel::loadDefault();
   const walking::WalkingConfig wc = walking::WalkingConfig::defaults();

@@ -104,8 +104,10 @@ bool forEachWalkLegPart(collision::MotionKind previous, const GlobalState& a, co
 /// feet alternate (one step per sub-move and the closing step; the inner foot toes in on a turn
 /// up to max_turn_inward, and comes no nearer than min_foot_separation: `slack`, stanceSlack,
 /// is the stance's room inwards). Matches the sequencer on straight, diagonal, sideways,
-/// turning and circular-arc moves (test_short_walk); on an arc that crabs sideways it is not
-/// below the sequencer's count.
+/// turning and circular-arc moves (test_short_walk). It ignores the leg joint limits, which
+/// split an arc that turns and crabs sideways finer: there it can be below the walker's count
+/// (turning 1.52 rad over 0.2 m straight ahead: 7 for the walker's 9; 1.0 rad over 0.3 m: 6
+/// for 7). blendTurns keeps its arcs within kMaxCrab for this.
 double estimatedSteps(const GlobalState& a, const GlobalState& b, const ShortWalkLimits& limits,
                       double slack);
 
