@@ -31,9 +31,7 @@ constexpr Field kFields[] = {
 
 }  // namespace
 
-std::string defaultWalkingConfigPath() {
-  return shareDirectory() + "/config/walking.yaml";
-}
+std::string defaultWalkingConfigPath() { return shareDirectory() + "/config/walking.yaml"; }
 
 const std::set<std::string>& stepLimitKeys() {
   static const std::set<std::string> keys = [] {
@@ -70,17 +68,36 @@ void checkStepLimits(const StepLimits& l, const std::string& source) {
   c.nonNegative("swing_height", l.swing_height);
 }
 
-StepLimits loadStepLimits(const std::string& walking_yaml) {
-  const YamlReader reader(walking_yaml);
+// The file's top level: a mapping, or null for an empty file.
+YAML::Node loadWalkingYaml(const YamlReader& reader, const std::string& walking_yaml) {
   const YAML::Node root = reader.load(readTextFile(walking_yaml, "the walking configuration file"),
                                       "walking configuration", true);
+  if (!root.IsNull() && !root.IsMap()) reader.fail("", "expected a mapping", root);
+  return root;
+}
+
+StepLimits loadStepLimits(const std::string& walking_yaml) {
+  const YamlReader reader(walking_yaml);
+  const YAML::Node root = loadWalkingYaml(reader, walking_yaml);
   StepLimits limits;
-  if (!root.IsNull()) {
-    if (!root.IsMap()) reader.fail("", "expected a mapping", root);
-    readStepLimits(reader, root, &limits);
-  }
+  if (!root.IsNull()) readStepLimits(reader, root, &limits);
   checkStepLimits(limits, walking_yaml);
   return limits;
+}
+
+WalkTiming loadWalkTiming(const std::string& walking_yaml) {
+  const YamlReader reader(walking_yaml);
+  const YAML::Node root = loadWalkingYaml(reader, walking_yaml);
+  WalkTiming t;
+  if (root.IsNull()) return t;
+  auto read = [&](const char* key, double* v) {
+    if (const YAML::Node n = reader.optional(root, "", key); n.IsDefined())
+      *v = reader.positive(n, key);
+  };
+  read("step_period", &t.step_period);
+  read("waist_change_speed", &t.waist_change_speed);
+  read("min_waist_change_time", &t.min_waist_change_time);
+  return t;
 }
 
 }  // namespace common

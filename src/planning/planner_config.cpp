@@ -8,7 +8,6 @@
 #include "humanoid_mldof/common/yaml_reader.h"
 
 #include "humanoid_mldof/common/share_directory.h"
-#include "humanoid_mldof/planning/waist_ramp.h"
 
 namespace humanoid_mldof {
 namespace planning {
@@ -121,7 +120,8 @@ DofLevel readLevel(const YamlReader& r, const YAML::Node& ln, std::size_t li,
   const YAML::Node trigger_node = r.required(ln, key, "trigger");
   std::vector<std::string> triggers;
   if (trigger_node.IsSequence()) {
-    if (trigger_node.size() == 0) r.fail(key + ".trigger", "empty list of body parts", trigger_node);
+    if (trigger_node.size() == 0)
+      r.fail(key + ".trigger", "empty list of body parts", trigger_node);
     for (std::size_t i = 0; i < trigger_node.size(); ++i)
       triggers.push_back(r.string(trigger_node[i], YamlReader::index(key + ".trigger", i)));
   } else {
@@ -136,8 +136,7 @@ DofLevel readLevel(const YamlReader& r, const YAML::Node& ln, std::size_t li,
     common::BodyPart part;
     if (!common::bodyPartFromName(t, &part))
       r.fail(key + ".trigger",
-             "unknown body part '" + t + "' (" + common::bodyPartNames() + ", none)",
-             trigger_node);
+             "unknown body part '" + t + "' (" + common::bodyPartNames() + ", none)", trigger_node);
   }
   level.triggers = triggers;
   level.trigger = triggers.empty() ? std::string() : triggers.front();
@@ -163,8 +162,7 @@ DofLevel readLevel(const YamlReader& r, const YAML::Node& ln, std::size_t li,
     level.dofs.push_back(d);
   }
   const YAML::Node inputs = r.required(ln, key, "inputs");
-  if (inputs.IsSequence() && inputs.size() == 0)
-    r.fail(key + ".inputs", "empty input set", inputs);
+  if (inputs.IsSequence() && inputs.size() == 0) r.fail(key + ".inputs", "empty input set", inputs);
   readInputs(r, inputs, key + ".inputs", &level.inputs);
   // free_space_inputs (optional, default none): used only where the step's sweep is clear, or
   // everywhere with free_space_inputs_near_obstacles.
@@ -277,7 +275,7 @@ PlannerConfig parse(const std::string& yaml_text, const std::string& source_name
   }
   expandLevels(r, levels, groups, used_groups, &c);
   c.step_limits = common::loadStepLimits();
-  c.waist_ramp_timing = loadWaistRampTiming(common::defaultWalkingConfigPath());
+  c.waist_ramp_timing = common::loadWalkTiming();
   c.sway = collision::loadSwayMargins();
   return c;
 }

@@ -5,32 +5,11 @@
 
 #include "humanoid_mldof/collision/motion_kind.h"
 #include "humanoid_mldof/common/planar_pose.h"
-#include "humanoid_mldof/common/yaml_reader.h"
 
 namespace humanoid_mldof {
 namespace planning {
 
 using collision::MotionKind;
-
-WaistRampTiming loadWaistRampTiming(const std::string& walking_yaml) {
-  try {
-    const common::YamlReader r(walking_yaml);
-    const YAML::Node root =
-        r.load(common::readTextFile(walking_yaml, "the walking configuration file"),
-               "walking configuration", true);
-    WaistRampTiming t;
-    if (!root.IsDefined() || root.IsNull()) return t;
-    auto read = [&](const char* key, double* v) {
-      if (const YAML::Node n = r.optional(root, "", key); n.IsDefined()) *v = r.positive(n, key);
-    };
-    read("step_period", &t.step_period);
-    read("waist_change_speed", &t.waist_change_speed);
-    read("min_waist_change_time", &t.min_waist_change_time);
-    return t;
-  } catch (const std::exception& e) {
-    throw PlanningError(e.what());
-  }
-}
 
 double waistRampTime(double dz, const WaistRampTiming& t) {
   return common::quinticChangeTime(dz, t.waist_change_speed, t.min_waist_change_time);

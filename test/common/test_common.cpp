@@ -131,3 +131,34 @@ TEST(StepLimits, LoadedFromWalkingYaml) {
             std::string::npos);
   std::filesystem::remove(path);
 }
+
+TEST(WalkTiming, LoadedFromWalkingYaml) {
+  // The packaged file's timing is the walker's (config/walking.yaml).
+  const hc::WalkTiming packaged = hc::loadWalkTiming();
+  EXPECT_EQ(packaged.step_period, 0.8);
+  EXPECT_EQ(packaged.waist_change_speed, 0.1);
+  EXPECT_EQ(packaged.min_waist_change_time, 0.5);
+  const auto path = std::filesystem::temp_directory_path() / "test_common_timing.yaml";
+  {
+    std::ofstream out(path);
+    out << "dt: 0.005\nstep_period: 0.7\nwaist_change_speed: 0.2\n";
+  }
+  const hc::WalkTiming edited = hc::loadWalkTiming(path.string());
+  EXPECT_EQ(edited.step_period, 0.7);
+  EXPECT_EQ(edited.waist_change_speed, 0.2);
+  EXPECT_EQ(edited.min_waist_change_time, hc::WalkTiming().min_waist_change_time);
+  {
+    std::ofstream out(path);
+    out << "waist_change_speed: 0\n";
+  }
+  const std::string error = errorOf([&] { hc::loadWalkTiming(path.string()); });
+  EXPECT_NE(error.find("waist_change_speed"), std::string::npos) << error;
+  EXPECT_NE(error.find(path.string()), std::string::npos) << error;
+  {
+    std::ofstream out(path);
+    out << "- 1\n";
+  }
+  EXPECT_NE(errorOf([&] { hc::loadWalkTiming(path.string()); }).find("expected a mapping"),
+            std::string::npos);
+  std::filesystem::remove(path);
+}

@@ -42,6 +42,14 @@ inline double quinticChangeTime(double d, double peak_speed, double min_time) {
   return std::max(min_time, 1.875 * std::fabs(d) / peak_speed);
 }
 
+/// The walker's timing that the planner prices waist changes with (walking.yaml's step_period,
+/// waist_change_speed, min_waist_change_time; the walker's defaults for absent keys).
+struct WalkTiming {
+  double step_period = 0.8;            // [s]
+  double waist_change_speed = 0.1;     // quintic peak speed [m/s]
+  double min_waist_change_time = 0.5;  // [s]
+};
+
 /// The package's config/walking.yaml.
 std::string defaultWalkingConfigPath();
 
@@ -57,6 +65,9 @@ void checkStepLimits(const StepLimits& limits, const std::string& source);
 /// The step limits of a walking.yaml (see readStepLimits), checked. Throws ConfigError naming the
 /// file and key.
 StepLimits loadStepLimits(const std::string& walking_yaml = defaultWalkingConfigPath());
+/// The timing keys of a walking.yaml (each > 0 when given). Throws ConfigError naming the file
+/// and key.
+WalkTiming loadWalkTiming(const std::string& walking_yaml = defaultWalkingConfigPath());
 
 }  // namespace common
 }  // namespace humanoid_mldof

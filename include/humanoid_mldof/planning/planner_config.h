@@ -53,11 +53,7 @@ struct DofLevel {
 };
 
 /// The walker's timing a waist ramp needs (config/walking.yaml's keys of these names).
-struct WaistRampTiming {
-  double step_period = 0.8;            // [s]
-  double waist_change_speed = 0.1;     // quintic peak speed [m/s]
-  double min_waist_change_time = 0.5;  // [s]
-};
+using WaistRampTiming = common::WalkTiming;
 
 struct PlannerConfig {
   std::string source;  // file it came from (for messages)

@@ -28,10 +28,6 @@
 namespace humanoid_mldof {
 namespace planning {
 
-/// The walker's timing keys of a walking.yaml (step_period, waist_change_speed,
-/// min_waist_change_time; absent keys keep the defaults). Throws PlanningError.
-WaistRampTiming loadWaistRampTiming(const std::string& walking_yaml);
-
 /// The quintic waist change's shortest time for dz at this timing [s] (the walker's
 /// walking::waistChangeTime).
 double waistRampTime(double dz, const WaistRampTiming& timing);
