@@ -15,10 +15,6 @@ namespace {
 
 constexpr double kTol = 1e-9;
 
-bool samePose(const PathState& a, const PathState& b) {
-  return std::hypot(a.x - b.x, a.y - b.y) < kTol && std::fabs(wrapAngle(a.theta - b.theta)) < kTol;
-}
-
 // path[first..last] at waist height z over [a, b] (the stretch), the standing changes that no
 // longer change anything dropped.
 std::vector<PathState> raisedRange(const std::vector<PathState>& path, std::size_t first,

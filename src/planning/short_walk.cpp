@@ -16,6 +16,15 @@
 namespace humanoid_mldof {
 namespace planning {
 
+bool samePose(const PathState& a, const PathState& b) {
+  return std::hypot(a.x - b.x, a.y - b.y) < 1e-9 && std::fabs(wrapAngle(a.theta - b.theta)) < 1e-9;
+}
+
+collision::MotionKind kindInto(const std::vector<PathState>& p, std::size_t i) {
+  if (i == 0 || samePose(p[i - 1], p[i])) return collision::MotionKind::Waist;
+  return PlanningContext::moveKind(toGlobalState(p[i - 1]), toGlobalState(p[i]));
+}
+
 namespace {
 
 // End poses tried per shortcut from one pose: at least this many along a run, and one every
@@ -52,10 +61,6 @@ PathState withPosture(PathState p, const Posture& q) {
   p.z = q.z;
   p.joints = q.joints;
   return p;
-}
-
-bool samePose(const PathState& a, const PathState& b) {
-  return std::hypot(a.x - b.x, a.y - b.y) < 1e-9 && std::fabs(wrapAngle(a.theta - b.theta)) < 1e-9;
 }
 
 // The path as poses P_0..P_m joined by moves, move k (P_k → P_k+1) at posture[k]; posture

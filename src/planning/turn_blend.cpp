@@ -15,9 +15,7 @@ namespace {
 
 constexpr double kTol = 1e-9;
 
-bool moves(const PathState& a, const PathState& b) {
-  return std::hypot(a.x - b.x, a.y - b.y) > kTol || std::fabs(wrapAngle(a.theta - b.theta)) > kTol;
-}
+bool moves(const PathState& a, const PathState& b) { return !samePose(a, b); }
 
 bool samePosture(const PathState& a, const PathState& b) {
   return std::fabs(a.z - b.z) < kTol && a.joints == b.joints;
@@ -33,12 +31,6 @@ bool turnInPlace(const PathState& a, const PathState& b) {
 bool translation(const PathState& a, const PathState& b) {
   return samePosture(a, b) && std::hypot(a.x - b.x, a.y - b.y) > kTol &&
          std::fabs(wrapAngle(b.theta - a.theta)) < kTol;
-}
-
-// The kind of the motion into p[i]: a move's, else standing (Waist).
-MotionKind kindInto(const std::vector<PathState>& p, std::size_t i) {
-  if (i == 0 || !moves(p[i - 1], p[i])) return MotionKind::Waist;
-  return PlanningContext::moveKind(toGlobalState(p[i - 1]), toGlobalState(p[i]));
 }
 
 MotionKind kindOf(const PathState& a, const PathState& b) {

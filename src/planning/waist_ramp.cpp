@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "humanoid_mldof/collision/motion_kind.h"
-#include "humanoid_mldof/common/planar_pose.h"
 
 namespace humanoid_mldof {
 namespace planning {
@@ -17,10 +16,7 @@ double waistRampTime(double dz, const WaistRampTiming& t) {
 
 namespace {
 
-bool moves(const PathState& a, const PathState& b) {
-  const common::PlanarPose d = common::relative({a.x, a.y, a.theta}, {b.x, b.y, b.theta});
-  return std::hypot(d.x, d.y) > 1e-9 || std::fabs(d.theta) > 1e-9;
-}
+bool moves(const PathState& a, const PathState& b) { return !samePose(a, b); }
 
 // A standing change of the waist alone (same pose, same joints).
 bool standingWaistChange(const PathState& a, const PathState& b) {
@@ -30,12 +26,6 @@ bool standingWaistChange(const PathState& a, const PathState& b) {
 // A leg at one posture (the pose changes, waist and joints do not).
 bool flatLeg(const PathState& a, const PathState& b) {
   return moves(a, b) && a.z == b.z && a.joints == b.joints;
-}
-
-// The kind the motion into p[i] (from p[i - 1]) leaves the walk in: a move's, else standing.
-MotionKind kindInto(const std::vector<PathState>& p, std::size_t i) {
-  if (i == 0 || !moves(p[i - 1], p[i])) return MotionKind::Waist;
-  return PlanningContext::moveKind(toGlobalState(p[i - 1]), toGlobalState(p[i]));
 }
 
 // The ramp of the standing change p[i-1] -> p[i] on part of the low leg next to it: lowering,

@@ -70,6 +70,14 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
 /// over the first collision::transitionFraction of its arc (the feet still where the previous
 /// motion left them) and collision::kindAfterTransition beyond; the whole arc with its own kind
 /// when the kinds agree. Every leg of shortenWalk's result is free by this check. `clearance`:
+/// a and b are one pose (position and heading within 1e-9): what changes between them is a
+/// posture, changed standing.
+bool samePose(const PathState& a, const PathState& b);
+
+/// The kind of motion the walk is in on reaching p[i]: the move's into it
+/// (PlanningContext::moveKind), or Waist when p[i] is reached standing (i == 0, a posture change).
+collision::MotionKind kindInto(const std::vector<PathState>& p, std::size_t i);
+
 /// extra room around every piece of the arc (arcMotionFree's; waist ramps use it).
 bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, const GlobalState& a,
                  const GlobalState& b, const ShortWalkLimits& limits = ShortWalkLimits(),
