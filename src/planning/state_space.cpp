@@ -338,40 +338,46 @@ common::PlanarPose ArcSteps::at(double t) const {
   return d;
 }
 
-bool PlanningContext::arcProbesFree(const GlobalState& a, const GlobalState& b,
-                                    collision::MotionKind kind) const {
-  const ArcTwist tw = arcTwist(a, b);
+namespace {
+// Every body point of `a`'s posture moves at most this far per unit of t along the arc (base
+// speed plus turn × the shapes' horizontal reach from the base).
+double arcBodySpeed(const PlanningContext& ctx, const GlobalState& a, const ArcTwist& tw,
+                    collision::MotionKind kind) {
   thread_local collision::PlacedShapes shapes;
-  checker->worldShapes(toBodyState(a), &shapes, kind);
-  const double speed =
-      std::hypot(tw.vx, tw.vy) + std::fabs(tw.w) * horizontalReach(shapes, a[kDofX], a[kDofY]);
+  ctx.checker->worldShapes(ctx.toBodyState(a), &shapes, kind);
+  return std::hypot(tw.vx, tw.vy) + std::fabs(tw.w) * horizontalReach(shapes, a[kDofX], a[kDofY]);
+}
+
+// The arc's exact probes: b, then along the arc (van der Corput), as many as its sweep needs.
+bool arcProbes(const PlanningContext& ctx, const GlobalState& a, const ArcTwist& tw, double speed,
+               collision::MotionKind kind) {
   GlobalState s;
   for (int k = 0, n = std::max(1, probeCount(speed)); k < n; ++k) {
     arcPoint(a, tw, k == 0 ? 1.0 : vanDerCorput(static_cast<unsigned>(k)), s);
-    if (inBounds(s) && !checker->isFree(toBodyState(s), 0.0, kind)) return false;
+    if (ctx.inBounds(s) && !ctx.checker->isFree(ctx.toBodyState(s), 0.0, kind)) return false;
   }
   return true;
+}
+}  // namespace
+
+bool PlanningContext::arcProbesFree(const GlobalState& a, const GlobalState& b,
+                                    collision::MotionKind kind) const {
+  const ArcTwist tw = arcTwist(a, b);
+  return arcProbes(*this, a, tw, arcBodySpeed(*this, a, tw, kind), kind);
 }
 
 bool PlanningContext::arcMotionFree(const GlobalState& a, const GlobalState& b,
                                     collision::MotionKind kind, double clearance,
                                     bool probed) const {
   const ArcTwist tw = arcTwist(a, b);
-  thread_local collision::PlacedShapes shapes;
-  checker->worldShapes(toBodyState(a), &shapes, kind);
-  const double reach = horizontalReach(shapes, a[kDofX], a[kDofY]);
-  // Every body point moves at most this far per unit of t (base speed plus turn × reach).
-  const double speed = std::hypot(tw.vx, tw.vy) + std::fabs(tw.w) * reach;
+  const double speed = arcBodySpeed(*this, a, tw, kind);
   // Pieces shorter than the check step are not split further (motionFree's resolution).
   const double finest = std::max(std::hypot(tw.vx, tw.vy) / config.check_step_m,
                                  std::fabs(tw.w) / config.check_step_rad);
-  GlobalState s;
   // Exact probes first (b, then along the arc): a collision at any instant fails the finest
   // piece that holds it below, so they only find the blocked arcs sooner.
-  for (int k = 0, n = probed ? 0 : std::max(1, probeCount(speed)); k < n; ++k) {
-    arcPoint(a, tw, k == 0 ? 1.0 : vanDerCorput(static_cast<unsigned>(k)), s);
-    if (inBounds(s) && !checker->isFree(toBodyState(s), 0.0, kind)) return false;
-  }
+  if (!probed && !arcProbes(*this, a, tw, speed, kind)) return false;
+  GlobalState s;
   // Explicit stack of pieces [t0, t1] (no recursion); the nearer-to-a piece first.
   std::vector<std::pair<double, double>> stack = {{0.0, 1.0}};
   while (!stack.empty()) {
@@ -395,14 +401,11 @@ bool PlanningContext::arcMotionFreeOverHeights(const GlobalState& a, const Globa
   const double finest = std::max(std::hypot(tw.vx, tw.vy) / config.check_step_m,
                                  std::fabs(tw.w) / config.check_step_rad);
   // Each height's body speed along the arc, as arcMotionFree finds it there.
-  thread_local collision::PlacedShapes shapes;
   std::vector<double> speed(static_cast<std::size_t>(count));
   GlobalState s = a;
   for (int k = 0; k < count; ++k) {
     s[kDofZ] = z0 + k * gap;
-    checker->worldShapes(toBodyState(s), &shapes, kind);
-    speed[static_cast<std::size_t>(k)] =
-        std::hypot(tw.vx, tw.vy) + std::fabs(tw.w) * horizontalReach(shapes, a[kDofX], a[kDofY]);
+    speed[static_cast<std::size_t>(k)] = arcBodySpeed(*this, s, tw, kind);
   }
   struct Piece {
     double t0, t1;
