@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "humanoid_mldof/planning/crouch_depth.h"
+#include "humanoid_mldof/planning/goal_approach.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/state_space.h"
 #include "humanoid_mldof/planning/turn_blend.h"
@@ -106,6 +107,7 @@ PeerWalk peerWalk(const planning::PlanningContext& context, const std::vector<Xy
   }
   w.path = planning::shortenWalk(context, states, limits);
   w.path = planning::shallowestCrouch(context, w.path, limits);
+  w.path = planning::approachGoal(context, w.path, limits);
   w.path = planning::blendTurns(context, w.path, limits);
   // The same post-processing as ours to the end: waist changes walked where they fit.
   if (context.config.waist_change_while_walking)

@@ -17,6 +17,7 @@
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/common/planar_pose.h"
 #include "humanoid_mldof/planning/crouch_depth.h"
+#include "humanoid_mldof/planning/goal_approach.h"
 #include "humanoid_mldof/planning/planner_factory.h"
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/state_space.h"
@@ -441,6 +442,8 @@ PlanResult plan(const PlanRequest& req) {
         r.path = shortenWalk(*ctx, r.tree_path, ctx->config.step_limits);
       // Each lowered stretch no deeper than its obstacle needs, before its changes are ramped.
       r.path = shallowestCrouch(*ctx, r.path, ctx->config.step_limits);
+      // The last legs as one arc to the goal's heading where that is free and shorter.
+      r.path = approachGoal(*ctx, r.path, ctx->config.step_limits);
       r.path = blendTurns(*ctx, r.path, ctx->config.step_limits);
       if (ctx->config.waist_change_while_walking)
         r.path = walkCrouchedWaistChanges(*ctx, r.path, ctx->config.step_limits);

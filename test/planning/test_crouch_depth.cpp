@@ -8,6 +8,7 @@
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/planning/crouch_depth.h"
+#include "humanoid_mldof/planning/goal_approach.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/turn_blend.h"
@@ -298,4 +299,94 @@ TEST(CrouchDepth, LongStretchWalkedAtEachObstaclesDepth) {
   // walkCrouchedWaistChanges keeps the profile (no more standing changes than uniform).
   const std::vector<PathState> chosen = planning::walkCrouchedWaistChanges(*ctx, walk, limits);
   EXPECT_GT(loweredHeights(chosen, nominal).size(), 1u);
+}
+
+namespace {
+
+// Straight on 2 m along x, then a quarter turn in place to the goal's heading (-90°): the walk
+// shortenWalk most often ends with, the tree having no pose from which one arc ends there.
+std::vector<PathState> turnAtTheGoal(double nominal) {
+  std::vector<PathState> path(3);
+  for (PathState& p : path) p.z = nominal;
+  path[1].x = path[2].x = 2.0;
+  path[2].theta = -0.5 * M_PI;
+  return path;
+}
+
+// Every leg of `walk` free as the walker makes it (walkLegFree with the kind of the leg before).
+bool legsFree(const planning::PlanningContext& ctx, const std::vector<PathState>& walk) {
+  for (std::size_t i = 1; i < walk.size(); ++i)
+    if (!planning::walkLegFree(ctx, planning::kindInto(walk, i - 1),
+                               planning::toGlobalState(walk[i - 1]),
+                               planning::toGlobalState(walk[i]), ctx.config.step_limits))
+      return false;
+  return true;
+}
+
+}  // namespace
+
+// On open floor the walk ends with one arc to the goal's heading instead of the turn in place:
+// the goal kept exactly, every leg free as walked, the executed walk free frame by frame, and
+// the walker takes fewer steps.
+TEST(GoalApproach, ArcToTheGoalsHeadingWhereFree) {
+  world::Scenario sc = beamScene();
+  sc.obstacles.resize(1);  // the far block only
+  const World w(sc);
+  const auto& ctx = w.ctx;
+  const auto& limits = ctx->config.step_limits;
+  const double nominal = ctx->nominal_waist_height;
+  const std::vector<PathState> path = turnAtTheGoal(nominal);
+  int approached = 0;
+  const std::vector<PathState> out = planning::approachGoal(*ctx, path, limits, &approached);
+  EXPECT_EQ(approached, 1);
+  ASSERT_GE(out.size(), 3u);
+  EXPECT_DOUBLE_EQ(out.back().x, path.back().x);
+  EXPECT_DOUBLE_EQ(out.back().y, path.back().y);
+  EXPECT_DOUBLE_EQ(out.back().theta, path.back().theta);
+  const PathState& before = out[out.size() - 2];
+  EXPECT_GT(std::hypot(before.x - 2.0, before.y), 0.1) << "the last leg carries the walk on";
+  EXPECT_GT(std::fabs(planning::wrapAngle(before.theta - out.back().theta)), 0.5)
+      << "and turns most of the way";
+  EXPECT_TRUE(legsFree(*ctx, out));
+  const walking::WalkingConfig wc =
+      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  const int steps_before =
+      walking::walkFigures(commandsOf(path), {0.0, 0.0, 0.0}, nominal, *w.robot, wc).steps;
+  const int steps_after =
+      walking::walkFigures(commandsOf(out), {0.0, 0.0, 0.0}, nominal, *w.robot, wc).steps;
+  EXPECT_LT(steps_after, steps_before);
+  executedDurations(*ctx, w.robot, w.map, {&out}, nominal);
+}
+
+// In a corridor 1.0 m wide that ends 0.5 m past the goal, every arc to the goal's heading
+// leaves the corridor: the walk is kept as it is (and the approach of open floor is blocked).
+TEST(GoalApproach, BlockedApproachNotUsed) {
+  world::Scenario open = beamScene();
+  open.obstacles.resize(1);
+  const World free_world(open);
+  const double nominal = free_world.ctx->nominal_waist_height;
+  const std::vector<PathState> path = turnAtTheGoal(nominal);
+  const auto& limits = free_world.ctx->config.step_limits;
+  const std::vector<PathState> open_walk = planning::approachGoal(*free_world.ctx, path, limits);
+
+  world::Scenario sc = open;
+  world::Box left, right, end;
+  left.size = right.size = {3.0, 1.0, 1.8};
+  left.center = {1.0, 1.0, 0.9};
+  right.center = {1.0, -1.0, 0.9};
+  end.size = {0.5, 2.8, 1.8};
+  end.center = {2.75, 0.0, 0.9};
+  sc.obstacles.insert(sc.obstacles.end(), {left, right, end});
+  const World w(sc);
+  ASSERT_TRUE(legsFree(*w.ctx, path)) << "the corridor leaves room for the turn in place";
+  EXPECT_FALSE(legsFree(*w.ctx, open_walk));
+  int approached = -1;
+  const std::vector<PathState> out = planning::approachGoal(*w.ctx, path, limits, &approached);
+  EXPECT_EQ(approached, 0);
+  ASSERT_EQ(out.size(), path.size());
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    EXPECT_DOUBLE_EQ(out[i].x, path[i].x);
+    EXPECT_DOUBLE_EQ(out[i].y, path[i].y);
+    EXPECT_DOUBLE_EQ(out[i].theta, path[i].theta);
+  }
 }
