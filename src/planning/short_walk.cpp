@@ -471,6 +471,32 @@ class Shortener {
     return changed;
   }
 
+  // A lowered run whose moves are each free at the nominal posture from standing needs no lower
+  // waist, only the stops its changes make (a turn in place near a wall: free standing, not
+  // flowing from the move before it, whose kind's envelope reaches farther): such runs at the
+  // nominal posture, the walk without those stops. False when none changed.
+  bool raiseStops() {
+    bool changed = false;
+    const std::size_t m = w_->posture.size();
+    for (std::size_t r0 = 0; r0 < m;) {
+      if (w_->posture[r0] == nominal_) {
+        ++r0;
+        continue;
+      }
+      std::size_t r1 = r0;
+      while (r1 < m && w_->posture[r1] != nominal_) ++r1;
+      bool ok = true;
+      for (std::size_t k = r0; ok && k < r1; ++k)
+        ok = w_->posture[k].joints == nominal_.joints && moveFree(k, nominal_, false);
+      if (ok) {
+        for (std::size_t k = r0; k < r1; ++k) w_->posture[k] = nominal_;
+        changed = true;
+      }
+      r0 = r1;
+    }
+    return changed;
+  }
+
   // Every lowered run that a nominal one comes before starts lowered `extra` moves of that one
   // earlier (while they are free lowered and leave it a move); false when none changed.
   bool lowerEarlier(std::size_t extra) {
@@ -1066,17 +1092,56 @@ std::optional<std::vector<GlobalState>> walkStates(const PlanningContext& contex
 
 namespace {
 
+// Back to path states; the level of each is that of the tree state it stands at or nearest.
+std::vector<PathState> toPathStates(const std::vector<GlobalState>& out,
+                                    const std::vector<PathState>& path) {
+  std::vector<PathState> result;
+  for (const GlobalState& g : out) {
+    PathState p = path.front();
+    double best = 1e300;
+    for (const PathState& t : path) {
+      const double d = std::hypot(t.x - g[kDofX], t.y - g[kDofY]);
+      if (d < best) {
+        best = d;
+        p.level = t.level;
+        p.level_name = t.level_name;
+      }
+    }
+    p.x = g[kDofX];
+    p.y = g[kDofY];
+    p.theta = g[kDofTheta];
+    p.z = g[kDofZ];
+    p.joints.assign(g.begin() + kNumBaseDofs, g.end());
+    result.push_back(p);
+  }
+  return result;
+}
+
 // shortenWalk's pass over `path`; `cost` is the result's estimate (chainCost), infinite when it
-// is `path` itself (nothing shorter found: plan() then tries the tree's own moves).
+// is `path` itself (nothing shorter found: plan() then tries the tree's own moves). `stopless`,
+// if given, receives the walk with the lowered runs that only stop it raised (raiseStops) when
+// that is not the result (empty if none): costlier as it is, it may sidestep where a second
+// pass finds a shorter way (shortenWalk).
 std::vector<PathState> shortenOnce(const PlanningContext& context,
                                    const std::vector<PathState>& path,
-                                   const ShortWalkLimits& limits, LegCache& cache, double& cost) {
+                                   const ShortWalkLimits& limits, LegCache& cache, double& cost,
+                                   std::vector<PathState>* stopless = nullptr) {
   cost = std::numeric_limits<double>::infinity();
+  if (stopless) stopless->clear();
   Walk w;
   if (path.size() < 2 || !split(path, w) || w.posture.empty()) return path;
   Shortener sh(context, w, limits, cache);
   sh.run();
   std::optional<std::vector<GlobalState>> best = walkStates(context, path, sh, limits);
+  // The tree often lowers its waist for a turn in place by an obstacle that only needs the walk
+  // to stop there (the two changes are the stops): the walk at the nominal posture instead.
+  std::optional<std::vector<GlobalState>> raised;
+  if (stopless) {
+    Walk r = w;
+    sh.setWalk(&r);
+    if (sh.raiseStops()) raised = walkStates(context, path, sh, limits);
+    sh.setWalk(&w);
+  }
   // Variants of the posture, the cheapest walk kept: lowered stretches joined across the nominal
   // moves between them (one stop down and one up instead of two of each) ...
   Walk chosen = w;
@@ -1112,32 +1177,16 @@ std::vector<PathState> shortenOnce(const PlanningContext& context,
     if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) best = alt;
   }
   sh.setWalk(&w);  // the variants are gone
+  if (raised && (!best || sh.chainCost(*raised) < sh.chainCost(*best)))
+    best = raised;
+  else if (raised)
+    *stopless = toPathStates(*raised, path);
   if (!best) return path;
   const std::vector<GlobalState>& out = *best;
   // Never more estimated footsteps than the tree's own moves.
   if (sh.chainCost(out) >= sh.treeCost(path)) return path;
   cost = sh.chainCost(out);
-  // Back to path states; the level of each is that of the tree state it stands at or nearest.
-  std::vector<PathState> result;
-  for (const GlobalState& g : out) {
-    PathState p = path.front();
-    double best = 1e300;
-    for (const PathState& t : path) {
-      const double d = std::hypot(t.x - g[kDofX], t.y - g[kDofY]);
-      if (d < best) {
-        best = d;
-        p.level = t.level;
-        p.level_name = t.level_name;
-      }
-    }
-    p.x = g[kDofX];
-    p.y = g[kDofY];
-    p.theta = g[kDofTheta];
-    p.z = g[kDofZ];
-    p.joints.assign(g.begin() + kNumBaseDofs, g.end());
-    result.push_back(p);
-  }
-  return result;
+  return toPathStates(out, path);
 }
 
 // The walk with each long sideways translation (a leg of at least kSlowLateral sideways, slow:
@@ -1177,14 +1226,23 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
                                    const ShortWalkLimits& limits) {
   LegCache cache;
   double cost = 0.0;
-  std::vector<PathState> first = shortenOnce(context, path, limits, cache, cost);
+  std::vector<PathState> stopless;
+  std::vector<PathState> first = shortenOnce(context, path, limits, cache, cost, &stopless);
   if (!std::isfinite(cost)) return first;
-  // A second pass where the first walk sidesteps far: along it, it may find where to turn.
-  const std::vector<PathState> dense = splitSidesteps(first);
-  if (dense.size() == first.size()) return first;
-  double second_cost = 0.0;
-  std::vector<PathState> second = shortenOnce(context, dense, limits, cache, second_cost);
-  return second_cost < cost - 1e-9 ? second : first;
+  // A second pass where the first walk sidesteps far: along it, it may find where to turn. The
+  // walk without the tree's stops too: where it sidesteps, the pass may find where to begin.
+  for (const std::vector<PathState>* walk : {&first, &stopless}) {
+    if (walk->empty()) continue;
+    const std::vector<PathState> dense = splitSidesteps(*walk);
+    if (dense.size() == walk->size()) continue;
+    double second_cost = 0.0;
+    std::vector<PathState> second = shortenOnce(context, dense, limits, cache, second_cost);
+    if (second_cost < cost - 1e-9) {
+      cost = second_cost;
+      first = std::move(second);
+    }
+  }
+  return first;
 }
 
 }  // namespace planning

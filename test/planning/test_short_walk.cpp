@@ -15,6 +15,8 @@
 #include "humanoid_mldof/planning/state_space.h"
 #include "humanoid_mldof/planning/waist_ramp.h"
 #include "humanoid_mldof/walking/footsteps.h"
+#include "humanoid_mldof/walking/motion_check.h"
+#include "humanoid_mldof/walking/pattern_generator.h"
 #include "humanoid_mldof/walking/walk_bound.h"
 #include "humanoid_mldof/world/scenario.h"
 
@@ -618,4 +620,86 @@ TEST(ShortWalk, LongSidestepWalkedForwardWhereFree) {
   // Found: forward 1.5 m, sideways 1.5 m (the turns keep clear of the wall); 3 m sideways before.
   EXPECT_LE(sideways, 1.5 + 1e-6) << "the sidestep is cut short";
   EXPECT_GE(forward, 1.5 - 1e-6) << "the rest is walked forward";
+}
+
+// narrow_opening's wall, and a tree path that walks up to it, lowers its waist 5 cm standing for
+// the turn to face sideways, stands up, sidesteps through the opening, turns back and walks on
+// (as the tree does there). The turn is free from standing at the nominal waist but not flowing
+// from the forward walk (the envelope of a change of kind reaches farther): the dip is only the
+// stop. The walk makes no such stops: it turns where it can go on without one, so it has no
+// waist change at all, and executed, it is free frame by frame and faster than the tree's walk
+// with the turn stood at nominal between two stops.
+TEST(ShortWalk, DipThatOnlyStopsTheWalkRaised) {
+  world::Scenario sc = emptyScene();
+  sc.goal = {3.0, 0.0, 0.0};
+  for (double y : {-1.4, 1.4}) {
+    world::Box wall;
+    wall.size = {0.1, 2.2, 2.0};
+    wall.center = {1.55, y, 1.0};
+    sc.obstacles.push_back(wall);
+  }
+  const auto ctx = contextFor(sc);
+  const auto& limits = ctx->config.step_limits;
+  const double z = ctx->nominal_waist_height;
+  const double x_turn = 1.2, x_back = 2.0;
+  // Not vacuous: at x_turn the turn is free standing and blocked flowing from the forward walk.
+  const GlobalState t0 = {x_turn, 0.0, 0.0, z}, t1 = {x_turn, 0.0, M_PI / 2, z};
+  ASSERT_TRUE(planning::walkLegFree(*ctx, collision::MotionKind::Waist, t0, t1, limits));
+  ASSERT_FALSE(planning::walkLegFree(*ctx, collision::MotionKind::Forward, t0, t1, limits));
+  std::vector<planning::PathState> path;
+  planning::PathState p;
+  p.z = z;
+  path.push_back(p);
+  auto go = [&](double dx, double dtheta, int n) {
+    for (int i = 0; i < n; ++i) {
+      p.x += dx;
+      p.theta = planning::wrapAngle(p.theta + dtheta);
+      path.push_back(p);
+    }
+  };
+  auto waist = [&](double dz) {
+    p.z += dz;
+    path.push_back(p);
+  };
+  const double deg10 = 10.0 * M_PI / 180.0;
+  go(0.05, 0.0, static_cast<int>(std::lround(x_turn / 0.05)));
+  waist(-0.05);
+  go(0.0, deg10, 9);
+  waist(0.05);
+  go(0.05, 0.0, static_cast<int>(std::lround((x_back - x_turn) / 0.05)));  // sideways
+  go(0.0, -deg10, 9);
+  go(0.05, 0.0, static_cast<int>(std::lround((3.0 - x_back) / 0.05)));
+  p.theta = 0.0;
+  path.back().theta = 0.0;
+  const auto walk = planning::shortenWalk(*ctx, path, limits);
+  ASSERT_GE(walk.size(), 2u);
+  EXPECT_NEAR(walk.back().x, 3.0, 1e-9);
+  EXPECT_NEAR(walk.back().y, 0.0, 1e-9);
+  EXPECT_EQ(waistChanges(*ctx, walk), 0) << "no stops";  // every leg walkLegFree as walked
+
+  const auto robot = model::RobotModel::loadDefault();
+  const walking::WalkingConfig wc =
+      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  walking::WalkCommands commands;
+  for (std::size_t i = 1; i < walk.size(); ++i)
+    for (const walking::WalkCommand& c : planning::relativeCommands(walk[i - 1], walk[i], {}))
+      commands.push_back(c);
+  commands = planning::mergeCommands(commands);
+  walking::PatternGenerator generator(robot, wc);
+  collision::WholeBodyChecker checker(robot, ctx->map);
+  const walking::WalkResult r = generator.walk(commands, {0.0, 0.0, 0.0}, z);
+  const auto hit = walking::checkMotion(checker, r.motion);
+  EXPECT_FALSE(hit) << hit->link << " at " << hit->time_s << " s";
+  EXPECT_EQ(r.motion.joint_limit_violations, 0);
+  // The tree's walk, its dip stood at the nominal waist between two stops (1 cm down and up:
+  // the walker stops for any waist change).
+  const walking::WalkCommands stopped = {walking::WalkCommand::move(x_turn, 0.0, 0.0),
+                                         walking::WalkCommand::waist(-0.01),
+                                         walking::WalkCommand::move(0.0, 0.0, M_PI / 2),
+                                         walking::WalkCommand::waist(0.01),
+                                         walking::WalkCommand::move(0.0, -(x_back - x_turn), 0.0),
+                                         walking::WalkCommand::move(0.0, 0.0, -M_PI / 2),
+                                         walking::WalkCommand::move(3.0 - x_back, 0.0, 0.0)};
+  const walking::WalkResult s = generator.walk(stopped, {0.0, 0.0, 0.0}, z);
+  EXPECT_LT(r.motion.duration(), s.motion.duration());
 }

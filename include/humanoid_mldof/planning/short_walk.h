@@ -26,8 +26,12 @@
 //     and one up instead of two of each; the tree often dips its waist for a single turn near
 //     an obstacle, and a standing change costs about 5 step periods and its change time), then
 //     with each lowered stretch raised a few tree moves later and then lowered a few earlier
-//     (the tree changes its waist where its heading happens to fit), and the cheapest estimate
-//     (chainCost: footsteps plus each posture change's stop and change time) is kept;
+//     (the tree changes its waist where its heading happens to fit), and with each lowered
+//     stretch whose moves are all free at the nominal posture from standing walked at it (the
+//     tree often dips for a turn in place by a wall that only needs the walk to stop: free
+//     standing, not flowing from the forward walk, whose change of kind's envelope reaches
+//     farther; the walk then turns where it can go on without stopping), and the cheapest
+//     estimate (chainCost: footsteps plus each posture change's stop and change time) is kept;
 //  4. checks every posture change where it now happens (standing,
 //     PlanningContext::bisectedMotionFree: motionFree's guarantee, coarse to fine), else turns to
 //     the tree's heading there first; a run that cannot go on from where the one before it ended
@@ -39,7 +43,9 @@
 //     the walk itself with each such leg cut into 0.25 m pieces, and keeps the cheaper: the
 //     tree's poses seldom lie where a sidestep is best begun (just before an opening narrower
 //     than the robot), the pieces give the programme the poses to walk forward to and turn at.
-//     The legs checked in the first pass are not checked again.
+//     Likewise over the walk without the tree's stops (above) when that was not the cheapest:
+//     as it is, it often turns at the start and sidesteps the whole way. The legs checked in the
+//     first pass are not checked again.
 // Every motion of the result is collision-checked with the same checker as the planner's, so
 // the guarantee of the raw path (the executed walk clears the map) carries over.
 #pragma once
