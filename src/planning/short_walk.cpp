@@ -229,7 +229,8 @@ class Shortener {
       return a > 1e-9 ? 2.0 * std::ceil(a / limits_.max_turn - 1e-9) : 0.0;
     };
     // The poses tried as ends of a move, evenly along the run, its end included.
-    const std::size_t count = std::clamp((n - 1) / kMovesPerCandidate, kCandidates, kMaxCandidates);
+    const std::size_t count = std::clamp((n - 1) / kMovesPerCandidate, min_candidates_,
+                                         std::max(min_candidates_, kMaxCandidates));
     const std::size_t stride = (n - 1 + count - 1) / count;
     std::vector<std::size_t> ends;
     for (std::size_t j = 0; j < n - 1; j += stride) ends.push_back(j);
@@ -429,6 +430,8 @@ class Shortener {
   }
   const Posture& endPosture() const { return w_->end; }
   const Walk& walk() const { return *w_; }
+  // Every run of at most n + 1 poses tries each of them as an end (kCandidates: the default).
+  void setMinCandidates(std::size_t n) { min_candidates_ = n; }
   // The walk the other methods shorten (the cache of checked legs is kept).
   void setWalk(Walk* w) { w_ = w; }
 
@@ -865,6 +868,7 @@ class Shortener {
   const PlanningContext& ctx_;
   Walk* w_;
   ShortWalkLimits limits_;
+  std::size_t min_candidates_ = kCandidates;
   Posture nominal_;
   double slack_ = 0.0;  // [m]
   std::unordered_map<LegKey, bool, ArrayHash<9>>& checked_;
@@ -1125,12 +1129,14 @@ std::vector<PathState> toPathStates(const std::vector<GlobalState>& out,
 std::vector<PathState> shortenOnce(const PlanningContext& context,
                                    const std::vector<PathState>& path,
                                    const ShortWalkLimits& limits, LegCache& cache, double& cost,
-                                   std::vector<PathState>* stopless = nullptr) {
+                                   std::vector<PathState>* stopless = nullptr,
+                                   std::size_t min_candidates = kCandidates) {
   cost = std::numeric_limits<double>::infinity();
   if (stopless) stopless->clear();
   Walk w;
   if (path.size() < 2 || !split(path, w) || w.posture.empty()) return path;
   Shortener sh(context, w, limits, cache);
+  sh.setMinCandidates(min_candidates);
   sh.run();
   std::optional<std::vector<GlobalState>> best = walkStates(context, path, sh, limits);
   // The tree often lowers its waist for a turn in place by an obstacle that only needs the walk
@@ -1236,7 +1242,10 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
     const std::vector<PathState> dense = splitSidesteps(*walk);
     if (dense.size() == walk->size()) continue;
     double second_cost = 0.0;
-    std::vector<PathState> second = shortenOnce(context, dense, limits, cache, second_cost);
+    // Its poses are few, each a leg's end or a piece's: every one of them (up to kMaxCandidates)
+    // is tried as an end, as where a sidestep is best begun may be any.
+    std::vector<PathState> second =
+        shortenOnce(context, dense, limits, cache, second_cost, nullptr, kMaxCandidates);
     if (second_cost < cost - 1e-9) {
       cost = second_cost;
       first = std::move(second);

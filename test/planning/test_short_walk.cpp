@@ -617,9 +617,10 @@ TEST(ShortWalk, LongSidestepWalkedForwardWhereFree) {
     sideways += std::fabs(-s * ex + c * ey);
     forward += std::fabs(c * ex + s * ey);
   }
-  // Found: forward 1.5 m, sideways 1.5 m (the turns keep clear of the wall); 3 m sideways before.
-  EXPECT_LE(sideways, 1.5 + 1e-6) << "the sidestep is cut short";
-  EXPECT_GE(forward, 1.5 - 1e-6) << "the rest is walked forward";
+  // Found: forward 2.0 m, sideways 1.0 m (the turns keep clear of the wall); 3 m sideways before
+  // the pieces, 1.5 m when the second pass tried only every other piece as an end.
+  EXPECT_LE(sideways, 1.0 + 1e-6) << "the sidestep is cut short";
+  EXPECT_GE(forward, 2.0 - 1e-6) << "the rest is walked forward";
 }
 
 // narrow_opening's wall, and a tree path that walks up to it, lowers its waist 5 cm standing for
