@@ -56,6 +56,7 @@ namespace {
 
 struct Counts {
   std::uint64_t checks = 0, previews = 0;
+  double call_s = 0.0;  // the planner's solve() call, wall-clock
 };
 
 enum class Kind { MultiLevel, Geometric, Control };
@@ -182,9 +183,15 @@ class BenchPlanner : public ob::Planner {
     ob::Planner::clear();
     inner_->clear();
   }
+  // The run's time is this call, timed here rather than taken from ompl::tools::Benchmark's
+  // "time REAL": that one also spans the benchmark's own machinery around solve(), the thread it
+  // starts per run and the joining of its termination-condition thread, which polls in 1 ms
+  // sleeps (0 to 1 ms per run, every planner alike), none of which a user of the planner runs.
   ob::PlannerStatus solve(const ob::PlannerTerminationCondition& ptc) override {
     const Counts c0 = counter_();
+    const auto t0 = std::chrono::steady_clock::now();
     const ob::PlannerStatus status = inner_->solve(ptc);
+    last_.call_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const Counts c1 = counter_();
     last_.checks = c1.checks - c0.checks;
     last_.previews = c1.previews - c0.previews;
@@ -394,7 +401,8 @@ std::shared_ptr<BenchPlanner> makeLabelled(const BenchScene& scene, const std::s
 std::string judgeRun(BenchPlanner& bp, const BenchScene& scene, const WalkJudge& judge,
                      const ob::ProblemDefinitionPtr& pdef, double time_limit_s,
                      ompl::tools::Benchmark::RunProperties& run) {
-  const double plan_time = number(run, "time REAL");
+  const double plan_time = bp.lastCounts().call_s;
+  run["planner call time REAL"] = ompl::toString(plan_time);
   std::uint64_t checks = bp.lastCounts().checks;
   double post_s = 0.0;
   bool solved = pdef->hasExactSolution();
@@ -553,7 +561,7 @@ std::vector<PlannerSummary> runEntries(const BenchScene& scene, const WalkJudge&
         r.seed = static_cast<std::uint32_t>(number(run, "seed INTEGER"));
         r.solved = number(run, "solved BOOLEAN") != 0.0;
         r.walkable = number(run, "walkable BOOLEAN") != 0.0;
-        r.time_s = number(run, "time REAL");
+        r.time_s = number(run, "planner call time REAL");
         r.postprocess_s = number(run, "postprocess time REAL");
         r.time_to_walkable_s = number(run, "time to walkable plan REAL");
         r.nodes = static_cast<std::uint64_t>(number(run, "nodes INTEGER"));
@@ -617,6 +625,11 @@ const char* const kMethod = R"(## Method
   the map (`walking::checkMotion`) and the joint limits. A run succeeds when the planner solved
   exactly AND the walk is free; its time is the time to that walkable plan (planning +
   post-processing; a failed run counts as the time limit).
+- **Timed around the planner's call.** Planning time is the wall-clock time of the planner's
+  `solve()` (for the multi-level planners `plan()`), taken around that call, for every planner
+  alike. OMPL's "time REAL", kept in the logs, is larger by the benchmark's own machinery:
+  a thread per run and the join of the termination-condition thread, which polls in 1 ms sleeps
+  (0 to 1 ms per run), which no user of a planner runs.
 )";
 
 std::string utcDate(std::chrono::system_clock::time_point t) {

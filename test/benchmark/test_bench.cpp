@@ -216,10 +216,20 @@ TEST(Bench, TwoRunsOnOneScenarioWriteResultsLogAndPlots) {
     EXPECT_GT(std::stod(value(p, 0, "time REAL")), 0.0) << p.name;
     EXPECT_FALSE(value(p, 0, "solved BOOLEAN").empty());
     EXPECT_FALSE(value(p, 0, "walkable BOOLEAN").empty());
+    // Planning time is the planner's call, timed inside OMPL's "time REAL" (which also spans
+    // the benchmark's threads).
+    const double call = std::stod(value(p, 0, "planner call time REAL"));
+    EXPECT_GT(call, 0.0) << p.name;
+    EXPECT_LE(call, std::stod(value(p, 0, "time REAL"))) << p.name;
+    EXPECT_DOUBLE_EQ(results[0].planners[k].records[0].time_s,
+                     std::stod(value(p, 0, "planner call time REAL")))
+        << p.name;
     // Walkable: planning + post-processing; not walkable: the limit.
     const double to_walkable = std::stod(value(p, 0, "time to walkable plan REAL"));
     if (value(p, 0, "walkable BOOLEAN") == "1") {
-      EXPECT_GE(to_walkable, std::stod(value(p, 0, "time REAL")) * 0.999) << p.name;
+      EXPECT_NEAR(to_walkable, call + std::stod(value(p, 0, "postprocess time REAL")),
+                  1e-6 * to_walkable)
+          << p.name;
     } else {
       EXPECT_DOUBLE_EQ(to_walkable, options.time_limit_s) << p.name;
     }

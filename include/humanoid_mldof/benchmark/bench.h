@@ -16,7 +16,9 @@
 //   - the judge: the commands are walked by the pattern generator and the executed motion checked
 //     against the map (WalkJudge). A run succeeds when the planner found an exact solution AND its
 //     walk is walkable; "time to a walkable plan" = planning + post-processing time, the time
-//     limit when the run failed.
+//     limit when the run failed. Planning time is the planner's solve() call timed around it
+//     (plan() for the multi-level planners), not the benchmark's "time REAL", which also spans
+//     ompl::tools::Benchmark's per-run thread and the join of its termination-condition thread.
 //
 // Range. Peers with a range (PeerSetup::hasRange) are first run over a sweep (sweep_ranges and
 // OMPL's default) on calibration seeds (calibration_seed + r, disjoint from the reported seeds
@@ -101,7 +103,7 @@ struct RunRecord {
   std::uint32_t seed = 0;
   bool solved = false;              // the planner's exact solution
   bool walkable = false;            // solved and its walk is free (the run's success)
-  double time_s = 0.0;              // planning
+  double time_s = 0.0;              // planning: the planner's solve() call
   double postprocess_s = 0.0;       // peers: simplification, shortenWalk, commands
   double time_to_walkable_s = 0.0;  // time_s + postprocess_s; the time limit when not walkable
   std::uint64_t nodes = 0;
