@@ -227,8 +227,9 @@ TEST(Bench, TwoRunsOnOneScenarioWriteResultsLogAndPlots) {
     // Walkable: planning + post-processing; not walkable: the limit.
     const double to_walkable = std::stod(value(p, 0, "time to walkable plan REAL"));
     if (value(p, 0, "walkable BOOLEAN") == "1") {
+      // (The log's values are rounded to 6 digits.)
       EXPECT_NEAR(to_walkable, call + std::stod(value(p, 0, "postprocess time REAL")),
-                  1e-6 * to_walkable)
+                  2e-5 * to_walkable)
           << p.name;
     } else {
       EXPECT_DOUBLE_EQ(to_walkable, options.time_limit_s) << p.name;
