@@ -72,6 +72,7 @@ void MultiLevelPlannerBase::clear() {
   ob::Planner::clear();
   start_tree_.reset();
   goal_tree_.reset();
+  verdicts_.clear();
   solution_.clear();
   stats_ = PlannerStats{};
   last_error_.clear();
@@ -204,33 +205,62 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
   std::sort(order_.begin(), order_.end());
   // The walk of this input right after near's own (in either tree the two run back to back).
   const collision::MotionKind before = context_->inputKind(near.input_level, near.input);
-  for (const auto& di : order_) {
-    const GlobalState& cand = candidates_[di.second];
+  // Each input's verdict is found once per node (verdicts_): the same answer as checking it
+  // again, without the checks.
+  NodeVerdicts& nv = verdicts_[&near];
+  if (nv.inputs.size() != lv.inputs.size() || nv.reversed != reversed || nv.parent != near.parent ||
+      nv.level != near.level || nv.input != near.input || nv.input_level != near.input_level ||
+      nv.clearance != near.clearance || nv.state != near.state) {
+    nv.state = near.state;
+    nv.parent = near.parent;
+    nv.level = near.level;
+    nv.input = near.input;
+    nv.input_level = near.input_level;
+    nv.clearance = near.clearance;
+    nv.reversed = reversed;
+    nv.inputs.assign(lv.inputs.size(), InputVerdict{});
+  }
+  auto verdictOf = [&](int i) -> InputVerdict {
+    InputVerdict v;
+    v.known = 1;
+    const GlobalState& cand = candidates_[i];
     const collision::MotionKind kind =
-        collision::combine(before, context_->inputKind(near.level, di.second));
+        collision::combine(before, context_->inputKind(near.level, i));
     double clearance = 0.0;
-    if (!checkStep(near, cand, lv.freeSpaceOnly(di.second), kind, &clearance)) continue;
+    if (!checkStep(near, cand, lv.freeSpaceOnly(i), kind, &clearance)) return v;
     // Goal tree: this input is walked right BEFORE near's own, whose step may still lag behind
     // it, so near's edge is rechecked for the pair when the kinds differ.
     if (reversed && near.parent && kind != before &&
         !context_->bisectedMotionFree(near.state, near.parent->state, kind))
-      continue;
+      return v;
     const int level = levelAt(cand, clearance);  // the level rule, at the new state
-    int input = di.second, input_level = near.level;
+    int input = i, input_level = near.level;
     if (reversed) {
       // Walked forward, this input runs at cand: it must be an input of cand's level.
-      input = inputAtLevel(near.level, di.second, level);
-      if (input < 0) continue;
+      input = inputAtLevel(near.level, i, level);
+      if (input < 0) return v;
       const LevelCombo& at = set.combo(level);
-      if (at.returning_input[input] && !set.towardNominal(cand, near.state, at, input)) continue;
+      if (at.returning_input[input] && !set.towardNominal(cand, near.state, at, input)) return v;
       input_level = level;
     }
-    out.state = cand;
-    out.level = level;
+    v = {2, level, input, input_level, clearance};
+    return v;
+  };
+  for (const auto& di : order_) {
+    InputVerdict& v = nv.inputs[static_cast<std::size_t>(di.second)];
+    if (v.known == 0) {
+      v = verdictOf(di.second);
+    } else {
+      ++stats_.verdicts_reused;
+      if (v.known == 2) ++stats_.previews_reused;  // the new node's level, found before
+    }
+    if (v.known != 2) continue;
+    out.state = candidates_[di.second];
+    out.level = v.level;
     out.parent = &near;
-    out.input = input;
-    out.input_level = input_level;
-    out.clearance = clearance;
+    out.input = v.input;
+    out.input_level = v.input_level;
+    out.clearance = v.clearance;
     return true;
   }
   return false;  // Trapped
@@ -404,6 +434,7 @@ bool MultiLevelPlannerBase::beginSolve(GlobalState& start, GlobalState& goal,
                                        ob::PlannerStatus& status) {
   solution_.clear();
   last_error_.clear();
+  verdicts_.clear();  // of the nodes of earlier trees, whose addresses new nodes may take
   beginStats();
   rng_.setLocalSeed(seed_);
   switch (readProblem(start, goal, last_error_)) {

@@ -19,8 +19,8 @@
 
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
-#include "humanoid_mldof/common/step_limits.h"
 #include "humanoid_mldof/common/share_directory.h"
+#include "humanoid_mldof/common/step_limits.h"
 #include "humanoid_mldof/planning/multilevel_rrt.h"
 #include "humanoid_mldof/planning/multilevel_rrt_connect.h"
 #include "humanoid_mldof/planning/plan.h"
@@ -531,6 +531,55 @@ TEST(Functions, GenStateKeepsTheFreeInputNearestToTheTarget) {
   }
 }
 
+TEST(Functions, GenStateChecksEachInputOfANodeOnce) {
+  // A wall ahead: from a node near it GEN_STATE rejects some inputs before it accepts one.
+  const Scene s = makeScene({box(0.2, 3.0, 2.0, 0.45, 0.0, 1.0)}, {0, 0, 0}, {-1, 0, 0});
+  PlanningContextPtr ctx = contextFor(s);
+  auto p = testable<MultiLevelRRT>(ctx);
+  TreeNode near;
+  near.state = ctx->nominalState(0.1, 0.0, 0.0);
+  near.level = 0;
+  near.clearance = 0.03;
+  const std::vector<GlobalState> targets = {
+      ctx->nominalState(3.0, 0.3, 0.0), ctx->nominalState(3.0, -0.4, 0.0),
+      ctx->nominalState(0.1, 2.0, 0.0), ctx->nominalState(-2.0, 0.0, 0.0)};
+  // The answers of a planner that checks every input afresh.
+  auto fresh = [&](const TreeNode& n, const GlobalState& target, TreeNode& out) {
+    return testable<MultiLevelRRT>(ctx)->genState(n, target, false, out);
+  };
+  auto same = [](const TreeNode& a, const TreeNode& b) {
+    return a.state == b.state && a.level == b.level && a.input == b.input &&
+           a.input_level == b.input_level && a.clearance == b.clearance && a.parent == b.parent;
+  };
+  for (int pass = 0; pass < 2; ++pass) {
+    std::uint64_t checks = 0;  // p's own
+    for (const GlobalState& t : targets) {
+      TreeNode out, expected;
+      const std::uint64_t c0 = ctx->checker->collisionChecks();
+      const bool ok = p->genState(near, t, false, out);
+      checks += ctx->checker->collisionChecks() - c0;
+      ASSERT_EQ(ok, fresh(near, t, expected));
+      if (ok) EXPECT_TRUE(same(out, expected));
+    }
+    if (pass == 0) {
+      EXPECT_GT(checks, 0u);
+    } else {
+      // Every input of the node was checked in the first pass: no check, the same answers.
+      EXPECT_EQ(checks, 0u);
+      EXPECT_GT(p->stats().verdicts_reused, 0u);
+    }
+  }
+  // A node whose fields differ (no clearance shown: long inputs refused near the wall) is
+  // checked again, and answers as such a node.
+  near.clearance = 0.0;
+  const std::uint64_t checks0 = ctx->checker->collisionChecks();
+  TreeNode out, expected;
+  const bool ok = p->genState(near, targets[0], false, out);
+  EXPECT_GT(ctx->checker->collisionChecks(), checks0);
+  ASSERT_EQ(ok, fresh(near, targets[0], expected));
+  if (ok) EXPECT_TRUE(same(out, expected));
+}
+
 TEST(Functions, BisectedMotionFreeCoversTheWholeMotion) {
   // Straight motions in the cluttered room, long and short, with and without a waist change:
   // where the coarse-to-fine check says free, exact checks every 5 mm / 0.5 deg along the motion
@@ -558,10 +607,10 @@ TEST(Functions, BisectedMotionFreeCoversTheWholeMotion) {
       continue;
     }
     ++free;
-    const double n = std::ceil(
-        std::max({std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]) / 0.005,
-                  std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta])) / (0.5 * M_PI / 180),
-                  std::fabs(b[kDofZ] - a[kDofZ]) / 0.005, 1.0}));
+    const double n =
+        std::ceil(std::max({std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]) / 0.005,
+                            std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta])) / (0.5 * M_PI / 180),
+                            std::fabs(b[kDofZ] - a[kDofZ]) / 0.005, 1.0}));
     for (int k = 0; k <= n; ++k) {
       GlobalState g = a;
       const double t = k / n;
@@ -800,7 +849,8 @@ TEST(FreeSpaceInputs, UsedOnlyWhereTheWholeSweepIsClearOrTheStepIsFree) {
               GlobalState g = from;
               const double t = k / n;
               for (std::size_t i = 0; i < g.size(); ++i) g[i] = from[i] + (end[i] - from[i]) * t;
-              g[kDofTheta] = wrapAngle(from[kDofTheta] + wrapAngle(end[kDofTheta] - from[kDofTheta]) * t);
+              g[kDofTheta] =
+                  wrapAngle(from[kDofTheta] + wrapAngle(end[kDofTheta] - from[kDofTheta]) * t);
               EXPECT_TRUE(ctx.isFree(g, 0.0, kind)) << name << " " << planner << " t " << t;
             }
           }

@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -30,6 +31,8 @@ struct PlannerStats {
   std::uint64_t extensions = 0;
   std::uint64_t sweep_checks = 0;     // stepFree's proximity queries (preview-like, not collisions)
   std::uint64_t previews_reused = 0;  // levels known from a clearance >= D (no preview query)
+                                      // or from the node's input checked before (verdicts)
+  std::uint64_t verdicts_reused = 0;  // GEN_STATE inputs answered from an earlier check
 };
 
 /// Common machinery of Fig. 5. Subclasses implement solve().
@@ -95,9 +98,9 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   /// to target wins (collision checks in order of distance, so usually one). The motion of the
   /// step is checked too (checkStep). A free-space input counts only where its whole sweep is
   /// clear (with free_space_inputs_near_obstacles also where its step is free, from a node with
-  /// some clearance). Goal tree (reversed): the new node x is walked forward to near by the input, so the
-  /// input must be one of x's own level (the level rule in the executed direction); out gets it
-  /// as (input_level, input) of that level. out.level is set (the level rule at the new state).
+  /// some clearance). Goal tree (reversed): the new node x is walked forward to near by the input,
+  /// so the input must be one of x's own level (the level rule in the executed direction); out gets
+  /// it as (input_level, input) of that level. out.level is set (the level rule at the new state).
   /// False = Trapped. max_distance: only candidates strictly nearer than this to target
   /// (CONNECT's progress).
   bool genState(const TreeNode& near, const GlobalState& target, bool reversed, TreeNode& out,
@@ -133,8 +136,8 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   /// clearance is at least D, else with the sweep (nothing that close: free; with D, no preview
   /// can fire at x either); else with the sweep; else (free-space inputs stop here unless
   /// free_space_inputs_near_obstacles and near's clearance is above 0) isFree(x) and
-  /// bisectedMotionFree (coarse to fine). clearance: what the queries proved clear around x's body (0 if
-  /// nothing).
+  /// bisectedMotionFree (coarse to fine). clearance: what the queries proved clear around x's body
+  /// (0 if nothing).
   bool checkStep(const TreeNode& near, const GlobalState& x, bool free_space_only,
                  collision::MotionKind kind, double* clearance);
   /// Any occupied voxel within `inflation` of the shapes? (whole-set AABB cull first.) Counted
@@ -176,9 +179,28 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   std::vector<GlobalState> candidates_;
   std::vector<std::pair<double, int>> order_;
   std::vector<std::vector<collision::BodyPart>> parts_;  // triggers of each config level
-  double max_preview_ = 0.0;  // the largest D of any level
-  int full_level_ = 0;        // full_dof: the combination of every level
-  collision::PlacedShapes shapes_;                        // checkStep's scratch
+  double max_preview_ = 0.0;                             // the largest D of any level
+  int full_level_ = 0;                                   // full_dof: the combination of every level
+  collision::PlacedShapes shapes_;                       // checkStep's scratch
+  // GEN_STATE's verdict on each input of a node, found once: whether the input's step was
+  // accepted (checkStep, the goal tree's recheck, the level rule) and what it made, which depend
+  // on the node and the input alone. RRT extends from the same nodes again and again (the
+  // nearest to many samples, CONNECT's last node). Keyed by the node, and valid while the
+  // node's fields are the ones they were found for; cleared with the trees.
+  struct InputVerdict {
+    std::int8_t known = 0;  // 0: not yet checked, 1: rejected, 2: accepted
+    int level = 0, input = -1, input_level = 0;
+    double clearance = 0.0;
+  };
+  struct NodeVerdicts {
+    GlobalState state;
+    const TreeNode* parent = nullptr;
+    int level = 0, input = -1, input_level = 0;
+    double clearance = 0.0;
+    bool reversed = false;
+    std::vector<InputVerdict> inputs;
+  };
+  std::unordered_map<const TreeNode*, NodeVerdicts> verdicts_;
   std::string last_error_;
   mutable std::vector<ompl::base::State*> pd_states_;  // states handed out by getPlannerData
 };
