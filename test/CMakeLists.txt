@@ -22,6 +22,7 @@ humanoid_mldof_gtest(test_plan_json planning/test_plan_json.cpp LINK humanoid_ml
 humanoid_mldof_gtest(test_upper_body planning/test_upper_body.cpp LINK humanoid_mldof_planning)
 humanoid_mldof_gtest(test_short_walk planning/test_short_walk.cpp LINK humanoid_mldof_planning humanoid_mldof_walking)
 humanoid_mldof_gtest(test_crouch_depth planning/test_crouch_depth.cpp LINK humanoid_mldof_planning humanoid_mldof_walking)
+humanoid_mldof_gtest(test_path_skeleton planning/test_path_skeleton.cpp LINK humanoid_mldof_planning humanoid_mldof_walking)
 humanoid_mldof_gtest(test_footsteps walking/test_footsteps.cpp LINK humanoid_mldof_walking)
 humanoid_mldof_gtest(test_sway walking/test_sway.cpp LINK humanoid_mldof_walking)
 humanoid_mldof_gtest(test_openings collision/test_openings.cpp LINK humanoid_mldof_collision humanoid_mldof_world)

@@ -1,5 +1,7 @@
 #include "humanoid_mldof/benchmark/bench.h"
 
+#include "humanoid_mldof/planning/path_skeleton.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -292,20 +294,12 @@ PeerProblem peerProblem(const planning::PlanningContextPtr& ctx, const world::Sc
   }
   if (step_m > 0) p.step_m = step_m;
   if (step_rad > 0) p.step_rad = step_rad;
-  p.is_free = [ctx](const Xytz& v) {
-    thread_local planning::GlobalState g;
-    g = ctx->nominalState(v[0], v[1], v[2]);
-    g[planning::kDofZ] = v[3];
-    return ctx->isFree(g);
-  };
+  p.is_free = [ctx](const Xytz& v) { return planning::baseStateFree(*ctx, v); };
   // The multi-level planners' own motion test (PlanningContext::stepFree: a sweep bound, else
-  // sub-steps with the clearance that covers the gaps between them).
+  // sub-steps with the clearance that covers the gaps between them); plan()'s path skeleton
+  // is simplified under the same test (planning::baseMotionFree: is_free, then this).
   p.motion_free = [ctx](const Xytz& a, const Xytz& b) {
-    planning::GlobalState ga = ctx->nominalState(a[0], a[1], a[2]);
-    planning::GlobalState gb = ctx->nominalState(b[0], b[1], b[2]);
-    ga[planning::kDofZ] = a[3];
-    gb[planning::kDofZ] = b[3];
-    return ctx->stepFree(ga, gb);
+    return planning::baseStepFree(*ctx, a, b);
   };
   p.check_step_m = cfg.check_step_m;
   p.check_step_rad = cfg.check_step_rad;

@@ -1,6 +1,7 @@
 #include "humanoid_mldof/benchmark/ompl_peers.h"
 
 #include "humanoid_mldof/common/angles.h"
+#include "humanoid_mldof/planning/path_skeleton.h"
 
 #include <algorithm>
 #include <cmath>
@@ -163,17 +164,9 @@ class PeerMotionValidator : public ob::MotionValidator {
   const PeerSetup* setup_;
 };
 
+// One turn input measures as one translation input (see the header).
 std::shared_ptr<ob::SE2StateSpace> makeSe2(const PeerProblem& p) {
-  auto se2 = std::make_shared<ob::SE2StateSpace>();
-  ob::RealVectorBounds b(2);
-  b.setLow(0, p.x_min);
-  b.setHigh(0, p.x_max);
-  b.setLow(1, p.y_min);
-  b.setHigh(1, p.y_max);
-  se2->setBounds(b);
-  // One turn input measures as one translation input (see the header).
-  se2->setSubspaceWeight(1, p.step_m / p.step_rad);
-  return se2;
+  return planning::makeSe2Space(p.x_min, p.x_max, p.y_min, p.y_max, p.step_m, p.step_rad);
 }
 
 void require(bool ok, const std::string& what) {
@@ -228,18 +221,9 @@ PeerSetup::PeerSetup(PeerProblem problem) : problem_(std::move(problem)) {
     require(std::isfinite(v), "start/goal: not finite");
   }
 
-  // SE2 × R(z).
-  auto z = std::make_shared<ob::RealVectorStateSpace>(1);
-  z->setBounds(p.z_min, p.z_max);
-  auto compound = std::make_shared<ob::CompoundStateSpace>();
-  compound->addSubspace(makeSe2(p), 1.0);
-  compound->addSubspace(z, 1.0);
-  compound->setName("SE2xZ");
-  // (x, y) of the SE2 part: the projection KPIECE-style planners ask the space for.
-  compound->registerDefaultProjection(
-      std::make_shared<ob::SubspaceProjectionEvaluator>(compound.get(), 0));
-  compound->lock();
-  space_ = compound;
+  // SE2 × R(z), the space plan()'s path skeleton is simplified in too.
+  space_ = planning::makeSe2xZSpace(p.x_min, p.x_max, p.y_min, p.y_max, p.z_min, p.z_max, p.step_m,
+                                    p.step_rad);
   // A range-long motion is checked at its end only (one check per step, like one input).
   const double resolution = std::min(1.0, p.step_m / space_->getMaximumExtent());
 
@@ -285,20 +269,9 @@ PeerSetup::PeerSetup(PeerProblem problem) : problem_(std::move(problem)) {
 
 PeerSetup::~PeerSetup() = default;
 
-Xytz PeerSetup::toXytz(const ob::State* s) const {
-  const auto* cs = s->as<ob::CompoundState>();
-  const auto* se2 = cs->as<ob::SE2StateSpace::StateType>(0);
-  return {se2->getX(), se2->getY(), se2->getYaw(),
-          cs->as<ob::RealVectorStateSpace::StateType>(1)->values[0]};
-}
+Xytz PeerSetup::toXytz(const ob::State* s) const { return planning::toXytz(s); }
 
-void PeerSetup::fromXytz(const Xytz& v, ob::State* s) const {
-  auto* cs = s->as<ob::CompoundState>();
-  auto* se2 = cs->as<ob::SE2StateSpace::StateType>(0);
-  se2->setXY(v[0], v[1]);
-  se2->setYaw(wrapAngle(v[2]));
-  cs->as<ob::RealVectorStateSpace::StateType>(1)->values[0] = v[3];
-}
+void PeerSetup::fromXytz(const Xytz& v, ob::State* s) const { planning::fromXytz(v, s); }
 
 bool PeerSetup::motionValid(const Xytz& a, const Xytz& b) const {
   const PeerProblem& p = problem_;

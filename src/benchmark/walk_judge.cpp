@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "humanoid_mldof/planning/crouch_depth.h"
+#include "humanoid_mldof/planning/path_skeleton.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/state_space.h"
 #include "humanoid_mldof/planning/turn_blend.h"
@@ -61,39 +62,7 @@ walking::WalkCommands peerPathToWalkCommands(const std::vector<Xytz>& path,
 std::vector<planning::PathState> peerPathToPathStates(const std::vector<Xytz>& path,
                                                       const planning::PlanningContext& context,
                                                       const PeerConversion& opt) {
-  std::vector<planning::PathState> out;
-  if (path.empty()) return out;
-  const planning::GlobalState nominal = context.nominalState(0.0, 0.0, 0.0);
-  const std::vector<double> joints(nominal.begin() + planning::kNumBaseDofs, nominal.end());
-  auto push = [&](double x, double y, double theta, double z) {
-    planning::PathState p;
-    p.x = x;
-    p.y = y;
-    p.theta = wrapPi(theta);
-    p.z = z;
-    p.joints = joints;
-    out.push_back(p);
-  };
-  push(path[0][0], path[0][1], path[0][2], path[0][3]);
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    const Xytz& a = path[i - 1];
-    const Xytz& b = path[i];
-    const double dz = b[3] - a[3];
-    double z = a[3];
-    if (dz < -opt.epsilon) push(a[0], a[1], a[2], z = b[3]);
-    const double length = std::hypot(b[0] - a[0], b[1] - a[1]);
-    const double turn = wrapPi(b[2] - a[2]);
-    if (length > opt.epsilon || std::abs(turn) > opt.epsilon) {
-      const double bow = length * std::abs(turn) / 8.0;  // as in peerPathToWalkCommands
-      const int k = std::max(1, static_cast<int>(std::ceil(std::sqrt(bow / opt.max_sagitta_m))));
-      for (int j = 1; j <= k; ++j) {
-        const double t = static_cast<double>(j) / k;
-        push(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * turn, z);
-      }
-    }
-    if (dz > opt.epsilon) push(b[0], b[1], b[2], b[3]);
-  }
-  return out;
+  return planning::segmentsToPathStates(path, context, opt);
 }
 
 PeerWalk peerWalk(const planning::PlanningContext& context, const std::vector<Xytz>& path,

@@ -17,6 +17,7 @@
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/common/planar_pose.h"
 #include "humanoid_mldof/planning/crouch_depth.h"
+#include "humanoid_mldof/planning/path_skeleton.h"
 #include "humanoid_mldof/planning/planner_factory.h"
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/state_space.h"
@@ -284,6 +285,36 @@ bool samePath(const std::vector<PathState>& a, const std::vector<PathState>& b) 
       return false;
   return true;
 }
+
+// Every state at the nominal joints (the skeleton's space has no joints).
+bool nominalJoints(const PlanningContext& ctx, const std::vector<PathState>& path) {
+  const GlobalState nominal = ctx.nominalState(0.0, 0.0, 0.0);
+  const std::vector<double> joints(nominal.begin() + kNumBaseDofs, nominal.end());
+  for (const PathState& p : path)
+    if (p.joints != joints) return false;
+  return true;
+}
+
+// shortenWalk's estimate of a walk (its chainCost): the footsteps of each move
+// (estimatedSteps), a standing posture change as its stop and change time in step periods.
+double walkEstimate(const PlanningContext& ctx, const std::vector<PathState>& walk) {
+  constexpr double kPostureChangeSteps = 5.0;  // shortenWalk's
+  const common::StepLimits& limits = ctx.config.step_limits;
+  const double slack = stanceSlack(*ctx.robot, limits);
+  const auto& timing = ctx.config.waist_ramp_timing;
+  double steps = 0.0;
+  for (std::size_t i = 1; i < walk.size(); ++i) {
+    const PathState& a = walk[i - 1];
+    const PathState& b = walk[i];
+    if (!samePose(a, b))
+      steps += estimatedSteps(toGlobalState(a), toGlobalState(b), limits, slack);
+    else
+      steps +=
+          kPostureChangeSteps +
+          common::quinticChangeTime(b.z - a.z, timing.waist_change_speed, 0.0) / timing.step_period;
+  }
+  return steps;
+}
 }  // namespace
 
 std::vector<PathState> mergeCollinearMoves(const std::vector<PathState>& path, double max_length) {
@@ -439,11 +470,31 @@ PlanResult plan(const PlanRequest& req) {
       // are shortened instead, and kept as they are when that finds nothing shorter either.
       if (samePath(r.path, merged))
         r.path = shortenWalk(*ctx, r.tree_path, ctx->config.step_limits);
-      // Each lowered stretch no deeper than its obstacle needs, before its changes are ramped.
-      r.path = shallowestCrouch(*ctx, r.path, ctx->config.step_limits);
-      r.path = blendTurns(*ctx, r.path, ctx->config.step_limits);
-      if (ctx->config.waist_change_while_walking)
-        r.path = walkCrouchedWaistChanges(*ctx, r.path, ctx->config.step_limits);
+      // Then each lowered stretch no deeper than its obstacle needs, before its changes are
+      // ramped.
+      const auto finish = [&](std::vector<PathState> walk) {
+        walk = shallowestCrouch(*ctx, walk, ctx->config.step_limits);
+        walk = blendTurns(*ctx, walk, ctx->config.step_limits);
+        if (ctx->config.waist_change_while_walking)
+          walk = walkCrouchedWaistChanges(*ctx, walk, ctx->config.step_limits);
+        return walk;
+      };
+      r.path = finish(r.path);
+      // The tree's path simplified too, as OMPL users simplify any path (path_skeleton.h): a
+      // few long straight segments instead of the tree's wiggles, so shortenWalk's poses lie
+      // where a short walk may go; its finished walk is kept where it is estimated cheaper
+      // (the estimate before the ramps misses what they save). Only a walk shortenWalk found:
+      // the skeleton it returns unchanged where it finds none was not checked as walked.
+      if (ctx->config.path_skeleton && nominalJoints(*ctx, r.tree_path)) {
+        const std::vector<PathState> skeleton =
+            pathSkeleton(*ctx, sc.bounds, mergeCollinearMoves(r.tree_path, 1e9), req.seed);
+        const std::vector<PathState> walk = shortenWalk(*ctx, skeleton, ctx->config.step_limits);
+        if (!samePath(walk, skeleton)) {
+          std::vector<PathState> finished = finish(walk);
+          if (walkEstimate(*ctx, finished) < walkEstimate(*ctx, r.path) - 1e-9)
+            r.path = std::move(finished);
+        }
+      }
       r.collision_checks += ctx->checker->collisionChecks() - before;
       for (std::size_t i = 1; i < r.path.size(); ++i) {
         for (const WalkCommand& c : relativeCommands(r.path[i - 1], r.path[i], joint_names))

@@ -66,6 +66,9 @@ void readSearch(const YamlReader& r, const YAML::Node& root, PlannerConfig* c) {
   // waist_change_while_walking (optional, default false: every waist change standing).
   if (const YAML::Node n = r.optional(root, "", "waist_change_while_walking"); n.IsDefined())
     c->waist_change_while_walking = r.boolean(n, "waist_change_while_walking");
+  // path_skeleton (optional, default false: shortenWalk on the tree's path).
+  if (const YAML::Node n = r.optional(root, "", "path_skeleton"); n.IsDefined())
+    c->path_skeleton = r.boolean(n, "path_skeleton");
 }
 
 // joint_groups (optional, default none): every group the config declares, in file order.
@@ -256,7 +259,7 @@ PlannerConfig parse(const std::string& yaml_text, const std::string& source_name
       root, "",
       {"metric", "preview_distance", "waist_height", "near_enough", "goal_bias", "step_scale",
        "max_connect_steps", "check_step", "shortcut", "free_space_inputs_near_obstacles",
-       "waist_change_while_walking", "joint_groups", "levels"});
+       "waist_change_while_walking", "path_skeleton", "joint_groups", "levels"});
   PlannerConfig c;
   c.source = source_name;
   readMetric(r, root, &c);

@@ -363,6 +363,12 @@ TEST(Config, BadInputNamesTheKey) {
   expectConfigError(replaced(t, "w_q: 2.0", "w_q: -2.0"), "metric.w_q: must be > 0");
   expectConfigError(replaced(t, "  max: 0.67", "  max: 0.2"), "waist_height");
   expectConfigError(replaced(t, "w_q: 2.0", "w_q: two"), "metric.w_q: expected a number");
+  expectConfigError(replaced(t, "path_skeleton: false", "path_skeleton: maybe"), "path_skeleton");
+  // path_skeleton is read (off in the packaged file: it pays the post-processing twice).
+  EXPECT_FALSE(parsePlannerConfig(t, "t.yaml").path_skeleton);
+  EXPECT_TRUE(
+      parsePlannerConfig(replaced(t, "path_skeleton: false", "path_skeleton: true"), "t.yaml")
+          .path_skeleton);
   // An empty input set.
   std::string empty =
       t.substr(0, t.find("    inputs:               # Table I inputs (x, y, theta)"));

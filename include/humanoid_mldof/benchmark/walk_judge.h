@@ -29,6 +29,7 @@
 #include "humanoid_mldof/benchmark/ompl_peers.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/model/robot_model.h"
+#include "humanoid_mldof/planning/path_skeleton.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/walking/pattern_generator.h"
@@ -37,17 +38,17 @@
 namespace humanoid_mldof {
 namespace benchmark {
 
-struct PeerConversion {
-  double max_sagitta_m = 0.01;  // bound on the arc-to-segment deviation of a piece [m]
-  double epsilon = 1e-9;        // smaller differences are no motion [m, rad]
-};
+/// max_sagitta_m: bound on a piece's arc-to-segment deviation [m]; epsilon: smaller differences
+/// are no motion [m, rad].
+using PeerConversion = planning::SegmentConversion;
 
 /// The walking commands of a geometric path (see above). A path of fewer than two states gives
 /// no commands.
 walking::WalkCommands peerPathToWalkCommands(const std::vector<Xytz>& path,
                                              const PeerConversion& options = {});
 
-/// The same conversion as path states of `context` (planned joints at the nominal posture): the
+/// The same conversion as path states of `context` (planning::segmentsToPathStates, which
+/// plan()'s path skeleton goes through too; planned joints at the nominal posture): the
 /// path's first state, then per segment the state after the standing waist change (going down),
 /// the ends of the move's pieces, the state after the waist change (going up). Consecutive
 /// states differ either in pose or in waist height, never both.

@@ -95,6 +95,11 @@ struct PlannerConfig {
   /// (raising), checked at every height in between (planning/waist_ramp.h). Optional, default
   /// false (config/planner_table1.yaml: the paper's stops).
   bool waist_change_while_walking = false;
+  /// The tree's path is also given a skeleton (planning/path_skeleton.h: OMPL's PathSimplifier
+  /// on (x, y, θ, z), as the benchmark's OMPL peers' paths) and post-processed the same way;
+  /// that walk is kept where its estimate is lower (plan()). Walks no longer, plan() does the
+  /// post-processing twice. Optional, default false (also in config/planner.yaml).
+  bool path_skeleton = false;
   /// The walker's timing of a waist ramp (not planner.yaml keys: config/walking.yaml's).
   WaistRampTiming waist_ramp_timing;
   /// The walking generator's step limits the collision step envelope covers (not a planner.yaml
@@ -107,8 +112,8 @@ struct PlannerConfig {
 };
 
 /// Loads and validates the YAML (common/yaml_reader.h's policy; every key is required except
-/// joint_groups, default none, free_space_inputs, free_space_inputs_near_obstacles and
-/// waist_change_while_walking). Throws PlanningError naming the file and key.
+/// joint_groups, default none, free_space_inputs, free_space_inputs_near_obstacles,
+/// waist_change_while_walking and path_skeleton). Throws PlanningError naming the file and key.
 PlannerConfig loadPlannerConfig(const std::string& yaml_path);
 PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string& source_name);
 /// config/planner.yaml of this package.

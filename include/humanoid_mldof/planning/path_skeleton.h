@@ -1,0 +1,91 @@
+// A path's skeleton: the few long straight segments OMPL's og::PathSimplifier (reduceVertices,
+// then shortcutPath) leaves of it, as OMPL users post-process any geometric path.
+//
+// The tree's path is a chain of Table I inputs (0.05 m moves, 10° turns, 0.05 m waist steps),
+// wiggly where the RRT wandered; shortenWalk picks its walk among the path's poses only, so a
+// wiggly path gives it a longer walk and many blocked candidate legs. The OMPL peers of the
+// benchmark reach shortenWalk with a simplified path. Both use what is here:
+//  - the geometric (x, y, θ, z) space the peers plan in (SE2 × R(z), one turn input weighted as
+//    one translation input) and its base motion test (baseMotionFree: the end state free, then
+//    PlanningContext::stepFree from the start, at the nominal joints);
+//  - the conversion of a geometric path to path states the walker stands at
+//    (segmentsToPathStates: each straight segment cut into pieces whose walked arc stays within
+//    a small sagitta of it, a waist change standing at the segment's lower end).
+// The motion test checks the straight interpolation, not the arcs the walker walks: whatever
+// is kept of a skeleton, shortenWalk checks its legs with the walker's own (walkLegFree).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+
+#include "humanoid_mldof/planning/plan.h"
+#include "humanoid_mldof/planning/state_space.h"
+
+namespace humanoid_mldof {
+namespace planning {
+
+/// A base pose plus waist height: (x [m], y [m], θ [rad], z [m]).
+using Xytz = std::array<double, 4>;
+
+/// SE2 over the bounds; θ weighted step_m / step_rad, so one turn input measures as one
+/// translation input.
+std::shared_ptr<ompl::base::SE2StateSpace> makeSe2Space(double x_min, double x_max, double y_min,
+                                                        double y_max, double step_m,
+                                                        double step_rad);
+
+/// SE2 × R(z) (z in [z_min, z_max]), locked, with (x, y) as its default projection.
+ompl::base::StateSpacePtr makeSe2xZSpace(double x_min, double x_max, double y_min, double y_max,
+                                         double z_min, double z_max, double step_m,
+                                         double step_rad);
+
+/// The state of an SE2 × R(z) space as (x, y, θ, z), and back (θ wrapped).
+Xytz toXytz(const ompl::base::State* s);
+void fromXytz(const Xytz& v, ompl::base::State* s);
+
+/// The largest translation or waist step [m] and turn [rad] of the config's full (last) level's
+/// inputs, step_scale applied; joint-group dofs are ignored. 0 where the level has none.
+std::array<double, 2> fullLevelSteps(const PlannerConfig& config);
+
+/// Whole-body validity of (x, y, θ, z) at the nominal joints (PlanningContext::isFree).
+bool baseStateFree(const PlanningContext& context, const Xytz& v);
+/// PlanningContext::stepFree(a, b) at the nominal joints (b not checked on its own).
+bool baseStepFree(const PlanningContext& context, const Xytz& a, const Xytz& b);
+/// The motion a→b at the nominal joints: baseStateFree(b), then baseStepFree(a, b).
+bool baseMotionFree(const PlanningContext& context, const Xytz& a, const Xytz& b);
+
+struct SegmentConversion {
+  double max_sagitta_m = 0.01;  // bound on the arc-to-segment deviation of a piece [m]
+  double epsilon = 1e-9;        // smaller differences are no motion [m, rad]
+};
+
+/// The states the walker stands at along a geometric path, planned joints at the nominal
+/// posture, level 0 (no level name): the path's first state, then per segment a → b the state after
+/// a standing waist change when b is lower (it crouches before it moves), the ends of the k equal
+/// pieces of the planar move along the segment's straight line (at the lower of the two heights; k
+/// so that the walker's constant-curvature arc of each piece stays within max_sagitta_m of the
+/// segment), the state after a standing waist change when b is higher (it stands up after it has
+/// moved). Consecutive states differ either in pose or in waist height, never both.
+std::vector<PathState> segmentsToPathStates(const std::vector<Xytz>& path,
+                                            const PlanningContext& context,
+                                            const SegmentConversion& options = {});
+
+/// og::PathSimplifier's reduceVertices then shortcutPath on `path`, in `si` (an SE2 × R(z)
+/// space, e.g. makeSe2xZSpace's, with its motion validator), the simplifier's random choices
+/// drawn from `seed`: same seed, same skeleton. The first and last states are kept.
+std::vector<Xytz> simplifiedPath(const ompl::base::SpaceInformationPtr& si,
+                                 const std::vector<Xytz>& path, std::uint32_t seed);
+
+/// The skeleton of a path of `context` (poses and waist heights; joints are not simplified):
+/// simplifiedPath on an SE2 × R(z) space over `bounds` and the config's waist range, motions
+/// checked by baseMotionFree, then segmentsToPathStates. Each state gets the level of the
+/// path state nearest to it.
+std::vector<PathState> pathSkeleton(const PlanningContext& context, const world::Bounds& bounds,
+                                    const std::vector<PathState>& path, std::uint32_t seed);
+
+}  // namespace planning
+}  // namespace humanoid_mldof

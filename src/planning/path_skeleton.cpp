@@ -1,0 +1,249 @@
+#include "humanoid_mldof/planning/path_skeleton.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/ProjectionEvaluator.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+
+namespace humanoid_mldof {
+namespace planning {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace {
+
+// The simplifier with its random choices from a given seed (OMPL seeds rng_ from the global
+// stream at construction).
+class SeededSimplifier : public og::PathSimplifier {
+ public:
+  SeededSimplifier(const ob::SpaceInformationPtr& si, std::uint32_t seed) : og::PathSimplifier(si) {
+    rng_ = ompl::RNG(seed);
+  }
+};
+
+// baseMotionFree as OMPL's motion validator.
+class BaseMotionValidator : public ob::MotionValidator {
+ public:
+  BaseMotionValidator(ob::SpaceInformation* si, const PlanningContext* ctx)
+      : ob::MotionValidator(si), ctx_(ctx) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const bool ok = baseMotionFree(*ctx_, toXytz(s1), toXytz(s2));
+    (ok ? valid_ : invalid_)++;
+    return ok;
+  }
+  // Last valid state: sub-motions at the check step, each under the same test.
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    const Xytz a = toXytz(s1), b = toXytz(s2);
+    const PlannerConfig& c = ctx_->config;
+    const double dth = wrapAngle(b[2] - a[2]);
+    const int n = std::max(
+        1, static_cast<int>(std::ceil(std::max(
+               {std::hypot(b[0] - a[0], b[1] - a[1]) / c.check_step_m,
+                std::abs(b[3] - a[3]) / c.check_step_m, std::abs(dth) / c.check_step_rad}))));
+    Xytz prev = a;
+    for (int k = 1; k <= n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      const Xytz m{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), wrapAngle(a[2] + t * dth),
+                   a[3] + t * (b[3] - a[3])};
+      if (!baseMotionFree(*ctx_, prev, m)) {
+        const double tv = static_cast<double>(k - 1) / n;
+        if (last_valid.first != nullptr)
+          si_->getStateSpace()->interpolate(s1, s2, tv, last_valid.first);
+        last_valid.second = tv;
+        invalid_++;
+        return false;
+      }
+      prev = m;
+    }
+    valid_++;
+    return true;
+  }
+
+ private:
+  const PlanningContext* ctx_;
+};
+
+}  // namespace
+
+std::shared_ptr<ob::SE2StateSpace> makeSe2Space(double x_min, double x_max, double y_min,
+                                                double y_max, double step_m, double step_rad) {
+  auto se2 = std::make_shared<ob::SE2StateSpace>();
+  ob::RealVectorBounds b(2);
+  b.setLow(0, x_min);
+  b.setHigh(0, x_max);
+  b.setLow(1, y_min);
+  b.setHigh(1, y_max);
+  se2->setBounds(b);
+  se2->setSubspaceWeight(1, step_m / step_rad);
+  return se2;
+}
+
+ob::StateSpacePtr makeSe2xZSpace(double x_min, double x_max, double y_min, double y_max,
+                                 double z_min, double z_max, double step_m, double step_rad) {
+  auto z = std::make_shared<ob::RealVectorStateSpace>(1);
+  z->setBounds(z_min, z_max);
+  auto compound = std::make_shared<ob::CompoundStateSpace>();
+  compound->addSubspace(makeSe2Space(x_min, x_max, y_min, y_max, step_m, step_rad), 1.0);
+  compound->addSubspace(z, 1.0);
+  compound->setName("SE2xZ");
+  // (x, y) of the SE2 part: the projection KPIECE-style planners ask the space for.
+  compound->registerDefaultProjection(
+      std::make_shared<ob::SubspaceProjectionEvaluator>(compound.get(), 0));
+  compound->lock();
+  return compound;
+}
+
+Xytz toXytz(const ob::State* s) {
+  const auto* cs = s->as<ob::CompoundState>();
+  const auto* se2 = cs->as<ob::SE2StateSpace::StateType>(0);
+  return {se2->getX(), se2->getY(), se2->getYaw(),
+          cs->as<ob::RealVectorStateSpace::StateType>(1)->values[0]};
+}
+
+void fromXytz(const Xytz& v, ob::State* s) {
+  auto* cs = s->as<ob::CompoundState>();
+  auto* se2 = cs->as<ob::SE2StateSpace::StateType>(0);
+  se2->setXY(v[0], v[1]);
+  // OMPL's SO2 bounds are [-π, π): wrapAngle's π is -π there.
+  const double yaw = wrapAngle(v[2]);
+  se2->setYaw(yaw >= M_PI ? yaw - 2.0 * M_PI : yaw);
+  cs->as<ob::RealVectorStateSpace::StateType>(1)->values[0] = v[3];
+}
+
+std::array<double, 2> fullLevelSteps(const PlannerConfig& config) {
+  std::array<double, 2> out{0.0, 0.0};
+  if (config.levels.empty()) return out;
+  const DofLevel& full = config.levels.back();
+  for (const auto& u : full.inputs)
+    for (std::size_t j = 0; j < u.size() && j < full.dof_indices.size(); ++j) {
+      const int d = full.dof_indices[j];
+      const double v = std::abs(u[j] * config.step_scale);
+      if (d == kDofX || d == kDofY || d == kDofZ) out[0] = std::max(out[0], v);
+      if (d == kDofTheta) out[1] = std::max(out[1], v);
+    }
+  return out;
+}
+
+bool baseStateFree(const PlanningContext& context, const Xytz& v) {
+  thread_local GlobalState g;
+  g = context.nominalState(v[0], v[1], v[2]);
+  g[kDofZ] = v[3];
+  return context.isFree(g);
+}
+
+bool baseMotionFree(const PlanningContext& context, const Xytz& a, const Xytz& b) {
+  return baseStateFree(context, b) && baseStepFree(context, a, b);
+}
+
+bool baseStepFree(const PlanningContext& context, const Xytz& a, const Xytz& b) {
+  GlobalState ga = context.nominalState(a[0], a[1], a[2]);
+  GlobalState gb = context.nominalState(b[0], b[1], b[2]);
+  ga[kDofZ] = a[3];
+  gb[kDofZ] = b[3];
+  return context.stepFree(ga, gb);
+}
+
+std::vector<PathState> segmentsToPathStates(const std::vector<Xytz>& path,
+                                            const PlanningContext& context,
+                                            const SegmentConversion& opt) {
+  std::vector<PathState> out;
+  if (path.empty()) return out;
+  const GlobalState nominal = context.nominalState(0.0, 0.0, 0.0);
+  const std::vector<double> joints(nominal.begin() + kNumBaseDofs, nominal.end());
+  auto push = [&](double x, double y, double theta, double z) {
+    PathState p;
+    p.x = x;
+    p.y = y;
+    p.theta = wrapAngle(theta);
+    p.z = z;
+    p.joints = joints;
+    out.push_back(p);
+  };
+  push(path[0][0], path[0][1], path[0][2], path[0][3]);
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Xytz& a = path[i - 1];
+    const Xytz& b = path[i];
+    const double dz = b[3] - a[3];
+    double z = a[3];
+    if (dz < -opt.epsilon) push(a[0], a[1], a[2], z = b[3]);
+    const double length = std::hypot(b[0] - a[0], b[1] - a[1]);
+    const double turn = wrapAngle(b[2] - a[2]);
+    if (length > opt.epsilon || std::abs(turn) > opt.epsilon) {
+      // Sagitta of a piece of length L/k turning θ/k: (L/k)(θ/k)/8.
+      const double bow = length * std::abs(turn) / 8.0;
+      const int k = std::max(1, static_cast<int>(std::ceil(std::sqrt(bow / opt.max_sagitta_m))));
+      for (int j = 1; j <= k; ++j) {
+        const double t = static_cast<double>(j) / k;
+        push(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * turn, z);
+      }
+    }
+    if (dz > opt.epsilon) push(b[0], b[1], b[2], b[3]);
+  }
+  return out;
+}
+
+std::vector<Xytz> simplifiedPath(const ob::SpaceInformationPtr& si, const std::vector<Xytz>& path,
+                                 std::uint32_t seed) {
+  og::PathGeometric g(si);
+  {
+    ob::State* s = si->allocState();
+    for (const Xytz& v : path) {
+      fromXytz(v, s);
+      g.append(s);
+    }
+    si->freeState(s);
+  }
+  SeededSimplifier simplifier(si, seed);
+  simplifier.reduceVertices(g);
+  simplifier.shortcutPath(g);
+  std::vector<Xytz> out;
+  for (const ob::State* s : g.getStates()) out.push_back(toXytz(s));
+  return out;
+}
+
+std::vector<PathState> pathSkeleton(const PlanningContext& context, const world::Bounds& bounds,
+                                    const std::vector<PathState>& path, std::uint32_t seed) {
+  if (path.size() < 3) return path;
+  const PlannerConfig& c = context.config;
+  std::array<double, 2> steps = fullLevelSteps(c);
+  if (!(steps[0] > 0.0)) steps[0] = 0.05;
+  if (!(steps[1] > 0.0)) steps[1] = 10.0 * M_PI / 180.0;
+  const ob::StateSpacePtr space =
+      makeSe2xZSpace(bounds.x_min, bounds.x_max, bounds.y_min, bounds.y_max, c.waist_min,
+                     c.waist_max, steps[0], steps[1]);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  const PlanningContext* ctx = &context;
+  si->setStateValidityChecker([ctx](const ob::State* s) { return baseStateFree(*ctx, toXytz(s)); });
+  si->setStateValidityCheckingResolution(std::min(1.0, steps[0] / space->getMaximumExtent()));
+  si->setMotionValidator(std::make_shared<BaseMotionValidator>(si.get(), ctx));
+  si->setup();
+  std::vector<Xytz> xytz;
+  for (const PathState& p : path) {
+    const Xytz v{p.x, p.y, p.theta, p.z};
+    // Repeated states (a level switch without a move) are no motion to simplify.
+    if (!xytz.empty() && xytz.back() == v) continue;
+    xytz.push_back(v);
+  }
+  std::vector<PathState> out = segmentsToPathStates(simplifiedPath(si, xytz, seed), context);
+  for (PathState& s : out) {
+    double best = 1e300;
+    for (const PathState& t : path) {
+      const double d = std::hypot(t.x - s.x, t.y - s.y) + std::abs(t.z - s.z);
+      if (d < best) {
+        best = d;
+        s.level = t.level;
+        s.level_name = t.level_name;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace planning
+}  // namespace humanoid_mldof
