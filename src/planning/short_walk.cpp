@@ -387,8 +387,6 @@ class Shortener {
   // kPostureChangeSteps step periods (transfers, standing), and a waist change as many more as
   // its quintic takes at the walker's speed (walking.yaml's, in its step periods).
   double chainCost(const std::vector<GlobalState>& chain) const {
-    constexpr double kPostureChangeSteps = 5.0;
-    const WaistRampTiming& timing = ctx_.config.waist_ramp_timing;
     double steps = 0.0;
     for (std::size_t i = 1; i < chain.size(); ++i) {
       const GlobalState& a = chain[i - 1];
@@ -397,9 +395,7 @@ class Shortener {
           std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta])) > 1e-9)
         steps += walkCost(a, {b});
       else
-        steps += kPostureChangeSteps +
-                 common::quinticChangeTime(b[kDofZ] - a[kDofZ], timing.waist_change_speed, 0.0) /
-                     timing.step_period;
+        steps += postureChangeSteps(b[kDofZ] - a[kDofZ], ctx_.config.waist_ramp_timing);
     }
     return steps;
   }
@@ -947,6 +943,12 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
   for (int m = lead; m + 1 < 2 * lead; ++m)
     if (both(m)) return m + 1.0;
   return 2.0 * lead;
+}
+
+double postureChangeSteps(double dz, const WaistRampTiming& timing) {
+  constexpr double kPostureChangeSteps = 5.0;
+  return kPostureChangeSteps +
+         common::quinticChangeTime(dz, timing.waist_change_speed, 0.0) / timing.step_period;
 }
 
 double stanceSlack(const model::RobotModel& robot, const ShortWalkLimits& limits) {

@@ -119,6 +119,11 @@ bool forEachWalkLegPart(collision::MotionKind previous, const GlobalState& a, co
 double estimatedSteps(const GlobalState& a, const GlobalState& b, const ShortWalkLimits& limits,
                       double slack);
 
+/// What shortenWalk counts for a standing posture change with waist change dz [step periods]:
+/// the stop (transfers, standing: about 5 step periods) and the waist
+/// change's quintic at the walker's speed.
+double postureChangeSteps(double dz, const WaistRampTiming& timing);
+
 /// The stance's lateral slack: nominal foot separation minus limits.min_foot_separation [m].
 double stanceSlack(const model::RobotModel& robot, const ShortWalkLimits& limits);
 
