@@ -313,13 +313,17 @@ std::vector<PathState> turnAtTheGoal(double nominal) {
   return path;
 }
 
-// Every leg of `walk` free as the walker makes it (walkLegFree with the kind of the leg before).
+// Every motion of `walk` free as the walker makes it: each leg by walkLegFree with the kind of
+// the motion before it, each standing posture change by bisectedMotionFree.
 bool legsFree(const planning::PlanningContext& ctx, const std::vector<PathState>& walk) {
-  for (std::size_t i = 1; i < walk.size(); ++i)
-    if (!planning::walkLegFree(ctx, planning::kindInto(walk, i - 1),
-                               planning::toGlobalState(walk[i - 1]),
-                               planning::toGlobalState(walk[i]), ctx.config.step_limits))
+  for (std::size_t i = 1; i < walk.size(); ++i) {
+    const auto a = planning::toGlobalState(walk[i - 1]), b = planning::toGlobalState(walk[i]);
+    if (planning::samePose(walk[i - 1], walk[i])
+            ? !ctx.bisectedMotionFree(a, b, collision::MotionKind::Waist)
+            : !planning::walkLegFree(ctx, planning::kindInto(walk, i - 1), a, b,
+                                     ctx.config.step_limits))
       return false;
+  }
   return true;
 }
 
@@ -389,4 +393,39 @@ TEST(GoalApproach, BlockedApproachNotUsed) {
     EXPECT_DOUBLE_EQ(out[i].y, path[i].y);
     EXPECT_DOUBLE_EQ(out[i].theta, path[i].theta);
   }
+}
+
+// Under a beam and up again, then a quarter turn in place at the goal: the walk ends with one
+// arc instead (the lowered stretch may now go on to the arc's entry and change the waist there),
+// every motion free as walked (legs and standing changes), the executed walk free frame by
+// frame, fewer steps.
+TEST(GoalApproach, ArcAfterALoweredStretch) {
+  const World w(beamScene());  // the beam over x in [1.4, 1.6]
+  const auto& ctx = w.ctx;
+  const auto& limits = ctx->config.step_limits;
+  const double nominal = ctx->nominal_waist_height;
+  std::vector<PathState> path(7);
+  for (PathState& p : path) p.z = nominal;
+  path[1].x = path[2].x = 0.8;
+  path[2].z = path[3].z = nominal - 0.2;
+  path[3].x = path[4].x = 2.2;
+  path[5].x = path[6].x = 3.0;
+  path[6].theta = -0.5 * M_PI;
+  ASSERT_TRUE(legsFree(*ctx, path));
+  int approached = 0;
+  const std::vector<PathState> out = planning::approachGoal(*ctx, path, limits, &approached);
+  EXPECT_EQ(approached, 1);
+  EXPECT_DOUBLE_EQ(out.back().x, 3.0);
+  EXPECT_DOUBLE_EQ(out.back().theta, -0.5 * M_PI);
+  const PathState& before = out[out.size() - 2];
+  EXPECT_GT(std::hypot(before.x - 3.0, before.y), 0.1) << "the last leg carries the walk on";
+  EXPECT_TRUE(legsFree(*ctx, out));
+  const walking::WalkingConfig wc =
+      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  const int steps_before =
+      walking::walkFigures(commandsOf(path), {0.0, 0.0, 0.0}, nominal, *w.robot, wc).steps;
+  const int steps_after =
+      walking::walkFigures(commandsOf(out), {0.0, 0.0, 0.0}, nominal, *w.robot, wc).steps;
+  EXPECT_LT(steps_after, steps_before);
+  executedDurations(*ctx, w.robot, w.map, {&out}, nominal);
 }
