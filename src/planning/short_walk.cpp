@@ -1,4 +1,5 @@
 #include "humanoid_mldof/planning/short_walk.h"
+#include "humanoid_mldof/planning/turn_blend.h"
 
 #include <algorithm>
 #include <array>
@@ -1196,10 +1197,11 @@ std::vector<PathState> shortenOnce(const PlanningContext& context,
 }
 
 // The walk with each long sideways translation (a leg of at least kSlowLateral sideways, slow:
-// two steps per max_lateral) cut into pieces of at most kSidestepPiece: poses along it at its
-// heading, where a second pass may turn to walk part of the way forward (the tree's poses
-// seldom lie where a sidestep is best begun, e.g. just before an opening narrower than the
-// robot).
+// two steps per max_lateral), or arc that crabs as far sideways of a pure circular arc (the
+// walker takes as many steps for it, or more: its leg joint limits split it finer), cut into
+// pieces of at most kSidestepPiece: poses along it (on its arc), where a second pass may turn
+// to walk part of the way forward (the tree's poses seldom lie where a sidestep is best begun,
+// e.g. just before an opening narrower than the robot, or ended).
 std::vector<PathState> splitSidesteps(const std::vector<PathState>& walk) {
   constexpr double kSlowLateral = 0.2;     // [m]
   constexpr double kSidestepPiece = 0.25;  // [m]
@@ -1208,15 +1210,16 @@ std::vector<PathState> splitSidesteps(const std::vector<PathState>& walk) {
     const PathState& a = walk[i - 1];
     const PathState& b = walk[i];
     const double ex = b.x - a.x, ey = b.y - a.y;
-    const double lateral = -std::sin(a.theta) * ex + std::cos(a.theta) * ey;
-    const bool translation = std::fabs(wrapAngle(b.theta - a.theta)) < 1e-9 &&
-                             std::fabs(b.z - a.z) < 1e-9 && a.joints == b.joints;
-    if (translation && std::fabs(lateral) >= kSlowLateral) {
+    const bool move = std::fabs(b.z - a.z) < 1e-9 && a.joints == b.joints;
+    if (move && std::fabs(arcCrab(a, b)) >= kSlowLateral) {
       const int pieces = static_cast<int>(std::ceil(std::hypot(ex, ey) / kSidestepPiece - 1e-9));
+      const GlobalState ga = toGlobalState(a), gb = toGlobalState(b);
       for (int k = 1; k < pieces; ++k) {
+        const GlobalState g = arcState(ga, gb, static_cast<double>(k) / pieces);
         PathState p = b;
-        p.x = a.x + ex * k / pieces;
-        p.y = a.y + ey * k / pieces;
+        p.x = g[kDofX];
+        p.y = g[kDofY];
+        p.theta = g[kDofTheta];
         out.push_back(p);
       }
     }

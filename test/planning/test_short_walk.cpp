@@ -13,6 +13,7 @@
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/state_space.h"
+#include "humanoid_mldof/planning/turn_blend.h"
 #include "humanoid_mldof/planning/waist_ramp.h"
 #include "humanoid_mldof/walking/footsteps.h"
 #include "humanoid_mldof/walking/motion_check.h"
@@ -703,4 +704,70 @@ TEST(ShortWalk, DipThatOnlyStopsTheWalkRaised) {
                                          walking::WalkCommand::move(3.0 - x_back, 0.0, 0.0)};
   const walking::WalkResult s = generator.walk(stopped, {0.0, 0.0, 0.0}, z);
   EXPECT_LT(r.motion.duration(), s.motion.duration());
+}
+
+// narrow_opening again, and a walk that sidesteps through the opening at -105 deg and then
+// walks on to the goal in one arc that turns 105 deg while it crabs 1 m sideways (narrow_opening
+// seed 6's: turning in place where the sidestep ends is not free flowing from it, that close to
+// the wall): the walker takes 26 steps for that arc, 15 for a turn in place and a forward walk.
+// The second pass cuts such a slow arc (one that crabs far) into pieces along it, as it cuts a
+// sidestep: the walk sidesteps a little farther along it, turns there and walks forward. Every
+// leg checked as walked, and executed the walk is free frame by frame and faster.
+TEST(ShortWalk, CrabbingArcCutIntoPieces) {
+  world::Scenario sc = emptyScene();
+  sc.goal = {3.0, 0.0, 0.0};
+  for (double y : {-1.4, 1.4}) {
+    world::Box wall;
+    wall.size = {0.1, 2.2, 2.0};
+    wall.center = {1.55, y, 1.0};
+    sc.obstacles.push_back(wall);
+  }
+  const auto ctx = contextFor(sc);
+  const auto& limits = ctx->config.step_limits;
+  const double z = ctx->nominal_waist_height;
+  const double side = -105.0 * M_PI / 180.0, length = 1.0833;
+  // The tree's way: 0.1 m forward and back (which the first pass drops, so it finds a shorter
+  // walk), a circular arc to where the sidestep begins, the turn, the sidestep to (1.95, 0),
+  // the arc to the goal.
+  std::vector<planning::PathState> path(7);
+  for (auto& p : path) p.z = z;
+  path[1].x = 0.1;
+  path[3].x = path[4].x = 1.95 + length * std::sin(side);
+  path[3].y = path[4].y = -length * std::cos(side);
+  path[3].theta = 2.0 * std::atan2(path[3].y, path[3].x);
+  path[4].theta = path[5].theta = side;
+  path[5].x = 1.95;
+  path[6].x = 3.0;
+  // Not vacuous: the turn in place where the sidestep ends is blocked flowing from it.
+  const GlobalState s0 = {1.95, 0.0, side, z}, s1 = {1.95, 0.0, 0.0, z};
+  ASSERT_FALSE(planning::walkLegFree(*ctx, collision::MotionKind::Sideways, s0, s1, limits));
+  ASSERT_GE(std::fabs(planning::arcCrab(path[5], path[6])), 0.2);
+  const auto walk = planning::shortenWalk(*ctx, path, limits);
+  ASSERT_GE(walk.size(), 2u);
+  EXPECT_NEAR(walk.back().x, 3.0, 1e-9);
+  EXPECT_EQ(waistChanges(*ctx, walk), 0);        // every leg walkLegFree as walked
+  for (std::size_t i = 1; i < walk.size(); ++i) {  // no arc that turns and crabs far
+    if (std::fabs(planning::wrapAngle(walk[i].theta - walk[i - 1].theta)) > 1e-9) {
+      EXPECT_LT(std::fabs(planning::arcCrab(walk[i - 1], walk[i])), 0.2) << "leg " << i;
+    }
+  }
+
+  const auto robot = model::RobotModel::loadDefault();
+  const walking::WalkingConfig wc =
+      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  walking::PatternGenerator generator(robot, wc);
+  collision::WholeBodyChecker checker(robot, ctx->map);
+  auto executed = [&](const std::vector<planning::PathState>& w) {
+    walking::WalkCommands commands;
+    for (std::size_t i = 1; i < w.size(); ++i)
+      for (const walking::WalkCommand& c : planning::relativeCommands(w[i - 1], w[i], {}))
+        commands.push_back(c);
+    const walking::WalkResult r = generator.walk(planning::mergeCommands(commands), {0, 0, 0}, z);
+    const auto hit = walking::checkMotion(checker, r.motion);
+    EXPECT_FALSE(hit) << hit->link << " at " << hit->time_s << " s";
+    EXPECT_EQ(r.motion.joint_limit_violations, 0);
+    return r.motion.duration();
+  };
+  // Found: 55.2 s, 61.6 s with the arc (narrow_opening seed 6's walk before).
+  EXPECT_LT(executed(walk), executed({path[0], path[3], path[4], path[5], path[6]}));
 }

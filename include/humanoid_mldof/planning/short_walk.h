@@ -39,8 +39,9 @@
 //     unchanged;
 //  5. merges consecutive legs of one kind along one line (or turns at one spot) into one leg;
 //  6. where that walk sidesteps far (a translation of 0.2 m or more sideways: two steps per
-//     max_lateral, about four times slower than walking forward), runs steps 1-5 again over
-//     the walk itself with each such leg cut into 0.25 m pieces, and keeps the cheaper: the
+//     max_lateral, about four times slower than walking forward; or an arc that crabs as far
+//     sideways of a pure circular arc, as slow), runs steps 1-5 again over the walk itself
+//     with each such leg cut into 0.25 m pieces (along its arc), and keeps the cheaper: the
 //     tree's poses seldom lie where a sidestep is best begun (just before an opening narrower
 //     than the robot), the pieces give the programme the poses to walk forward to and turn at.
 //     Likewise over the walk without the tree's stops (above) when that was not the cheapest:
