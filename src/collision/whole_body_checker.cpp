@@ -58,6 +58,23 @@ double horizontalReach(const PlacedShapes& shapes, double x, double y) {
   return std::sqrt(r2);
 }
 
+double horizontalReach(const PlacedShapes& shapes, double x, double y, Eigen::Vector3d* all_lo,
+                       Eigen::Vector3d* all_hi) {
+  double r2 = 0.0;
+  *all_lo = Eigen::Vector3d::Constant(1e300);
+  *all_hi = -*all_lo;
+  for (const auto& sh : shapes) {
+    Eigen::Vector3d lo, hi;
+    shapeAabb(sh, &lo, &hi);
+    *all_lo = all_lo->cwiseMin(lo);
+    *all_hi = all_hi->cwiseMax(hi);
+    for (double cx : {lo.x(), hi.x()})
+      for (double cy : {lo.y(), hi.y()})
+        r2 = std::max(r2, (cx - x) * (cx - x) + (cy - y) * (cy - y));
+  }
+  return std::sqrt(r2);
+}
+
 namespace {
 
 // Signed distance from p (in the shape's frame) to the shape.

@@ -336,15 +336,23 @@ bool MultiLevelPlannerBase::stepFree(const GlobalState& a, const GlobalState& b,
 }
 
 bool MultiLevelPlannerBase::occupiedNear(const collision::PlacedShapes& shapes, double inflation) {
-  ++stats_.sweep_checks;
-  const collision::MapSnapshot& map = context_->checker->map();
-  if (map.hasGrid() && !shapes.empty()) {
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo, a, b;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo, a, b;
+  if (context_->checker->map().hasGrid()) {
     for (const auto& sh : shapes) {
       collision::shapeAabb(sh, &a, &b);
       lo = lo.cwiseMin(a);
       hi = hi.cwiseMax(b);
     }
+  }
+  return occupiedNear(shapes, lo, hi, inflation);
+}
+
+bool MultiLevelPlannerBase::occupiedNear(const collision::PlacedShapes& shapes,
+                                         const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                                         double inflation) {
+  ++stats_.sweep_checks;
+  const collision::MapSnapshot& map = context_->checker->map();
+  if (map.hasGrid() && !shapes.empty()) {
     if (!map.mayBeOccupied(map.voxelRange(lo.array() - inflation, hi.array() + inflation)))
       return false;
   }
@@ -360,16 +368,18 @@ bool MultiLevelPlannerBase::checkStep(const TreeNode& near, const GlobalState& x
   // preview.
   const GlobalState& from = near.state;
   context_->checker->worldShapes(context_->toBodyState(x), &shapes_, kind);
+  // The shapes' AABBs once: their reach (the sweep) and their union (both proximity queries).
+  Eigen::Vector3d lo, hi;
   const double sweep =
-      PlanningContext::sweepBound(from, x, horizontalReach(shapes_, x[kDofX], x[kDofY]));
+      PlanningContext::sweepBound(from, x, horizontalReach(shapes_, x[kDofX], x[kDofY], &lo, &hi));
   const double d = context_->checker->options().preview_distance;
   const double probe = near.clearance >= d ? std::max(sweep, d) : sweep;
   *clearance = 0.0;
-  if (!occupiedNear(shapes_, probe)) {
+  if (!occupiedNear(shapes_, lo, hi, probe)) {
     *clearance = probe;
     return true;
   }
-  if (probe > sweep && !occupiedNear(shapes_, sweep)) {
+  if (probe > sweep && !occupiedNear(shapes_, lo, hi, sweep)) {
     *clearance = sweep;
     return true;
   }
@@ -379,7 +389,7 @@ bool MultiLevelPlannerBase::checkStep(const TreeNode& near, const GlobalState& x
       (!context_->config.free_space_inputs_near_obstacles || near.clearance <= 0.0))
     return false;
   if (!context_->isFree(x, 0.0, kind)) return false;
-  return context_->bisectedMotionFree(from, x, kind);
+  return context_->bisectedMotionFree(from, x, kind, sweep);
 }
 
 double MultiLevelPlannerBase::poseDistance(const GlobalState& a, const GlobalState& b) const {

@@ -186,8 +186,9 @@ namespace {
 // on how far any body point moves (sweep) and its states.
 class StraightMotion {
  public:
+  // sweep < 0: found here from b's shapes.
   StraightMotion(const PlanningContext& ctx, const GlobalState& a, const GlobalState& b,
-                 collision::MotionKind kind)
+                 collision::MotionKind kind, double sweep = -1.0)
       : ctx_(ctx), a_(a), b_(b), kind_(kind) {
     const double trans = std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]);
     const double rot = std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta]));
@@ -197,9 +198,13 @@ class StraightMotion {
     const PlannerConfig& c = ctx.config;
     finest_ =
         std::max({trans / c.check_step_m, rot / c.check_step_rad, other / c.check_step_m, 1.0});
-    thread_local collision::PlacedShapes shapes;  // GEN_STATE's hot path: no allocation per step
-    ctx.checker->worldShapes(ctx.toBodyState(b), &shapes, kind);
-    sweep_ = PlanningContext::sweepBound(a, b, horizontalReach(shapes, b[kDofX], b[kDofY]));
+    if (sweep >= 0.0) {
+      sweep_ = sweep;
+    } else {
+      thread_local collision::PlacedShapes shapes;  // GEN_STATE's hot path: no allocation per step
+      ctx.checker->worldShapes(ctx.toBodyState(b), &shapes, kind);
+      sweep_ = PlanningContext::sweepBound(a, b, horizontalReach(shapes, b[kDofX], b[kDofY]));
+    }
     s_.resize(a.size());
   }
 
@@ -255,7 +260,12 @@ bool PlanningContext::motionFree(const GlobalState& a, const GlobalState& b,
 
 bool PlanningContext::bisectedMotionFree(const GlobalState& a, const GlobalState& b,
                                          collision::MotionKind kind) const {
-  StraightMotion motion(*this, a, b, kind);
+  return bisectedMotionFree(a, b, kind, -1.0);
+}
+
+bool PlanningContext::bisectedMotionFree(const GlobalState& a, const GlobalState& b,
+                                         collision::MotionKind kind, double sweep) const {
+  StraightMotion motion(*this, a, b, kind, sweep);
   if (!motion.probesFree()) return false;
   // Every body point moves at most sweep·(t1 − t0) over the piece [t0, t1] (the motion is linear
   // in t), so its midpoint free with half that clearance covers the piece. Pieces no longer than
@@ -454,7 +464,7 @@ bool PlanningContext::stepFree(const GlobalState& a, const GlobalState& b,
   checker->worldShapes(toBodyState(b), &shapes, kind);
   const double sweep = sweepBound(a, b, horizontalReach(shapes, b[kDofX], b[kDofY]));
   if (!checker->anyOccupiedNear(shapes, sweep)) return true;
-  return bisectedMotionFree(a, b, kind);
+  return bisectedMotionFree(a, b, kind, sweep);
 }
 
 PlanningContextPtr makePlanningContext(model::RobotModelConstPtr robot,

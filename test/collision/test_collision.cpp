@@ -172,6 +172,32 @@ TEST(WholeBodyChecker, AnswersDoNotDependOnQueryHistory) {
   EXPECT_GT(near, 40);
 }
 
+TEST(WholeBodyChecker, HorizontalReachAndTheShapesBox) {
+  // The reach with the shapes' AABB: the same reach as horizontalReach alone, and the smallest
+  // box holding every shape's AABB.
+  const hw::Scenario sc = hw::loadScenario("config/scenarios/paper_table1.yaml");
+  auto map = hc::MapSnapshot::create(hw::buildOctree(sc, 0.05));
+  hc::WholeBodyChecker checker(robot(), map);
+  const std::vector<hm::BodyState> states = randomStates(sc, 50, 5);
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const hc::PlacedShapes shapes =
+        checker.worldShapes(states[i], hc::kAllMotionKinds[i % hc::kNumMotionKinds]);
+    ASSERT_FALSE(shapes.empty());
+    const double x = states[i].x + 0.1 * (i % 3), y = states[i].y - 0.05 * (i % 2);
+    Eigen::Vector3d lo, hi, a, b;
+    EXPECT_EQ(hc::horizontalReach(shapes, x, y, &lo, &hi), hc::horizontalReach(shapes, x, y));
+    Eigen::Vector3d want_lo = Eigen::Vector3d::Constant(1e300), want_hi = -want_lo;
+    for (const auto& sh : shapes) {
+      hc::shapeAabb(sh, &a, &b);
+      EXPECT_TRUE((a.array() >= lo.array()).all() && (b.array() <= hi.array()).all());
+      want_lo = want_lo.cwiseMin(a);
+      want_hi = want_hi.cwiseMax(b);
+    }
+    EXPECT_EQ(lo, want_lo);
+    EXPECT_EQ(hi, want_hi);
+  }
+}
+
 TEST(WholeBodyChecker, PreviewDistanceIsD) {
   // One wall in front of the head: its near face at a known distance from the head box.
   const hm::BodyState s{0.0, 0.0, 0.0, robot()->halfSittingWaistHeight(), {}};

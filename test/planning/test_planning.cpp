@@ -559,7 +559,9 @@ TEST(Functions, GenStateChecksEachInputOfANodeOnce) {
       const bool ok = p->genState(near, t, false, out);
       checks += ctx->checker->collisionChecks() - c0;
       ASSERT_EQ(ok, fresh(near, t, expected));
-      if (ok) EXPECT_TRUE(same(out, expected));
+      if (ok) {
+        EXPECT_TRUE(same(out, expected));
+      }
     }
     if (pass == 0) {
       EXPECT_GT(checks, 0u);
@@ -577,7 +579,9 @@ TEST(Functions, GenStateChecksEachInputOfANodeOnce) {
   const bool ok = p->genState(near, targets[0], false, out);
   EXPECT_GT(ctx->checker->collisionChecks(), checks0);
   ASSERT_EQ(ok, fresh(near, targets[0], expected));
-  if (ok) EXPECT_TRUE(same(out, expected));
+  if (ok) {
+    EXPECT_TRUE(same(out, expected));
+  }
 }
 
 TEST(Functions, BisectedMotionFreeCoversTheWholeMotion) {
@@ -599,6 +603,11 @@ TEST(Functions, BisectedMotionFreeCoversTheWholeMotion) {
     if (i % 3 == 0) b[kDofZ] = rng.uniformReal(ctx->config.waist_min, ctx->config.waist_max);
     if (!ctx->inBounds(b)) continue;
     const bool ok = ctx->bisectedMotionFree(a, b);
+    // Given the sweep from b's shapes (as GEN_STATE has them), the same answer.
+    const auto shapes = ctx->checker->worldShapes(ctx->toBodyState(b));
+    const double sweep = PlanningContext::sweepBound(
+        a, b, humanoid_mldof::collision::horizontalReach(shapes, b[kDofX], b[kDofY]));
+    EXPECT_EQ(ok, ctx->bisectedMotionFree(a, b, humanoid_mldof::collision::MotionKind::Any, sweep));
     if (!ctx->isFree(b)) {
       EXPECT_FALSE(ok);
     }

@@ -74,6 +74,9 @@ void shapeAabb(const PlacedShape& s, Eigen::Vector3d* lo, Eigen::Vector3d* hi);
 /// Largest horizontal distance of a point of the shapes' AABBs from the vertical axis through
 /// (x, y): the lever arm of a turn about that axis.
 double horizontalReach(const PlacedShapes& shapes, double x, double y);
+/// horizontalReach, and the AABB of all the shapes (their AABBs' union) from the same pass.
+double horizontalReach(const PlacedShapes& shapes, double x, double y, Eigen::Vector3d* lo,
+                       Eigen::Vector3d* hi);
 
 class WholeBodyChecker {  // one per thread: the caches and counters are not synchronised
  public:

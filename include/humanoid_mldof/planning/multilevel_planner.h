@@ -143,6 +143,9 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   /// Any occupied voxel within `inflation` of the shapes? (whole-set AABB cull first.) Counted
   /// in stats_.sweep_checks.
   bool occupiedNear(const collision::PlacedShapes& shapes, double inflation);
+  /// The same, given the shapes' AABB (lo, hi).
+  bool occupiedNear(const collision::PlacedShapes& shapes, const Eigen::Vector3d& lo,
+                    const Eigen::Vector3d& hi, double inflation);
   /// (x, y, θ) part of the metric only: the goal of the single-tree RRT is a pose (Table I gives
   /// no goal waist height).
   double poseDistance(const GlobalState& a, const GlobalState& b) const;

@@ -127,6 +127,10 @@ struct PlanningContext {
   /// exact probes first.
   bool bisectedMotionFree(const GlobalState& a, const GlobalState& b,
                           collision::MotionKind kind = collision::MotionKind::Any) const;
+  /// The same, given the motion's sweep, sweepBound(a, b, horizontalReach of b's worldShapes for
+  /// kind): for callers that have b's shapes already (saves placing them again).
+  bool bisectedMotionFree(const GlobalState& a, const GlobalState& b, collision::MotionKind kind,
+                          double sweep) const;
   /// One planner step a→b, b known free: free at once when nothing occupied lies within the
   /// largest displacement of any body point of b's shapes (every swept point is that close to
   /// them); otherwise bisectedMotionFree(a, b, kind) (as the multi-level planners check a step
