@@ -119,51 +119,6 @@ class NearestInputSampler : public oc::DirectedControlSampler {
   std::vector<std::pair<double, int>> order_;
 };
 
-// OMPL's motion-validator interface over PeerSetup::motionValid.
-class PeerMotionValidator : public ob::MotionValidator {
- public:
-  PeerMotionValidator(ob::SpaceInformation* si, const PeerSetup* setup)
-      : ob::MotionValidator(si), setup_(setup) {}
-  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    const bool ok = setup_->motionValid(setup_->toXytz(s1), setup_->toXytz(s2));
-    (ok ? valid_ : invalid_)++;
-    return ok;
-  }
-  // Last valid state: marches at the check step, each sub-step under the same motion test as
-  // a whole motion (motionValid), so lazy planners (LBKPIECE1, which validates its path this
-  // way) accept exactly what the others accept.
-  bool checkMotion(const ob::State* s1, const ob::State* s2,
-                   std::pair<ob::State*, double>& last_valid) const override {
-    const Xytz a = setup_->toXytz(s1), b = setup_->toXytz(s2);
-    const PeerProblem& p = setup_->problem();
-    const double dth = std::remainder(b[2] - a[2], 2.0 * M_PI);
-    const int n = std::max(
-        1, static_cast<int>(std::ceil(std::max(
-               {std::hypot(b[0] - a[0], b[1] - a[1]) / p.check_step_m,
-                std::abs(b[3] - a[3]) / p.check_step_m, std::abs(dth) / p.check_step_rad}))));
-    Xytz prev = a;
-    for (int k = 1; k <= n; ++k) {
-      const double t = static_cast<double>(k) / n;
-      const Xytz m{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), wrapAngle(a[2] + t * dth),
-                   a[3] + t * (b[3] - a[3])};
-      if (!setup_->motionValid(prev, m)) {
-        const double tv = static_cast<double>(k - 1) / n;
-        if (last_valid.first != nullptr)
-          si_->getStateSpace()->interpolate(s1, s2, tv, last_valid.first);
-        last_valid.second = tv;
-        invalid_++;
-        return false;
-      }
-      prev = m;
-    }
-    valid_++;
-    return true;
-  }
-
- private:
-  const PeerSetup* setup_;
-};
-
 // One turn input measures as one translation input (see the header).
 std::shared_ptr<ob::SE2StateSpace> makeSe2(const PeerProblem& p) {
   return planning::makeSe2Space(p.x_min, p.x_max, p.y_min, p.y_max, p.step_m, p.step_rad);
@@ -230,7 +185,9 @@ PeerSetup::PeerSetup(PeerProblem problem) : problem_(std::move(problem)) {
   si_ = std::make_shared<ob::SpaceInformation>(space_);
   si_->setStateValidityChecker([this](const ob::State* s) { return problem_.is_free(toXytz(s)); });
   si_->setStateValidityCheckingResolution(resolution);
-  si_->setMotionValidator(std::make_shared<PeerMotionValidator>(si_.get(), this));
+  si_->setMotionValidator(std::make_shared<planning::XytzMotionValidator>(
+      si_.get(), [this](const Xytz& a, const Xytz& b) { return motionValid(a, b); },
+      problem_.check_step_m, problem_.check_step_rad));
   si_->setup();
 
   // QRRT's (x, y, θ) level: free at the lowest or at the nominal waist (relaxation, see header).

@@ -46,18 +46,6 @@ void shapeAabb(const PlacedShape& s, Eigen::Vector3d* lo, Eigen::Vector3d* hi) {
   *hi = s.pose.translation() + e;
 }
 
-double horizontalReach(const PlacedShapes& shapes, double x, double y) {
-  double r2 = 0.0;
-  for (const auto& sh : shapes) {
-    Eigen::Vector3d lo, hi;
-    shapeAabb(sh, &lo, &hi);
-    for (double cx : {lo.x(), hi.x()})
-      for (double cy : {lo.y(), hi.y()})
-        r2 = std::max(r2, (cx - x) * (cx - x) + (cy - y) * (cy - y));
-  }
-  return std::sqrt(r2);
-}
-
 double horizontalReach(const PlacedShapes& shapes, double x, double y, Eigen::Vector3d* all_lo,
                        Eigen::Vector3d* all_hi) {
   double r2 = 0.0;
@@ -73,6 +61,11 @@ double horizontalReach(const PlacedShapes& shapes, double x, double y, Eigen::Ve
         r2 = std::max(r2, (cx - x) * (cx - x) + (cy - y) * (cy - y));
   }
   return std::sqrt(r2);
+}
+
+double horizontalReach(const PlacedShapes& shapes, double x, double y) {
+  Eigen::Vector3d lo, hi;
+  return horizontalReach(shapes, x, y, &lo, &hi);
 }
 
 namespace {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ProjectionEvaluator.h>
@@ -26,50 +27,43 @@ class SeededSimplifier : public og::PathSimplifier {
   }
 };
 
-// baseMotionFree as OMPL's motion validator.
-class BaseMotionValidator : public ob::MotionValidator {
- public:
-  BaseMotionValidator(ob::SpaceInformation* si, const PlanningContext* ctx)
-      : ob::MotionValidator(si), ctx_(ctx) {}
-  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    const bool ok = baseMotionFree(*ctx_, toXytz(s1), toXytz(s2));
-    (ok ? valid_ : invalid_)++;
-    return ok;
-  }
-  // Last valid state: sub-motions at the check step, each under the same test.
-  bool checkMotion(const ob::State* s1, const ob::State* s2,
-                   std::pair<ob::State*, double>& last_valid) const override {
-    const Xytz a = toXytz(s1), b = toXytz(s2);
-    const PlannerConfig& c = ctx_->config;
-    const double dth = wrapAngle(b[2] - a[2]);
-    const int n = std::max(
-        1, static_cast<int>(std::ceil(std::max(
-               {std::hypot(b[0] - a[0], b[1] - a[1]) / c.check_step_m,
-                std::abs(b[3] - a[3]) / c.check_step_m, std::abs(dth) / c.check_step_rad}))));
-    Xytz prev = a;
-    for (int k = 1; k <= n; ++k) {
-      const double t = static_cast<double>(k) / n;
-      const Xytz m{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), wrapAngle(a[2] + t * dth),
-                   a[3] + t * (b[3] - a[3])};
-      if (!baseMotionFree(*ctx_, prev, m)) {
-        const double tv = static_cast<double>(k - 1) / n;
-        if (last_valid.first != nullptr)
-          si_->getStateSpace()->interpolate(s1, s2, tv, last_valid.first);
-        last_valid.second = tv;
-        invalid_++;
-        return false;
-      }
-      prev = m;
-    }
-    valid_++;
-    return true;
-  }
-
- private:
-  const PlanningContext* ctx_;
-};
-
 }  // namespace
+
+XytzMotionValidator::XytzMotionValidator(ob::SpaceInformation* si, Test test, double step_m,
+                                         double step_rad)
+    : ob::MotionValidator(si), test_(std::move(test)), step_m_(step_m), step_rad_(step_rad) {}
+
+bool XytzMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
+  const bool ok = test_(toXytz(s1), toXytz(s2));
+  (ok ? valid_ : invalid_)++;
+  return ok;
+}
+
+bool XytzMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
+                                      std::pair<ob::State*, double>& last_valid) const {
+  const Xytz a = toXytz(s1), b = toXytz(s2);
+  const double dth = std::remainder(b[2] - a[2], 2.0 * M_PI);
+  const int n = std::max(1, static_cast<int>(std::ceil(std::max(
+                                {std::hypot(b[0] - a[0], b[1] - a[1]) / step_m_,
+                                 std::abs(b[3] - a[3]) / step_m_, std::abs(dth) / step_rad_}))));
+  Xytz prev = a;
+  for (int k = 1; k <= n; ++k) {
+    const double t = static_cast<double>(k) / n;
+    const Xytz m{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), wrapAngle(a[2] + t * dth),
+                 a[3] + t * (b[3] - a[3])};
+    if (!test_(prev, m)) {
+      const double tv = static_cast<double>(k - 1) / n;
+      if (last_valid.first != nullptr)
+        si_->getStateSpace()->interpolate(s1, s2, tv, last_valid.first);
+      last_valid.second = tv;
+      invalid_++;
+      return false;
+    }
+    prev = m;
+  }
+  valid_++;
+  return true;
+}
 
 std::shared_ptr<ob::SE2StateSpace> makeSe2Space(double x_min, double x_max, double y_min,
                                                 double y_max, double step_m, double step_rad) {
@@ -221,7 +215,9 @@ std::vector<PathState> pathSkeleton(const PlanningContext& context, const world:
   const PlanningContext* ctx = &context;
   si->setStateValidityChecker([ctx](const ob::State* s) { return baseStateFree(*ctx, toXytz(s)); });
   si->setStateValidityCheckingResolution(std::min(1.0, steps[0] / space->getMaximumExtent()));
-  si->setMotionValidator(std::make_shared<BaseMotionValidator>(si.get(), ctx));
+  si->setMotionValidator(std::make_shared<XytzMotionValidator>(
+      si.get(), [ctx](const Xytz& a, const Xytz& b) { return baseMotionFree(*ctx, a, b); },
+      c.check_step_m, c.check_step_rad));
   si->setup();
   std::vector<Xytz> xytz;
   for (const PathState& p : path) {

@@ -17,9 +17,11 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
+#include <ompl/base/MotionValidator.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 
@@ -57,6 +59,23 @@ bool baseStateFree(const PlanningContext& context, const Xytz& v);
 bool baseStepFree(const PlanningContext& context, const Xytz& a, const Xytz& b);
 /// The motion a→b at the nominal joints: baseStateFree(b), then baseStepFree(a, b).
 bool baseMotionFree(const PlanningContext& context, const Xytz& a, const Xytz& b);
+
+/// OMPL's motion validator over a motion test on (x, y, θ, z) states of an SE2 × R(z) space (the
+/// skeleton's baseMotionFree, the benchmark peers' PeerSetup::motionValid). The last-valid form
+/// marches at step_m / step_rad, each sub-motion under the same test as a whole motion, so lazy
+/// planners (LBKPIECE1 validates its path this way) accept exactly what the others accept.
+class XytzMotionValidator : public ompl::base::MotionValidator {
+ public:
+  using Test = std::function<bool(const Xytz&, const Xytz&)>;
+  XytzMotionValidator(ompl::base::SpaceInformation* si, Test test, double step_m, double step_rad);
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
+                   std::pair<ompl::base::State*, double>& last_valid) const override;
+
+ private:
+  Test test_;
+  double step_m_, step_rad_;
+};
 
 struct SegmentConversion {
   double max_sagitta_m = 0.01;  // bound on the arc-to-segment deviation of a piece [m]
