@@ -327,6 +327,13 @@ bool legsFree(const planning::PlanningContext& ctx, const std::vector<PathState>
   return true;
 }
 
+// The walker's footsteps for the commands of `walk` from the origin at waist height z.
+int walkerSteps(const std::vector<PathState>& walk, double z, const model::RobotModel& robot) {
+  static const walking::WalkingConfig wc =
+      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  return walking::walkFigures(commandsOf(walk), {0.0, 0.0, 0.0}, z, robot, wc).steps;
+}
+
 }  // namespace
 
 // On open floor the walk ends with one arc to the goal's heading instead of the turn in place:
@@ -352,13 +359,7 @@ TEST(GoalApproach, ArcToTheGoalsHeadingWhereFree) {
   EXPECT_GT(std::fabs(planning::wrapAngle(before.theta - out.back().theta)), 0.5)
       << "and turns most of the way";
   EXPECT_TRUE(legsFree(*ctx, out));
-  const walking::WalkingConfig wc =
-      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
-  const int steps_before =
-      walking::walkFigures(commandsOf(path), {0.0, 0.0, 0.0}, nominal, *w.robot, wc).steps;
-  const int steps_after =
-      walking::walkFigures(commandsOf(out), {0.0, 0.0, 0.0}, nominal, *w.robot, wc).steps;
-  EXPECT_LT(steps_after, steps_before);
+  EXPECT_LT(walkerSteps(out, nominal, *w.robot), walkerSteps(path, nominal, *w.robot));
   executedDurations(*ctx, w.robot, w.map, {&out}, nominal);
 }
 
@@ -420,12 +421,6 @@ TEST(GoalApproach, ArcAfterALoweredStretch) {
   const PathState& before = out[out.size() - 2];
   EXPECT_GT(std::hypot(before.x - 3.0, before.y), 0.1) << "the last leg carries the walk on";
   EXPECT_TRUE(legsFree(*ctx, out));
-  const walking::WalkingConfig wc =
-      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
-  const int steps_before =
-      walking::walkFigures(commandsOf(path), {0.0, 0.0, 0.0}, nominal, *w.robot, wc).steps;
-  const int steps_after =
-      walking::walkFigures(commandsOf(out), {0.0, 0.0, 0.0}, nominal, *w.robot, wc).steps;
-  EXPECT_LT(steps_after, steps_before);
+  EXPECT_LT(walkerSteps(out, nominal, *w.robot), walkerSteps(path, nominal, *w.robot));
   executedDurations(*ctx, w.robot, w.map, {&out}, nominal);
 }

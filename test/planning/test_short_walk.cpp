@@ -47,6 +47,20 @@ world::Scenario emptyScene() {
   return sc;
 }
 
+// narrow_opening's wall: 2 m high at x = 1.55 with a 0.60 m opening (y in [-0.3, 0.3]); goal
+// (3, 0, 0) beyond it.
+world::Scenario narrowOpeningScene() {
+  world::Scenario sc = emptyScene();
+  sc.goal = {3.0, 0.0, 0.0};
+  for (double y : {-1.4, 1.4}) {
+    world::Box wall;
+    wall.size = {0.1, 2.2, 2.0};
+    wall.center = {1.55, y, 1.0};
+    sc.obstacles.push_back(wall);
+  }
+  return sc;
+}
+
 // A post far from the chord of a turning move, on the arc the walker walks.
 world::Scenario postOnArc(const GlobalState& a, const GlobalState& b) {
   world::Scenario sc = emptyScene();
@@ -440,21 +454,26 @@ TEST(ShortWalk, FootstepEstimateMatchesTheSequencer) {
     std::array<double, 3> m;
     bool exact;
   };
-  const std::vector<Move> moves = {
-      {{1.5, 0.0, 0.0}, true},           {{0.9, 0.1, 0.0}, true},
-      {{0.9, 0.18, 0.0}, true},          {{0.9, 0.19, 0.0}, true},
-      {{0.9, -0.3, 0.0}, true},          {{0.0, 0.3, 0.0}, true},
-      {{-0.3, 0.0, 0.0}, true},          {{0.0, 0.0, M_PI / 2}, true},
-      {{0.0, 0.0, -M_PI / 4}, true},     {arc(0.9, 90.0), true},
-      {arc(1.5, 60.0), true},            {arc(0.45, -45.0), true},
-      {{0.9, 0.0, 20 * M_PI / 180}, true}, {{0.9, 0.0, M_PI / 4}, false},
-      {{1.5, 0.0, M_PI / 6}, false}};
+  const std::vector<Move> moves = {{{1.5, 0.0, 0.0}, true},
+                                   {{0.9, 0.1, 0.0}, true},
+                                   {{0.9, 0.18, 0.0}, true},
+                                   {{0.9, 0.19, 0.0}, true},
+                                   {{0.9, -0.3, 0.0}, true},
+                                   {{0.0, 0.3, 0.0}, true},
+                                   {{-0.3, 0.0, 0.0}, true},
+                                   {{0.0, 0.0, M_PI / 2}, true},
+                                   {{0.0, 0.0, -M_PI / 4}, true},
+                                   {arc(0.9, 90.0), true},
+                                   {arc(1.5, 60.0), true},
+                                   {arc(0.45, -45.0), true},
+                                   {{0.9, 0.0, 20 * M_PI / 180}, true},
+                                   {{0.9, 0.0, M_PI / 4}, false},
+                                   {{1.5, 0.0, M_PI / 6}, false}};
   for (const Move& mv : moves) {
     const auto& [dx, dy, dth] = mv.m;
-    const int steps =
-        walking::walkFigures({walking::WalkCommand::move(dx, dy, dth)}, {0, 0, 0},
-                             robot->halfSittingWaistHeight(), *robot, wc)
-            .steps;
+    const int steps = walking::walkFigures({walking::WalkCommand::move(dx, dy, dth)}, {0, 0, 0},
+                                           robot->halfSittingWaistHeight(), *robot, wc)
+                          .steps;
     const double est = planning::estimatedSteps({0, 0, 0, 0.6}, {dx, dy, dth, 0.6}, limits, slack);
     if (mv.exact)
       EXPECT_EQ(est, steps) << dx << " " << dy << " " << dth;
@@ -585,14 +604,7 @@ TEST(ShortWalk, LoweredStretchesJoinedWhereFreeLow) {
 // at, so its first pass keeps the sidestep; cut into pieces, the sidestep gives it the poses to
 // walk forward to, so only the opening and its approaches are crossed sideways.
 TEST(ShortWalk, LongSidestepWalkedForwardWhereFree) {
-  world::Scenario sc = emptyScene();
-  sc.goal = {3.0, 0.0, 0.0};
-  for (double y : {-1.4, 1.4}) {
-    world::Box wall;
-    wall.size = {0.1, 2.2, 2.0};
-    wall.center = {1.55, y, 1.0};
-    sc.obstacles.push_back(wall);
-  }
+  const world::Scenario sc = narrowOpeningScene();
   const auto ctx = contextFor(sc);
   const double z = ctx->nominal_waist_height;
   // Facing forward the opening is blocked, so the crossing must be sideways (not vacuous).
@@ -632,14 +644,7 @@ TEST(ShortWalk, LongSidestepWalkedForwardWhereFree) {
 // waist change at all, and executed, it is free frame by frame and faster than the tree's walk
 // with the turn stood at nominal between two stops.
 TEST(ShortWalk, DipThatOnlyStopsTheWalkRaised) {
-  world::Scenario sc = emptyScene();
-  sc.goal = {3.0, 0.0, 0.0};
-  for (double y : {-1.4, 1.4}) {
-    world::Box wall;
-    wall.size = {0.1, 2.2, 2.0};
-    wall.center = {1.55, y, 1.0};
-    sc.obstacles.push_back(wall);
-  }
+  const world::Scenario sc = narrowOpeningScene();
   const auto ctx = contextFor(sc);
   const auto& limits = ctx->config.step_limits;
   const double z = ctx->nominal_waist_height;
@@ -714,14 +719,7 @@ TEST(ShortWalk, DipThatOnlyStopsTheWalkRaised) {
 // sidestep: the walk sidesteps a little farther along it, turns there and walks forward. Every
 // leg checked as walked, and executed the walk is free frame by frame and faster.
 TEST(ShortWalk, CrabbingArcCutIntoPieces) {
-  world::Scenario sc = emptyScene();
-  sc.goal = {3.0, 0.0, 0.0};
-  for (double y : {-1.4, 1.4}) {
-    world::Box wall;
-    wall.size = {0.1, 2.2, 2.0};
-    wall.center = {1.55, y, 1.0};
-    sc.obstacles.push_back(wall);
-  }
+  const world::Scenario sc = narrowOpeningScene();
   const auto ctx = contextFor(sc);
   const auto& limits = ctx->config.step_limits;
   const double z = ctx->nominal_waist_height;
@@ -745,7 +743,7 @@ TEST(ShortWalk, CrabbingArcCutIntoPieces) {
   const auto walk = planning::shortenWalk(*ctx, path, limits);
   ASSERT_GE(walk.size(), 2u);
   EXPECT_NEAR(walk.back().x, 3.0, 1e-9);
-  EXPECT_EQ(waistChanges(*ctx, walk), 0);        // every leg walkLegFree as walked
+  EXPECT_EQ(waistChanges(*ctx, walk), 0);          // every leg walkLegFree as walked
   for (std::size_t i = 1; i < walk.size(); ++i) {  // no arc that turns and crabs far
     if (std::fabs(planning::wrapAngle(walk[i].theta - walk[i - 1].theta)) > 1e-9) {
       EXPECT_LT(std::fabs(planning::arcCrab(walk[i - 1], walk[i])), 0.2) << "leg " << i;
