@@ -17,7 +17,6 @@ using collision::MotionKind;
 namespace {
 
 constexpr double kTol = 1e-9;
-constexpr double kPi = 3.14159265358979323846;
 // How many of the walk's last states are tried as the start of the new tail.
 constexpr std::size_t kAnchors = 8;
 // At most this many candidate tails are checked, cheapest first (in the 8 scenes x 20 seeds
@@ -83,7 +82,7 @@ std::vector<PathState> approachGoal(const PlanningContext& ctx, const std::vecto
   for (double r : radii)
     for (int k = 1; k <= 12; ++k)
       for (double sign : {-1.0, 1.0}) {
-        const double delta = sign * k * kPi / 12.0;
+        const double delta = sign * k * M_PI / 12.0;
         const double theta1 = wrapAngle(goal[kDofTheta] - delta);
         const double chord = 2.0 * r * std::sin(0.5 * std::fabs(delta));
         const double bearing = theta1 + 0.5 * delta;
@@ -221,15 +220,7 @@ std::vector<PathState> approachGoal(const PlanningContext& ctx, const std::vecto
     if (!free) continue;
     std::vector<PathState> out(path.begin(),
                                path.begin() + static_cast<std::ptrdiff_t>(cand.anchor) + 1);
-    for (const GlobalState& s : cand.tail) {
-      PathState p = path[cand.anchor];
-      p.x = s[kDofX];
-      p.y = s[kDofY];
-      p.theta = s[kDofTheta];
-      p.z = s[kDofZ];
-      p.joints.assign(s.begin() + kNumBaseDofs, s.end());
-      out.push_back(p);
-    }
+    for (const GlobalState& s : cand.tail) out.push_back(withState(path[cand.anchor], s));
     out.back() = path.back();  // the goal state exactly, its level included
     if (base < 0.0) base = finishedCost(path);
     ++finished;

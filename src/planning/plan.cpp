@@ -77,7 +77,8 @@ void inputCommands(const PlannerConfig& c, const DofLevel& lv, int input, const 
         dz = v;
         break;
       default:
-        if (v != 0.0) targets.emplace_back(joint_names[d - kNumBaseDofs], to.joints[d - kNumBaseDofs]);
+        if (v != 0.0)
+          targets.emplace_back(joint_names[d - kNumBaseDofs], to.joints[d - kNumBaseDofs]);
         break;
     }
   }
@@ -222,7 +223,8 @@ WalkCommand relativeCommand(const PathState& a, const PathState& b) {
 
 std::vector<std::string> plannedJointNames(const PlannerConfig& config) {
   std::vector<std::string> names;
-  for (const auto& g : config.joint_groups) names.insert(names.end(), g.second.begin(), g.second.end());
+  for (const auto& g : config.joint_groups)
+    names.insert(names.end(), g.second.begin(), g.second.end());
   return names;
 }
 
@@ -299,10 +301,8 @@ bool nominalJoints(const PlanningContext& ctx, const std::vector<PathState>& pat
 // shortenWalk's estimate of a walk (its chainCost): the footsteps of each move
 // (estimatedSteps), a standing posture change as its stop and change time in step periods.
 double walkEstimate(const PlanningContext& ctx, const std::vector<PathState>& walk) {
-  constexpr double kPostureChangeSteps = 5.0;  // shortenWalk's
   const common::StepLimits& limits = ctx.config.step_limits;
   const double slack = stanceSlack(*ctx.robot, limits);
-  const auto& timing = ctx.config.waist_ramp_timing;
   double steps = 0.0;
   for (std::size_t i = 1; i < walk.size(); ++i) {
     const PathState& a = walk[i - 1];
@@ -310,9 +310,7 @@ double walkEstimate(const PlanningContext& ctx, const std::vector<PathState>& wa
     if (!samePose(a, b))
       steps += estimatedSteps(toGlobalState(a), toGlobalState(b), limits, slack);
     else
-      steps +=
-          kPostureChangeSteps +
-          common::quinticChangeTime(b.z - a.z, timing.waist_change_speed, 0.0) / timing.step_period;
+      steps += postureChangeSteps(b.z - a.z, ctx.config.waist_ramp_timing);
   }
   return steps;
 }
@@ -452,7 +450,8 @@ PlanResult plan(const PlanRequest& req) {
         inputCommands(ctx->config, ctx->levels->level(a->input_level), a->input, r.path[i],
                       joint_names, steps[i]);
       } else {
-        for (const WalkCommand& c : relativeCommands(r.path[i - 1], r.path[i], joint_names))  // a bridge
+        for (const WalkCommand& c :
+             relativeCommands(r.path[i - 1], r.path[i], joint_names))  // a bridge
           if (c.type != WalkCommand::Type::Move || c.dx != 0.0 || c.dy != 0.0 || c.dtheta != 0.0)
             steps[i].push_back(c);
       }

@@ -994,6 +994,15 @@ GlobalState toGlobalState(const PathState& p) {
   return g;
 }
 
+PathState withState(PathState p, const GlobalState& g) {
+  p.x = g[kDofX];
+  p.y = g[kDofY];
+  p.theta = g[kDofTheta];
+  p.z = g[kDofZ];
+  p.joints.assign(g.begin() + kNumBaseDofs, g.end());
+  return p;
+}
+
 namespace {
 
 // The short walk of sh's walk (its postures set): the states of its legs and posture changes,
@@ -1114,12 +1123,7 @@ std::vector<PathState> toPathStates(const std::vector<GlobalState>& out,
         p.level_name = t.level_name;
       }
     }
-    p.x = g[kDofX];
-    p.y = g[kDofY];
-    p.theta = g[kDofTheta];
-    p.z = g[kDofZ];
-    p.joints.assign(g.begin() + kNumBaseDofs, g.end());
-    result.push_back(p);
+    result.push_back(withState(p, g));
   }
   return result;
 }

@@ -137,5 +137,9 @@ double stanceSlack(const model::RobotModel& robot, const ShortWalkLimits& limits
 /// x^G of a path state.
 GlobalState toGlobalState(const PathState& p);
 
+/// The inverse: `p` with the pose, waist height and planned joints of `g` (level and its name
+/// kept).
+PathState withState(PathState p, const GlobalState& g);
+
 }  // namespace planning
 }  // namespace humanoid_mldof
