@@ -10,6 +10,7 @@
 #include "humanoid_mldof/planning/path_skeleton.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/state_space.h"
+#include "humanoid_mldof/planning/walk_memo.h"
 #include "humanoid_mldof/planning/turn_blend.h"
 #include "humanoid_mldof/planning/waist_ramp.h"
 #include "humanoid_mldof/walking/motion_check.h"
@@ -74,6 +75,7 @@ PeerWalk peerWalk(const planning::PlanningContext& context, const std::vector<Xy
     w.path = states;
     return w;
   }
+  const planning::WalkMemoScope memo(context);  // as plan()'s: for this walk only
   w.path = planning::shortenWalk(context, states, limits);
   w.path = planning::shallowestCrouch(context, w.path, limits);
   w.path = planning::approachGoal(context, w.path, limits);

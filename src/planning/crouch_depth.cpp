@@ -5,6 +5,7 @@
 
 #include "humanoid_mldof/collision/motion_kind.h"
 #include "humanoid_mldof/planning/waist_ramp.h"
+#include "humanoid_mldof/planning/walk_memo.h"
 
 namespace humanoid_mldof {
 namespace planning {
@@ -124,6 +125,10 @@ std::vector<PathState> shallowestCrouch(const PlanningContext& ctx,
 }
 
 namespace {
+
+std::vector<PathState> crouchedChanges(const PlanningContext& ctx,
+                                       const std::vector<PathState>& path,
+                                       const ShortWalkLimits& limits);
 
 int standingWaistChanges(const std::vector<PathState>& p) {
   int n = 0;
@@ -245,6 +250,20 @@ std::vector<PathState> profiledCrouch(const PlanningContext& ctx,
 std::vector<PathState> walkCrouchedWaistChanges(const PlanningContext& ctx,
                                                 const std::vector<PathState>& path,
                                                 const ShortWalkLimits& limits) {
+  // approachGoal finishes its candidates so, and plan() the one it keeps once more.
+  WalkMemo* memo = walkMemo(ctx, limits);
+  if (memo)
+    if (const WalkMemo::PathResult* r = WalkMemo::find(memo->crouched_changes, path)) return r->out;
+  std::vector<PathState> out = crouchedChanges(ctx, path, limits);
+  if (memo) memo->crouched_changes.push_back({path, out, 0});
+  return out;
+}
+
+namespace {
+
+std::vector<PathState> crouchedChanges(const PlanningContext& ctx,
+                                       const std::vector<PathState>& path,
+                                       const ShortWalkLimits& limits) {
   std::vector<PathState> walked = walkWaistChanges(ctx, path, limits);
   int profiled = 0;
   const std::vector<PathState> profile = profiledCrouch(ctx, path, limits, &profiled);
@@ -252,6 +271,8 @@ std::vector<PathState> walkCrouchedWaistChanges(const PlanningContext& ctx,
   std::vector<PathState> alt = walkWaistChanges(ctx, profile, limits);
   return standingWaistChanges(alt) <= standingWaistChanges(walked) ? alt : walked;
 }
+
+}  // namespace
 
 }  // namespace planning
 }  // namespace humanoid_mldof

@@ -22,6 +22,7 @@
 #include "humanoid_mldof/planning/planner_factory.h"
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/state_space.h"
+#include "humanoid_mldof/planning/walk_memo.h"
 #include "humanoid_mldof/planning/turn_blend.h"
 #include "humanoid_mldof/planning/waist_ramp.h"
 
@@ -458,6 +459,7 @@ PlanResult plan(const PlanRequest& req) {
     }
     WalkCommands commands = start_return;
     if (ctx->config.shortcut) {
+      const WalkMemoScope memo(*ctx);  // the post-processing's answers, for this call only
       const std::uint64_t before = ctx->checker->collisionChecks();
       r.tree_path = r.path;
       // Runs of equal inputs as single moves of at most the longest free-space input's length.

@@ -1,5 +1,6 @@
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/turn_blend.h"
+#include "humanoid_mldof/planning/walk_memo.h"
 
 #include <algorithm>
 #include <array>
@@ -833,10 +834,23 @@ class Shortener {
     if (it != checked_.end()) return it->second;
     // Its probes already passed (legProbesFree): not made again, the answer is the same.
     const bool probed = probed_.count(key) > 0;
-    const bool free = forEachWalkLegPart(
-        previous, a, b, limits_, [&](const GlobalState& from, const GlobalState& to, MotionKind k) {
-          return ctx_.arcMotionFree(from, to, k, 0.0, probed);
-        });
+    // Or checked already in this plan (another call of shortenWalk, or the walk's merges).
+    WalkMemo* memo = walkMemo(ctx_, limits_);
+    BitsKey memo_key;
+    std::optional<bool> known;
+    if (memo) {
+      memo_key = bitsKey({static_cast<double>(previous), 0.0}, a, b);
+      const auto it = memo->legs.find(memo_key);
+      if (it != memo->legs.end()) known = it->second;
+    }
+    const bool free =
+        known
+            ? *known
+            : forEachWalkLegPart(previous, a, b, limits_,
+                                 [&](const GlobalState& from, const GlobalState& to, MotionKind k) {
+                                   return ctx_.arcMotionFree(from, to, k, 0.0, probed);
+                                 });
+    if (memo && !known) memo->legs.emplace(std::move(memo_key), free);
     if (!free) ++blocked_;
     checked_.emplace(std::move(key), free);
     return free;
@@ -849,10 +863,7 @@ class Shortener {
     const auto it = checked_.find(key);
     if (it != checked_.end()) return it->second;
     if (probed_.count(key) > 0) return true;
-    const bool free = forEachWalkLegPart(
-        previous, a, b, limits_, [&](const GlobalState& from, const GlobalState& to, MotionKind k) {
-          return ctx_.arcProbesFree(from, to, k);
-        });
+    const bool free = walkLegProbesFree(ctx_, previous, a, b, limits_);
     if (free) {
       probed_.insert(std::move(key));
     } else {
@@ -898,10 +909,39 @@ class Shortener {
 
 bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, const GlobalState& a,
                  const GlobalState& b, const ShortWalkLimits& limits, double clearance) {
-  return forEachWalkLegPart(previous, a, b, limits,
-                            [&](const GlobalState& from, const GlobalState& to, MotionKind kind) {
-                              return ctx.arcMotionFree(from, to, kind, clearance);
-                            });
+  WalkMemo* memo = walkMemo(ctx, limits);
+  BitsKey key;
+  if (memo) {
+    key = bitsKey({static_cast<double>(previous), clearance}, a, b);
+    const auto it = memo->legs.find(key);
+    if (it != memo->legs.end()) return it->second;
+  }
+  const bool free = forEachWalkLegPart(
+      previous, a, b, limits, [&](const GlobalState& from, const GlobalState& to, MotionKind kind) {
+        return ctx.arcMotionFree(from, to, kind, clearance);
+      });
+  if (memo) memo->legs.emplace(std::move(key), free);
+  return free;
+}
+
+bool walkLegProbesFree(const PlanningContext& ctx, collision::MotionKind previous,
+                       const GlobalState& a, const GlobalState& b, const ShortWalkLimits& limits) {
+  WalkMemo* memo = walkMemo(ctx, limits);
+  BitsKey key;
+  if (memo) {
+    key = bitsKey({static_cast<double>(previous)}, a, b);
+    const auto it = memo->probes.find(key);
+    if (it != memo->probes.end()) return it->second;
+    // A leg free in full passes its probes.
+    const auto leg = memo->legs.find(bitsKey({static_cast<double>(previous), 0.0}, a, b));
+    if (leg != memo->legs.end() && leg->second) return true;
+  }
+  const bool free = forEachWalkLegPart(
+      previous, a, b, limits, [&](const GlobalState& from, const GlobalState& to, MotionKind kind) {
+        return ctx.arcProbesFree(from, to, kind);
+      });
+  if (memo) memo->probes.emplace(std::move(key), free);
+  return free;
 }
 
 namespace {

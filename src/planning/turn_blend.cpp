@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "humanoid_mldof/collision/motion_kind.h"
+#include "humanoid_mldof/planning/walk_memo.h"
 
 namespace humanoid_mldof {
 namespace planning {
@@ -44,6 +45,9 @@ PathState at(PathState p, double x, double y, double theta) {
   return p;
 }
 
+std::vector<PathState> blend(const PlanningContext& ctx, const std::vector<PathState>& path,
+                             const ShortWalkLimits& limits, int& count);
+
 }  // namespace
 
 double arcCrab(const PathState& a, const PathState& b) {
@@ -56,8 +60,25 @@ double arcCrab(const PathState& a, const PathState& b) {
 
 std::vector<PathState> blendTurns(const PlanningContext& ctx, const std::vector<PathState>& path,
                                   const ShortWalkLimits& limits, int* blended) {
-  std::vector<PathState> p = path;
+  // approachGoal finishes its candidates so, and plan() the one it keeps once more.
+  WalkMemo* memo = walkMemo(ctx, limits);
+  if (memo)
+    if (const WalkMemo::PathResult* r = WalkMemo::find(memo->blends, path)) {
+      if (blended) *blended = r->count;
+      return r->out;
+    }
   int count = 0;
+  std::vector<PathState> out = blend(ctx, path, limits, count);
+  if (memo) memo->blends.push_back({path, out, count});
+  if (blended) *blended = count;
+  return out;
+}
+
+namespace {
+
+std::vector<PathState> blend(const PlanningContext& ctx, const std::vector<PathState>& path,
+                             const ShortWalkLimits& limits, int& count) {
+  std::vector<PathState> p = path;
   const double slack = ctx.robot ? stanceSlack(*ctx.robot, limits) : 0.0;
   auto steps = [&](const PathState& a, const PathState& b) {
     return estimatedSteps(toGlobalState(a), toGlobalState(b), limits, slack);
@@ -161,9 +182,10 @@ std::vector<PathState> blendTurns(const PlanningContext& ctx, const std::vector<
       break;
     }
   }
-  if (blended) *blended = count;
   return p;
 }
+
+}  // namespace
 
 }  // namespace planning
 }  // namespace humanoid_mldof

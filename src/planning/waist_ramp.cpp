@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "humanoid_mldof/collision/motion_kind.h"
+#include "humanoid_mldof/planning/walk_memo.h"
 
 namespace humanoid_mldof {
 namespace planning {
@@ -17,6 +18,10 @@ double waistRampTime(double dz, const WaistRampTiming& t) {
 namespace {
 
 bool moves(const PathState& a, const PathState& b) { return !samePose(a, b); }
+
+// rampLegFree without the memo.
+bool rampFree(const PlanningContext& ctx, MotionKind previous, const GlobalState& a,
+              const GlobalState& b, double z_lo, double z_hi, const ShortWalkLimits& limits);
 
 // A standing change of the waist alone (same pose, same joints).
 bool standingWaistChange(const PathState& a, const PathState& b) {
@@ -82,6 +87,24 @@ bool splitRamp(const PlanningContext& ctx, const ShortWalkLimits& limits,
 
 bool rampLegFree(const PlanningContext& ctx, MotionKind previous, const GlobalState& a,
                  const GlobalState& b, double z_lo, double z_hi, const ShortWalkLimits& limits) {
+  // walkWaistChanges runs on every candidate tail approachGoal finishes and on the walk kept:
+  // the same ramps again.
+  WalkMemo* memo = walkMemo(ctx, limits);
+  BitsKey key;
+  if (memo) {
+    key = bitsKey({static_cast<double>(previous), z_lo, z_hi}, a, b);
+    const auto it = memo->ramps.find(key);
+    if (it != memo->ramps.end()) return it->second;
+  }
+  const bool free = rampFree(ctx, previous, a, b, z_lo, z_hi, limits);
+  if (memo) memo->ramps.emplace(std::move(key), free);
+  return free;
+}
+
+namespace {
+
+bool rampFree(const PlanningContext& ctx, MotionKind previous, const GlobalState& a,
+              const GlobalState& b, double z_lo, double z_hi, const ShortWalkLimits& limits) {
   const int n =
       std::max(1, static_cast<int>(std::ceil((z_hi - z_lo) / ctx.config.check_step_m - 1e-9)));
   const double gap = (z_hi - z_lo) / n;
@@ -97,6 +120,8 @@ bool rampLegFree(const PlanningContext& ctx, MotionKind previous, const GlobalSt
                               return ctx.arcMotionFreeOverHeights(from, to, kind, z_lo, gap, n);
                             });
 }
+
+}  // namespace
 
 std::vector<PathState> walkWaistChanges(const PlanningContext& ctx,
                                         const std::vector<PathState>& path,

@@ -4,17 +4,21 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/common/share_directory.h"
+#include "humanoid_mldof/planning/crouch_depth.h"
+#include "humanoid_mldof/planning/goal_approach.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/state_space.h"
 #include "humanoid_mldof/planning/turn_blend.h"
 #include "humanoid_mldof/planning/waist_ramp.h"
+#include "humanoid_mldof/planning/walk_memo.h"
 #include "humanoid_mldof/walking/footsteps.h"
 #include "humanoid_mldof/walking/motion_check.h"
 #include "humanoid_mldof/walking/pattern_generator.h"
@@ -768,4 +772,90 @@ TEST(ShortWalk, CrabbingArcCutIntoPieces) {
   };
   // Found: 55.2 s, 61.6 s with the arc (narrow_opening seed 6's walk before).
   EXPECT_LT(executed(walk), executed({path[0], path[3], path[4], path[5], path[6]}));
+}
+
+namespace {
+
+// plan()'s post-processing of a tree path (short_walk.h ... waist_ramp.h), in its order.
+std::vector<planning::PathState> postProcessed(const planning::PlanningContext& ctx,
+                                               const std::vector<planning::PathState>& tree) {
+  const planning::ShortWalkLimits& l = ctx.config.step_limits;
+  std::vector<planning::PathState> w =
+      planning::shortenWalk(ctx, planning::mergeCollinearMoves(tree, 0.6), l);
+  w = planning::shallowestCrouch(ctx, w, l);
+  w = planning::approachGoal(ctx, w, l);
+  w = planning::blendTurns(ctx, w, l);
+  return planning::walkCrouchedWaistChanges(ctx, w, l);
+}
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+}  // namespace
+
+// The per-plan memo (walk_memo.h) answers as the checks it saves: the post-processing of the
+// tree's paths of three scenes gives the same walks bit for bit with it as without, with fewer
+// collision checks, and every answer it holds is the uncached call's.
+TEST(WalkMemo, SameWalksAndAnswersAsWithout) {
+  std::uint64_t checks_without = 0, checks_with = 0;
+  for (const char* scene : {"paper_table1", "low_beam", "narrow_gap"}) {
+    planning::PlanRequest req;
+    req.scenario =
+        world::loadScenario(common::shareDirectory() + "/config/scenarios/" + scene + ".yaml");
+    req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
+    req.robot = model::RobotModel::loadDefault();
+    req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
+    const auto ctx =
+        planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
+    const planning::ShortWalkLimits& limits = ctx->config.step_limits;
+    for (std::uint32_t seed : {1u, 2u}) {
+      req.seed = seed;
+      const planning::PlanResult r = planning::plan(req);
+      ASSERT_TRUE(r.solved) << scene << " seed " << seed << ": " << r.error;
+      std::uint64_t c0 = ctx->checker->collisionChecks();
+      const std::vector<planning::PathState> without = postProcessed(*ctx, r.tree_path);
+      std::uint64_t c1 = ctx->checker->collisionChecks();
+      checks_without += c1 - c0;
+      const planning::WalkMemoScope scope(*ctx);
+      const std::vector<planning::PathState> with = postProcessed(*ctx, r.tree_path);
+      checks_with += ctx->checker->collisionChecks() - c1;
+      ASSERT_EQ(with.size(), without.size()) << scene << " seed " << seed;
+      for (std::size_t i = 0; i < with.size(); ++i) {
+        EXPECT_TRUE(sameBits(with[i].x, without[i].x) && sameBits(with[i].y, without[i].y) &&
+                    sameBits(with[i].theta, without[i].theta) &&
+                    sameBits(with[i].z, without[i].z) && with[i].joints == without[i].joints &&
+                    with[i].level == without[i].level)
+            << scene << " seed " << seed << " state " << i;
+      }
+      // Every answer held, asked again of the uncached calls.
+      const std::shared_ptr<planning::WalkMemo> memo = ctx->walk_memo;
+      ASSERT_TRUE(memo);
+      EXPECT_FALSE(memo->legs.empty());
+      ctx->walk_memo.reset();
+      auto states = [](const std::vector<double>& v, std::size_t head) {
+        const std::size_t n = (v.size() - head) / 2;
+        return std::make_pair(GlobalState(v.begin() + head, v.begin() + head + n),
+                              GlobalState(v.begin() + head + n, v.end()));
+      };
+      for (const auto& [key, free] : memo->legs) {
+        const auto [a, b] = states(key.v, 2);
+        EXPECT_EQ(planning::walkLegFree(*ctx, static_cast<collision::MotionKind>(key.v[0]), a, b,
+                                        limits, key.v[1]),
+                  free);
+      }
+      for (const auto& [key, free] : memo->probes) {
+        const auto [a, b] = states(key.v, 1);
+        EXPECT_EQ(planning::walkLegProbesFree(*ctx, static_cast<collision::MotionKind>(key.v[0]), a,
+                                              b, limits),
+                  free);
+      }
+      for (const auto& [key, free] : memo->ramps) {
+        const auto [a, b] = states(key.v, 3);
+        EXPECT_EQ(planning::rampLegFree(*ctx, static_cast<collision::MotionKind>(key.v[0]), a, b,
+                                        key.v[1], key.v[2], limits),
+                  free);
+      }
+      ctx->walk_memo = memo;  // the scope closes it
+    }
+  }
+  EXPECT_LT(checks_with, checks_without);
 }

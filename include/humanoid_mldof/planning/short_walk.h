@@ -90,6 +90,12 @@ bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, con
                  const GlobalState& b, const ShortWalkLimits& limits = ShortWalkLimits(),
                  double clearance = 0.0);
 
+/// The exact probes of walkLegFree's arcs alone (PlanningContext::arcProbesFree): false proves
+/// walkLegFree (clearance 0) false, for a few checks.
+bool walkLegProbesFree(const PlanningContext& ctx, collision::MotionKind previous,
+                       const GlobalState& a, const GlobalState& b,
+                       const ShortWalkLimits& limits = ShortWalkLimits());
+
 /// walkLegFree's arcs, each with the kind it is checked with: the part of a→b beyond the
 /// transition (kindAfterTransition) with `free(from, to, kind)`, then, if that is true, the part
 /// within it (combine(previous, kind)); or the whole arc with one kind. True when every call is.

@@ -29,6 +29,8 @@ struct Bounds;
 
 namespace planning {
 
+struct WalkMemo;
+
 /// x^G as a plain vector in GlobalDof layout: [x, y, θ, z, joints...]. θ in (-π, π].
 using GlobalState = std::vector<double>;
 
@@ -99,6 +101,9 @@ struct PlanningContext {
   ompl::base::SpaceInformationPtr si;  // validity checker = checker->isFree, set up
   /// The active-level combinations the planners use (tree nodes' `level` indexes them).
   std::shared_ptr<LevelSet> levels;
+  /// One plan's memo of the post-processing's answers (walk_memo.h), while a WalkMemoScope is
+  /// open; null otherwise.
+  mutable std::shared_ptr<WalkMemo> walk_memo;
 
   int dimension() const { return space->getDimension(); }
   model::BodyState toBodyState(const GlobalState& g) const;

@@ -1,0 +1,99 @@
+// One plan's memo of the post-processing's answers (shortenWalk, approachGoal, blendTurns,
+// walkCrouchedWaistChanges): the same leg, ramp and footstep estimate come up again in later
+// passes and in approachGoal's candidates (each finished as the walker walks it, then the kept
+// one finished once more by plan()), and each is answered as before from the same exact inputs.
+// Keys are the inputs' bits (a 0.0 and a -0.0 are two keys), so every answer is the one the
+// uncached call gives: the walks are the same bit for bit, only with fewer collision checks.
+// Valid while the context's map and config stay as they are: a WalkMemoScope holds it for one
+// plan() call (or one peer's post-processing); without one nothing is memoised.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <initializer_list>
+#include <memory>
+#include <unordered_map>
+#include <vector>
+
+#include "humanoid_mldof/common/step_limits.h"
+#include "humanoid_mldof/planning/plan.h"
+#include "humanoid_mldof/planning/state_space.h"
+
+namespace humanoid_mldof {
+namespace planning {
+
+/// Doubles compared and hashed by their bits.
+struct BitsKey {
+  std::vector<double> v;
+  bool operator==(const BitsKey& o) const {
+    return v.size() == o.v.size() &&
+           (v.empty() || std::memcmp(v.data(), o.v.data(), v.size() * sizeof(double)) == 0);
+  }
+};
+/// The key of `head` then the states a and b.
+inline BitsKey bitsKey(std::initializer_list<double> head, const std::vector<double>& a,
+                       const std::vector<double>& b) {
+  BitsKey k;
+  k.v.reserve(head.size() + a.size() + b.size());
+  k.v.insert(k.v.end(), head.begin(), head.end());
+  k.v.insert(k.v.end(), a.begin(), a.end());
+  k.v.insert(k.v.end(), b.begin(), b.end());
+  return k;
+}
+struct BitsKeyHash {
+  std::size_t operator()(const BitsKey& k) const {
+    std::uint64_t h = 0x84222325cbf29ce4ULL ^ k.v.size();
+    for (double d : k.v) {
+      std::uint64_t b;
+      std::memcpy(&b, &d, sizeof b);
+      h = (h ^ b) * 0x9e3779b97f4a7c15ULL;
+      h ^= h >> 29;
+    }
+    return static_cast<std::size_t>(h);
+  }
+};
+
+struct WalkMemo {
+  /// The step limits every answer is for (the first caller's); other limits are not memoised.
+  common::StepLimits limits;
+  bool has_limits = false;
+  /// walkLegFree: kind before, clearance, a, b.
+  std::unordered_map<BitsKey, bool, BitsKeyHash> legs;
+  /// The exact probes of walkLegFree's arcs (PlanningContext::arcProbesFree): kind before, a, b.
+  std::unordered_map<BitsKey, bool, BitsKeyHash> probes;
+  /// rampLegFree: kind before, z_lo, z_hi, a, b.
+  std::unordered_map<BitsKey, bool, BitsKeyHash> ramps;
+  /// estimatedSteps: slack and both poses (x, y, θ).
+  std::unordered_map<BitsKey, double, BitsKeyHash> steps;
+  /// Whole results of blendTurns and walkCrouchedWaistChanges per input path (few: linear).
+  struct PathResult {
+    std::vector<PathState> in, out;
+    int count = 0;
+  };
+  std::vector<PathResult> blends, crouched_changes;
+
+  /// This memo when `l` are its limits (the first call sets them), else null.
+  WalkMemo* forLimits(const common::StepLimits& l);
+  /// The result stored for `in` (every field equal, doubles by their bits), else null.
+  static const PathResult* find(const std::vector<PathResult>& results,
+                                const std::vector<PathState>& in);
+};
+
+/// The context's memo for `limits`, null when no WalkMemoScope is open (or other limits).
+WalkMemo* walkMemo(const PlanningContext& ctx, const common::StepLimits& limits);
+
+/// Opens a memo on ctx for its lifetime (an enclosing scope's is kept and used).
+class WalkMemoScope {
+ public:
+  explicit WalkMemoScope(const PlanningContext& ctx);
+  ~WalkMemoScope();
+  WalkMemoScope(const WalkMemoScope&) = delete;
+  WalkMemoScope& operator=(const WalkMemoScope&) = delete;
+
+ private:
+  const PlanningContext& ctx_;
+  bool owner_ = false;
+};
+
+}  // namespace planning
+}  // namespace humanoid_mldof
