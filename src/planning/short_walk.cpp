@@ -109,6 +109,14 @@ struct ArrayHash {
   }
 };
 
+// The same doubles bit for bit (a 0.0 and a -0.0 differ), hashed as ArrayHash.
+template <std::size_t N>
+struct SameBits {
+  bool operator()(const std::array<double, N>& a, const std::array<double, N>& b) const {
+    return std::memcmp(a.data(), b.data(), sizeof(double) * N) == 0;
+  }
+};
+
 // Legs walked one after the other, their estimated footsteps and their kinds.
 struct Option {
   double cost = 0.0;
@@ -127,6 +135,8 @@ struct LegCache {
   std::unordered_map<std::array<double, 9>, bool, ArrayHash<9>> checked;
   std::unordered_set<std::array<double, 9>, ArrayHash<9>> probed;  // probes passed, not checked
   std::vector<std::vector<double>> postures;                       // z and joints
+  // estimatedSteps per move (both poses): the passes price the same moves many times over.
+  std::unordered_map<std::array<double, 6>, double, ArrayHash<6>, SameBits<6>> steps;
 };
 
 class Shortener {
@@ -137,7 +147,8 @@ class Shortener {
         limits_(limits),
         checked_(cache.checked),
         probed_(cache.probed),
-        postures_(cache.postures) {
+        postures_(cache.postures),
+        steps_(cache.steps) {
     const GlobalState n = ctx.nominalState(0.0, 0.0, 0.0);
     nominal_.z = n[kDofZ];
     nominal_.joints.assign(n.begin() + kNumBaseDofs, n.end());
@@ -295,13 +306,17 @@ class Shortener {
           for (std::size_t b = ends.size() - 1; b > a; --b) {
             const std::size_t j = ends[b];
             const PathState& pj = w_->poses[r0 + j];
-            // The fewest steps of any way there (a stride is at most this long).
-            const double bound =
-                1.0 + std::hypot(pj.x - (*from.at)[kDofX], pj.y - (*from.at)[kDofY]) / stride_bound;
             const bool want_exact = exact_end && j == n - 1;
             const Label& best = label[j][want_exact ? 1 : 0];
             const double budget = best.cost + best.term - from.cost;
-            if (bound >= budget) continue;
+            // The fewest steps of any way there (a stride is at most this long) prune it where
+            // they reach the budget: the larger coordinate difference first (no more than the
+            // distance, and no libm call); none where the end is not reached yet.
+            if (budget < inf) {
+              const double ex = pj.x - (*from.at)[kDofX], ey = pj.y - (*from.at)[kDofY];
+              if (1.0 + std::max(std::fabs(ex), std::fabs(ey)) / stride_bound >= budget) continue;
+              if (1.0 + std::hypot(ex, ey) / stride_bound >= budget) continue;
+            }
             if (!row[b]) row[b] = &optionsFor(*from.at, r0 + j, q, want_exact);
             if (const Option* o = reach(*row[b], *from.at, budget, from.kind, pq))
               relax(i, li, j, *o, false);
@@ -396,7 +411,7 @@ class Shortener {
       const GlobalState& b = chain[i];
       if (std::hypot(b[kDofX] - a[kDofX], b[kDofY] - a[kDofY]) > 1e-9 ||
           std::fabs(wrapAngle(b[kDofTheta] - a[kDofTheta])) > 1e-9)
-        steps += walkCost(a, {b});
+        steps += moveSteps(a, b);
       else
         steps += postureChangeSteps(b[kDofZ] - a[kDofZ], ctx_.config.waist_ramp_timing);
     }
@@ -704,7 +719,13 @@ class Shortener {
   }
 
   double moveSteps(const GlobalState& from, const GlobalState& to) const {
-    return estimatedSteps(from, to, limits_, slack_);
+    const std::array<double, 6> key = {from[kDofX], from[kDofY], from[kDofTheta],
+                                       to[kDofX],   to[kDofY],   to[kDofTheta]};
+    const auto it = steps_.find(key);
+    if (it != steps_.end()) return it->second;
+    const double steps = estimatedSteps(from, to, limits_, slack_);
+    steps_.emplace(key, steps);
+    return steps;
   }
 
   // Raised, move k flows from move k - 1 and into move k + 1 where those are at the nominal
@@ -883,6 +904,7 @@ class Shortener {
   std::unordered_set<LegKey, ArrayHash<9>>& probed_;
   mutable std::uint32_t blocked_ = 0;           // legs checked and found blocked
   std::vector<std::vector<double>>& postures_;  // z and joints
+  std::unordered_map<std::array<double, 6>, double, ArrayHash<6>, SameBits<6>>& steps_;
   mutable std::unordered_map<std::array<double, 6>, Options, ArrayHash<6>> options_;
   mutable std::unordered_map<std::array<double, 3>, Option, ArrayHash<3>> tree_moves_;
   // Per run and state: optionsFor of each of the run's ends (null until asked).
@@ -967,9 +989,9 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
                       double slack) {
   constexpr double kTol = 1e-9;
   constexpr int kMaxSplit = 400;
-  if (std::hypot(to[kDofX] - from[kDofX], to[kDofY] - from[kDofY]) < kTol &&
-      std::fabs(wrapAngle(to[kDofTheta] - from[kDofTheta])) < kTol)
-    return 0.0;
+  const double chord = std::hypot(to[kDofX] - from[kDofX], to[kDofY] - from[kDofY]);
+  const double w = std::fabs(wrapAngle(to[kDofTheta] - from[kDofTheta]));
+  if (chord < kTol && w < kTol) return 0.0;
   // As FootstepSequencer::stepLimitSplit: the fewest sub-moves (along the arc the walker walks,
   // arcStep) one foot can take (the leading one, the other closing up beside it: two steps
   // each), or, when fewer steps, a split that both feet can take in turn (the feet alternate,
@@ -1004,8 +1026,6 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
   const double stride =
       std::hypot(std::max(limits.max_forward, limits.max_backward),
                  std::max(limits.max_lateral, 2.0 * h - limits.min_foot_separation));
-  const double chord = std::hypot(to[kDofX] - from[kDofX], to[kDofY] - from[kDofY]);
-  const double w = std::fabs(wrapAngle(to[kDofTheta] - from[kDofTheta]));
   int lead = 1;
   if (turn > 0.0 && stride > 0.0)
     lead = static_cast<int>(std::clamp(0.999 * std::max(chord / (stride + h * turn), w / turn), 1.0,
