@@ -702,8 +702,11 @@ class Shortener {
       o.legs = std::move(legs);
       sorted.push_back(std::move(o));
     }
-    std::stable_sort(sorted.begin(), sorted.end(),
-                     [](const Option& x, const Option& y) { return x.cost < y.cost; });
+    // Cheapest first, ties in the order above (a stable sort; at most 9 options: insertion
+    // sort, no buffer to allocate).
+    for (std::size_t i = 1; i < sorted.size(); ++i)
+      for (std::size_t k = i; k > 0 && sorted[k].cost < sorted[k - 1].cost; --k)
+        std::swap(sorted[k], sorted[k - 1]);
     return options_.emplace(key, std::move(sorted)).first->second;
   }
 
@@ -971,8 +974,10 @@ namespace {
 // The footstep sequencer's landing test without the sole-rectangle clearance: foot `left` (else
 // the right one) landing at d·F(s) from the square stance, F(other) supporting (y and yaw
 // mirrored for the right foot, so positive = outward). c, s: cos and sin of d.theta.
-bool landingOk(const common::PlanarPose& d, double c, double s, bool left, double half_separation,
-               const ShortWalkLimits& l) {
+// Inlined: estimatedSteps calls it twice per split it tries (a call costs as much as its body).
+[[gnu::always_inline]] inline bool landingOk(const common::PlanarPose& d, double c, double s,
+                                             bool left, double half_separation,
+                                             const ShortWalkLimits& l) {
   constexpr double kEps = 1e-9;
   const double h = left ? half_separation : -half_separation;
   // common::relative({0, -h, 0}, common::compose(d, {0, h, 0})), written out.
