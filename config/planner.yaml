@@ -44,14 +44,15 @@ shortcut: true
 # height while walking a move with dz). Optional, default false (config/planner_table1.yaml:
 # every waist change standing, as in the paper).
 waist_change_while_walking: true
-# Not in Table I: the tree's path is also given a skeleton before the post-processing, as OMPL
-# users post-process any path (planning/path_skeleton.h: og::PathSimplifier reduceVertices +
-# shortcutPath on (x, y, theta, z), the benchmark peers' motion test; its segments cut into
-# pieces of small arc sagitta, waist changes standing), post-processed the same way, and that
-# walk is kept where its estimate (footsteps and standing changes) is lower. Walks no longer
-# (20 seeds), shorter on cluttered_room / narrow_gap / low_beam / narrow_opening, but plan() does
-# the post-processing twice (+30-40% of its instructions on paper_table1, cluttered_room and
-# narrow_gap): off by default. Optional, default false.
+# Not in Table I: the tree's path is given a skeleton before the post-processing, as OMPL users
+# post-process any path (planning/path_skeleton.h: og::PathSimplifier reduceVertices +
+# shortcutPath on each run at one waist height, its segments checked as the walker walks them
+# facing their way: turn at a vertex, walk straight; where that is blocked the tree's own states
+# or the simplifier's sidestep), and that skeleton is post-processed instead of the tree's path
+# (the tree's where shortenWalk finds no walk along the skeleton, or the path moves joints).
+# 20 seeds: cluttered_room 60.0 -> 47.6 s, narrow_gap 23.6 -> 22.4 s, narrow_opening 46.0 ->
+# 45.2 s, corridor_beams 40.4 -> 40.0 s, but paper_table1 36.0 -> 36.8 s and furnished_doorway
+# 32.8 -> 35.2 s: off by default. Optional, default false.
 path_skeleton: false
 # Not in Table I: the free-space inputs are tried near obstacles too (from nodes whose own step
 # showed some clearance around them, not in tight spots), their step checked coarse to fine

@@ -182,6 +182,79 @@ std::vector<PathState> segmentsToPathStates(const std::vector<Xytz>& path,
   return out;
 }
 
+std::vector<PathState> facedPathStates(const std::vector<Xytz>& path,
+                                       const PlanningContext& context,
+                                       const ShortWalkLimits& limits,
+                                       const std::vector<std::vector<PathState>>* detours,
+                                       std::vector<bool>* faced, const SegmentConversion& opt) {
+  std::vector<PathState> out;
+  if (faced != nullptr) faced->clear();
+  if (path.empty()) return out;
+  const GlobalState nominal = context.nominalState(0.0, 0.0, 0.0);
+  const std::vector<double> joints(nominal.begin() + kNumBaseDofs, nominal.end());
+  const auto state = [&](double x, double y, double theta, double z) {
+    PathState p;
+    p.x = x;
+    p.y = y;
+    p.theta = wrapAngle(theta);
+    p.z = z;
+    p.joints = joints;
+    return p;
+  };
+  // No zero-length legs: a state equal to the last one is not appended.
+  const auto push = [&](const PathState& p) {
+    if (!out.empty() && samePose(out.back(), p) && std::abs(out.back().z - p.z) <= opt.epsilon)
+      return;
+    out.push_back(p);
+  };
+  out.push_back(state(path[0][0], path[0][1], path[0][2], path[0][3]));
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Xytz& a = path[i - 1];
+    const Xytz& b = path[i];
+    const double h = out.back().theta;
+    const double z = std::min(a[3], b[3]);
+    const std::size_t mark = out.size();
+    if (b[3] < a[3] - opt.epsilon) push(state(a[0], a[1], h, z));  // crouch, then move
+    const double length = std::hypot(b[0] - a[0], b[1] - a[1]);
+    bool walked_faced = false;
+    if (length > opt.epsilon) {
+      double phi = std::atan2(b[1] - a[1], b[0] - a[0]);
+      const bool turns = std::abs(wrapAngle(phi - h)) > opt.epsilon;
+      if (!turns) phi = h;  // on along the segment before (collinear within rounding)
+      const PathState turned = state(a[0], a[1], phi, z);
+      const PathState end = state(b[0], b[1], phi, z);
+      const collision::MotionKind before = kindInto(out, out.size() - 1);
+      const GlobalState gf = toGlobalState(out.back()), gt = toGlobalState(turned);
+      walked_faced = (!turns || walkLegFree(context, before, gf, gt, limits)) &&
+                     walkLegFree(context, turns ? PlanningContext::moveKind(gf, gt) : before, gt,
+                                 toGlobalState(end), limits);
+      if (walked_faced) {
+        push(turned);
+        push(end);
+      }
+    }
+    if (!walked_faced && detours != nullptr && i - 1 < detours->size() &&
+        !(*detours)[i - 1].empty()) {
+      // The states the simplifier took out of this segment (the tree's), from a's own heading
+      // and height: shortenWalk shortens them as it shortens the tree's path.
+      out.resize(mark);
+      push(state(a[0], a[1], a[2], a[3]));
+      for (const PathState& p : (*detours)[i - 1]) push(p);
+    } else if (!walked_faced) {
+      // The simplifier's segment: from its start heading, θ interpolated (a sidestep, a crab).
+      push(state(a[0], a[1], a[2], z));
+      const std::vector<PathState> piece =
+          segmentsToPathStates({{a[0], a[1], a[2], z}, {b[0], b[1], b[2], z}}, context, opt);
+      for (std::size_t j = 1; j < piece.size(); ++j) push(piece[j]);
+    }
+    if (faced != nullptr) faced->push_back(walked_faced);
+    if (b[3] > a[3] + opt.epsilon) push(state(b[0], b[1], out.back().theta, b[3]));  // stand up
+  }
+  const Xytz& last = path.back();
+  push(state(last[0], last[1], last[2], last[3]));  // the last heading
+  return out;
+}
+
 std::vector<Xytz> simplifiedPath(const ob::SpaceInformationPtr& si, const std::vector<Xytz>& path,
                                  std::uint32_t seed) {
   og::PathGeometric g(si);
@@ -201,8 +274,22 @@ std::vector<Xytz> simplifiedPath(const ob::SpaceInformationPtr& si, const std::v
   return out;
 }
 
+bool facedMotionFree(const PlanningContext& context, const Xytz& a, const Xytz& b,
+                     const ShortWalkLimits& limits) {
+  const double length = std::hypot(b[0] - a[0], b[1] - a[1]);
+  if (a[3] != b[3] || length < 1e-9) return baseMotionFree(context, a, b);
+  const double phi = std::atan2(b[1] - a[1], b[0] - a[0]);
+  GlobalState ga = context.nominalState(a[0], a[1], phi);
+  GlobalState gb = context.nominalState(b[0], b[1], phi);
+  ga[kDofZ] = a[3];
+  gb[kDofZ] = b[3];
+  return context.isFree(gb) && walkLegFree(context, collision::MotionKind::Turn, ga, gb, limits);
+}
+
 std::vector<PathState> pathSkeleton(const PlanningContext& context, const world::Bounds& bounds,
-                                    const std::vector<PathState>& path, std::uint32_t seed) {
+                                    const std::vector<PathState>& path, std::uint32_t seed,
+                                    const ShortWalkLimits& limits, std::vector<bool>* faced) {
+  if (faced != nullptr) faced->clear();
   if (path.size() < 3) return path;
   const PlannerConfig& c = context.config;
   std::array<double, 2> steps = fullLevelSteps(c);
@@ -213,20 +300,56 @@ std::vector<PathState> pathSkeleton(const PlanningContext& context, const world:
                      c.waist_max, steps[0], steps[1]);
   auto si = std::make_shared<ob::SpaceInformation>(space);
   const PlanningContext* ctx = &context;
+  const ShortWalkLimits* lim = &limits;
   si->setStateValidityChecker([ctx](const ob::State* s) { return baseStateFree(*ctx, toXytz(s)); });
   si->setStateValidityCheckingResolution(std::min(1.0, steps[0] / space->getMaximumExtent()));
   si->setMotionValidator(std::make_shared<XytzMotionValidator>(
-      si.get(), [ctx](const Xytz& a, const Xytz& b) { return baseMotionFree(*ctx, a, b); },
+      si.get(),
+      [ctx, lim](const Xytz& a, const Xytz& b) { return facedMotionFree(*ctx, a, b, *lim); },
       c.check_step_m, c.check_step_rad));
   si->setup();
   std::vector<Xytz> xytz;
-  for (const PathState& p : path) {
+  std::vector<std::size_t> source;  // per xytz state: its index in path
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const PathState& p = path[i];
     const Xytz v{p.x, p.y, p.theta, p.z};
     // Repeated states (a level switch without a move) are no motion to simplify.
     if (!xytz.empty() && xytz.back() == v) continue;
     xytz.push_back(v);
+    source.push_back(i);
   }
-  std::vector<PathState> out = segmentsToPathStates(simplifiedPath(si, xytz, seed), context);
+  // Each run at one waist height simplified on its own, its ends kept: the waist changes stay
+  // the tree's standing changes (shortenWalk lowers the waist only where it is needed), not
+  // slopes interpolated across a run, each of which would cost a stop.
+  std::vector<Xytz> simple{xytz[0]};
+  for (std::size_t i = 0; i + 1 < xytz.size();) {
+    std::size_t j = i + 1;
+    if (xytz[j][3] == xytz[i][3])
+      while (j + 1 < xytz.size() && xytz[j + 1][3] == xytz[i][3]) ++j;
+    if (j - i >= 2) {
+      const std::vector<Xytz> run(xytz.begin() + i, xytz.begin() + j + 1);
+      const std::vector<Xytz> s = simplifiedPath(si, run, seed + static_cast<std::uint32_t>(i));
+      simple.insert(simple.end(), s.begin() + 1, s.end());
+    } else {
+      simple.push_back(xytz[j]);
+    }
+    i = j;
+  }
+  // Per segment between two of the path's own states (reduceVertices keeps them; shortcutPath's
+  // new states are not among them): the path's states after its start, up to its end.
+  std::vector<std::vector<PathState>> detours(simple.size() - 1);
+  std::vector<long> index(simple.size(), -1);
+  for (std::size_t v = 0, k = 0; v < simple.size(); ++v) {
+    std::size_t m = k;
+    while (m < xytz.size() && xytz[m] != simple[v]) ++m;
+    if (m < xytz.size()) index[v] = static_cast<long>(k = m);
+  }
+  for (std::size_t v = 0; v + 1 < simple.size(); ++v)
+    if (index[v] >= 0 && index[v + 1] > index[v])
+      for (std::size_t j = source[static_cast<std::size_t>(index[v])] + 1;
+           j <= source[static_cast<std::size_t>(index[v + 1])]; ++j)
+        detours[v].push_back(path[j]);
+  std::vector<PathState> out = facedPathStates(simple, context, limits, &detours, faced);
   for (PathState& s : out) {
     double best = 1e300;
     for (const PathState& t : path) {

@@ -298,22 +298,6 @@ bool nominalJoints(const PlanningContext& ctx, const std::vector<PathState>& pat
   return true;
 }
 
-// shortenWalk's estimate of a walk (its chainCost): the footsteps of each move
-// (estimatedSteps), a standing posture change as its stop and change time in step periods.
-double walkEstimate(const PlanningContext& ctx, const std::vector<PathState>& walk) {
-  const common::StepLimits& limits = ctx.config.step_limits;
-  const double slack = stanceSlack(*ctx.robot, limits);
-  double steps = 0.0;
-  for (std::size_t i = 1; i < walk.size(); ++i) {
-    const PathState& a = walk[i - 1];
-    const PathState& b = walk[i];
-    if (!samePose(a, b))
-      steps += estimatedSteps(toGlobalState(a), toGlobalState(b), limits, slack);
-    else
-      steps += postureChangeSteps(b.z - a.z, ctx.config.waist_ramp_timing);
-  }
-  return steps;
-}
 }  // namespace
 
 std::vector<PathState> mergeCollinearMoves(const std::vector<PathState>& path, double max_length) {
@@ -460,16 +444,6 @@ PlanResult plan(const PlanRequest& req) {
     if (ctx->config.shortcut) {
       const std::uint64_t before = ctx->checker->collisionChecks();
       r.tree_path = r.path;
-      // Runs of equal inputs as single moves of at most the longest free-space input's length.
-      constexpr double kMaxMergedMove = 0.6;  // [m]
-      const std::vector<PathState> merged = mergeCollinearMoves(r.tree_path, kMaxMergedMove);
-      r.path = shortenWalk(*ctx, merged, ctx->config.step_limits);
-      // shortenWalk keeps the path it was given where it finds nothing shorter. A joined run
-      // walks with the kind of its first move's transition over more of its length, so where
-      // the joined moves cannot be followed, the tree's own moves (as the planner checked them)
-      // are shortened instead, and kept as they are when that finds nothing shorter either.
-      if (samePath(r.path, merged))
-        r.path = shortenWalk(*ctx, r.tree_path, ctx->config.step_limits);
       // Then each lowered stretch no deeper than its obstacle needs, before its changes are
       // ramped.
       const auto finish = [&](std::vector<PathState> walk) {
@@ -481,21 +455,35 @@ PlanResult plan(const PlanRequest& req) {
           walk = walkCrouchedWaistChanges(*ctx, walk, ctx->config.step_limits);
         return walk;
       };
-      r.path = finish(r.path);
-      // The tree's path simplified too, as OMPL users simplify any path (path_skeleton.h): a
-      // few long straight segments instead of the tree's wiggles, so shortenWalk's poses lie
-      // where a short walk may go; its finished walk is kept where it is estimated cheaper
-      // (the estimate before the ramps misses what they save). Only a walk shortenWalk found:
-      // the skeleton it returns unchanged where it finds none was not checked as walked.
+      // path_skeleton: the tree's path simplified first, as OMPL users simplify any path
+      // (path_skeleton.h: a few long straight segments walked facing their way instead of the
+      // tree's wiggles, so shortenWalk's poses lie where a short walk may go), and its walk
+      // finished. Only a walk shortenWalk found: the skeleton it returns unchanged where it
+      // finds none was not checked as walked. The tree's own path is post-processed instead
+      // where there is no such walk, or the path moves joints (the skeleton has none).
+      bool done = false;
       if (ctx->config.path_skeleton && nominalJoints(*ctx, r.tree_path)) {
         const std::vector<PathState> skeleton =
-            pathSkeleton(*ctx, sc.bounds, mergeCollinearMoves(r.tree_path, 1e9), req.seed);
+            pathSkeleton(*ctx, sc.bounds, mergeCollinearMoves(r.tree_path, 1e9), req.seed,
+                         ctx->config.step_limits);
         const std::vector<PathState> walk = shortenWalk(*ctx, skeleton, ctx->config.step_limits);
         if (!samePath(walk, skeleton)) {
-          std::vector<PathState> finished = finish(walk);
-          if (walkEstimate(*ctx, finished) < walkEstimate(*ctx, r.path) - 1e-9)
-            r.path = std::move(finished);
+          r.path = finish(walk);
+          done = true;
         }
+      }
+      if (!done) {
+        // Runs of equal inputs as single moves of at most the longest free-space input's length.
+        constexpr double kMaxMergedMove = 0.6;  // [m]
+        const std::vector<PathState> merged = mergeCollinearMoves(r.tree_path, kMaxMergedMove);
+        r.path = shortenWalk(*ctx, merged, ctx->config.step_limits);
+        // shortenWalk keeps the path it was given where it finds nothing shorter. A joined run
+        // walks with the kind of its first move's transition over more of its length, so where
+        // the joined moves cannot be followed, the tree's own moves (as the planner checked them)
+        // are shortened instead, and kept as they are when that finds nothing shorter either.
+        if (samePath(r.path, merged))
+          r.path = shortenWalk(*ctx, r.tree_path, ctx->config.step_limits);
+        r.path = finish(r.path);
       }
       r.collision_checks += ctx->checker->collisionChecks() - before;
       for (std::size_t i = 1; i < r.path.size(); ++i) {

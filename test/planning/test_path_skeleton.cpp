@@ -1,8 +1,12 @@
 // The path skeleton (planning/path_skeleton.h): OMPL's PathSimplifier on the tree's path, its
 // segments free under the motion test it was simplified with, the same skeleton for the same
-// seed, and plan() with path_skeleton on: the same plan per seed, executed walks free.
+// seed, its segments walked facing their way where that is free (free as walked; no crab
+// there) and the simplifier's sidestep kept where it is not, and plan() with path_skeleton on:
+// the same plan per seed, executed walks free.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -12,6 +16,7 @@
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/planning/path_skeleton.h"
 #include "humanoid_mldof/planning/plan.h"
+#include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/walking/motion_check.h"
 #include "humanoid_mldof/walking/pattern_generator.h"
 #include "humanoid_mldof/world/scenario.h"
@@ -65,6 +70,43 @@ ompl::base::SpaceInformationPtr skeletonSpace(const Scene& s) {
   });
   si->setup();  // the default motion validator: only simplifiedPath's output is checked below
   return si;
+}
+
+world::Scenario openFloor() {
+  world::Scenario sc;
+  sc.name = "open";
+  sc.bounds = {-5.0, 5.0, -5.0, 5.0};
+  sc.resolution = 0.05;
+  world::Box far;  // a map is never empty
+  far.size = {0.1, 0.1, 0.1};
+  far.center = {4.8, 4.8, 0.05};
+  sc.obstacles.push_back(far);
+  return sc;
+}
+
+planning::PlanningContextPtr contextFor(const world::Scenario& sc) {
+  return planning::makePlanningContext(
+      model::RobotModel::loadDefault(), collision::MapSnapshot::create(world::buildOctree(sc)),
+      planning::loadPlannerConfig(planning::defaultPlannerConfigPath()), sc.bounds);
+}
+
+// The move a→b in a's frame (forward, sideways, turn).
+std::array<double, 3> relativeMove(const PathState& a, const PathState& b) {
+  const double c = std::cos(a.theta), s = std::sin(a.theta);
+  const double ex = b.x - a.x, ey = b.y - a.y;
+  return {c * ex + s * ey, -s * ex + c * ey, planning::wrapAngle(b.theta - a.theta)};
+}
+
+// Every leg of `walk` free as the walker walks it, from the kind of the move into it.
+void expectLegsFreeAsWalked(const planning::PlanningContext& ctx,
+                            const std::vector<PathState>& walk) {
+  for (std::size_t i = 1; i < walk.size(); ++i) {
+    if (planning::samePose(walk[i - 1], walk[i])) continue;
+    EXPECT_TRUE(planning::walkLegFree(ctx, planning::kindInto(walk, i - 1),
+                                      planning::toGlobalState(walk[i - 1]),
+                                      planning::toGlobalState(walk[i]), ctx.config.step_limits))
+        << "leg " << i;
+  }
 }
 
 }  // namespace
@@ -192,4 +234,148 @@ TEST(PathSkeleton, PlanWithSkeletonIsDeterministicAndWalksFree) {
     }
   }
   EXPECT_GT(differs, 0);
+}
+
+// On an open floor every segment of a skeleton is walked facing its way: turns in place and
+// straight forward walks only (no crab, though the simplifier's headings turn along every
+// segment), each free as walked, the waist lowered standing before a lower segment and raised
+// after it, the ends kept.
+TEST(PathSkeleton, FacedPathStatesTurnAndWalkStraightWhereFree) {
+  const auto ctx = contextFor(openFloor());
+  const double z = ctx->nominal_waist_height;
+  const std::vector<Xytz> path = {{0.0, 0.0, 0.0, z},
+                                  {1.0, 0.5, 0.7, z - 0.1},
+                                  {2.0, -0.3, -0.9, z - 0.1},
+                                  {3.0, 0.0, M_PI / 2, z}};
+  std::vector<bool> faced;
+  const std::vector<PathState> walk =
+      planning::facedPathStates(path, *ctx, ctx->config.step_limits, nullptr, &faced);
+  EXPECT_EQ(faced, std::vector<bool>(3, true));
+  ASSERT_GE(walk.size(), 2u);
+  EXPECT_EQ(walk.front().x, 0.0);
+  EXPECT_EQ(walk.front().theta, 0.0);
+  EXPECT_NEAR(walk.back().x, 3.0, 1e-12);
+  EXPECT_NEAR(walk.back().theta, M_PI / 2, 1e-12);
+  EXPECT_NEAR(walk.back().z, z, 1e-12);
+  int forward = 0, turns = 0, changes = 0;
+  for (std::size_t i = 1; i < walk.size(); ++i) {
+    const auto d = relativeMove(walk[i - 1], walk[i]);
+    const bool posture = std::abs(walk[i].z - walk[i - 1].z) > 1e-12;
+    const bool moves = std::hypot(d[0], d[1]) > 1e-12;
+    const bool turn = std::abs(d[2]) > 1e-12;
+    EXPECT_FALSE(posture && (moves || turn)) << "state " << i;
+    EXPECT_FALSE(moves && turn) << "a crab at state " << i;
+    if (moves) {
+      EXPECT_NEAR(d[1], 0.0, 1e-9) << "sideways at state " << i;
+      EXPECT_GT(d[0], 0.0) << "backwards at state " << i;
+    }
+    forward += moves;
+    turns += turn;
+    changes += posture;
+  }
+  EXPECT_EQ(forward, 3);
+  EXPECT_EQ(changes, 2);
+  EXPECT_GE(turns, 3);
+  expectLegsFreeAsWalked(*ctx, walk);
+}
+
+// Where the faced walk is blocked (an opening narrower than the robot's width) the simplifier's
+// pose is kept: the segment sidesteps through at its heading.
+TEST(PathSkeleton, FacedPathStatesKeepTheSidestepWhereFacingIsBlocked) {
+  world::Scenario sc = openFloor();
+  for (double y : {-1.4, 1.4}) {  // narrow_opening's wall: a 0.60 m opening at x = 1.55
+    world::Box wall;
+    wall.size = {0.1, 2.2, 2.0};
+    wall.center = {1.55, y, 1.0};
+    sc.obstacles.push_back(wall);
+  }
+  const auto ctx = contextFor(sc);
+  const double z = ctx->nominal_waist_height;
+  const planning::GlobalState a = ctx->nominalState(0.6, 0.0, 0.0),
+                              b = ctx->nominalState(2.5, 0.0, 0.0);
+  ASSERT_FALSE(planning::walkLegFree(*ctx, collision::MotionKind::Turn, a, b,
+                                     ctx->config.step_limits));  // not vacuous
+  EXPECT_FALSE(planning::facedMotionFree(*ctx, {0.6, 0.0, 0.0, z}, {2.5, 0.0, 0.0, z},
+                                         ctx->config.step_limits));
+  std::vector<bool> faced;
+  const std::vector<PathState> walk =
+      planning::facedPathStates({{0.6, 0.0, -M_PI / 2, z}, {2.5, 0.0, -M_PI / 2, z}}, *ctx,
+                                ctx->config.step_limits, nullptr, &faced);
+  EXPECT_EQ(faced, std::vector<bool>{false});
+  ASSERT_EQ(walk.size(), 2u);
+  EXPECT_EQ(walk[1].theta, -M_PI / 2);
+  EXPECT_NEAR(walk[1].x, 2.5, 1e-12);
+}
+
+// The skeleton of a tree's path: the faced segments' legs free as walked, some segments faced
+// (else this tests nothing), the same per seed.
+TEST(PathSkeleton, FacedSkeletonLegsAreFreeAsWalked) {
+  const Scene s("cluttered_room");
+  int faced_segments = 0;
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const planning::PlanResult r = planning::plan(s.request(seed, false));
+    ASSERT_TRUE(r.solved) << r.error;
+    std::vector<bool> faced, again;
+    const auto k1 = planning::pathSkeleton(*s.context, s.scenario.bounds, r.tree_path, seed,
+                                           s.config.step_limits, &faced);
+    const auto k2 = planning::pathSkeleton(*s.context, s.scenario.bounds, r.tree_path, seed,
+                                           s.config.step_limits, &again);
+    EXPECT_EQ(faced, again);
+    ASSERT_EQ(k1.size(), k2.size());
+    for (std::size_t i = 0; i < k1.size(); ++i) {
+      EXPECT_EQ(k1[i].x, k2[i].x);
+      EXPECT_EQ(k1[i].theta, k2[i].theta);
+      EXPECT_EQ(k1[i].z, k2[i].z);
+    }
+    EXPECT_GT(std::count(faced.begin(), faced.end(), true), 0);
+    // The faced walk of the tree path's simplified runs (no detours): each faced segment a
+    // turn in place at its start to its direction and a straight forward leg, both free as
+    // walked from the kind of the move into them.
+    ompl::base::SpaceInformationPtr si = skeletonSpace(s);
+    const planning::PlanningContext* ctx = s.context.get();
+    const auto limits = s.config.step_limits;
+    si->setMotionValidator(std::make_shared<planning::XytzMotionValidator>(
+        si.get(),
+        [ctx, limits](const Xytz& a, const Xytz& b) {
+          return planning::facedMotionFree(*ctx, a, b, limits);
+        },
+        s.config.check_step_m, s.config.check_step_rad));
+    std::vector<Xytz> tree;
+    for (const Xytz& v : xytz(r.tree_path)) {
+      if (v[3] != r.tree_path.front().z) break;  // the first run at the start's waist height
+      if (tree.empty() || tree.back() != v) tree.push_back(v);
+    }
+    ASSERT_GE(tree.size(), 3u);
+    const std::vector<Xytz> simple = planning::simplifiedPath(si, tree, seed);
+    const std::vector<PathState> walk =
+        planning::facedPathStates(simple, *ctx, limits, nullptr, &faced);
+    ASSERT_EQ(faced.size(), simple.size() - 1);
+    for (std::size_t k = 0; k + 1 < simple.size(); ++k) {
+      if (!faced[k]) continue;
+      const Xytz& a = simple[k];
+      const Xytz& b = simple[k + 1];
+      const double phi = planning::wrapAngle(std::atan2(b[1] - a[1], b[0] - a[0]));
+      std::size_t j = 1;
+      // (collinear segments: the heading of the one before, equal within rounding)
+      const auto at = [&](const PathState& p, const Xytz& v) {
+        return p.x == v[0] && p.y == v[1] && std::abs(planning::wrapAngle(p.theta - phi)) < 1e-9;
+      };
+      while (j < walk.size() && !(at(walk[j], b) && at(walk[j - 1], a))) ++j;
+      ASSERT_LT(j, walk.size()) << "segment " << k << "'s straight leg";
+      ++faced_segments;
+      EXPECT_TRUE(planning::walkLegFree(*ctx, planning::kindInto(walk, j - 1),
+                                        planning::toGlobalState(walk[j - 1]),
+                                        planning::toGlobalState(walk[j]), limits))
+          << "segment " << k << "'s straight leg";
+      if (j >= 2 && !planning::samePose(walk[j - 2], walk[j - 1]) && walk[j - 2].x == a[0] &&
+          walk[j - 2].y == a[1]) {
+        EXPECT_TRUE(planning::walkLegFree(*ctx, planning::kindInto(walk, j - 2),
+                                          planning::toGlobalState(walk[j - 2]),
+                                          planning::toGlobalState(walk[j - 1]), limits))
+            << "segment " << k << "'s turn";
+      }
+    }
+  }
+  EXPECT_GT(faced_segments, 0);
 }

@@ -364,7 +364,7 @@ TEST(Config, BadInputNamesTheKey) {
   expectConfigError(replaced(t, "  max: 0.67", "  max: 0.2"), "waist_height");
   expectConfigError(replaced(t, "w_q: 2.0", "w_q: two"), "metric.w_q: expected a number");
   expectConfigError(replaced(t, "path_skeleton: false", "path_skeleton: maybe"), "path_skeleton");
-  // path_skeleton is read (off in the packaged file: it pays the post-processing twice).
+  // path_skeleton is read (off in the packaged file: longer walks on two scenes).
   EXPECT_FALSE(parsePlannerConfig(t, "t.yaml").path_skeleton);
   EXPECT_TRUE(
       parsePlannerConfig(replaced(t, "path_skeleton: false", "path_skeleton: true"), "t.yaml")

@@ -11,8 +11,12 @@
 //  - the conversion of a geometric path to path states the walker stands at
 //    (segmentsToPathStates: each straight segment cut into pieces whose walked arc stays within
 //    a small sagitta of it, a waist change standing at the segment's lower end).
-// The motion test checks the straight interpolation, not the arcs the walker walks: whatever
-// is kept of a skeleton, shortenWalk checks its legs with the walker's own (walkLegFree).
+// The peers' motion test checks the straight interpolation of (x, y, θ, z), which the walker
+// walks as a crab where θ changes along a segment. The tree's skeleton (pathSkeleton) is
+// simplified with the walk it becomes instead (facedMotionFree: straight ahead along each
+// segment, turning at its vertices; facedPathStates), so shortenWalk gets straight legs where
+// they are free. Whatever is kept of a skeleton, shortenWalk checks its legs with the walker's
+// own check (walkLegFree).
 #pragma once
 
 #include <array>
@@ -26,6 +30,7 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 
 #include "humanoid_mldof/planning/plan.h"
+#include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/state_space.h"
 
 namespace humanoid_mldof {
@@ -99,12 +104,41 @@ std::vector<PathState> segmentsToPathStates(const std::vector<Xytz>& path,
 std::vector<Xytz> simplifiedPath(const ompl::base::SpaceInformationPtr& si,
                                  const std::vector<Xytz>& path, std::uint32_t seed);
 
+/// The states the walker stands at along a geometric path, each segment walked facing its
+/// direction of travel: at a segment's start a turn in place to the heading of its (x, y)
+/// direction, then a straight forward walk to its end, a waist change standing at the
+/// segment's lower end as in segmentsToPathStates; at the end a turn to the path's last heading.
+/// The simplifier interpolates θ along a segment, which the walker walks as a crab (sideways
+/// while it turns) and shortenWalk as a sidestep. A faced segment whose turn or straight leg is
+/// not free as walked (walkLegFree from the kind of the move into it) is walked as given
+/// instead: `detours[i]` (segment i's states after its start, up to its end: what the
+/// simplifier took out) when given and not empty, else the simplifier's segment (a turn in
+/// place to its start heading, then segmentsToPathStates' pieces; an opening narrower than the
+/// robot needs the sidestep). Planned joints nominal, level 0 (detour states as given).
+/// `faced` (out, optional): per segment, whether it was walked faced.
+std::vector<PathState> facedPathStates(const std::vector<Xytz>& path,
+                                       const PlanningContext& context,
+                                       const ShortWalkLimits& limits,
+                                       const std::vector<std::vector<PathState>>* detours = nullptr,
+                                       std::vector<bool>* faced = nullptr,
+                                       const SegmentConversion& options = {});
+
+/// The motion test of pathSkeleton's simplifier: a segment at one waist height as
+/// facedPathStates walks it (b free facing a→b's direction, and the straight walk from a facing
+/// it free by walkLegFree after a turn); a waist change or a turn in place by baseMotionFree.
+bool facedMotionFree(const PlanningContext& context, const Xytz& a, const Xytz& b,
+                     const ShortWalkLimits& limits = ShortWalkLimits());
+
 /// The skeleton of a path of `context` (poses and waist heights; joints are not simplified):
-/// simplifiedPath on an SE2 × R(z) space over `bounds` and the config's waist range, motions
-/// checked by baseMotionFree, then segmentsToPathStates. Each state gets the level of the
-/// path state nearest to it.
+/// each run of the path at one waist height simplifiedPath'ed on its own (SE2 × R(z) over
+/// `bounds` and the config's waist range, motions checked by facedMotionFree, the run's seed
+/// drawn from `seed`), the waist changes between runs kept, then facedPathStates with the
+/// path's own states as the detours of segments between two of them. Each state gets the
+/// level of the path state nearest to it. `faced` (out, optional): facedPathStates'.
 std::vector<PathState> pathSkeleton(const PlanningContext& context, const world::Bounds& bounds,
-                                    const std::vector<PathState>& path, std::uint32_t seed);
+                                    const std::vector<PathState>& path, std::uint32_t seed,
+                                    const ShortWalkLimits& limits = ShortWalkLimits(),
+                                    std::vector<bool>* faced = nullptr);
 
 }  // namespace planning
 }  // namespace humanoid_mldof

@@ -95,10 +95,11 @@ struct PlannerConfig {
   /// (raising), checked at every height in between (planning/waist_ramp.h). Optional, default
   /// false (config/planner_table1.yaml: the paper's stops).
   bool waist_change_while_walking = false;
-  /// The tree's path is also given a skeleton (planning/path_skeleton.h: OMPL's PathSimplifier
-  /// on (x, y, θ, z), as the benchmark's OMPL peers' paths) and post-processed the same way;
-  /// that walk is kept where its estimate is lower (plan()). Walks no longer, plan() does the
-  /// post-processing twice. Optional, default false (also in config/planner.yaml).
+  /// The tree's path is given a skeleton (planning/path_skeleton.h: OMPL's PathSimplifier on
+  /// each run at one waist height, segments walked facing their way where that is free) and
+  /// the skeleton is post-processed instead of the tree's path (plan(); the tree's path where
+  /// shortenWalk finds no walk along the skeleton or the path moves joints). Optional, default
+  /// false (also in config/planner.yaml).
   bool path_skeleton = false;
   /// The walker's timing of a waist ramp (not planner.yaml keys: config/walking.yaml's).
   WaistRampTiming waist_ramp_timing;
