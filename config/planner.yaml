@@ -44,16 +44,17 @@ shortcut: true
 # height while walking a move with dz). Optional, default false (config/planner_table1.yaml:
 # every waist change standing, as in the paper).
 waist_change_while_walking: true
-# Not in Table I: the tree's path is given a skeleton before the post-processing, as OMPL users
-# post-process any path (planning/path_skeleton.h: og::PathSimplifier reduceVertices +
-# shortcutPath on each run at one waist height, its segments checked as the walker walks them
-# facing their way: turn at a vertex, walk straight; where that is blocked the tree's own states
-# or the simplifier's sidestep), and that skeleton is post-processed instead of the tree's path
-# (the tree's where shortenWalk finds no walk along the skeleton, or the path moves joints).
-# 20 seeds: cluttered_room 60.0 -> 47.6 s, narrow_gap 23.6 -> 22.4 s, narrow_opening 46.0 ->
-# 45.2 s, corridor_beams 40.4 -> 40.0 s, but paper_table1 36.0 -> 36.8 s and furnished_doorway
-# 32.8 -> 35.2 s: off by default. Optional, default false.
-path_skeleton: false
+# Not in Table I: the tree's path is also given a skeleton, as OMPL users post-process any path
+# (planning/path_skeleton.h: og::PathSimplifier reduceVertices + shortcutPath on each run at one
+# waist height, its segments checked as the walker walks them facing their way: turn at a
+# vertex, walk straight; where that is blocked the tree's own states or the simplifier's
+# sidestep). false: only the tree's path is post-processed; true: only the skeleton (the tree's
+# path where shortenWalk finds no walk along the skeleton, or the path moves joints); both: both,
+# the walk estimated cheaper kept. 20 seeds, false / true / both: paper_table1 36.0 / 36.8 /
+# 35.2 s, cluttered_room 60.0 / 47.6 / 46.4 s, furnished_doorway 32.8 / 35.2 / 32.8 s,
+# narrow_opening 46.0 / 45.2 / 44.0 s; plan() on paper 4.9 / 4.6 / 9.1 ms (README "Short walks").
+# Optional, default false.
+path_skeleton: both
 # Not in Table I: the free-space inputs are tried near obstacles too (from nodes whose own step
 # showed some clearance around them, not in tight spots), their step checked coarse to fine
 # (PlanningContext::bisectedMotionFree, the whole swept volume covered); false: only where the

@@ -299,6 +299,22 @@ bool nominalJoints(const PlanningContext& ctx, const std::vector<PathState>& pat
   return true;
 }
 
+// shortenWalk's estimate of a walk (its chainCost): the footsteps of each move
+// (estimatedSteps), a standing posture change as its stop and change time in step periods.
+double walkEstimate(const PlanningContext& ctx, const std::vector<PathState>& walk) {
+  const common::StepLimits& limits = ctx.config.step_limits;
+  const double slack = stanceSlack(*ctx.robot, limits);
+  double steps = 0.0;
+  for (std::size_t i = 1; i < walk.size(); ++i) {
+    const PathState& a = walk[i - 1];
+    const PathState& b = walk[i];
+    if (!samePose(a, b))
+      steps += estimatedSteps(toGlobalState(a), toGlobalState(b), limits, slack);
+    else
+      steps += postureChangeSteps(b.z - a.z, ctx.config.waist_ramp_timing);
+  }
+  return steps;
+}
 }  // namespace
 
 std::vector<PathState> mergeCollinearMoves(const std::vector<PathState>& path, double max_length) {
@@ -461,20 +477,20 @@ PlanResult plan(const PlanRequest& req) {
       // (path_skeleton.h: a few long straight segments walked facing their way instead of the
       // tree's wiggles, so shortenWalk's poses lie where a short walk may go), and its walk
       // finished. Only a walk shortenWalk found: the skeleton it returns unchanged where it
-      // finds none was not checked as walked. The tree's own path is post-processed instead
-      // where there is no such walk, or the path moves joints (the skeleton has none).
-      bool done = false;
-      if (ctx->config.path_skeleton && nominalJoints(*ctx, r.tree_path)) {
+      // finds none was not checked as walked. The tree's own path is post-processed where there
+      // is no such walk, the path moves joints (the skeleton has none) or `both` asks for it.
+      using PathSkeleton = PlannerConfig::PathSkeleton;
+      std::vector<PathState> skeleton_walk;
+      if (ctx->config.path_skeleton != PathSkeleton::Off && nominalJoints(*ctx, r.tree_path)) {
         const std::vector<PathState> skeleton =
             pathSkeleton(*ctx, sc.bounds, mergeCollinearMoves(r.tree_path, 1e9), req.seed,
                          ctx->config.step_limits);
         const std::vector<PathState> walk = shortenWalk(*ctx, skeleton, ctx->config.step_limits);
-        if (!samePath(walk, skeleton)) {
-          r.path = finish(walk);
-          done = true;
-        }
+        if (!samePath(walk, skeleton)) skeleton_walk = finish(walk);
       }
-      if (!done) {
+      if (!skeleton_walk.empty() && ctx->config.path_skeleton == PathSkeleton::Only) {
+        r.path = std::move(skeleton_walk);
+      } else {
         // Runs of equal inputs as single moves of at most the longest free-space input's length.
         constexpr double kMaxMergedMove = 0.6;  // [m]
         const std::vector<PathState> merged = mergeCollinearMoves(r.tree_path, kMaxMergedMove);
@@ -486,6 +502,11 @@ PlanResult plan(const PlanRequest& req) {
         if (samePath(r.path, merged))
           r.path = shortenWalk(*ctx, r.tree_path, ctx->config.step_limits);
         r.path = finish(r.path);
+        // `both`: the skeleton's walk where it is estimated cheaper (the estimate before the
+        // ramps misses what they save, so after finish).
+        if (!skeleton_walk.empty() &&
+            walkEstimate(*ctx, skeleton_walk) < walkEstimate(*ctx, r.path) - 1e-9)
+          r.path = std::move(skeleton_walk);
       }
       r.collision_checks += ctx->checker->collisionChecks() - before;
       for (std::size_t i = 1; i < r.path.size(); ++i) {

@@ -67,8 +67,15 @@ void readSearch(const YamlReader& r, const YAML::Node& root, PlannerConfig* c) {
   if (const YAML::Node n = r.optional(root, "", "waist_change_while_walking"); n.IsDefined())
     c->waist_change_while_walking = r.boolean(n, "waist_change_while_walking");
   // path_skeleton (optional, default false: shortenWalk on the tree's path).
-  if (const YAML::Node n = r.optional(root, "", "path_skeleton"); n.IsDefined())
-    c->path_skeleton = r.boolean(n, "path_skeleton");
+  if (const YAML::Node n = r.optional(root, "", "path_skeleton"); n.IsDefined()) {
+    using PathSkeleton = PlannerConfig::PathSkeleton;
+    if (n.IsScalar() && n.Scalar() == "both")
+      c->path_skeleton = PathSkeleton::Both;
+    else if (!n.IsScalar() || (n.Scalar() != "true" && n.Scalar() != "false"))
+      r.fail("path_skeleton", "expected true, false or both, got '" + n.Scalar() + "'", n);
+    else
+      c->path_skeleton = r.boolean(n, "path_skeleton") ? PathSkeleton::Only : PathSkeleton::Off;
+  }
 }
 
 // joint_groups (optional, default none): every group the config declares, in file order.

@@ -40,12 +40,17 @@ struct Scene {
     context = planning::makePlanningContext(robot, map, config, scenario.bounds);
   }
   planning::PlanRequest request(std::uint32_t seed, bool skeleton) const {
+    return request(seed, skeleton ? planning::PlannerConfig::PathSkeleton::Only
+                                  : planning::PlannerConfig::PathSkeleton::Off);
+  }
+  planning::PlanRequest request(std::uint32_t seed,
+                                planning::PlannerConfig::PathSkeleton mode) const {
     planning::PlanRequest req;
     req.scenario = scenario;
     req.map = map;
     req.robot = robot;
     req.config = config;
-    req.config.path_skeleton = skeleton;
+    req.config.path_skeleton = mode;
     req.planner = "multilevel-connect";
     req.seed = seed;
     req.time_limit_s = 5.0;
@@ -234,6 +239,38 @@ TEST(PathSkeleton, PlanWithSkeletonIsDeterministicAndWalksFree) {
     }
   }
   EXPECT_GT(differs, 0);
+}
+
+bool sameCommands(const planning::PlanResult& a, const planning::PlanResult& b) {
+  if (a.commands.size() != b.commands.size()) return false;
+  for (std::size_t i = 0; i < a.commands.size(); ++i)
+    if (a.commands[i].dx != b.commands[i].dx || a.commands[i].dy != b.commands[i].dy ||
+        a.commands[i].dtheta != b.commands[i].dtheta || a.commands[i].dz != b.commands[i].dz)
+      return false;
+  return true;
+}
+
+// path_skeleton: both post-processes the tree's path and the skeleton and keeps one of the two
+// walks: per seed its commands are the tree pipeline's or the skeleton's, and each is taken on
+// some seed (else both would be one of them).
+TEST(PathSkeleton, BothKeepsTheTreesOrTheSkeletonsWalk) {
+  using Mode = planning::PlannerConfig::PathSkeleton;
+  int tree = 0, skeleton = 0;
+  for (const char* name : {"cluttered_room", "paper_table1"}) {
+    const Scene s(name);
+    for (std::uint32_t seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+      SCOPED_TRACE(std::string(name) + " seed " + std::to_string(seed));
+      const planning::PlanResult both = planning::plan(s.request(seed, Mode::Both));
+      const planning::PlanResult off = planning::plan(s.request(seed, Mode::Off));
+      const planning::PlanResult only = planning::plan(s.request(seed, Mode::Only));
+      ASSERT_TRUE(both.solved) << both.error;
+      const bool is_off = sameCommands(both, off), is_only = sameCommands(both, only);
+      EXPECT_TRUE(is_off || is_only);
+      if (!sameCommands(off, only)) tree += is_off ? 1 : 0, skeleton += is_only ? 1 : 0;
+    }
+  }
+  EXPECT_GT(tree, 0);
+  EXPECT_GT(skeleton, 0);
 }
 
 // On an open floor every segment of a skeleton is walked facing its way: turns in place and

@@ -363,12 +363,17 @@ TEST(Config, BadInputNamesTheKey) {
   expectConfigError(replaced(t, "w_q: 2.0", "w_q: -2.0"), "metric.w_q: must be > 0");
   expectConfigError(replaced(t, "  max: 0.67", "  max: 0.2"), "waist_height");
   expectConfigError(replaced(t, "w_q: 2.0", "w_q: two"), "metric.w_q: expected a number");
-  expectConfigError(replaced(t, "path_skeleton: false", "path_skeleton: maybe"), "path_skeleton");
-  // path_skeleton is read (off in the packaged file: longer walks on two scenes).
-  EXPECT_FALSE(parsePlannerConfig(t, "t.yaml").path_skeleton);
-  EXPECT_TRUE(
-      parsePlannerConfig(replaced(t, "path_skeleton: false", "path_skeleton: true"), "t.yaml")
-          .path_skeleton);
+  expectConfigError(replaced(t, "path_skeleton: both", "path_skeleton: maybe"),
+                    "path_skeleton: expected true, false or both, got 'maybe'");
+  // path_skeleton is read (both in the packaged file: the shortest walks), false and true too.
+  using PathSkeleton = PlannerConfig::PathSkeleton;
+  EXPECT_EQ(parsePlannerConfig(t, "t.yaml").path_skeleton, PathSkeleton::Both);
+  EXPECT_EQ(parsePlannerConfig(replaced(t, "path_skeleton: both", "path_skeleton: true"), "t.yaml")
+                .path_skeleton,
+            PathSkeleton::Only);
+  EXPECT_EQ(parsePlannerConfig(replaced(t, "path_skeleton: both", "path_skeleton: false"), "t.yaml")
+                .path_skeleton,
+            PathSkeleton::Off);
   // An empty input set.
   std::string empty =
       t.substr(0, t.find("    inputs:               # Table I inputs (x, y, theta)"));

@@ -95,12 +95,14 @@ struct PlannerConfig {
   /// (raising), checked at every height in between (planning/waist_ramp.h). Optional, default
   /// false (config/planner_table1.yaml: the paper's stops).
   bool waist_change_while_walking = false;
-  /// The tree's path is given a skeleton (planning/path_skeleton.h: OMPL's PathSimplifier on
-  /// each run at one waist height, segments walked facing their way where that is free) and
-  /// the skeleton is post-processed instead of the tree's path (plan(); the tree's path where
-  /// shortenWalk finds no walk along the skeleton or the path moves joints). Optional, default
-  /// false (also in config/planner.yaml).
-  bool path_skeleton = false;
+  /// Which path plan() post-processes. The skeleton (planning/path_skeleton.h) is OMPL's
+  /// PathSimplifier on each run of the tree's path at one waist height, its segments walked
+  /// facing their way where that is free. Only: the skeleton instead of the tree's path (the
+  /// tree's where shortenWalk finds no walk along the skeleton or the path moves joints); Both:
+  /// both post-processed, the walk estimated cheaper kept. YAML `path_skeleton`: false (Off),
+  /// true (Only) or both. Optional, default Off (config/planner.yaml: both).
+  enum class PathSkeleton { Off, Only, Both };
+  PathSkeleton path_skeleton = PathSkeleton::Off;
   /// The walker's timing of a waist ramp (not planner.yaml keys: config/walking.yaml's).
   WaistRampTiming waist_ramp_timing;
   /// The walking generator's step limits the collision step envelope covers (not a planner.yaml
