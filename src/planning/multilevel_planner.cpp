@@ -255,6 +255,7 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
       if (v.known == 2) ++stats_.previews_reused;  // the new node's level, found before
     }
     if (v.known != 2) continue;
+    chosen_ = &v;
     out.state = candidates_[di.second];
     out.level = v.level;
     out.parent = &near;
@@ -290,8 +291,16 @@ MultiLevelPlannerBase::ExtendResult MultiLevelPlannerBase::extendFrom(SearchTree
   node.goal_tree = tree.goalTree();
   // GET_INPUTS(x_near) and CONVERT_STATE happen inside GEN_STATE via near.level.
   if (!genState(near, x, tree.goalTree(), node, max_distance)) return ExtendResult::Trapped;
-  if (node.level != near.level) ++stats_.level_switches;
-  TreeNode* n = tree.add(std::move(node));
+  // The same accepted input from the same node again (near is the nearest to many samples)
+  // makes a copy of the child it made before: same state, level, parent and clearance, so
+  // extending the copy would repeat the child's answers with their checks. The child stands for it.
+  TreeNode* n = chosen_->child;
+  if (n) {
+    ++stats_.duplicates_skipped;
+  } else {
+    if (node.level != near.level) ++stats_.level_switches;
+    n = chosen_->child = tree.add(std::move(node));
+  }
   if (added) *added = n;
   return nearEnough(n->state, x) ? ExtendResult::Reached : ExtendResult::Advanced;
 }

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include <octomap/OcTree.h>
 #include <ompl/base/PlannerData.h>
@@ -42,6 +43,7 @@ class Testable : public P {
   using P::applyInput;
   using P::connect;
   using P::convertState;
+  using P::extendFrom;
   using P::genState;
   using P::getInputs;
   using P::globalState;
@@ -649,6 +651,91 @@ TEST(Functions, ConnectOnAnEmptyTreeIsTrapped) {
                        ompl::base::plannerNonTerminatingCondition()),
             Testable<MultiLevelRRTConnect>::ExtendResult::Trapped);
   EXPECT_EQ(last, nullptr);
+}
+
+TEST(Functions, ExtendingWithTheSameInputAgainGivesTheChildItMade) {
+  // Open floor: from the root toward the same target GEN_STATE picks the same input twice; the
+  // second extension returns the child of the first instead of adding a copy of it.
+  const Scene s = makeScene({}, {0, 0, 0}, {3, 0, 0});
+  PlanningContextPtr ctx = contextFor(s);
+  for (const bool goal_tree : {false, true}) {
+    auto p = testable<MultiLevelRRTConnect>(ctx);
+    SearchTree tree(ctx->space->metric(), 1, goal_tree);
+    TreeNode root;
+    root.state = ctx->nominalState(0, 0, 0);
+    root.goal_tree = goal_tree;
+    root.clearance = 0.5;
+    const TreeNode* r = tree.add(root);
+    const GlobalState target = ctx->nominalState(3.0, 0.5, 0.0);
+    TreeNode* first = nullptr;
+    TreeNode* second = nullptr;
+    ASSERT_NE(p->extendFrom(tree, *r, target, &first),
+              Testable<MultiLevelRRTConnect>::ExtendResult::Trapped);
+    ASSERT_NE(p->extendFrom(tree, *r, target, &second),
+              Testable<MultiLevelRRTConnect>::ExtendResult::Trapped);
+    EXPECT_EQ(first, second);
+    EXPECT_EQ(tree.size(), 2u);
+    EXPECT_EQ(p->stats().duplicates_skipped, 1u);
+    // Toward another target another input: a new child.
+    TreeNode* third = nullptr;
+    p->extendFrom(tree, *r, ctx->nominalState(-3.0, 0.0, 0.0), &third);
+    ASSERT_TRUE(third);
+    EXPECT_NE(third, first);
+    EXPECT_EQ(tree.size(), 3u);
+  }
+}
+
+TEST(Trees, NoNodeHasTwoChildrenFromOneInput) {
+  // Cluttered room, seed 7: the nearest node to many samples is extended with the same input
+  // again and again (without the check ~140 of 613 nodes were such copies).
+  const Scene& s = scene(scenarioDir() + "/cluttered_room.yaml");
+  for (const std::string planner : {"multilevel-connect", "multilevel-rrt"}) {
+    PlanRequest req = request(s, planner, 7, 20.0);
+    req.keep_trees = true;
+    const PlanResult r = plan(req);
+    ASSERT_TRUE(r.solved) << r.error;
+    EXPECT_GT(r.planner_object->stats().duplicates_skipped, 0u) << planner;
+    for (const SearchTree* t : {r.planner_object->startTree(), r.planner_object->goalTree()}) {
+      if (!t) continue;
+      std::map<std::tuple<const TreeNode*, int, int>, int> made;
+      for (const auto& node : t->nodes())
+        if (node->parent) ++made[{node->parent, node->input, node->input_level}];
+      for (const auto& m : made) EXPECT_EQ(m.second, 1) << planner;
+    }
+  }
+}
+
+TEST(Trees, NearestNeighborIsTheNearestNode) {
+  // Scanned (small tree) and from the GNAT (large): always a node at the least metric distance,
+  // over states differing in every term of the metric (theta across the wrap, z, joints).
+  const Scene s = makeScene({}, {0, 0, 0}, {1, 0, 0});
+  PlanningContextPtr ctx = contextFor(s);
+  const Metric& m = ctx->space->metric();
+  ompl::RNG rng;
+  rng.setLocalSeed(3);
+  auto randomState = [&]() {
+    GlobalState g = ctx->nominalState(rng.uniformReal(-2, 2), rng.uniformReal(-2, 2),
+                                      rng.uniformReal(-M_PI, M_PI));
+    g[kDofZ] += rng.uniformReal(-0.1, 0.0);
+    for (std::size_t k = kNumBaseDofs; k < g.size(); ++k) g[k] += rng.uniformReal(-0.3, 0.3);
+    return g;
+  };
+  SearchTree tree(m, 1, false);
+  int queries = 0;
+  while (tree.size() < 2 * SearchTree::kScanNodes) {
+    TreeNode n;
+    n.state = randomState();
+    tree.add(n);
+    for (int q = 0; q < 3; ++q, ++queries) {
+      const GlobalState x = randomState();
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& node : tree.nodes()) best = std::min(best, m.distance(x, node->state));
+      const TreeNode* found = tree.nearestNeighbor(x);
+      ASSERT_TRUE(found);
+      ASSERT_EQ(m.distance(x, found->state), best) << "tree of " << tree.size();
+    }
+  }
+  EXPECT_GT(queries, 1000);
 }
 
 // --- OMPL conventions -------------------------------------------------------------------------

@@ -33,6 +33,7 @@ struct PlannerStats {
   std::uint64_t previews_reused = 0;  // levels known from a clearance >= D (no preview query)
                                       // or from the node's input checked before (verdicts)
   std::uint64_t verdicts_reused = 0;  // GEN_STATE inputs answered from an earlier check
+  std::uint64_t duplicates_skipped = 0;  // extensions that made a node's existing child again
 };
 
 /// Common machinery of Fig. 5. Subclasses implement solve().
@@ -194,6 +195,7 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
     std::int8_t known = 0;  // 0: not yet checked, 1: rejected, 2: accepted
     int level = 0, input = -1, input_level = 0;
     double clearance = 0.0;
+    TreeNode* child = nullptr;  // the node this input made from the node, once added
   };
   struct NodeVerdicts {
     GlobalState state;
@@ -204,6 +206,7 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
     std::vector<InputVerdict> inputs;
   };
   std::unordered_map<const TreeNode*, NodeVerdicts> verdicts_;
+  InputVerdict* chosen_ = nullptr;  // the verdict of the input the last successful genState chose
   std::string last_error_;
   mutable std::vector<ompl::base::State*> pd_states_;  // states handed out by getPlannerData
 };
