@@ -30,8 +30,9 @@ struct TreeNode {
   double clearance = 0.0;
 };
 
-/// The search tree of one RRT: nodes (owned) plus OMPL nearest-neighbour structure (GNAT,
-/// pivots seeded for determinism).
+/// The search tree of one RRT: nodes (owned) plus a nearest-neighbour search: a scan of the
+/// nodes while the tree is small, OMPL's GNAT (pivots seeded for determinism) once it is large.
+/// Both find the node at the least metric distance (ties: the scan takes the oldest node).
 class SearchTree {
  public:
   SearchTree(const Metric& metric, std::uint_fast32_t seed, bool goal_tree);
@@ -43,13 +44,18 @@ class SearchTree {
   std::size_t size() const { return nodes_.size(); }
   bool goalTree() const { return goal_tree_; }
   void clear();
+  /// Up to this many nodes NEAREST_NEIGHBOR scans them; beyond, it asks the GNAT.
+  static constexpr std::size_t kScanNodes = 256;
 
  private:
   Metric metric_;
   std::uint_fast32_t seed_;
   bool goal_tree_;
   std::vector<std::unique_ptr<TreeNode>> nodes_;
-  std::unique_ptr<ompl::NearestNeighbors<TreeNode*>> nn_;
+  // (x, y, z) of each node, in nodes_' order: the scan's lower bound on the distance, read
+  // from one array.
+  std::vector<double> xyz_;
+  std::unique_ptr<ompl::NearestNeighbors<TreeNode*>> nn_;  // made when the tree outgrows the scan
   mutable TreeNode query_;
 };
 
