@@ -165,17 +165,33 @@ void MultiLevelPlannerBase::applyInput(const GlobalState& x, int level, int inpu
   // The walking model: a relative move (dx, dy) in the robot frame, then the turn dθ.
   // Goal tree: the parent P = C ⊕ u, so the child is C = P ⊕ u⁻¹.
   if (!reversed) {
-    const double c = std::cos(x[kDofTheta]), s = std::sin(x[kDofTheta]);
+    double c, s;
+    cosSin(x[kDofTheta], &c, &s);
     out[kDofX] = x[kDofX] + c * dx - s * dy;
     out[kDofY] = x[kDofY] + s * dx + c * dy;
     out[kDofTheta] = wrapAngle(x[kDofTheta] + dth);
   } else {
     const double th = wrapAngle(x[kDofTheta] - dth);
-    const double c = std::cos(th), s = std::sin(th);
+    double c, s;
+    cosSin(th, &c, &s);
     out[kDofX] = x[kDofX] - (c * dx - s * dy);
     out[kDofY] = x[kDofY] - (s * dx + c * dy);
     out[kDofTheta] = th;
   }
+}
+
+void MultiLevelPlannerBase::cosSin(double angle, double* c, double* s) const {
+  for (const TrigEntry& e : trig_)
+    if (e.angle == angle && std::signbit(e.angle) == std::signbit(angle)) {  // -0 is not +0
+      *c = e.c;
+      *s = e.s;
+      return;
+    }
+  TrigEntry& e = trig_[trig_next_];
+  trig_next_ = (trig_next_ + 1) % trig_.size();
+  e = {angle, std::cos(angle), std::sin(angle)};
+  *c = e.c;
+  *s = e.s;
 }
 
 bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& target, bool reversed,
@@ -195,8 +211,14 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
     // A returning level's inputs only bring its joints back toward nominal.
     if (!reversed && combo.returning_input[i] && !set.towardNominal(near.state, cand, combo, i))
       continue;
-    // Stepping straight back onto the parent adds nothing to the tree.
-    if (near.parent && m.distance(cand, near.parent->state) < 1e-9) continue;
+    // Stepping straight back onto the parent adds nothing to the tree. (The metric's first
+    // terms, not below 1e-17, already put the parent more than 1e-9 away.)
+    if (near.parent) {
+      const GlobalState& ps = near.parent->state;
+      const double dx = cand[kDofX] - ps[kDofX], dy = cand[kDofY] - ps[kDofY],
+                   dz = cand[kDofZ] - ps[kDofZ];
+      if (dx * dx + dy * dy + m.w_z * dz * dz < 1e-17 && m.distance(cand, ps) < 1e-9) continue;
+    }
     const double d = m.distance(cand, target);
     if (d >= max_distance) continue;
     order_.emplace_back(d, i);

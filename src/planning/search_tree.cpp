@@ -1,5 +1,7 @@
 #include "humanoid_mldof/planning/search_tree.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include <ompl/datastructures/GreedyKCenters.h>
@@ -33,14 +35,16 @@ SearchTree::~SearchTree() = default;
 
 void SearchTree::clear() {
   nodes_.clear();
-  xyz_.clear();
+  keys_.clear();
   nn_.reset();
 }
 
 TreeNode* SearchTree::add(TreeNode node) {
   nodes_.push_back(std::make_unique<TreeNode>(std::move(node)));
   TreeNode* n = nodes_.back().get();
-  xyz_.insert(xyz_.end(), {n->state[kDofX], n->state[kDofY], n->state[kDofZ]});
+  const double half = 0.5 * n->state[kDofTheta];
+  keys_.insert(keys_.end(),
+               {n->state[kDofX], n->state[kDofY], n->state[kDofZ], std::cos(half), std::sin(half)});
   if (nn_) {
     nn_->add(n);
   } else if (nodes_.size() > kScanNodes) {
@@ -60,18 +64,21 @@ const TreeNode* SearchTree::nearestNeighbor(const GlobalState& x) const {
     query_.state = x;
     return nn_->nearest(&query_);
   }
-  // The metric's first terms, Δx² + Δy² + w_z Δz², summed in its order, never exceed its
-  // square (the other terms are not negative), so a node whose partial sum is beyond the best
-  // distance so far (squared, with a margin for rounding) cannot be nearer: the full distance,
-  // with its cosine, is computed for few nodes.
+  // A lower bound of the metric's square from each node's key, summed in the metric's order
+  // (Δx² + Δy² + w_z Δz², then w_q (2 − 2|cos(Δθ/2)|) from the half angles' cosines and sines,
+  // less a margin for their rounding; the joint term is not negative): a node whose bound is
+  // beyond the best distance so far (squared, with a margin) cannot be nearer, so the full
+  // distance is computed for few nodes.
   const int n = static_cast<int>(x.size());
-  const double qx = x[kDofX], qy = x[kDofY], qz = x[kDofZ], wz = metric_.w_z;
+  const double qx = x[kDofX], qy = x[kDofY], qz = x[kDofZ], wz = metric_.w_z, wq = metric_.w_q;
+  const double qc = std::cos(0.5 * x[kDofTheta]), qs = std::sin(0.5 * x[kDofTheta]);
   double best = std::numeric_limits<double>::infinity(), bound = best;
   const TreeNode* nearest = nullptr;
-  const double* p = xyz_.data();
-  for (std::size_t i = 0; i < nodes_.size(); ++i, p += 3) {
-    const double dx = qx - p[0], dy = qy - p[1], dz = qz - p[2];
-    if (dx * dx + dy * dy + wz * dz * dz > bound) continue;
+  const double* k = keys_.data();
+  for (std::size_t i = 0; i < nodes_.size(); ++i, k += kKey) {
+    const double dx = qx - k[0], dy = qy - k[1], dz = qz - k[2];
+    const double dq2 = std::max(0.0, 2.0 - 2.0 * std::fabs(qc * k[3] + qs * k[4]) - 1e-12);
+    if (dx * dx + dy * dy + wz * dz * dz + wq * dq2 > bound) continue;
     const double d = metric_.distance(x.data(), nodes_[i]->state.data(), n);
     if (d < best) {
       best = d;

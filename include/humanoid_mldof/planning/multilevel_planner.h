@@ -4,6 +4,7 @@
 // (multilevel_rrt.h, multilevel_rrt_connect.h) implement solve().
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -95,6 +96,9 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   /// reversed = the goal tree's inverse input. Writes the result to out.
   void applyInput(const GlobalState& x, int level, int input, bool reversed,
                   GlobalState& out) const;
+  /// cos and sin of an angle, remembered for the last few angles: applyInput turns by the same
+  /// few headings (near's, near's less each turn input) for every input of a node.
+  void cosSin(double angle, double* c, double* s) const;
   /// GEN_STATE: every input of near's level applied; the in-bounds, collision-free result nearest
   /// to target wins (collision checks in order of distance, so usually one). The motion of the
   /// step is checked too (checkStep). A free-space input counts only where its whole sweep is
@@ -186,6 +190,11 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   double max_preview_ = 0.0;                             // the largest D of any level
   int full_level_ = 0;                                   // full_dof: the combination of every level
   collision::PlacedShapes shapes_;                       // checkStep's scratch
+  struct TrigEntry {
+    double angle = std::numeric_limits<double>::quiet_NaN(), c = 1.0, s = 0.0;
+  };
+  mutable std::array<TrigEntry, 4> trig_;  // cosSin's memory (NaN: empty; never equal)
+  mutable std::size_t trig_next_ = 0;
   // GEN_STATE's verdict on each input of a node, found once: whether the input's step was
   // accepted (checkStep, the goal tree's recheck, the level rule) and what it made, which depend
   // on the node and the input alone. RRT extends from the same nodes again and again (the

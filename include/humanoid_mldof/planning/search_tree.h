@@ -52,9 +52,10 @@ class SearchTree {
   std::uint_fast32_t seed_;
   bool goal_tree_;
   std::vector<std::unique_ptr<TreeNode>> nodes_;
-  // (x, y, z) of each node, in nodes_' order: the scan's lower bound on the distance, read
-  // from one array.
-  std::vector<double> xyz_;
+  // Per node, in nodes_' order: x, y, z, cos(θ/2), sin(θ/2), the scan's lower bound on the
+  // distance read from one array.
+  static constexpr int kKey = 5;
+  std::vector<double> keys_;
   std::unique_ptr<ompl::NearestNeighbors<TreeNode*>> nn_;  // made when the tree outgrows the scan
   mutable TreeNode query_;
 };
