@@ -241,6 +241,7 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
     nv.clearance = near.clearance;
     nv.reversed = reversed;
     nv.inputs.assign(lv.inputs.size(), InputVerdict{});
+    nv.edge_free.fill(0);
   }
   auto verdictOf = [&](int i) -> InputVerdict {
     InputVerdict v;
@@ -252,9 +253,13 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
     if (!checkStep(near, cand, lv.freeSpaceOnly(i), kind, &clearance)) return v;
     // Goal tree: this input is walked right BEFORE near's own, whose step may still lag behind
     // it, so near's edge is rechecked for the pair when the kinds differ.
-    if (reversed && near.parent && kind != before &&
-        !context_->bisectedMotionFree(near.state, near.parent->state, kind))
-      return v;
+    if (reversed && near.parent && kind != before) {
+      // Found once per kind: the inputs of other kinds mostly share one pair kind (Any).
+      std::int8_t& edge = nv.edge_free[static_cast<std::size_t>(kind)];
+      if (edge == 0)
+        edge = context_->bisectedMotionFree(near.state, near.parent->state, kind) ? 2 : 1;
+      if (edge == 1) return v;
+    }
     const int level = levelAt(cand, clearance);  // the level rule, at the new state
     int input = i, input_level = near.level;
     if (reversed) {

@@ -592,6 +592,49 @@ TEST(Functions, GenStateChecksEachInputOfANodeOnce) {
   }
 }
 
+TEST(Functions, GenStateOnTheGoalTreeAnswersAsAFreshCheck) {
+  // Goal tree, a node near a wall with a parent: its edge is rechecked for each pair kind (once
+  // per kind, kept with the node's verdicts); every answer equals a fresh planner's, and asking
+  // again checks nothing.
+  const Scene s = makeScene({box(0.2, 3.0, 2.0, 0.45, 0.0, 1.0)}, {-1, 0, 0}, {0, 0, 0});
+  PlanningContextPtr ctx = contextFor(s);
+  auto p = testable<MultiLevelRRTConnect>(ctx);
+  TreeNode parent;
+  parent.state = ctx->nominalState(0.0, 0.0, 0.0);
+  parent.goal_tree = true;
+  TreeNode near;
+  near.state = ctx->nominalState(-0.05, 0.0, 0.0);
+  near.parent = &parent;
+  near.input = 0;  // (0.05, 0, 0) walked forward from near reaches the parent
+  near.goal_tree = true;
+  near.clearance = 0.03;
+  const std::vector<GlobalState> targets = {
+      ctx->nominalState(-3.0, 0.3, 0.0), ctx->nominalState(0.1, 2.0, 0.0),
+      ctx->nominalState(0.1, -2.0, 0.5), ctx->nominalState(-2.0, 0.0, 1.0)};
+  auto same = [](const TreeNode& a, const TreeNode& b) {
+    return a.state == b.state && a.level == b.level && a.input == b.input &&
+           a.input_level == b.input_level && a.clearance == b.clearance && a.parent == b.parent;
+  };
+  int accepted = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const GlobalState& t : targets) {
+      TreeNode out, expected;
+      const std::uint64_t c0 = ctx->checker->collisionChecks();
+      const bool ok = p->genState(near, t, true, out);
+      const std::uint64_t checks = ctx->checker->collisionChecks() - c0;
+      ASSERT_EQ(ok, testable<MultiLevelRRTConnect>(ctx)->genState(near, t, true, expected));
+      if (pass == 1) {
+        EXPECT_EQ(checks, 0u);
+      }
+      if (ok) {
+        ++accepted;
+        EXPECT_TRUE(same(out, expected));
+      }
+    }
+  }
+  EXPECT_GT(accepted, 0);
+}
+
 TEST(Functions, BisectedMotionFreeCoversTheWholeMotion) {
   // Straight motions in the cluttered room, long and short, with and without a waist change:
   // where the coarse-to-fine check says free, exact checks every 5 mm / 0.5 deg along the motion

@@ -17,6 +17,7 @@
 #include <ompl/base/Planner.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "humanoid_mldof/collision/motion_kind.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/planning/search_tree.h"
 #include "humanoid_mldof/planning/state_space.h"
@@ -213,6 +214,9 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
     double clearance = 0.0;
     bool reversed = false;
     std::vector<InputVerdict> inputs;
+    // Goal tree: near's own edge rechecked for a pair kind (index: the MotionKind), 0: not yet,
+    // 1: not free, 2: free.
+    std::array<std::int8_t, collision::kNumMotionKinds> edge_free{};
   };
   std::unordered_map<const TreeNode*, NodeVerdicts> verdicts_;
   InputVerdict* chosen_ = nullptr;  // the verdict of the input the last successful genState chose
