@@ -26,8 +26,9 @@ class SeededGNAT : public ompl::NearestNeighborsGNATNoThreadSafety<TreeNode*> {
 
 }  // namespace
 
-SearchTree::SearchTree(const Metric& metric, std::uint_fast32_t seed, bool goal_tree)
-    : metric_(metric), seed_(seed), goal_tree_(goal_tree) {
+SearchTree::SearchTree(const Metric& metric, std::uint_fast32_t seed, bool goal_tree,
+                       std::size_t scan_nodes)
+    : metric_(metric), seed_(seed), goal_tree_(goal_tree), scan_nodes_(scan_nodes) {
   clear();
 }
 
@@ -47,7 +48,7 @@ TreeNode* SearchTree::add(TreeNode node) {
                {n->state[kDofX], n->state[kDofY], n->state[kDofZ], std::cos(half), std::sin(half)});
   if (nn_) {
     nn_->add(n);
-  } else if (nodes_.size() > kScanNodes) {
+  } else if (nodes_.size() > scan_nodes_) {
     nn_ = std::make_unique<SeededGNAT>(seed_);
     const Metric m = metric_;
     nn_->setDistanceFunction([m](TreeNode* const& a, TreeNode* const& b) {

@@ -763,9 +763,10 @@ TEST(Trees, NearestNeighborIsTheNearestNode) {
     for (std::size_t k = kNumBaseDofs; k < g.size(); ++k) g[k] += rng.uniformReal(-0.3, 0.3);
     return g;
   };
-  SearchTree tree(m, 1, false);
+  const std::size_t scan = 200;  // scanned up to 200 nodes, the GNAT beyond
+  SearchTree tree(m, 1, false, scan);
   int queries = 0;
-  while (tree.size() < 2 * SearchTree::kScanNodes) {
+  while (tree.size() < 3 * scan) {
     TreeNode n;
     n.state = randomState();
     tree.add(n);

@@ -35,7 +35,9 @@ struct TreeNode {
 /// Both find the node at the least metric distance (ties: the scan takes the oldest node).
 class SearchTree {
  public:
-  SearchTree(const Metric& metric, std::uint_fast32_t seed, bool goal_tree);
+  /// scan_nodes: the most nodes NEAREST_NEIGHBOR scans (kScanNodes; tests make it small).
+  SearchTree(const Metric& metric, std::uint_fast32_t seed, bool goal_tree,
+             std::size_t scan_nodes = kScanNodes);
   ~SearchTree();
   TreeNode* add(TreeNode node);
   /// NEAREST_NEIGHBOR; nullptr for an empty tree.
@@ -44,13 +46,16 @@ class SearchTree {
   std::size_t size() const { return nodes_.size(); }
   bool goalTree() const { return goal_tree_; }
   void clear();
-  /// Up to this many nodes NEAREST_NEIGHBOR scans them; beyond, it asks the GNAT.
-  static constexpr std::size_t kScanNodes = 256;
+  /// Up to this many nodes NEAREST_NEIGHBOR scans them; beyond, it asks the GNAT. (The pruned
+  /// scan costs ~15 instructions a node; on narrow_opening's trees of 500-3000 nodes it takes
+  /// 12 % fewer of the tree's instructions than the GNAT from 256 nodes on, callgrind.)
+  static constexpr std::size_t kScanNodes = 8192;
 
  private:
   Metric metric_;
   std::uint_fast32_t seed_;
   bool goal_tree_;
+  std::size_t scan_nodes_;
   std::vector<std::unique_ptr<TreeNode>> nodes_;
   // Per node, in nodes_' order: x, y, z, cos(θ/2), sin(θ/2), the scan's lower bound on the
   // distance read from one array.
