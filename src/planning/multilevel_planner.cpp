@@ -165,17 +165,33 @@ void MultiLevelPlannerBase::applyInput(const GlobalState& x, int level, int inpu
   // The walking model: a relative move (dx, dy) in the robot frame, then the turn dθ.
   // Goal tree: the parent P = C ⊕ u, so the child is C = P ⊕ u⁻¹.
   if (!reversed) {
-    const double c = std::cos(x[kDofTheta]), s = std::sin(x[kDofTheta]);
+    double c, s;
+    cosSin(x[kDofTheta], &c, &s);
     out[kDofX] = x[kDofX] + c * dx - s * dy;
     out[kDofY] = x[kDofY] + s * dx + c * dy;
     out[kDofTheta] = wrapAngle(x[kDofTheta] + dth);
   } else {
     const double th = wrapAngle(x[kDofTheta] - dth);
-    const double c = std::cos(th), s = std::sin(th);
+    double c, s;
+    cosSin(th, &c, &s);
     out[kDofX] = x[kDofX] - (c * dx - s * dy);
     out[kDofY] = x[kDofY] - (s * dx + c * dy);
     out[kDofTheta] = th;
   }
+}
+
+void MultiLevelPlannerBase::cosSin(double angle, double* c, double* s) const {
+  for (const TrigEntry& e : trig_)
+    if (e.angle == angle && std::signbit(e.angle) == std::signbit(angle)) {  // -0 is not +0
+      *c = e.c;
+      *s = e.s;
+      return;
+    }
+  TrigEntry& e = trig_[trig_next_];
+  trig_next_ = (trig_next_ + 1) % trig_.size();
+  e = {angle, std::cos(angle), std::sin(angle)};
+  *c = e.c;
+  *s = e.s;
 }
 
 bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& target, bool reversed,
@@ -195,8 +211,14 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
     // A returning level's inputs only bring its joints back toward nominal.
     if (!reversed && combo.returning_input[i] && !set.towardNominal(near.state, cand, combo, i))
       continue;
-    // Stepping straight back onto the parent adds nothing to the tree.
-    if (near.parent && m.distance(cand, near.parent->state) < 1e-9) continue;
+    // Stepping straight back onto the parent adds nothing to the tree. (The metric's first
+    // terms, not below 1e-17, already put the parent more than 1e-9 away.)
+    if (near.parent) {
+      const GlobalState& ps = near.parent->state;
+      const double dx = cand[kDofX] - ps[kDofX], dy = cand[kDofY] - ps[kDofY],
+                   dz = cand[kDofZ] - ps[kDofZ];
+      if (dx * dx + dy * dy + m.w_z * dz * dz < 1e-17 && m.distance(cand, ps) < 1e-9) continue;
+    }
     const double d = m.distance(cand, target);
     if (d >= max_distance) continue;
     order_.emplace_back(d, i);
@@ -219,6 +241,7 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
     nv.clearance = near.clearance;
     nv.reversed = reversed;
     nv.inputs.assign(lv.inputs.size(), InputVerdict{});
+    nv.edge_free.fill(0);
   }
   auto verdictOf = [&](int i) -> InputVerdict {
     InputVerdict v;
@@ -230,9 +253,13 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
     if (!checkStep(near, cand, lv.freeSpaceOnly(i), kind, &clearance)) return v;
     // Goal tree: this input is walked right BEFORE near's own, whose step may still lag behind
     // it, so near's edge is rechecked for the pair when the kinds differ.
-    if (reversed && near.parent && kind != before &&
-        !context_->bisectedMotionFree(near.state, near.parent->state, kind))
-      return v;
+    if (reversed && near.parent && kind != before) {
+      // Found once per kind: the inputs of other kinds mostly share one pair kind (Any).
+      std::int8_t& edge = nv.edge_free[static_cast<std::size_t>(kind)];
+      if (edge == 0)
+        edge = context_->bisectedMotionFree(near.state, near.parent->state, kind) ? 2 : 1;
+      if (edge == 1) return v;
+    }
     const int level = levelAt(cand, clearance);  // the level rule, at the new state
     int input = i, input_level = near.level;
     if (reversed) {
@@ -255,6 +282,7 @@ bool MultiLevelPlannerBase::genState(const TreeNode& near, const GlobalState& ta
       if (v.known == 2) ++stats_.previews_reused;  // the new node's level, found before
     }
     if (v.known != 2) continue;
+    chosen_ = &v;
     out.state = candidates_[di.second];
     out.level = v.level;
     out.parent = &near;
@@ -290,8 +318,16 @@ MultiLevelPlannerBase::ExtendResult MultiLevelPlannerBase::extendFrom(SearchTree
   node.goal_tree = tree.goalTree();
   // GET_INPUTS(x_near) and CONVERT_STATE happen inside GEN_STATE via near.level.
   if (!genState(near, x, tree.goalTree(), node, max_distance)) return ExtendResult::Trapped;
-  if (node.level != near.level) ++stats_.level_switches;
-  TreeNode* n = tree.add(std::move(node));
+  // The same accepted input from the same node again (near is the nearest to many samples)
+  // makes a copy of the child it made before: same state, level, parent and clearance, so
+  // extending the copy would repeat the child's answers with their checks. The child stands for it.
+  TreeNode* n = chosen_->child;
+  if (n) {
+    ++stats_.duplicates_skipped;
+  } else {
+    if (node.level != near.level) ++stats_.level_switches;
+    n = chosen_->child = tree.add(std::move(node));
+  }
   if (added) *added = n;
   return nearEnough(n->state, x) ? ExtendResult::Reached : ExtendResult::Advanced;
 }

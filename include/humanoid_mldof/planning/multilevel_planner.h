@@ -4,6 +4,7 @@
 // (multilevel_rrt.h, multilevel_rrt_connect.h) implement solve().
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -16,6 +17,7 @@
 #include <ompl/base/Planner.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "humanoid_mldof/collision/motion_kind.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/planning/search_tree.h"
 #include "humanoid_mldof/planning/state_space.h"
@@ -33,6 +35,7 @@ struct PlannerStats {
   std::uint64_t previews_reused = 0;  // levels known from a clearance >= D (no preview query)
                                       // or from the node's input checked before (verdicts)
   std::uint64_t verdicts_reused = 0;  // GEN_STATE inputs answered from an earlier check
+  std::uint64_t duplicates_skipped = 0;  // extensions that made a node's existing child again
 };
 
 /// Common machinery of Fig. 5. Subclasses implement solve().
@@ -94,6 +97,9 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   /// reversed = the goal tree's inverse input. Writes the result to out.
   void applyInput(const GlobalState& x, int level, int input, bool reversed,
                   GlobalState& out) const;
+  /// cos and sin of an angle, remembered for the last few angles: applyInput turns by the same
+  /// few headings (near's, near's less each turn input) for every input of a node.
+  void cosSin(double angle, double* c, double* s) const;
   /// GEN_STATE: every input of near's level applied; the in-bounds, collision-free result nearest
   /// to target wins (collision checks in order of distance, so usually one). The motion of the
   /// step is checked too (checkStep). A free-space input counts only where its whole sweep is
@@ -185,6 +191,11 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
   double max_preview_ = 0.0;                             // the largest D of any level
   int full_level_ = 0;                                   // full_dof: the combination of every level
   collision::PlacedShapes shapes_;                       // checkStep's scratch
+  struct TrigEntry {
+    double angle = std::numeric_limits<double>::quiet_NaN(), c = 1.0, s = 0.0;
+  };
+  mutable std::array<TrigEntry, 4> trig_;  // cosSin's memory (NaN: empty; never equal)
+  mutable std::size_t trig_next_ = 0;
   // GEN_STATE's verdict on each input of a node, found once: whether the input's step was
   // accepted (checkStep, the goal tree's recheck, the level rule) and what it made, which depend
   // on the node and the input alone. RRT extends from the same nodes again and again (the
@@ -194,6 +205,7 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
     std::int8_t known = 0;  // 0: not yet checked, 1: rejected, 2: accepted
     int level = 0, input = -1, input_level = 0;
     double clearance = 0.0;
+    TreeNode* child = nullptr;  // the node this input made from the node, once added
   };
   struct NodeVerdicts {
     GlobalState state;
@@ -202,8 +214,12 @@ class MultiLevelPlannerBase : public ompl::base::Planner {
     double clearance = 0.0;
     bool reversed = false;
     std::vector<InputVerdict> inputs;
+    // Goal tree: near's own edge rechecked for a pair kind (index: the MotionKind), 0: not yet,
+    // 1: not free, 2: free.
+    std::array<std::int8_t, collision::kNumMotionKinds> edge_free{};
   };
   std::unordered_map<const TreeNode*, NodeVerdicts> verdicts_;
+  InputVerdict* chosen_ = nullptr;  // the verdict of the input the last successful genState chose
   std::string last_error_;
   mutable std::vector<ompl::base::State*> pd_states_;  // states handed out by getPlannerData
 };
