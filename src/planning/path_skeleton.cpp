@@ -143,6 +143,21 @@ bool baseStepFree(const PlanningContext& context, const Xytz& a, const Xytz& b) 
   return context.stepFree(ga, gb);
 }
 
+namespace {
+
+// A base pose at waist height z with the given (nominal) joints: the skeleton's space has none.
+PathState poseState(const std::vector<double>& joints, double x, double y, double theta, double z) {
+  PathState p;
+  p.x = x;
+  p.y = y;
+  p.theta = wrapAngle(theta);
+  p.z = z;
+  p.joints = joints;
+  return p;
+}
+
+}  // namespace
+
 std::vector<PathState> segmentsToPathStates(const std::vector<Xytz>& path,
                                             const PlanningContext& context,
                                             const SegmentConversion& opt) {
@@ -151,13 +166,7 @@ std::vector<PathState> segmentsToPathStates(const std::vector<Xytz>& path,
   const GlobalState nominal = context.nominalState(0.0, 0.0, 0.0);
   const std::vector<double> joints(nominal.begin() + kNumBaseDofs, nominal.end());
   auto push = [&](double x, double y, double theta, double z) {
-    PathState p;
-    p.x = x;
-    p.y = y;
-    p.theta = wrapAngle(theta);
-    p.z = z;
-    p.joints = joints;
-    out.push_back(p);
+    out.push_back(poseState(joints, x, y, theta, z));
   };
   push(path[0][0], path[0][1], path[0][2], path[0][3]);
   for (std::size_t i = 1; i < path.size(); ++i) {
@@ -193,13 +202,7 @@ std::vector<PathState> facedPathStates(const std::vector<Xytz>& path,
   const GlobalState nominal = context.nominalState(0.0, 0.0, 0.0);
   const std::vector<double> joints(nominal.begin() + kNumBaseDofs, nominal.end());
   const auto state = [&](double x, double y, double theta, double z) {
-    PathState p;
-    p.x = x;
-    p.y = y;
-    p.theta = wrapAngle(theta);
-    p.z = z;
-    p.joints = joints;
-    return p;
+    return poseState(joints, x, y, theta, z);
   };
   // No zero-length legs: a state equal to the last one is not appended.
   const auto push = [&](const PathState& p) {

@@ -22,9 +22,9 @@
 #include "humanoid_mldof/planning/planner_factory.h"
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/state_space.h"
-#include "humanoid_mldof/planning/walk_memo.h"
 #include "humanoid_mldof/planning/turn_blend.h"
 #include "humanoid_mldof/planning/waist_ramp.h"
+#include "humanoid_mldof/planning/walk_memo.h"
 
 namespace humanoid_mldof {
 namespace planning {
