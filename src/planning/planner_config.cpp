@@ -69,12 +69,15 @@ void readSearch(const YamlReader& r, const YAML::Node& root, PlannerConfig* c) {
   // path_skeleton (optional, default false: shortenWalk on the tree's path).
   if (const YAML::Node n = r.optional(root, "", "path_skeleton"); n.IsDefined()) {
     using PathSkeleton = PlannerConfig::PathSkeleton;
-    if (n.IsScalar() && n.Scalar() == "both")
+    const std::string v = n.IsScalar() ? n.Scalar() : "";
+    if (v == "both")
       c->path_skeleton = PathSkeleton::Both;
-    else if (!n.IsScalar() || (n.Scalar() != "true" && n.Scalar() != "false"))
-      r.fail("path_skeleton", "expected true, false or both, got '" + n.Scalar() + "'", n);
+    else if (v == "true")
+      c->path_skeleton = PathSkeleton::Only;
+    else if (v == "false")
+      c->path_skeleton = PathSkeleton::Off;
     else
-      c->path_skeleton = r.boolean(n, "path_skeleton") ? PathSkeleton::Only : PathSkeleton::Off;
+      r.fail("path_skeleton", "expected true, false or both, got '" + v + "'", n);
   }
 }
 

@@ -199,6 +199,15 @@ TEST(PathSkeleton, SegmentsAreFreeAndDeterministic) {
   EXPECT_EQ(k1.back().y, r.tree_path.back().y);
 }
 
+bool sameCommands(const planning::PlanResult& a, const planning::PlanResult& b) {
+  if (a.commands.size() != b.commands.size()) return false;
+  for (std::size_t i = 0; i < a.commands.size(); ++i)
+    if (a.commands[i].dx != b.commands[i].dx || a.commands[i].dy != b.commands[i].dy ||
+        a.commands[i].dtheta != b.commands[i].dtheta || a.commands[i].dz != b.commands[i].dz)
+      return false;
+  return true;
+}
+
 // plan() with path_skeleton: the same plan for the same seed, the executed walk free and within
 // the joint limits, and the skeleton's walk taken on some seeds (else this tests nothing).
 TEST(PathSkeleton, PlanWithSkeletonIsDeterministicAndWalksFree) {
@@ -216,13 +225,7 @@ TEST(PathSkeleton, PlanWithSkeletonIsDeterministicAndWalksFree) {
       const planning::PlanResult off = planning::plan(s.request(seed, false));
       ASSERT_TRUE(on.solved) << on.error;
       ASSERT_TRUE(off.solved) << off.error;
-      ASSERT_EQ(on.commands.size(), again.commands.size());
-      for (std::size_t i = 0; i < on.commands.size(); ++i) {
-        EXPECT_EQ(on.commands[i].dx, again.commands[i].dx);
-        EXPECT_EQ(on.commands[i].dy, again.commands[i].dy);
-        EXPECT_EQ(on.commands[i].dtheta, again.commands[i].dtheta);
-        EXPECT_EQ(on.commands[i].dz, again.commands[i].dz);
-      }
+      EXPECT_TRUE(sameCommands(on, again));
       bool same = on.commands.size() == off.commands.size();
       for (std::size_t i = 0; same && i < on.commands.size(); ++i)
         same = on.commands[i].dx == off.commands[i].dx && on.commands[i].dy == off.commands[i].dy &&
@@ -239,15 +242,6 @@ TEST(PathSkeleton, PlanWithSkeletonIsDeterministicAndWalksFree) {
     }
   }
   EXPECT_GT(differs, 0);
-}
-
-bool sameCommands(const planning::PlanResult& a, const planning::PlanResult& b) {
-  if (a.commands.size() != b.commands.size()) return false;
-  for (std::size_t i = 0; i < a.commands.size(); ++i)
-    if (a.commands[i].dx != b.commands[i].dx || a.commands[i].dy != b.commands[i].dy ||
-        a.commands[i].dtheta != b.commands[i].dtheta || a.commands[i].dz != b.commands[i].dz)
-      return false;
-  return true;
 }
 
 // path_skeleton: both post-processes the tree's path and the skeleton and keeps one of the two
