@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <utility>
 
@@ -47,7 +48,7 @@ GlobalState posed(GlobalState g, double x, double y, double theta) {
 }  // namespace
 
 std::vector<PathState> approachGoal(const PlanningContext& ctx, const std::vector<PathState>& path,
-                                    const ShortWalkLimits& limits, int* approached) {
+                                    const ShortWalkLimits& limits, int* approached, bool lazy) {
   if (approached) *approached = 0;
   const std::size_t n = path.size();
   if (n < 2 || limits.max_turn <= 0.0 || limits.max_forward <= 0.0) return path;
@@ -93,12 +94,110 @@ std::vector<PathState> approachGoal(const PlanningContext& ctx, const std::vecto
       }
   const double stride = std::hypot(limits.max_forward, slack);  // the longest stride
   const double turn = std::max(limits.max_turn, limits.max_turn_inward);
+  // A candidate tail: from g[anchor] to entry `entry` by way `way` (0: one move, 1: the
+  // translation then the turn, 2: turn, translation, turn, 3: the turn then the translation).
+  // Its estimate is the whole walk's change: the way's footsteps (estimatedSteps per move, in
+  // walking order) + the arc's + the waist change's - the old tail's.
   struct Candidate {
-    double cost;  // the new tail's estimate less the old one's: the whole walk's change
-    std::size_t anchor;
-    std::vector<GlobalState> tail;  // after g[anchor], ending at the goal
+    double key;         // the estimate when `exact`, else a lower bound of it
+    std::size_t order;  // generation order: ties go to the earlier, as a stable sort's
+    bool exact;
+    std::size_t anchor, entry;
+    int way;
   };
-  std::vector<Candidate> candidates;
+  // A lower bound of estimatedSteps (its first split tried, `lead`, less rounding room: it
+  // returns at least lead + 1 sub-moves' count), so a tail is priced only when its bound could
+  // still be among the cheapest.
+  const double h = 0.5 * (slack + limits.min_foot_separation);
+  const double lb_stride =
+      std::hypot(std::max(limits.max_forward, limits.max_backward),
+                 std::max(limits.max_lateral, 2.0 * h - limits.min_foot_separation)) +
+      h * turn;
+  auto stepsBound = [&](double ax, double ay, double ath, double bx, double by, double bth) {
+    const double chord = std::hypot(bx - ax, by - ay);
+    const double w = std::fabs(wrapAngle(bth - ath));
+    if (chord < kTol && w < kTol) return 0.0;
+    const double lead = std::floor(0.99 * std::max(chord / lb_stride, w / turn));
+    return 1.0 + std::clamp(lead, 1.0, 400.0);
+  };
+  struct Pose {
+    double x, y, theta;
+  };
+  // The way's poses after A (at most three), as the candidates are built.
+  auto wayPoses = [&](std::size_t k, std::size_t entry, int way, Pose* out) -> int {
+    const GlobalState& a = g[k];
+    const GlobalState& e = entries[entry].at;
+    const double ex = e[kDofX], ey = e[kDofY], th1 = e[kDofTheta];
+    switch (way) {
+      case 0:
+        out[0] = {ex, ey, th1};
+        return 1;
+      case 1:
+        out[0] = {ex, ey, a[kDofTheta]};
+        out[1] = {ex, ey, th1};
+        return 2;
+      case 2: {
+        const double phi = std::atan2(ey - a[kDofY], ex - a[kDofX]);
+        out[0] = {a[kDofX], a[kDofY], phi};
+        out[1] = {ex, ey, phi};
+        out[2] = {ex, ey, th1};
+        return 3;
+      }
+      default:
+        out[0] = {a[kDofX], a[kDofY], th1};
+        out[1] = {ex, ey, th1};
+        return 2;
+    }
+  };
+  // The tail's states after A: the way's moves (same poses skipped), the waist change, the goal.
+  auto tailOf = [&](const Candidate& c) {
+    const GlobalState& a = g[c.anchor];
+    Pose w[3];
+    const int m = wayPoses(c.anchor, c.entry, c.way, w);
+    std::vector<GlobalState> tail;
+    tail.reserve(static_cast<std::size_t>(m) + 2);
+    const GlobalState* from = &a;
+    for (int i = 0; i < m; ++i) {
+      GlobalState s = posed(a, w[i].x, w[i].y, w[i].theta);
+      if (samePoseOf(*from, s)) continue;
+      tail.push_back(std::move(s));
+      from = &tail.back();
+    }
+    const GlobalState& e = entries[c.entry].at;
+    if (std::fabs(a[kDofZ] - goal[kDofZ]) > kTol)
+      tail.push_back(posed(goal, e[kDofX], e[kDofY], e[kDofTheta]));
+    tail.push_back(goal);
+    return tail;
+  };
+  struct AnchorCost {
+    double old_cost, change_cost;
+  };
+  std::vector<AnchorCost> anchor_cost(n);
+  // The way's estimate, summed as the walker walks it, or +inf past `budget`.
+  auto wayCost = [&](const Candidate& c, double budget) {
+    const GlobalState& a = g[c.anchor];
+    Pose w[3];
+    const int m = wayPoses(c.anchor, c.entry, c.way, w);
+    double cost = 0.0;
+    GlobalState prev = a, s = a;
+    const GlobalState* from = &a;
+    for (int i = 0; i < m; ++i) {
+      s[kDofX] = w[i].x;
+      s[kDofY] = w[i].y;
+      s[kDofTheta] = w[i].theta;
+      if (samePoseOf(*from, s)) continue;
+      cost += steps(*from, s);
+      if (cost > budget) return std::numeric_limits<double>::infinity();
+      prev = s;
+      from = &prev;
+    }
+    return cost;
+  };
+  auto later = [](const Candidate& x, const Candidate& y) {
+    return x.key > y.key || (x.key == y.key && x.order > y.order);
+  };
+  std::vector<Candidate> heap;  // a min-heap by (key, order)
+  std::size_t order = 0;
   const std::size_t first = n - 1 > kAnchors ? n - 1 - kAnchors : 0;
   for (std::size_t k = first; k + 1 < n; ++k) {
     const GlobalState& a = g[k];  // A
@@ -117,8 +216,10 @@ std::vector<PathState> approachGoal(const PlanningContext& ctx, const std::vecto
     const bool change = std::fabs(a[kDofZ] - goal[kDofZ]) > kTol;
     const double change_cost =
         change ? chainCost({a, posed(goal, a[kDofX], a[kDofY], a[kDofTheta])}, 0) : 0.0;
+    anchor_cost[k] = {old_cost, change_cost};
     const PathState& pa = path[k];
-    for (const Entry& en : entries) {
+    for (std::size_t ei = 0; ei < entries.size(); ++ei) {
+      const Entry& en = entries[ei];
       // No way there takes fewer sub-moves than its distance over the longest stride, nor than
       // its turn over the largest turn per step, and one closing step.
       const double d = std::hypot(en.at[kDofX] - a[kDofX], en.at[kDofY] - a[kDofY]);
@@ -126,45 +227,61 @@ std::vector<PathState> approachGoal(const PlanningContext& ctx, const std::vecto
       const double budget = old_cost - 1.0 + kTol - en.cost - change_cost;
       if (d > kTol || w > kTol ? 1.0 + std::max(d / stride, w / turn) > budget : budget < 0.0)
         continue;
-      const GlobalState e = posed(a, en.at[kDofX], en.at[kDofY], en.at[kDofTheta]);
-      const double theta1 = e[kDofTheta];
-      // The ways from A to the entry at A's posture (the states after A): one move, a
-      // translation and a turn, a turn to face it, the translation and a turn, a turn and
-      // a translation.
-      std::vector<std::vector<GlobalState>> ways;
       PathState pe = pa;
-      pe.x = e[kDofX];
-      pe.y = e[kDofY];
-      pe.theta = theta1;
-      if (arcCrab(pa, pe) <= kMaxCrab) ways.push_back({e});
-      ways.push_back({posed(a, e[kDofX], e[kDofY], a[kDofTheta]), e});
-      if (d > kTol) {
-        const double phi = std::atan2(e[kDofY] - a[kDofY], e[kDofX] - a[kDofX]);
-        ways.push_back({posed(a, a[kDofX], a[kDofY], phi), posed(a, e[kDofX], e[kDofY], phi), e});
-      }
-      ways.push_back({posed(a, a[kDofX], a[kDofY], theta1), e});
-      for (std::vector<GlobalState>& way : ways) {
-        std::vector<GlobalState> tail;
-        tail.reserve(way.size() + 2);  // `from` points into it
-        double cost = 0.0;
-        const GlobalState* from = &a;
-        for (const GlobalState& s : way) {
-          if (samePoseOf(*from, s)) continue;
-          cost += steps(*from, s);
-          if (cost > budget) break;
-          tail.push_back(s);
-          from = &tail.back();
+      pe.x = en.at[kDofX];
+      pe.y = en.at[kDofY];
+      pe.theta = en.at[kDofTheta];
+      for (int way = 0; way < 4; ++way) {
+        if (way == 0 && arcCrab(pa, pe) > kMaxCrab) continue;
+        if (way == 2 && !(d > kTol)) continue;
+        Pose wp[3];
+        const int m = wayPoses(k, ei, way, wp);
+        // The way's bound, summed in the order its estimate is.
+        double bound = 0.0;
+        Pose from = {a[kDofX], a[kDofY], a[kDofTheta]};
+        for (int i = 0; i < m; ++i) {
+          const Pose& s = wp[i];
+          if (std::hypot(from.x - s.x, from.y - s.y) < kTol &&
+              std::fabs(wrapAngle(from.theta - s.theta)) < kTol)
+            continue;  // samePoseOf
+          bound += stepsBound(from.x, from.y, from.theta, s.x, s.y, s.theta);
+          from = s;
         }
-        if (cost > budget) continue;
-        if (change) tail.push_back(posed(goal, e[kDofX], e[kDofY], theta1));
-        tail.push_back(goal);
-        candidates.push_back({cost + en.cost + change_cost - old_cost, k, std::move(tail)});
+        if (bound > budget) continue;  // its estimate is too
+        Candidate c{bound + en.cost + change_cost - old_cost, order++, false, k, ei, way};
+        if (!lazy) {
+          const double cost = wayCost(c, budget);
+          if (cost > budget) continue;
+          c.key = cost + en.cost + change_cost - old_cost;
+          c.exact = true;
+        }
+        heap.push_back(c);
+        std::push_heap(heap.begin(), heap.end(), later);
       }
     }
   }
-  if (candidates.empty()) return path;
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const Candidate& x, const Candidate& y) { return x.cost < y.cost; });
+  // The next candidate by (estimate, order), pricing the bounds that could come before it.
+  auto next = [&](Candidate* out) {
+    while (!heap.empty()) {
+      std::pop_heap(heap.begin(), heap.end(), later);
+      Candidate c = heap.back();
+      heap.pop_back();
+      if (c.exact) {
+        *out = c;
+        return true;
+      }
+      const Entry& en = entries[c.entry];
+      const AnchorCost& ac = anchor_cost[c.anchor];
+      const double budget = ac.old_cost - 1.0 + kTol - en.cost - ac.change_cost;
+      const double cost = wayCost(c, budget);
+      if (cost > budget) continue;
+      c.key = cost + en.cost + ac.change_cost - ac.old_cost;
+      c.exact = true;
+      heap.push_back(c);
+      std::push_heap(heap.begin(), heap.end(), later);
+    }
+    return false;
+  };
   // Legs and waist changes checked once (the same arc to the goal ends many candidates).
   std::map<std::vector<double>, bool> checked;
   auto motionFree = [&](bool probes, MotionKind before, const GlobalState& a,
@@ -200,16 +317,16 @@ std::vector<PathState> approachGoal(const PlanningContext& ctx, const std::vecto
   };
   double base = -1.0;
   std::size_t finished = 0;
-  const std::size_t count = std::min(candidates.size(), kMaxChecked);
-  for (std::size_t c = 0; c < count && finished < kMaxFinished; ++c) {
-    const Candidate& cand = candidates[c];
+  Candidate cand;
+  for (std::size_t c = 0; c < kMaxChecked && finished < kMaxFinished && next(&cand); ++c) {
+    const std::vector<GlobalState> tail = tailOf(cand);
     // Every motion by its probes first (a blocked tail is most often found so, for a few
     // checks), then in full.
     bool free = true;
     for (bool probes : {true, false}) {
       MotionKind kind = kindInto(path, cand.anchor);
       const GlobalState* from = &g[cand.anchor];
-      for (const GlobalState& s : cand.tail) {
+      for (const GlobalState& s : tail) {
         free = motionFree(probes, kind, *from, s);
         if (!free) break;
         kind = samePoseOf(*from, s) ? MotionKind::Waist : PlanningContext::moveKind(*from, s);
@@ -220,7 +337,7 @@ std::vector<PathState> approachGoal(const PlanningContext& ctx, const std::vecto
     if (!free) continue;
     std::vector<PathState> out(path.begin(),
                                path.begin() + static_cast<std::ptrdiff_t>(cand.anchor) + 1);
-    for (const GlobalState& s : cand.tail) out.push_back(withState(path[cand.anchor], s));
+    for (const GlobalState& s : tail) out.push_back(withState(path[cand.anchor], s));
     out.back() = path.back();  // the goal state exactly, its level included
     if (base < 0.0) base = finishedCost(path);
     ++finished;

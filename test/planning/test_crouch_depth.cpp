@@ -3,13 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
+#include "humanoid_mldof/common/share_directory.h"
 #include "humanoid_mldof/planning/crouch_depth.h"
 #include "humanoid_mldof/planning/goal_approach.h"
+#include "humanoid_mldof/planning/path_skeleton.h"
 #include "humanoid_mldof/planning/plan.h"
+#include "humanoid_mldof/planning/planner_config.h"
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/turn_blend.h"
 #include "humanoid_mldof/planning/waist_ramp.h"
@@ -423,4 +427,60 @@ TEST(GoalApproach, ArcAfterALoweredStretch) {
   EXPECT_TRUE(legsFree(*ctx, out));
   EXPECT_LT(walkerSteps(out, nominal, *w.robot), walkerSteps(path, nominal, *w.robot));
   executedDurations(*ctx, w.robot, w.map, {&out}, nominal);
+}
+
+namespace {
+
+bool sameWalk(const std::vector<PathState>& a, const std::vector<PathState>& b) {
+  auto same = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!same(a[i].x, b[i].x) || !same(a[i].y, b[i].y) || !same(a[i].theta, b[i].theta) ||
+        !same(a[i].z, b[i].z) || a[i].joints != b[i].joints || a[i].level != b[i].level)
+      return false;
+  return true;
+}
+
+}  // namespace
+
+// approachGoal prices a candidate tail only when a lower bound of its estimate could still put
+// it among the ones it checks: on the walks plan() hands it (tree and skeleton, four scenes,
+// three seeds) it gives the same walk bit for bit as with every tail priced first.
+TEST(GoalApproach, LazyPricingGivesTheSameWalk) {
+  int approached_total = 0, walks = 0;
+  for (const char* scene : {"paper_table1", "low_beam", "cluttered_room", "narrow_gap"}) {
+    planning::PlanRequest req;
+    req.scenario =
+        world::loadScenario(common::shareDirectory() + "/config/scenarios/" + scene + ".yaml");
+    req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
+    req.robot = model::RobotModel::loadDefault();
+    req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
+    const auto ctx =
+        planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
+    const planning::ShortWalkLimits& limits = ctx->config.step_limits;
+    for (std::uint32_t seed : {1u, 2u, 3u}) {
+      req.seed = seed;
+      const planning::PlanResult r = planning::plan(req);
+      ASSERT_TRUE(r.solved) << scene << " seed " << seed << ": " << r.error;
+      const std::vector<PathState> skeleton = planning::pathSkeleton(
+          *ctx, req.scenario.bounds, planning::mergeCollinearMoves(r.tree_path, 1e9), seed, limits);
+      for (const std::vector<PathState>* in : {&r.tree_path, &skeleton}) {
+        const std::vector<PathState> w = planning::shallowestCrouch(
+            *ctx, planning::shortenWalk(*ctx, planning::mergeCollinearMoves(*in, 0.6), limits),
+            limits);
+        int lazy_approached = 0, eager_approached = 0;
+        const std::vector<PathState> lazy =
+            planning::approachGoal(*ctx, w, limits, &lazy_approached, true);
+        const std::vector<PathState> eager =
+            planning::approachGoal(*ctx, w, limits, &eager_approached, false);
+        EXPECT_TRUE(sameWalk(lazy, eager)) << scene << " seed " << seed;
+        EXPECT_EQ(lazy_approached, eager_approached) << scene << " seed " << seed;
+        approached_total += eager_approached;
+        ++walks;
+      }
+    }
+  }
+  // Several of them end with a new tail (7 of the 24): the candidates' order was exercised.
+  EXPECT_EQ(walks, 24);
+  EXPECT_GE(approached_total, 5);
 }

@@ -25,9 +25,12 @@ namespace planning {
 
 /// `path` (moves at one posture and standing posture changes, ending at the goal) with its
 /// last legs replaced by a way to an entry pose and one arc to the goal, where that is free
-/// and saves steps (see above). *approached, if given, is 1 when it did, else 0.
+/// and saves steps (see above). *approached, if given, is 1 when it did, else 0. `lazy`: a
+/// candidate tail is priced only when a lower bound of its estimate could still put it among the
+/// ones checked (false: every one priced first; the same result, for the tests).
 std::vector<PathState> approachGoal(const PlanningContext& ctx, const std::vector<PathState>& path,
-                                    const ShortWalkLimits& limits, int* approached = nullptr);
+                                    const ShortWalkLimits& limits, int* approached = nullptr,
+                                    bool lazy = true);
 
 }  // namespace planning
 }  // namespace humanoid_mldof
