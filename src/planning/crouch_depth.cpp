@@ -42,7 +42,7 @@ bool crouchStretchFree(const PlanningContext& ctx, const std::vector<PathState>&
       continue;
     }
     const GlobalState a = toGlobalState(path[i - 1]), b = toGlobalState(path[i]);
-    if (!walkLegFree(ctx, before, a, b, limits)) return false;
+    if (!walkLegFreeShared(ctx, before, a, b, limits)) return false;
     before = PlanningContext::moveKind(a, b);
   }
   for (std::size_t i = first + 1; i <= last; ++i)
@@ -174,7 +174,7 @@ std::vector<PathState> profiledCrouch(const PlanningContext& ctx,
       GlobalState b = arcState(g0, g1, static_cast<double>(k + 1) / n);
       auto freeAt = [&](int j) {
         a[kDofZ] = b[kDofZ] = z + j * kCrouchGrid;
-        return walkLegFree(ctx, k == 0 ? MotionKind::Waist : kind, a, b, limits);
+        return walkLegFreeShared(ctx, k == 0 ? MotionKind::Waist : kind, a, b, limits);
       };
       int lo = 0, hi = top + 1;
       if (freeAt(top)) lo = top;

@@ -9,6 +9,7 @@
 #include "humanoid_mldof/collision/motion_kind.h"
 #include "humanoid_mldof/planning/crouch_depth.h"
 #include "humanoid_mldof/planning/turn_blend.h"
+#include "humanoid_mldof/planning/waist_ramp.h"
 
 namespace humanoid_mldof {
 namespace planning {
@@ -295,13 +296,10 @@ std::vector<PathState> approachGoal(const PlanningContext& ctx, const std::vecto
     bool free;
     if (samePoseOf(a, b))
       free = ctx.bisectedMotionFree(a, b, MotionKind::Waist);
-    else if (probes)
-      free = forEachWalkLegPart(before, a, b, limits,
-                                [&](const GlobalState& s, const GlobalState& t, MotionKind kind) {
-                                  return ctx.arcProbesFree(s, t, kind);
-                                });
+    else if (probes)  // the memo's answer for the whole leg where it has one
+      free = walkLegProbesFreeShared(ctx, before, a, b, limits);
     else
-      free = walkLegFree(ctx, before, a, b, limits);
+      free = walkLegFreeShared(ctx, before, a, b, limits);
     checked.emplace(std::move(key), free);
     return free;
   };

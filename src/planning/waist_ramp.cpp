@@ -11,6 +11,59 @@ namespace planning {
 
 using collision::MotionKind;
 
+namespace {
+
+// The previous kinds whose leg a->b checks the same parts as after `previous`
+// (forEachWalkLegPart's during and after kinds), `previous` first.
+int sameParts(MotionKind previous, const GlobalState& a, const GlobalState& b,
+              MotionKind (&out)[collision::kNumMotionKinds]) {
+  const MotionKind kind = PlanningContext::moveKind(a, b);
+  const MotionKind during = collision::combine(previous, kind);
+  const MotionKind after = collision::kindAfterTransition(previous, kind);
+  int n = 0;
+  out[n++] = previous;
+  for (MotionKind k : collision::kAllMotionKinds)
+    if (k != previous && collision::combine(k, kind) == during &&
+        collision::kindAfterTransition(k, kind) == after)
+      out[n++] = k;
+  return n;
+}
+
+// The memo's answer for the leg under any of `kinds` (key: head[0] the kind, then head[1..]).
+template <class Map>
+const bool* knownUnder(const Map& map, const MotionKind* kinds, int n, BitsKey& key) {
+  for (int i = 0; i < n; ++i) {
+    key.v[0] = static_cast<double>(kinds[i]);
+    const auto it = map.find(key);
+    if (it != map.end()) return &it->second;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+bool walkLegFreeShared(const PlanningContext& ctx, MotionKind previous, const GlobalState& a,
+                       const GlobalState& b, const ShortWalkLimits& limits, double clearance) {
+  if (WalkMemo* memo = walkMemo(ctx, limits)) {
+    MotionKind kinds[collision::kNumMotionKinds];
+    const int n = sameParts(previous, a, b, kinds);
+    BitsKey key = bitsKey({static_cast<double>(previous), clearance}, a, b);
+    if (const bool* known = knownUnder(memo->legs, kinds, n, key)) return *known;
+  }
+  return walkLegFree(ctx, previous, a, b, limits, clearance);
+}
+
+bool walkLegProbesFreeShared(const PlanningContext& ctx, MotionKind previous, const GlobalState& a,
+                             const GlobalState& b, const ShortWalkLimits& limits) {
+  if (WalkMemo* memo = walkMemo(ctx, limits)) {
+    MotionKind kinds[collision::kNumMotionKinds];
+    const int n = sameParts(previous, a, b, kinds);
+    BitsKey key = bitsKey({static_cast<double>(previous), 0.0}, a, b);
+    if (const bool* known = knownUnder(memo->legs, kinds, n, key)) return *known;
+  }
+  return walkLegProbesFree(ctx, previous, a, b, limits);
+}
+
 double waistRampTime(double dz, const WaistRampTiming& t) {
   return common::quinticChangeTime(dz, t.waist_change_speed, t.min_waist_change_time);
 }
@@ -59,14 +112,14 @@ bool splitRamp(const PlanningContext& ctx, const ShortWalkLimits& limits,
     if (lowering) {
       // P (high) -> M ramp, flowing from the leg into P; then M -> end low, flowing from it.
       if (!rampLegFree(ctx, kindInto(p, i - 1), r0, r1, z_lo, z_hi, limits)) continue;
-      if (k < subs && !walkLegFree(ctx, kind, m, b, limits)) continue;
+      if (k < subs && !walkLegFreeShared(ctx, kind, m, b, limits)) continue;
     } else {
       // start -> M low; M -> P ramp; the leg after P now flows from it.
-      if (k < subs && !walkLegFree(ctx, kindInto(p, i - 2), a, m, limits)) continue;
+      if (k < subs && !walkLegFreeShared(ctx, kindInto(p, i - 2), a, m, limits)) continue;
       if (!rampLegFree(ctx, k < subs ? kind : kindInto(p, i - 2), r0, r1, z_lo, z_hi, limits))
         continue;
       if (i + 1 < p.size() && moves(p[i], p[i + 1]) &&
-          !walkLegFree(ctx, kind, toGlobalState(p[i]), toGlobalState(p[i + 1]), limits))
+          !walkLegFreeShared(ctx, kind, toGlobalState(p[i]), toGlobalState(p[i + 1]), limits))
         continue;
     }
     PathState mid = lowering ? p[i] : p[i - 1];  // low, the leg's posture
@@ -92,9 +145,12 @@ bool rampLegFree(const PlanningContext& ctx, MotionKind previous, const GlobalSt
   WalkMemo* memo = walkMemo(ctx, limits);
   BitsKey key;
   if (memo) {
+    // rampFree reads `previous` only through the parts walkLegFree checks (sameParts).
+    MotionKind kinds[collision::kNumMotionKinds];
+    const int n = sameParts(previous, a, b, kinds);
     key = bitsKey({static_cast<double>(previous), z_lo, z_hi}, a, b);
-    const auto it = memo->ramps.find(key);
-    if (it != memo->ramps.end()) return it->second;
+    if (const bool* known = knownUnder(memo->ramps, kinds, n, key)) return *known;
+    key.v[0] = static_cast<double>(previous);
   }
   const bool free = rampFree(ctx, previous, a, b, z_lo, z_hi, limits);
   if (memo) memo->ramps.emplace(std::move(key), free);
@@ -113,7 +169,7 @@ bool rampFree(const PlanningContext& ctx, MotionKind previous, const GlobalState
   // The top first: a beam blocks the high end first, so a blocked ramp fails with one check.
   GlobalState ak = a, bk = b;
   ak[kDofZ] = bk[kDofZ] = z_hi;
-  if (!walkLegFree(ctx, previous, ak, bk, limits, 0.5 * gap)) return false;
+  if (!walkLegFreeShared(ctx, previous, ak, bk, limits, 0.5 * gap)) return false;
   // The heights below it together: where they have room, one check covers several.
   return forEachWalkLegPart(previous, a, b, limits,
                             [&](const GlobalState& from, const GlobalState& to, MotionKind kind) {
@@ -165,12 +221,12 @@ std::vector<PathState> walkWaistChanges(const PlanningContext& ctx,
           continue;
         bool free = true;
         for (std::size_t m = j; m + 1 <= i - 1 && free; ++m)
-          free =
-              walkLegFree(ctx, kindOf(p[m - 1], p[m]), at(p[m], z_lo), at(p[m + 1], z_lo), limits);
+          free = walkLegFreeShared(ctx, kindOf(p[m - 1], p[m]), at(p[m], z_lo), at(p[m + 1], z_lo),
+                                   limits);
         // The leg after the change now flows from the one before it (it started standing).
         if (free && i + 1 < p.size() && moves(p[i], p[i + 1]))
-          free = walkLegFree(ctx, kindOf(p[i - 2], p[i - 1]), toGlobalState(p[i]),
-                             toGlobalState(p[i + 1]), limits);
+          free = walkLegFreeShared(ctx, kindOf(p[i - 2], p[i - 1]), toGlobalState(p[i]),
+                                   toGlobalState(p[i + 1]), limits);
         if (!free) continue;
         for (std::size_t m = j; m <= i - 1; ++m) p[m].z = p[i].z;
         p.erase(p.begin() + static_cast<std::ptrdiff_t>(i));  // (P, low) twice
@@ -188,7 +244,7 @@ std::vector<PathState> walkWaistChanges(const PlanningContext& ctx,
         MotionKind before = kindInto(p, i - 1);
         bool free = true;
         for (std::size_t m = i; m < j && free; ++m) {
-          free = walkLegFree(ctx, before, at(p[m], z_lo), at(p[m + 1], z_lo), limits);
+          free = walkLegFreeShared(ctx, before, at(p[m], z_lo), at(p[m + 1], z_lo), limits);
           before = kindOf(p[m], p[m + 1]);
         }
         if (!free || !rampLegFree(ctx, before, toGlobalState(p[j]), toGlobalState(p[j + 1]), z_lo,

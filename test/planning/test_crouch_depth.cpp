@@ -17,6 +17,7 @@
 #include "humanoid_mldof/planning/short_walk.h"
 #include "humanoid_mldof/planning/turn_blend.h"
 #include "humanoid_mldof/planning/waist_ramp.h"
+#include "humanoid_mldof/planning/walk_memo.h"
 #include "humanoid_mldof/walking/motion_check.h"
 #include "humanoid_mldof/walking/pattern_generator.h"
 #include "humanoid_mldof/walking/walk_bound.h"
@@ -483,4 +484,66 @@ TEST(GoalApproach, LazyPricingGivesTheSameWalk) {
   // Several of them end with a new tail (7 of the 24): the candidates' order was exercised.
   EXPECT_EQ(walks, 24);
   EXPECT_GE(approached_total, 5);
+}
+
+// walkLegFreeShared and rampLegFree answer a leg from the memo under another previous kind
+// whose leg checks the same parts (forEachWalkLegPart's during and after kinds): every leg and
+// ramp the memo holds after three scenes' plans is free after each such kind exactly as after
+// its own, asked of the uncached calls.
+TEST(WaistRamp, LegsAfterKindsWithTheSamePartsAnswerTheSame) {
+  using collision::MotionKind;
+  int shared = 0;
+  for (const char* scene : {"paper_table1", "low_beam", "narrow_gap"}) {
+    planning::PlanRequest req;
+    req.scenario =
+        world::loadScenario(common::shareDirectory() + "/config/scenarios/" + scene + ".yaml");
+    req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
+    req.robot = model::RobotModel::loadDefault();
+    req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
+    const auto ctx =
+        planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
+    req.context = ctx;
+    req.seed = 1;
+    std::shared_ptr<planning::WalkMemo> memo;
+    {
+      const planning::WalkMemoScope scope(*ctx);  // plan() uses it: its answers stay readable
+      ASSERT_TRUE(planning::plan(req).solved) << scene;
+      memo = ctx->walk_memo;
+    }
+    ASSERT_TRUE(memo);
+    const planning::ShortWalkLimits& limits = ctx->config.step_limits;
+    auto states = [](const std::vector<double>& v, std::size_t head) {
+      const std::size_t n = (v.size() - head) / 2;
+      return std::make_pair(planning::GlobalState(v.begin() + head, v.begin() + head + n),
+                            planning::GlobalState(v.begin() + head + n, v.end()));
+    };
+    auto sameParts = [](MotionKind p, MotionKind q, MotionKind kind) {
+      return collision::combine(p, kind) == collision::combine(q, kind) &&
+             collision::kindAfterTransition(p, kind) == collision::kindAfterTransition(q, kind);
+    };
+    int checked = 0;
+    for (const auto& [key, free] : memo->legs) {
+      if (checked >= 150) break;  // enough of them, in the map's order
+      const auto [a, b] = states(key.v, 2);
+      const MotionKind own = static_cast<MotionKind>(key.v[0]);
+      const MotionKind kind = planning::PlanningContext::moveKind(a, b);
+      for (MotionKind k : collision::kAllMotionKinds) {
+        if (k == own || !sameParts(k, own, kind)) continue;
+        EXPECT_EQ(planning::walkLegFree(*ctx, k, a, b, limits, key.v[1]), free) << scene;
+        ++shared;
+        ++checked;
+      }
+    }
+    for (const auto& [key, free] : memo->ramps) {
+      const auto [a, b] = states(key.v, 3);
+      const MotionKind own = static_cast<MotionKind>(key.v[0]);
+      const MotionKind kind = planning::PlanningContext::moveKind(a, b);
+      for (MotionKind k : collision::kAllMotionKinds) {
+        if (k == own || !sameParts(k, own, kind)) continue;
+        EXPECT_EQ(planning::rampLegFree(*ctx, k, a, b, key.v[1], key.v[2], limits), free) << scene;
+        ++shared;
+      }
+    }
+  }
+  EXPECT_GT(shared, 100);
 }
