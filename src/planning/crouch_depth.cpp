@@ -167,20 +167,33 @@ std::vector<PathState> profiledCrouch(const PlanningContext& ctx,
     const MotionKind kind = PlanningContext::moveKind(g0, g1);
     const int n = static_cast<int>(std::ceil(length / kPiece - 1e-9));
     const int top = static_cast<int>(std::ceil((nominal - z) / kCrouchGrid - 1e-6)) - 1;
+    auto pieceFreeAt = [&](int k, int j) {
+      GlobalState a = arcState(g0, g1, static_cast<double>(k) / n);
+      GlobalState b = arcState(g0, g1, static_cast<double>(k + 1) / n);
+      a[kDofZ] = b[kDofZ] = z + j * kCrouchGrid;
+      return walkLegFreeShared(ctx, k == 0 ? MotionKind::Waist : kind, a, b, limits);
+    };
+    // The pieces blocked at the top height first: a profile needs two runs of them (groups,
+    // below), else the leg stays as it is and their depths are not needed.
+    std::vector<char> top_free(static_cast<std::size_t>(n));
+    int runs = 0;
+    for (int k = 0; k < n; ++k) {
+      top_free[static_cast<std::size_t>(k)] = pieceFreeAt(k, top);
+      runs += !top_free[static_cast<std::size_t>(k)] &&
+              (k == 0 || top_free[static_cast<std::size_t>(k - 1)]);
+    }
+    if (runs < 2) {
+      out.push_back(path[i++]);
+      continue;
+    }
     // Per piece of the leg, the highest grid height it is free at (bisection as above).
     std::vector<int> h(static_cast<std::size_t>(n));
     for (int k = 0; k < n; ++k) {
-      GlobalState a = arcState(g0, g1, static_cast<double>(k) / n);
-      GlobalState b = arcState(g0, g1, static_cast<double>(k + 1) / n);
-      auto freeAt = [&](int j) {
-        a[kDofZ] = b[kDofZ] = z + j * kCrouchGrid;
-        return walkLegFreeShared(ctx, k == 0 ? MotionKind::Waist : kind, a, b, limits);
-      };
       int lo = 0, hi = top + 1;
-      if (freeAt(top)) lo = top;
+      if (top_free[static_cast<std::size_t>(k)]) lo = top;
       while (hi - lo > 1) {
         const int mid = lo + (hi - lo) / 2;
-        (freeAt(mid) ? lo : hi) = mid;
+        (pieceFreeAt(k, mid) ? lo : hi) = mid;
       }
       h[static_cast<std::size_t>(k)] = lo;
     }

@@ -464,13 +464,18 @@ PlanResult plan(const PlanRequest& req) {
       r.tree_path = r.path;
       // Then each lowered stretch no deeper than its obstacle needs, before its changes are
       // ramped.
+      // Both pipelines may hand it the same walk (low_beam: 2 seeds in 10): finished once.
+      std::vector<WalkMemo::PathResult> finished;
       const auto finish = [&](std::vector<PathState> walk) {
+        if (const WalkMemo::PathResult* done = WalkMemo::find(finished, walk)) return done->out;
+        std::vector<PathState> in = walk;
         walk = shallowestCrouch(*ctx, walk, ctx->config.step_limits);
         // The last legs as one arc to the goal's heading where that is free and shorter.
         walk = approachGoal(*ctx, walk, ctx->config.step_limits);
         walk = blendTurns(*ctx, walk, ctx->config.step_limits);
         if (ctx->config.waist_change_while_walking)
           walk = walkCrouchedWaistChanges(*ctx, walk, ctx->config.step_limits);
+        finished.push_back({std::move(in), walk, 0});
         return walk;
       };
       // path_skeleton: the tree's path simplified first, as OMPL users simplify any path

@@ -547,3 +547,22 @@ TEST(WaistRamp, LegsAfterKindsWithTheSamePartsAnswerTheSame) {
   }
   EXPECT_GT(shared, 100);
 }
+
+// One beam over a long lowered leg: one run of pieces blocked at the top height, so
+// profiledCrouch leaves the leg as it is (without bisecting its pieces' depths).
+TEST(CrouchDepth, LongStretchUnderOneObstacleKept) {
+  const World w(beamScene());  // the beam over x in [1.4, 1.6]
+  const auto& ctx = w.ctx;
+  const auto& limits = ctx->config.step_limits;
+  const double nominal = ctx->nominal_waist_height;
+  std::vector<PathState> walk(5);
+  for (PathState& p : walk) p.z = nominal;
+  walk[1].x = walk[2].x = 0.6;
+  walk[3].x = walk[4].x = 3.0;
+  walk[2].z = walk[3].z = nominal - 0.25;
+  ASSERT_TRUE(planning::crouchStretchFree(*ctx, walk, 0, walk.size() - 1, limits));
+  int profiled = -1;
+  const std::vector<PathState> p = planning::profiledCrouch(*ctx, walk, limits, &profiled);
+  EXPECT_EQ(profiled, 0);
+  EXPECT_TRUE(sameWalk(p, walk));
+}

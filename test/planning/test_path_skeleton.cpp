@@ -410,3 +410,19 @@ TEST(PathSkeleton, FacedSkeletonLegsAreFreeAsWalked) {
   }
   EXPECT_GT(faced_segments, 0);
 }
+
+// Where shortenWalk gives the skeleton's and the tree's path the same walk (low_beam seeds 5 and
+// 6), `both` finishes it once: the plan is the one either pipeline alone makes.
+TEST(PathSkeleton, BothFinishesASharedWalkAsEitherPipeline) {
+  using Mode = planning::PlannerConfig::PathSkeleton;
+  const Scene s("low_beam");
+  for (std::uint32_t seed : {5u, 6u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const planning::PlanResult both = planning::plan(s.request(seed, Mode::Both));
+    const planning::PlanResult off = planning::plan(s.request(seed, Mode::Off));
+    const planning::PlanResult only = planning::plan(s.request(seed, Mode::Only));
+    ASSERT_TRUE(both.solved) << both.error;
+    EXPECT_TRUE(sameCommands(off, only)) << "the two pipelines' walks differ";
+    EXPECT_TRUE(sameCommands(both, off));
+  }
+}
