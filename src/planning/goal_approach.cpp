@@ -61,12 +61,17 @@ std::vector<PathState> approachGoal(const PlanningContext& ctx, const std::vecto
   auto steps = [&](const GlobalState& a, const GlobalState& b) {
     return estimatedSteps(a, b, limits, slack);
   };
+  // The walk's own legs and the arcs to the goal come up again (the candidates, the other
+  // pipeline's call, plan()'s comparison): from the memo.
+  auto sharedSteps = [&](const GlobalState& a, const GlobalState& b) {
+    return estimatedStepsShared(ctx, a, b, limits, slack);
+  };
   // shortenWalk's chainCost: footsteps, and a posture change's stop and change time.
   auto chainCost = [&](const std::vector<GlobalState>& c, std::size_t from) {
     double cost = 0.0;
     for (std::size_t i = from + 1; i < c.size(); ++i) {
       if (!samePoseOf(c[i - 1], c[i]))
-        cost += steps(c[i - 1], c[i]);
+        cost += sharedSteps(c[i - 1], c[i]);
       else if (!samePostureOf(c[i - 1], c[i]))
         cost += postureChangeSteps(c[i][kDofZ] - c[i - 1][kDofZ], ctx.config.waist_ramp_timing);
     }
@@ -91,7 +96,7 @@ std::vector<PathState> approachGoal(const PlanningContext& ctx, const std::vecto
         const GlobalState e = posed(goal, goal[kDofX] - chord * std::cos(bearing),
                                     goal[kDofY] - chord * std::sin(bearing), theta1);
         if (!ctx.inBounds(e)) continue;
-        entries.push_back({e, steps(e, goal)});
+        entries.push_back({e, sharedSteps(e, goal)});
       }
   const double stride = std::hypot(limits.max_forward, slack);  // the longest stride
   const double turn = std::max(limits.max_turn, limits.max_turn_inward);

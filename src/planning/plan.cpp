@@ -309,7 +309,7 @@ double walkEstimate(const PlanningContext& ctx, const std::vector<PathState>& wa
     const PathState& a = walk[i - 1];
     const PathState& b = walk[i];
     if (!samePose(a, b))
-      steps += estimatedSteps(toGlobalState(a), toGlobalState(b), limits, slack);
+      steps += estimatedStepsShared(ctx, toGlobalState(a), toGlobalState(b), limits, slack);
     else
       steps += postureChangeSteps(b.z - a.z, ctx.config.waist_ramp_timing);
   }

@@ -64,6 +64,19 @@ bool walkLegProbesFreeShared(const PlanningContext& ctx, MotionKind previous, co
   return walkLegProbesFree(ctx, previous, a, b, limits);
 }
 
+double estimatedStepsShared(const PlanningContext& ctx, const GlobalState& a, const GlobalState& b,
+                            const ShortWalkLimits& limits, double slack) {
+  WalkMemo* memo = walkMemo(ctx, limits);
+  if (!memo) return estimatedSteps(a, b, limits, slack);
+  BitsKey key;
+  key.v = {slack, a[kDofX], a[kDofY], a[kDofTheta], b[kDofX], b[kDofY], b[kDofTheta]};
+  const auto it = memo->steps.find(key);
+  if (it != memo->steps.end()) return it->second;
+  const double steps = estimatedSteps(a, b, limits, slack);
+  memo->steps.emplace(std::move(key), steps);
+  return steps;
+}
+
 double waistRampTime(double dz, const WaistRampTiming& t) {
   return common::quinticChangeTime(dz, t.waist_change_speed, t.min_waist_change_time);
 }
@@ -188,7 +201,8 @@ std::vector<PathState> walkWaistChanges(const PlanningContext& ctx,
   const WaistRampTiming& timing = ctx.config.waist_ramp_timing;
   // The leg's steps but the closing one, at a step period each, against the change's time.
   auto longEnough = [&](const PathState& a, const PathState& b, double dz) {
-    const double steps = estimatedSteps(toGlobalState(a), toGlobalState(b), limits, slack) - 1.0;
+    const double steps =
+        estimatedStepsShared(ctx, toGlobalState(a), toGlobalState(b), limits, slack) - 1.0;
     return steps * timing.step_period >= waistRampTime(dz, timing) - 1e-9;
   };
   auto at = [](const PathState& s, double z) {

@@ -566,3 +566,39 @@ TEST(CrouchDepth, LongStretchUnderOneObstacleKept) {
   EXPECT_EQ(profiled, 0);
   EXPECT_TRUE(sameWalk(p, walk));
 }
+
+// estimatedStepsShared holds each estimate by the poses' and the slack's bits: every one the
+// memo holds after three scenes' plans is estimatedSteps' for them, at any waist height and
+// joints (it reads the poses only).
+TEST(WaistRamp, SharedStepEstimatesAreTheEstimates) {
+  int held = 0;
+  for (const char* scene : {"paper_table1", "low_beam", "narrow_gap"}) {
+    planning::PlanRequest req;
+    req.scenario =
+        world::loadScenario(common::shareDirectory() + "/config/scenarios/" + scene + ".yaml");
+    req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
+    req.robot = model::RobotModel::loadDefault();
+    req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
+    const auto ctx =
+        planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
+    req.context = ctx;
+    req.seed = 2;
+    std::shared_ptr<planning::WalkMemo> memo;
+    {
+      const planning::WalkMemoScope scope(*ctx);
+      ASSERT_TRUE(planning::plan(req).solved) << scene;
+      memo = ctx->walk_memo;
+    }
+    ASSERT_TRUE(memo);
+    const planning::ShortWalkLimits& limits = ctx->config.step_limits;
+    for (const auto& [key, steps] : memo->steps) {
+      ASSERT_EQ(key.v.size(), 7u);
+      planning::GlobalState a = ctx->nominalState(key.v[1], key.v[2], key.v[3]);
+      planning::GlobalState b = ctx->nominalState(key.v[4], key.v[5], key.v[6]);
+      a[planning::kDofZ] -= 0.1;
+      EXPECT_EQ(planning::estimatedSteps(a, b, limits, key.v[0]), steps) << scene;
+      ++held;
+    }
+  }
+  EXPECT_GT(held, 100);
+}

@@ -62,5 +62,11 @@ bool walkLegProbesFreeShared(const PlanningContext& ctx, collision::MotionKind p
                              const GlobalState& a, const GlobalState& b,
                              const ShortWalkLimits& limits);
 
+/// estimatedSteps(a, b, limits, slack), held in the plan's memo (walk_memo.h, WalkMemo::steps) by
+/// the poses' and slack's bits (it reads nothing else of a and b): the walks' legs are priced
+/// again by approachGoal's candidates, the finished walks' estimates and plan()'s comparison.
+double estimatedStepsShared(const PlanningContext& ctx, const GlobalState& a, const GlobalState& b,
+                            const ShortWalkLimits& limits, double slack);
+
 }  // namespace planning
 }  // namespace humanoid_mldof
