@@ -10,6 +10,7 @@
 #include "humanoid_mldof/planning/crouch_depth.h"
 #include "humanoid_mldof/planning/turn_blend.h"
 #include "humanoid_mldof/planning/waist_ramp.h"
+#include "humanoid_mldof/planning/walk_memo.h"
 
 namespace humanoid_mldof {
 namespace planning {
@@ -86,18 +87,35 @@ std::vector<PathState> approachGoal(const PlanningContext& ctx, const std::vecto
     double cost;     // of the arc
   };
   std::vector<Entry> entries;
-  for (double r : radii)
-    for (int k = 1; k <= 12; ++k)
-      for (double sign : {-1.0, 1.0}) {
-        const double delta = sign * k * M_PI / 12.0;
-        const double theta1 = wrapAngle(goal[kDofTheta] - delta);
-        const double chord = 2.0 * r * std::sin(0.5 * std::fabs(delta));
-        const double bearing = theta1 + 0.5 * delta;
-        const GlobalState e = posed(goal, goal[kDofX] - chord * std::cos(bearing),
-                                    goal[kDofY] - chord * std::sin(bearing), theta1);
-        if (!ctx.inBounds(e)) continue;
-        entries.push_back({e, sharedSteps(e, goal)});
-      }
+  WalkMemo* memo = walkMemo(ctx, limits);
+  BitsKey goal_key;
+  goal_key.v.push_back(slack);
+  goal_key.v.insert(goal_key.v.end(), goal.begin(), goal.end());
+  const WalkMemo::GoalArcs* known = nullptr;
+  if (memo)
+    for (const WalkMemo::GoalArcs& a : memo->goal_arcs)
+      if (a.key == goal_key) known = &a;
+  if (known) {
+    for (const auto& [at, cost] : known->arcs) entries.push_back({at, cost});
+  } else {
+    for (double r : radii)
+      for (int k = 1; k <= 12; ++k)
+        for (double sign : {-1.0, 1.0}) {
+          const double delta = sign * k * M_PI / 12.0;
+          const double theta1 = wrapAngle(goal[kDofTheta] - delta);
+          const double chord = 2.0 * r * std::sin(0.5 * std::fabs(delta));
+          const double bearing = theta1 + 0.5 * delta;
+          const GlobalState e = posed(goal, goal[kDofX] - chord * std::cos(bearing),
+                                      goal[kDofY] - chord * std::sin(bearing), theta1);
+          if (!ctx.inBounds(e)) continue;
+          entries.push_back({e, steps(e, goal)});
+        }
+    if (memo) {
+      WalkMemo::GoalArcs a{std::move(goal_key), {}};
+      for (const Entry& en : entries) a.arcs.emplace_back(en.at, en.cost);
+      memo->goal_arcs.push_back(std::move(a));
+    }
+  }
   const double stride = std::hypot(limits.max_forward, slack);  // the longest stride
   const double turn = std::max(limits.max_turn, limits.max_turn_inward);
   // A candidate tail: from g[anchor] to entry `entry` by way `way` (0: one move, 1: the

@@ -77,6 +77,14 @@ struct WalkMemo {
   /// The result stored for `in` (every field equal, doubles by their bits), else null.
   static const PathResult* find(const std::vector<PathResult>& results,
                                 const std::vector<PathState>& in);
+
+  /// approachGoal's arcs to the goal (entry state, estimate) per goal state and stance slack
+  /// (the key: slack, then the goal's doubles): the two pipelines' calls share one goal.
+  struct GoalArcs {
+    BitsKey key;
+    std::vector<std::pair<GlobalState, double>> arcs;
+  };
+  std::vector<GoalArcs> goal_arcs;
 };
 
 /// The context's memo for `limits`, null when no WalkMemoScope is open (or other limits).
