@@ -277,12 +277,16 @@ namespace {
 std::vector<PathState> crouchedChanges(const PlanningContext& ctx,
                                        const std::vector<PathState>& path,
                                        const ShortWalkLimits& limits) {
-  std::vector<PathState> walked = walkWaistChanges(ctx, path, limits);
   int profiled = 0;
   const std::vector<PathState> profile = profiledCrouch(ctx, path, limits, &profiled);
-  if (profiled == 0) return walked;
+  if (profiled == 0) return walkWaistChanges(ctx, path, limits);
   std::vector<PathState> alt = walkWaistChanges(ctx, profile, limits);
-  return standingWaistChanges(alt) <= standingWaistChanges(walked) ? alt : walked;
+  // The profile is kept unless the uniform depth's walk stands for fewer changes: none can
+  // when the profile's stands for none.
+  const int alt_changes = standingWaistChanges(alt);
+  if (alt_changes == 0) return alt;
+  std::vector<PathState> walked = walkWaistChanges(ctx, path, limits);
+  return alt_changes <= standingWaistChanges(walked) ? alt : walked;
 }
 
 }  // namespace

@@ -611,3 +611,40 @@ TEST(WaistRamp, SharedStepEstimatesAreTheEstimates) {
   }
   EXPECT_GT(held, 20);
 }
+
+// walkCrouchedWaistChanges keeps the profile's walk without walking the uniform depth's where
+// the profile's stands for no change (none can stand for fewer): the walk comparing both gives.
+TEST(CrouchDepth, ProfileWithoutStandingChangesKeptAsComparingBoth) {
+  world::Scenario sc = beamScene();  // the two beams of LongStretchWalkedAtEachObstaclesDepth
+  sc.goal = {4.6, 0.0, 0.0};
+  sc.obstacles[1].center = {1.2, 0.0, 1.5};
+  world::Box low = sc.obstacles[1];
+  low.center = {2.7, 0.0, 1.4};
+  sc.obstacles.push_back(low);
+  const World w(sc);
+  const auto& ctx = w.ctx;
+  const auto& limits = ctx->config.step_limits;
+  const double nominal = ctx->nominal_waist_height;
+  std::vector<PathState> walk(5);
+  for (PathState& p : walk) p.z = nominal;
+  walk[1].x = walk[2].x = 0.6;
+  walk[3].x = walk[4].x = 3.4;
+  walk[2].z = walk[3].z = nominal - 0.25;
+  walk[0].x = -0.6;  // long legs before and after: both changes walkable as ramps
+  walk.push_back(walk.back());
+  walk.back().x = 4.6;
+  auto standing = [](const std::vector<PathState>& p) {
+    int n = 0;
+    for (std::size_t i = 1; i < p.size(); ++i)
+      n += planning::samePose(p[i - 1], p[i]) && std::fabs(p[i].z - p[i - 1].z) > 1e-9;
+    return n;
+  };
+  int profiled = 0;
+  const std::vector<PathState> alt = planning::walkWaistChanges(
+      *ctx, planning::profiledCrouch(*ctx, walk, limits, &profiled), limits);
+  const std::vector<PathState> uniform = planning::walkWaistChanges(*ctx, walk, limits);
+  ASSERT_EQ(profiled, 1);
+  EXPECT_EQ(standing(alt), 0);
+  const std::vector<PathState> chosen = planning::walkCrouchedWaistChanges(*ctx, walk, limits);
+  EXPECT_TRUE(sameWalk(chosen, standing(alt) <= standing(uniform) ? alt : uniform));
+}
