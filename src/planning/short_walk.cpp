@@ -117,6 +117,8 @@ struct SameBits {
   }
 };
 
+struct Row;
+
 // Legs walked one after the other, their estimated footsteps and their kinds.
 struct Option {
   double cost = 0.0;
@@ -126,8 +128,23 @@ struct Option {
   // blocked, or maybe free while no more legs were found blocked than at known_at - 1.
   mutable std::array<std::uint32_t, collision::kNumMotionKinds> known_at{};
   mutable unsigned blocked_kinds = 0;
+  // The tree's own moves (treeMoves): its legs after the first (their kinds fixed) maybe free
+  // while no more legs were found blocked than at tail_at - 1, or blocked.
+  mutable std::uint32_t tail_at = 0;
+  mutable bool tail_blocked = false;
+  // The DP's row from the option's end state (walkRunOnce), for the run of row_run.
+  mutable Row* row = nullptr;
+  mutable std::array<double, 4> row_run{};
 };
 using Options = std::vector<Option>;
+
+// The ways from one state to each end of a run (walkRunOnce): optionsFor of each (null until
+// asked) and the fewest steps any of them takes (a stride is at most stride_bound long: 1 +
+// distance / stride_bound, NaN until asked), which prunes a way whose budget it reaches.
+struct Row {
+  std::vector<const Options*> options;
+  std::vector<double> bound;
+};
 
 // The legs checked (walkLegFree: the kind before, both postures by their index, both poses) and
 // the postures seen, shared by shortenWalk's passes: a second pass meets the first one's legs.
@@ -297,12 +314,15 @@ class Shortener {
           if (from.cost == inf) continue;
           if (li >= 1) {  // the tree's own moves to the next end
             const Option& tree = treeMoves(r0 + i, r0 + ends[a + 1], q);
-            if (optionMaybeFree(tree, from.kind, *from.at, pq))
+            if (treeMaybeFree(tree, from.kind, *from.at, pq))
               relax(i, li, ends[a + 1], tree, li == 2);
           }
           // The ways from this label's state to every end, found once (per run and state).
-          std::vector<const Options*>& row = rowFor(*from.at, pq, r0, r1, exact_end);
-          if (row.empty()) row.assign(ends.size(), nullptr);
+          Row& row = rowOf(from, pq, r0, r1, exact_end);
+          if (row.options.empty()) {
+            row.options.assign(ends.size(), nullptr);
+            row.bound.assign(ends.size(), std::numeric_limits<double>::quiet_NaN());
+          }
           for (std::size_t b = ends.size() - 1; b > a; --b) {
             const std::size_t j = ends[b];
             const PathState& pj = w_->poses[r0 + j];
@@ -310,15 +330,19 @@ class Shortener {
             const Label& best = label[j][want_exact ? 1 : 0];
             const double budget = best.cost + best.term - from.cost;
             // The fewest steps of any way there (a stride is at most this long) prune it where
-            // they reach the budget: the larger coordinate difference first (no more than the
-            // distance, and no libm call); none where the end is not reached yet.
+            // they reach the budget (the larger coordinate difference's bound too, as it always
+            // was: it is no more than the distance's); none where the end is not reached yet.
             if (budget < inf) {
-              const double ex = pj.x - (*from.at)[kDofX], ey = pj.y - (*from.at)[kDofY];
-              if (1.0 + std::max(std::fabs(ex), std::fabs(ey)) / stride_bound >= budget) continue;
-              if (1.0 + std::hypot(ex, ey) / stride_bound >= budget) continue;
+              double& bound = row.bound[b];
+              if (std::isnan(bound)) {
+                const double ex = pj.x - (*from.at)[kDofX], ey = pj.y - (*from.at)[kDofY];
+                bound = std::max(1.0 + std::max(std::fabs(ex), std::fabs(ey)) / stride_bound,
+                                 1.0 + std::hypot(ex, ey) / stride_bound);
+              }
+              if (bound >= budget) continue;
             }
-            if (!row[b]) row[b] = &optionsFor(*from.at, r0 + j, q, want_exact);
-            if (const Option* o = reach(*row[b], *from.at, budget, from.kind, pq))
+            if (!row.options[b]) row.options[b] = &optionsFor(*from.at, r0 + j, q, want_exact);
+            if (const Option* o = reach(*row.options[b], *from.at, budget, from.kind, pq))
               relax(i, li, j, *o, false);
           }
         }
@@ -584,7 +608,8 @@ class Shortener {
       std::uint32_t& at = o.known_at[static_cast<std::size_t>(kind)];
       if (o.blocked_kinds & bit) continue;
       if (at == blocked_ + 1) return &o;  // nothing found blocked since it was maybe free
-      if (optionMaybeFree(o, kind, c, pq)) {
+      // Maybe free before: only the legs found blocked since can block it now.
+      if (at > 0 ? !blockedSince(at - 1, o, 0, kind, c, pq) : optionMaybeFree(o, kind, c, pq)) {
         at = blocked_ + 1;
         return &o;
       }
@@ -602,6 +627,42 @@ class Shortener {
       from = &o.legs[k];
     }
     return true;
+  }
+
+  // Whether a leg of o from its k-th on (from `from`, after a leg of kind `kind`; the k-th's
+  // start and kind before it given) is one of the legs found blocked since `since` legs were.
+  bool blockedSince(std::uint32_t since, const Option& o, std::size_t k, MotionKind kind,
+                    const GlobalState& from, double pq) const {
+    const GlobalState* a = &from;
+    for (; k < o.legs.size(); ++k) {
+      const GlobalState& b = o.legs[k];
+      const LegKey key = {static_cast<double>(kind), pq,       pq,       (*a)[kDofX], (*a)[kDofY],
+                          (*a)[kDofTheta],           b[kDofX], b[kDofY], b[kDofTheta]};
+      for (std::size_t n = since; n < blocked_keys_.size(); ++n)
+        if (blocked_keys_[n] == key) return true;
+      kind = o.kinds[k];
+      a = &b;
+    }
+    return false;
+  }
+
+  // optionMaybeFree of the tree's own moves o from `from`: their legs after the first, the same
+  // whatever their start, known as for reach().
+  bool treeMaybeFree(const Option& o, MotionKind kind, const GlobalState& from, double pq) const {
+    if (!maybeFree(kind, pq, from, o.legs[0])) return false;
+    if (o.tail_blocked) return false;
+    if (o.tail_at == blocked_ + 1 || o.legs.size() == 1) return true;
+    bool free = true;
+    if (o.tail_at > 0)
+      free = !blockedSince(o.tail_at - 1, o, 1, o.kinds[0], o.legs[0], pq);
+    else
+      for (std::size_t k = 1; free && k < o.legs.size(); ++k)
+        free = maybeFree(o.kinds[k - 1], pq, o.legs[k - 1], o.legs[k]);
+    if (free)
+      o.tail_at = blocked_ + 1;
+    else
+      o.tail_blocked = true;
+    return free;
   }
 
   // The tree's own moves from pose i to pose j at posture q.
@@ -875,7 +936,7 @@ class Shortener {
                                    return ctx_.arcMotionFree(from, to, k, 0.0, probed);
                                  });
     if (memo && !known) memo->legs.emplace(std::move(memo_key), free);
-    if (!free) ++blocked_;
+    if (!free) block(key);
     checked_.emplace(std::move(key), free);
     return free;
   }
@@ -891,10 +952,16 @@ class Shortener {
     if (free) {
       probed_.insert(std::move(key));
     } else {
-      ++blocked_;
+      block(key);
       checked_.emplace(std::move(key), false);
     }
     return free;
+  }
+
+  // A leg found blocked (for reach()'s answers since).
+  void block(const LegKey& key) const {
+    ++blocked_;
+    blocked_keys_.push_back(key);
   }
 
   const PlanningContext& ctx_;
@@ -906,17 +973,30 @@ class Shortener {
   std::unordered_map<LegKey, bool, ArrayHash<9>>& checked_;
   std::unordered_set<LegKey, ArrayHash<9>>& probed_;
   mutable std::uint32_t blocked_ = 0;           // legs checked and found blocked
+  mutable std::vector<LegKey> blocked_keys_;    // which, in that order
   std::vector<std::vector<double>>& postures_;  // z and joints
   std::unordered_map<std::array<double, 6>, double, ArrayHash<6>, SameBits<6>>& steps_;
   mutable std::unordered_map<std::array<double, 6>, Options, ArrayHash<6>> options_;
   mutable std::unordered_map<std::array<double, 3>, Option, ArrayHash<3>> tree_moves_;
   // Per run and state: optionsFor of each of the run's ends (null until asked).
-  mutable std::unordered_map<std::array<double, 7>, std::vector<const Options*>, ArrayHash<7>>
-      rows_;
-  std::vector<const Options*>& rowFor(const GlobalState& c, double pq, std::size_t r0,
-                                      std::size_t r1, bool exact_end) const {
+  mutable std::unordered_map<std::array<double, 7>, Row, ArrayHash<7>> rows_;
+  Row& rowFor(const GlobalState& c, double pq, std::size_t r0, std::size_t r1,
+              bool exact_end) const {
     return rows_[{c[kDofX], c[kDofY], c[kDofTheta], pq, static_cast<double>(r0),
                   static_cast<double>(r1), exact_end ? 1.0 : 0.0}];
+  }
+  // The row of a label's state: its option's end (kept with the option), or the run's start.
+  template <class Label>
+  Row& rowOf(const Label& from, double pq, std::size_t r0, std::size_t r1, bool exact_end) const {
+    if (!from.legs) return rowFor(*from.at, pq, r0, r1, exact_end);
+    const Option& o = *from.legs;
+    const std::array<double, 4> run = {pq, static_cast<double>(r0), static_cast<double>(r1),
+                                       exact_end ? 1.0 : 0.0};
+    if (!o.row || o.row_run != run) {
+      o.row = &rowFor(*from.at, pq, r0, r1, exact_end);
+      o.row_run = run;
+    }
+    return *o.row;
   }
   using RunKey = std::array<double, 10>;
   struct RunResult {
