@@ -1095,11 +1095,38 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
     right_ok = landingOk(d, c, s, false, h, limits);
     tested = m;
   };
+  // Bounds of split m's sub-move d from its twist t·(vx, vy, w) without trigonometry
+  // (sin θ / θ >= 1 - θ²/6, |1 - cos θ| / |θ| <= |θ| / 2, |sin θ| <= |θ|, cos θ >= 1 - θ²/2):
+  // false proves that no foot (`both`: not both feet) can land it; by a margin far above the
+  // rounding of either computation, so one() and both() are only asked where they may pass.
+  constexpr double kMargin = 1e-9;
+  const double max_yaw = std::max(limits.max_turn, limits.max_turn_inward) + kTol + kMargin;
+  const double inner = 2.0 * h - limits.min_foot_separation + kTol + kMargin;
+  auto may = [&](int m, bool both_feet) {
+    const double t = 1.0 / m;
+    const double th = arc.w() * t, x = arc.vx() * t, y = arc.vy() * t;
+    const double ath = std::fabs(th);
+    if (ath > max_yaw) return false;
+    const double a_lo = 1.0 - th * th / 6.0, b_hi = 0.5 * ath;
+    const double x_lo = (x >= 0.0 ? a_lo * x : x) - b_hi * std::fabs(y);
+    const double x_hi = (x >= 0.0 ? x : a_lo * x) + b_hi * std::fabs(y);
+    const double y_lo = a_lo * std::fabs(y) - b_hi * std::fabs(x);
+    if (both_feet) {
+      // Both: rel.x = d.x ∓ sin θ·h <= max_forward for both, and the inner one's |d.y| within
+      // the stance's slack.
+      if (x_lo > limits.max_forward + kTol + kMargin || y_lo > inner) return false;
+    }
+    return x_lo - ath * h <= limits.max_forward + kTol + kMargin &&
+           x_hi + ath * h >= -limits.max_backward - kTol - kMargin &&
+           y_lo <= std::max(0.5 * th * th * h + limits.max_lateral + kTol + kMargin, inner);
+  };
   auto one = [&](int m) {
+    if (!may(m, false)) return false;
     feet(m);
     return left_ok || right_ok;
   };
   auto both = [&](int m) {
+    if (!may(m, true)) return false;
     feet(m);
     return left_ok && right_ok;
   };

@@ -61,6 +61,10 @@ class ArcSteps {
  public:
   ArcSteps(const GlobalState& a, const GlobalState& b);
   common::PlanarPose at(double t) const;
+  /// The twist: at(t) is exp(t·(vx, vy, w)).
+  double vx() const { return vx_; }
+  double vy() const { return vy_; }
+  double w() const { return w_; }
 
  private:
   double vx_ = 0.0, vy_ = 0.0, w_ = 0.0;
