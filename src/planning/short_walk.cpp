@@ -18,6 +18,11 @@
 namespace humanoid_mldof {
 namespace planning {
 
+bool& shortWalkShortcuts() {
+  static bool on = true;
+  return on;
+}
+
 bool samePose(const PathState& a, const PathState& b) {
   return std::hypot(a.x - b.x, a.y - b.y) < 1e-9 && std::fabs(wrapAngle(a.theta - b.theta)) < 1e-9;
 }
@@ -537,49 +542,32 @@ class Shortener {
     return changed;
   }
 
-  // Every lowered run that a nominal one comes before starts lowered `extra` moves of that one
-  // earlier (while they are free lowered and leave it a move); false when none changed.
-  bool lowerEarlier(std::size_t extra) {
+  // Every lowered run beside a nominal stretch of more than `extra` moves goes on lowered over
+  // `extra` of them: with `earlier`, the last ones before it (it starts lowered sooner; its first
+  // move then flows from them), else the first ones after it (it is raised later); where they
+  // are free lowered (one walking segment with the run). False when none changed.
+  bool extendLowered(std::size_t extra, bool earlier) {
     bool changed = false;
     const std::size_t m = w_->posture.size();
     for (std::size_t r0 = 0; r0 < m;) {
       std::size_t r1 = r0 + 1;
       while (r1 < m && w_->posture[r1] == w_->posture[r0]) ++r1;
-      std::size_t p0 = r0;
-      while (p0 > 0 && w_->posture[p0 - 1] == nominal_) --p0;
+      std::size_t n0 = earlier ? r0 : r1, n1 = n0;  // the nominal stretch beside it
+      if (earlier)
+        while (n0 > 0 && w_->posture[n0 - 1] == nominal_) --n0;
+      else
+        while (n1 < m && w_->posture[n1] == nominal_) ++n1;
       const Posture low = w_->posture[r0];
-      if (low != nominal_ && r0 - p0 > extra) {
+      if (low != nominal_ && n1 - n0 > extra) {
+        const std::size_t k0 = earlier ? r0 - extra : r1;  // the moves it takes: k0 + [0, extra)
         bool ok = true;
-        for (std::size_t k = r0 - extra; ok && k < r0; ++k) ok = moveFree(k, low, k > r0 - extra);
-        ok = ok && moveFree(r0, low, true);
+        for (std::size_t k = k0; ok && k < k0 + extra; ++k)
+          ok = moveFree(k, low, !earlier || k > k0);
+        if (earlier) ok = ok && moveFree(r0, low, true);
         if (ok) {
-          for (std::size_t k = r0 - extra; k < r0; ++k) w_->posture[k] = low;
+          for (std::size_t k = k0; k < k0 + extra; ++k) w_->posture[k] = low;
           changed = true;
-        }
-      }
-      r0 = r1;
-    }
-    return changed;
-  }
-
-  // Every lowered run that a nominal one follows goes on lowered over the first `extra` moves of
-  // that one (while they are free lowered and leave it a move); false when none changed.
-  bool raiseLater(std::size_t extra) {
-    bool changed = false;
-    const std::size_t m = w_->posture.size();
-    for (std::size_t r0 = 0; r0 < m;) {
-      std::size_t r1 = r0 + 1;
-      while (r1 < m && w_->posture[r1] == w_->posture[r0]) ++r1;
-      std::size_t r2 = r1;
-      while (r2 < m && w_->posture[r2] == nominal_) ++r2;
-      const Posture low = w_->posture[r0];
-      if (low != nominal_ && r1 < m && r2 - r1 > extra) {
-        bool ok = true;
-        for (std::size_t k = r1; ok && k < r1 + extra; ++k) ok = moveFree(k, low, true);
-        if (ok) {
-          for (std::size_t k = r1; k < r1 + extra; ++k) w_->posture[k] = low;
-          changed = true;
-          r1 += extra;
+          if (!earlier) r1 += extra;
         }
       }
       r0 = r1;
@@ -609,7 +597,8 @@ class Shortener {
       if (o.blocked_kinds & bit) continue;
       if (at == blocked_ + 1) return &o;  // nothing found blocked since it was maybe free
       // Maybe free before: only the legs found blocked since can block it now.
-      if (at > 0 ? !blockedSince(at - 1, o, 0, kind, c, pq) : optionMaybeFree(o, kind, c, pq)) {
+      if (at > 0 && shortcuts_ ? !blockedSince(at - 1, o, 0, kind, c, pq)
+                               : optionMaybeFree(o, kind, c, pq)) {
         at = blocked_ + 1;
         return &o;
       }
@@ -649,6 +638,7 @@ class Shortener {
   // optionMaybeFree of the tree's own moves o from `from`: their legs after the first, the same
   // whatever their start, known as for reach().
   bool treeMaybeFree(const Option& o, MotionKind kind, const GlobalState& from, double pq) const {
+    if (!shortcuts_) return optionMaybeFree(o, kind, from, pq);
     if (!maybeFree(kind, pq, from, o.legs[0])) return false;
     if (o.tail_blocked) return false;
     if (o.tail_at == blocked_ + 1 || o.legs.size() == 1) return true;
@@ -693,75 +683,103 @@ class Shortener {
         exact ? 1.0 : 0.0};
     auto found = options_.find(key);
     if (found != options_.end()) return found->second;
-    const GlobalState target = toGlobalState(withPosture(w_->poses[j], q));
-    std::vector<std::vector<GlobalState>> options;
-    options.reserve(9);
+    const PathState& pj = w_->poses[j];
+    GlobalState target = {pj.x, pj.y, pj.theta, q.z};
+    target.insert(target.end(), q.joints.begin(), q.joints.end());
+    // The kinds of the legs (PlanningContext::moveKind, the cosine and sine of each heading
+    // found once: the legs start at few headings, at most 8).
+    std::array<double, 3> trig[9];
+    std::size_t headings = 0;
+    auto kind = [&](const GlobalState& a, const GlobalState& b) {
+      std::size_t k = 0;
+      while (k < headings && std::memcmp(&trig[k][0], &a[kDofTheta], sizeof(double)) != 0) ++k;
+      if (k == headings) {
+        trig[k] = {a[kDofTheta], std::cos(a[kDofTheta]), std::sin(a[kDofTheta])};
+        ++headings;
+      }
+      const double cs = trig[k][1], sn = trig[k][2];
+      const double ex = b[kDofX] - a[kDofX], ey = b[kDofY] - a[kDofY];
+      return collision::motionKindOf(cs * ex + sn * ey, -sn * ex + cs * ey,
+                                     wrapAngle(b[kDofTheta] - a[kDofTheta]));
+    };
+    Options sorted;
+    sorted.reserve(9);
+    // Each way with its legs that neither move nor turn dropped (none left: the target), tried
+    // once (the same legs twice are the first's), priced.
+    auto add = [&](Option&& o) {
+      std::array<bool, 4> keep{};  // an option has at most 3 legs
+      for (std::size_t i = 0; i < o.legs.size(); ++i) {
+        const GlobalState& from = i == 0 ? c : o.legs[i - 1];
+        keep[i] =
+            std::hypot(o.legs[i][kDofX] - from[kDofX], o.legs[i][kDofY] - from[kDofY]) > 1e-9 ||
+            std::fabs(wrapAngle(o.legs[i][kDofTheta] - from[kDofTheta])) > 1e-9;
+      }
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < o.legs.size(); ++i)
+        if (keep[i]) {
+          if (kept != i) o.legs[kept] = std::move(o.legs[i]);
+          ++kept;
+        }
+      o.legs.resize(kept);
+      if (o.legs.empty()) o.legs.push_back(target);
+      if (std::any_of(sorted.begin(), sorted.end(),
+                      [&](const Option& e) { return e.legs == o.legs; }))
+        return;
+      o.cost = walkCost(c, o.legs);
+      o.kinds.reserve(o.legs.size());
+      const GlobalState* from = &c;
+      for (const GlobalState& leg : o.legs) {
+        o.kinds.push_back(kind(*from, leg));
+        from = &leg;
+      }
+      sorted.push_back(std::move(o));
+    };
+    auto legs = [](std::size_t n) {
+      Option o;
+      o.legs.reserve(n);
+      return o;
+    };
     const bool turn = std::fabs(wrapAngle(target[kDofTheta] - c[kDofTheta])) > 1e-9;
-    GlobalState slide = target;  // translation at the current heading
-    slide[kDofTheta] = c[kDofTheta];
-    GlobalState spin = c;  // turn in place to the target heading
-    spin[kDofTheta] = target[kDofTheta];
-    options.push_back({target});
+    {
+      Option o = legs(1);
+      o.legs.push_back(target);
+      add(std::move(o));
+    }
     if (turn) {
-      options.push_back({slide, target});
-      options.push_back({spin, target});
+      Option o = legs(2);  // translation at the current heading
+      o.legs.push_back(target);
+      o.legs[0][kDofTheta] = c[kDofTheta];
+      o.legs.push_back(target);
+      add(std::move(o));
+      o = legs(2);  // turn in place to the target heading
+      o.legs.push_back(c);
+      o.legs[0][kDofTheta] = target[kDofTheta];
+      o.legs.push_back(target);
+      add(std::move(o));
     }
     const double ex = target[kDofX] - c[kDofX], ey = target[kDofY] - c[kDofY];
     if (std::hypot(ex, ey) > 1e-6) {
       const double bearing = std::atan2(ey, ex);
       const double rel = wrapAngle(bearing - c[kDofTheta]);
       if (std::fabs(rel) > 1e-9 && std::fabs(rel) < 0.5 * M_PI) {
-        GlobalState arc = target;
-        arc[kDofTheta] = wrapAngle(c[kDofTheta] + 2.0 * rel);
-        std::vector<GlobalState> o = {arc};
-        if (exact) o.push_back(target);
-        options.push_back(std::move(o));
+        Option o = legs(2);
+        o.legs.push_back(target);
+        o.legs[0][kDofTheta] = wrapAngle(c[kDofTheta] + 2.0 * rel);
+        if (exact) o.legs.push_back(target);
+        add(std::move(o));
       }
       // Within the slack the sub-moves of a full stride still alternate the feet.
       const double cone = 0.999 * std::atan2(slack_, limits_.max_forward);
       // Facing across the way (the target on the left or the right): a sidestep, slow but the
       // only way through an opening narrower than the robot is wide.
       for (double off : {0.0, cone, -cone, -0.5 * M_PI, 0.5 * M_PI}) {
-        std::vector<GlobalState> tg = {c, target};  // face the way, then go
-        tg[0][kDofTheta] = tg[1][kDofTheta] = wrapAngle(bearing + off);
-        if (exact) tg.push_back(target);
-        options.push_back(std::move(tg));
+        Option o = legs(3);  // face the way, then go
+        o.legs.push_back(c);
+        o.legs.push_back(target);
+        o.legs[0][kDofTheta] = o.legs[1][kDofTheta] = wrapAngle(bearing + off);
+        if (exact) o.legs.push_back(target);
+        add(std::move(o));
       }
-    }
-    // A leg that neither moves nor turns is dropped.
-    for (auto& o : options) {
-      std::array<bool, 4> keep{};  // an option has at most 3 legs
-      for (std::size_t i = 0; i < o.size(); ++i) {
-        const GlobalState& from = i == 0 ? c : o[i - 1];
-        keep[i] = std::hypot(o[i][kDofX] - from[kDofX], o[i][kDofY] - from[kDofY]) > 1e-9 ||
-                  std::fabs(wrapAngle(o[i][kDofTheta] - from[kDofTheta])) > 1e-9;
-      }
-      std::size_t kept = 0;
-      for (std::size_t i = 0; i < o.size(); ++i)
-        if (keep[i]) {
-          if (kept != i) o[kept] = std::move(o[i]);
-          ++kept;
-        }
-      o.resize(kept);
-      if (o.empty()) o.push_back(target);
-    }
-    Options sorted;
-    sorted.reserve(options.size());
-    for (auto& legs : options) {
-      // The same legs twice are tried once.
-      if (std::any_of(sorted.begin(), sorted.end(),
-                      [&](const Option& e) { return e.legs == legs; }))
-        continue;
-      Option o;
-      o.cost = walkCost(c, legs);
-      o.kinds.reserve(legs.size());
-      const GlobalState* from = &c;
-      for (const GlobalState& leg : legs) {
-        o.kinds.push_back(PlanningContext::moveKind(*from, leg));
-        from = &leg;
-      }
-      o.legs = std::move(legs);
-      sorted.push_back(std::move(o));
     }
     // Cheapest first, ties in the order above (a stable sort; at most 9 options: insertion
     // sort, no buffer to allocate).
@@ -968,6 +986,7 @@ class Shortener {
   Walk* w_;
   ShortWalkLimits limits_;
   std::size_t min_candidates_ = kCandidates;
+  const bool shortcuts_ = shortWalkShortcuts();
   Posture nominal_;
   double slack_ = 0.0;  // [m]
   std::unordered_map<LegKey, bool, ArrayHash<9>>& checked_;
@@ -1120,13 +1139,14 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
            x_hi + ath * h >= -limits.max_backward - kTol - kMargin &&
            y_lo <= std::max(0.5 * th * th * h + limits.max_lateral + kTol + kMargin, inner);
   };
+  const bool bounds = shortWalkShortcuts();
   auto one = [&](int m) {
-    if (!may(m, false)) return false;
+    if (bounds && !may(m, false)) return false;
     feet(m);
     return left_ok || right_ok;
   };
   auto both = [&](int m) {
-    if (!may(m, true)) return false;
+    if (bounds && !may(m, true)) return false;
     feet(m);
     return left_ok && right_ok;
   };
@@ -1346,7 +1366,7 @@ std::vector<PathState> shortenOnce(const PlanningContext& context,
   for (std::size_t extra : kLaterRaise) {
     Walk later = chosen;
     sh.setWalk(&later);
-    if (!sh.raiseLater(extra)) continue;
+    if (!sh.extendLowered(extra, false)) continue;
     std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
     if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) {
       best = alt;
@@ -1357,7 +1377,7 @@ std::vector<PathState> shortenOnce(const PlanningContext& context,
   for (std::size_t extra : kEarlierLower) {
     Walk earlier = chosen;
     sh.setWalk(&earlier);
-    if (!sh.lowerEarlier(extra)) continue;
+    if (!sh.extendLowered(extra, true)) continue;
     std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
     if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) best = alt;
   }

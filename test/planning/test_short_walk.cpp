@@ -859,3 +859,80 @@ TEST(WalkMemo, SameWalksAndAnswersAsWithout) {
   }
   EXPECT_LT(checks_with, checks_without);
 }
+
+// shortenWalk's exact shortcuts (shortWalkShortcuts: estimatedSteps' bounds of a split, the
+// search's re-validation against the legs blocked since) only skip work whose answer they prove:
+// the footstep estimates of moves of every kind, and the walks of several scenes' tree paths,
+// are the same bit for bit without them.
+TEST(ShortWalk, ShortcutsChangeNoEstimateAndNoWalk) {
+  bool& shortcuts = planning::shortWalkShortcuts();
+  ASSERT_TRUE(shortcuts);  // the default
+  const planning::ShortWalkLimits limits;
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int compared = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const GlobalState a = {2.0 * u(rng), 2.0 * u(rng), M_PI * u(rng), 0.7};
+    GlobalState b = a;
+    const double reach = i % 2 ? 0.4 : 2.0;  // within a few strides, and far
+    switch (i % 5) {
+      case 0:  // any move
+        b = {a[0] + reach * u(rng), a[1] + reach * u(rng), M_PI * u(rng), 0.7};
+        break;
+      case 1:  // a translation (forward, backward, sideways, diagonal)
+        b[0] += reach * u(rng);
+        b[1] += reach * u(rng);
+        break;
+      case 2:  // a turn in place
+        b[2] = planning::wrapAngle(a[2] + M_PI * u(rng));
+        break;
+      default: {  // a circular arc (tangent to a's heading), or one that crabs off it
+        const double len = reach * std::fabs(u(rng)), turn = 1.5 * u(rng);
+        b = planning::arcState(a,
+                               {a[0] + len * std::cos(a[2]), a[1] + len * std::sin(a[2]),
+                                planning::wrapAngle(a[2] + turn), 0.7},
+                               1.0);
+        if (i % 5 == 4) b[1] += 0.1 * u(rng);
+      }
+    }
+    shortcuts = false;
+    const double without = planning::estimatedSteps(a, b, limits, 0.03);
+    shortcuts = true;
+    const double with = planning::estimatedSteps(a, b, limits, 0.03);
+    EXPECT_EQ(with, without) << i;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 20000);
+  int walks = 0;
+  for (const char* scene : {"paper_table1", "cluttered_room", "low_beam", "narrow_opening"}) {
+    planning::PlanRequest req;
+    req.scenario =
+        world::loadScenario(common::shareDirectory() + "/config/scenarios/" + scene + ".yaml");
+    req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
+    req.robot = model::RobotModel::loadDefault();
+    req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
+    const auto ctx =
+        planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
+    const planning::ShortWalkLimits& l = ctx->config.step_limits;
+    for (std::uint32_t seed : {1u, 2u}) {
+      req.seed = seed;
+      const planning::PlanResult r = planning::plan(req);
+      ASSERT_TRUE(r.solved) << scene << " seed " << seed << ": " << r.error;
+      for (const auto& path : {r.tree_path, planning::mergeCollinearMoves(r.tree_path, 0.6)}) {
+        shortcuts = false;
+        const std::vector<planning::PathState> without = planning::shortenWalk(*ctx, path, l);
+        shortcuts = true;
+        const std::vector<planning::PathState> with = planning::shortenWalk(*ctx, path, l);
+        ASSERT_EQ(with.size(), without.size()) << scene << " seed " << seed;
+        for (std::size_t i = 0; i < with.size(); ++i)
+          EXPECT_TRUE(sameBits(with[i].x, without[i].x) && sameBits(with[i].y, without[i].y) &&
+                      sameBits(with[i].theta, without[i].theta) &&
+                      sameBits(with[i].z, without[i].z) && with[i].joints == without[i].joints &&
+                      with[i].level == without[i].level)
+              << scene << " seed " << seed << " state " << i;
+        walks += with.size() < path.size();  // shortened
+      }
+    }
+  }
+  EXPECT_GE(walks, 12);  // most of the 16 walks are shorter than their paths
+}

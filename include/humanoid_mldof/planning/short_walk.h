@@ -66,6 +66,13 @@ namespace planning {
 /// (forward, backward and sideways stride [m], turn per step [rad]): config/walking.yaml's.
 using ShortWalkLimits = common::StepLimits;
 
+/// shortenWalk's exact shortcuts, on by default: estimatedSteps makes a split's landing tests
+/// only where bounds of its sub-move allow a landing, and the search checks an option it found
+/// maybe free before only against the legs found blocked since. Each skips only work whose
+/// answer it proves, so the walks are the same without them (test_short_walk compares): off for
+/// such tests only.
+bool& shortWalkShortcuts();
+
 /// The short walk along `path` (the tree's solution, start to goal). The first and last states
 /// are kept; the result alternates moves and standing posture changes.
 std::vector<PathState> shortenWalk(const PlanningContext& context,
