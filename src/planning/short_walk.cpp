@@ -127,8 +127,14 @@ struct Row;
 // Legs walked one after the other, their estimated footsteps and their kinds.
 struct Option {
   double cost = 0.0;
-  std::vector<GlobalState> legs;
-  std::vector<MotionKind> kinds;
+  // optionsFor's are made when reach() first weighs the option (most are never weighed): until
+  // then `legs` is empty, and the option is its n poses (x, y, θ), each at the posture of the
+  // option's start state (from_c) or of its target.
+  mutable std::vector<GlobalState> legs;
+  mutable std::vector<MotionKind> kinds;
+  std::array<std::array<double, 3>, 3> poses{};
+  std::array<bool, 3> from_c{};
+  std::size_t n = 0;
   // reach()'s answers per kind of the leg before it (the option's start state is fixed): known
   // blocked, or maybe free while no more legs were found blocked than at known_at - 1.
   mutable std::array<std::uint32_t, collision::kNumMotionKinds> known_at{};
@@ -141,7 +147,10 @@ struct Option {
   mutable Row* row = nullptr;
   mutable std::array<double, 4> row_run{};
 };
-using Options = std::vector<Option>;
+// optionsFor's ways, cheapest first, and the state their target stands at.
+struct Options : std::vector<Option> {
+  GlobalState target;
+};
 
 // The ways from one state to each end of a run (walkRunOnce): optionsFor of each (null until
 // asked) and the fewest steps any of them takes (a stride is at most stride_bound long: 1 +
@@ -596,6 +605,7 @@ class Shortener {
       std::uint32_t& at = o.known_at[static_cast<std::size_t>(kind)];
       if (o.blocked_kinds & bit) continue;
       if (at == blocked_ + 1) return &o;  // nothing found blocked since it was maybe free
+      if (o.legs.empty()) makeLegs(o, c, options.target);
       // Maybe free before: only the legs found blocked since can block it now.
       if (at > 0 && shortcuts_ ? !blockedSince(at - 1, o, 0, kind, c, pq)
                                : optionMaybeFree(o, kind, c, pq)) {
@@ -684,101 +694,92 @@ class Shortener {
     auto found = options_.find(key);
     if (found != options_.end()) return found->second;
     const PathState& pj = w_->poses[j];
-    GlobalState target = {pj.x, pj.y, pj.theta, q.z};
-    target.insert(target.end(), q.joints.begin(), q.joints.end());
-    // The kinds of the legs (PlanningContext::moveKind, the cosine and sine of each heading
-    // found once: the legs start at few headings, at most 8).
-    std::array<double, 3> trig[9];
-    std::size_t headings = 0;
-    auto kind = [&](const GlobalState& a, const GlobalState& b) {
-      std::size_t k = 0;
-      while (k < headings && std::memcmp(&trig[k][0], &a[kDofTheta], sizeof(double)) != 0) ++k;
-      if (k == headings) {
-        trig[k] = {a[kDofTheta], std::cos(a[kDofTheta]), std::sin(a[kDofTheta])};
-        ++headings;
-      }
-      const double cs = trig[k][1], sn = trig[k][2];
-      const double ex = b[kDofX] - a[kDofX], ey = b[kDofY] - a[kDofY];
-      return collision::motionKindOf(cs * ex + sn * ey, -sn * ex + cs * ey,
-                                     wrapAngle(b[kDofTheta] - a[kDofTheta]));
-    };
     Options sorted;
     sorted.reserve(9);
+    GlobalState& target = sorted.target;
+    target = {pj.x, pj.y, pj.theta, q.z};
+    target.insert(target.end(), q.joints.begin(), q.joints.end());
+    // Two legs are the same states (as GlobalState's ==) when their poses are and their
+    // postures, c's or the target's, are.
+    const bool same_posture =
+        c.size() == target.size() && std::equal(c.begin() + kDofZ, c.end(), target.begin() + kDofZ);
+    const std::array<double, 3> pc = {c[kDofX], c[kDofY], c[kDofTheta]};
+    const std::array<double, 3> pt = {target[kDofX], target[kDofY], target[kDofTheta]};
     // Each way with its legs that neither move nor turn dropped (none left: the target), tried
     // once (the same legs twice are the first's), priced.
     auto add = [&](Option&& o) {
-      std::array<bool, 4> keep{};  // an option has at most 3 legs
-      for (std::size_t i = 0; i < o.legs.size(); ++i) {
-        const GlobalState& from = i == 0 ? c : o.legs[i - 1];
-        keep[i] =
-            std::hypot(o.legs[i][kDofX] - from[kDofX], o.legs[i][kDofY] - from[kDofY]) > 1e-9 ||
-            std::fabs(wrapAngle(o.legs[i][kDofTheta] - from[kDofTheta])) > 1e-9;
+      std::array<bool, 3> keep{};
+      for (std::size_t i = 0; i < o.n; ++i) {
+        const std::array<double, 3>& from = i == 0 ? pc : o.poses[i - 1];
+        const std::array<double, 3>& to = o.poses[i];
+        keep[i] = std::hypot(to[0] - from[0], to[1] - from[1]) > 1e-9 ||
+                  std::fabs(wrapAngle(to[2] - from[2])) > 1e-9;
       }
       std::size_t kept = 0;
-      for (std::size_t i = 0; i < o.legs.size(); ++i)
+      for (std::size_t i = 0; i < o.n; ++i)
         if (keep[i]) {
-          if (kept != i) o.legs[kept] = std::move(o.legs[i]);
+          o.poses[kept] = o.poses[i];
+          o.from_c[kept] = o.from_c[i];
           ++kept;
         }
-      o.legs.resize(kept);
-      if (o.legs.empty()) o.legs.push_back(target);
-      if (std::any_of(sorted.begin(), sorted.end(),
-                      [&](const Option& e) { return e.legs == o.legs; }))
-        return;
-      o.cost = walkCost(c, o.legs);
-      o.kinds.reserve(o.legs.size());
-      const GlobalState* from = &c;
-      for (const GlobalState& leg : o.legs) {
-        o.kinds.push_back(kind(*from, leg));
-        from = &leg;
+      o.n = kept;
+      if (o.n == 0) {
+        o.poses[0] = pt;
+        o.from_c[0] = false;
+        o.n = 1;
+      }
+      auto same = [&](const Option& e) {
+        if (e.n != o.n) return false;
+        for (std::size_t i = 0; i < o.n; ++i)
+          if (e.poses[i] != o.poses[i] || (e.from_c[i] != o.from_c[i] && !same_posture))
+            return false;
+        return true;
+      };
+      if (std::any_of(sorted.begin(), sorted.end(), same)) return;
+      const std::array<double, 3>* from = &pc;
+      for (std::size_t i = 0; i < o.n; ++i) {
+        o.cost += moveSteps(from->data(), o.poses[i].data());
+        from = &o.poses[i];
       }
       sorted.push_back(std::move(o));
     };
-    auto legs = [](std::size_t n) {
+    // A way of up to three legs: each a pose, at c's posture (true) or the target's.
+    auto way = [](std::initializer_list<std::pair<std::array<double, 3>, bool>> legs) {
       Option o;
-      o.legs.reserve(n);
+      for (const auto& [pose, from_c] : legs) {
+        o.poses[o.n] = pose;
+        o.from_c[o.n] = from_c;
+        ++o.n;
+      }
       return o;
     };
+    auto at = [](std::array<double, 3> p, double theta) {
+      p[2] = theta;
+      return p;
+    };
     const bool turn = std::fabs(wrapAngle(target[kDofTheta] - c[kDofTheta])) > 1e-9;
-    {
-      Option o = legs(1);
-      o.legs.push_back(target);
-      add(std::move(o));
-    }
+    add(way({{pt, false}}));
     if (turn) {
-      Option o = legs(2);  // translation at the current heading
-      o.legs.push_back(target);
-      o.legs[0][kDofTheta] = c[kDofTheta];
-      o.legs.push_back(target);
-      add(std::move(o));
-      o = legs(2);  // turn in place to the target heading
-      o.legs.push_back(c);
-      o.legs[0][kDofTheta] = target[kDofTheta];
-      o.legs.push_back(target);
-      add(std::move(o));
+      // A translation at the current heading, then the turn; the turn in place first.
+      add(way({{at(pt, c[kDofTheta]), false}, {pt, false}}));
+      add(way({{at(pc, target[kDofTheta]), true}, {pt, false}}));
     }
     const double ex = target[kDofX] - c[kDofX], ey = target[kDofY] - c[kDofY];
     if (std::hypot(ex, ey) > 1e-6) {
       const double bearing = std::atan2(ey, ex);
       const double rel = wrapAngle(bearing - c[kDofTheta]);
       if (std::fabs(rel) > 1e-9 && std::fabs(rel) < 0.5 * M_PI) {
-        Option o = legs(2);
-        o.legs.push_back(target);
-        o.legs[0][kDofTheta] = wrapAngle(c[kDofTheta] + 2.0 * rel);
-        if (exact) o.legs.push_back(target);
-        add(std::move(o));
+        const std::array<double, 3> arc = at(pt, wrapAngle(c[kDofTheta] + 2.0 * rel));
+        add(exact ? way({{arc, false}, {pt, false}}) : way({{arc, false}}));
       }
       // Within the slack the sub-moves of a full stride still alternate the feet.
       const double cone = 0.999 * std::atan2(slack_, limits_.max_forward);
       // Facing across the way (the target on the left or the right): a sidestep, slow but the
       // only way through an opening narrower than the robot is wide.
       for (double off : {0.0, cone, -cone, -0.5 * M_PI, 0.5 * M_PI}) {
-        Option o = legs(3);  // face the way, then go
-        o.legs.push_back(c);
-        o.legs.push_back(target);
-        o.legs[0][kDofTheta] = o.legs[1][kDofTheta] = wrapAngle(bearing + off);
-        if (exact) o.legs.push_back(target);
-        add(std::move(o));
+        const double face = wrapAngle(bearing + off);  // face the way, then go
+        add(exact ? way({{at(pc, face), true}, {at(pt, face), false}, {pt, false}})
+                  : way({{at(pc, face), true}, {at(pt, face), false}}));
       }
     }
     // Cheapest first, ties in the order above (a stable sort; at most 9 options: insertion
@@ -801,13 +802,33 @@ class Shortener {
   }
 
   double moveSteps(const GlobalState& from, const GlobalState& to) const {
-    const std::array<double, 6> key = {from[kDofX], from[kDofY], from[kDofTheta],
-                                       to[kDofX],   to[kDofY],   to[kDofTheta]};
+    return moveSteps(from.data() + kDofX, to.data() + kDofX);
+  }
+  // The same for poses (x, y, θ).
+  double moveSteps(const double* from, const double* to) const {
+    const std::array<double, 6> key = {from[0], from[1], from[2], to[0], to[1], to[2]};
     const auto it = steps_.find(key);
     if (it != steps_.end()) return it->second;
-    const double steps = estimatedSteps(from, to, limits_, slack_);
+    // estimatedSteps reads the states' poses only.
+    std::copy(from, from + 3, pose_a_.begin());
+    std::copy(to, to + 3, pose_b_.begin());
+    const double steps = estimatedSteps(pose_a_, pose_b_, limits_, slack_);
     steps_.emplace(key, steps);
     return steps;
+  }
+
+  // optionsFor's option o from c to `target` as states, with their kinds.
+  void makeLegs(const Option& o, const GlobalState& c, const GlobalState& target) const {
+    o.legs.reserve(o.n);
+    o.kinds.reserve(o.n);
+    const GlobalState* from = &c;
+    for (std::size_t i = 0; i < o.n; ++i) {
+      GlobalState g = o.from_c[i] ? c : target;
+      std::copy(o.poses[i].begin(), o.poses[i].end(), g.begin() + kDofX);
+      o.legs.push_back(std::move(g));
+      o.kinds.push_back(PlanningContext::moveKind(*from, o.legs.back()));
+      from = &o.legs.back();
+    }
   }
 
   // Raised, move k flows from move k - 1 and into move k + 1 where those are at the nominal
@@ -991,9 +1012,10 @@ class Shortener {
   double slack_ = 0.0;  // [m]
   std::unordered_map<LegKey, bool, ArrayHash<9>>& checked_;
   std::unordered_set<LegKey, ArrayHash<9>>& probed_;
-  mutable std::uint32_t blocked_ = 0;           // legs checked and found blocked
-  mutable std::vector<LegKey> blocked_keys_;    // which, in that order
-  std::vector<std::vector<double>>& postures_;  // z and joints
+  mutable std::uint32_t blocked_ = 0;         // legs checked and found blocked
+  mutable std::vector<LegKey> blocked_keys_;  // which, in that order
+  mutable GlobalState pose_a_ = GlobalState(3), pose_b_ = GlobalState(3);  // moveSteps' states
+  std::vector<std::vector<double>>& postures_;                             // z and joints
   std::unordered_map<std::array<double, 6>, double, ArrayHash<6>, SameBits<6>>& steps_;
   mutable std::unordered_map<std::array<double, 6>, Options, ArrayHash<6>> options_;
   mutable std::unordered_map<std::array<double, 3>, Option, ArrayHash<3>> tree_moves_;
