@@ -327,7 +327,7 @@ class Shortener {
           const Label& from = label[i][li];
           if (from.cost == inf) continue;
           if (li >= 1) {  // the tree's own moves to the next end
-            const Option& tree = treeMoves(r0 + i, r0 + ends[a + 1], q);
+            const Option& tree = treeMoves(r0 + i, r0 + ends[a + 1], q, pq);
             if (treeMaybeFree(tree, from.kind, *from.at, pq))
               relax(i, li, ends[a + 1], tree, li == 2);
           }
@@ -666,12 +666,12 @@ class Shortener {
   }
 
   // The tree's own moves from pose i to pose j at posture q.
-  const Option& treeMoves(std::size_t i, std::size_t j, const Posture& q) const {
-    const GlobalState a = toGlobalState(withPosture(w_->poses[i], q));
-    const std::array<double, 3> key = {static_cast<double>(i), static_cast<double>(j),
-                                       postureIndex(a)};
+  // pq: q's index (postureIndex).
+  const Option& treeMoves(std::size_t i, std::size_t j, const Posture& q, double pq) const {
+    const std::array<double, 3> key = {static_cast<double>(i), static_cast<double>(j), pq};
     auto found = tree_moves_.find(key);
     if (found != tree_moves_.end()) return found->second;
+    const GlobalState a = toGlobalState(withPosture(w_->poses[i], q));
     Option o;
     GlobalState from = a;
     for (std::size_t k = i + 1; k <= j; ++k) {
