@@ -160,6 +160,48 @@ struct Row {
   std::vector<double> bound;
 };
 
+// estimatedSteps per move (both poses, by their bits), open addressing: the passes price some
+// 10^4 moves each, a node apiece was as much work as the lookups.
+class StepsTable {
+ public:
+  using Key = std::array<double, 6>;
+  const double* find(const Key& k) const {
+    if (slots_.empty()) return nullptr;
+    for (std::size_t i = ArrayHash<6>()(k) & mask_;; i = (i + 1) & mask_) {
+      const Slot& s = slots_[i];
+      if (!s.used) return nullptr;
+      if (SameBits<6>()(s.key, k)) return &s.value;
+    }
+  }
+  // k not in the table.
+  void insert(const Key& k, double value) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    place(k, value);
+    ++size_;
+  }
+
+ private:
+  struct Slot {
+    Key key;
+    double value;
+    bool used;
+  };
+  void place(const Key& k, double value) {
+    std::size_t i = ArrayHash<6>()(k) & mask_;
+    while (slots_[i].used) i = (i + 1) & mask_;
+    slots_[i] = {k, value, true};
+  }
+  void grow() {
+    std::vector<Slot> old(std::max<std::size_t>(1024, 2 * slots_.size()), Slot{{}, 0.0, false});
+    old.swap(slots_);
+    mask_ = slots_.size() - 1;
+    for (const Slot& s : old)
+      if (s.used) place(s.key, s.value);
+  }
+  std::vector<Slot> slots_;
+  std::size_t mask_ = 0, size_ = 0;
+};
+
 // The legs checked (walkLegFree: the kind before, both postures by their index, both poses) and
 // the postures seen, shared by shortenWalk's passes: a second pass meets the first one's legs.
 struct LegCache {
@@ -167,7 +209,7 @@ struct LegCache {
   std::unordered_set<std::array<double, 9>, ArrayHash<9>> probed;  // probes passed, not checked
   std::vector<std::vector<double>> postures;                       // z and joints
   // estimatedSteps per move (both poses): the passes price the same moves many times over.
-  std::unordered_map<std::array<double, 6>, double, ArrayHash<6>, SameBits<6>> steps;
+  StepsTable steps;
 };
 
 class Shortener {
@@ -807,13 +849,12 @@ class Shortener {
   // The same for poses (x, y, θ).
   double moveSteps(const double* from, const double* to) const {
     const std::array<double, 6> key = {from[0], from[1], from[2], to[0], to[1], to[2]};
-    const auto it = steps_.find(key);
-    if (it != steps_.end()) return it->second;
+    if (const double* known = steps_.find(key)) return *known;
     // estimatedSteps reads the states' poses only.
     std::copy(from, from + 3, pose_a_.begin());
     std::copy(to, to + 3, pose_b_.begin());
     const double steps = estimatedSteps(pose_a_, pose_b_, limits_, slack_);
-    steps_.emplace(key, steps);
+    steps_.insert(key, steps);
     return steps;
   }
 
@@ -1016,7 +1057,7 @@ class Shortener {
   mutable std::vector<LegKey> blocked_keys_;  // which, in that order
   mutable GlobalState pose_a_ = GlobalState(3), pose_b_ = GlobalState(3);  // moveSteps' states
   std::vector<std::vector<double>>& postures_;                             // z and joints
-  std::unordered_map<std::array<double, 6>, double, ArrayHash<6>, SameBits<6>>& steps_;
+  StepsTable& steps_;
   mutable std::unordered_map<std::array<double, 6>, Options, ArrayHash<6>> options_;
   mutable std::unordered_map<std::array<double, 3>, Option, ArrayHash<3>> tree_moves_;
   // Per run and state: optionsFor of each of the run's ends (null until asked).
