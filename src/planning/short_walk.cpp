@@ -34,6 +34,31 @@ collision::MotionKind kindInto(const std::vector<PathState>& p, std::size_t i) {
 
 namespace {
 
+// arcMotionFree of a part of a leg (forEachWalkLegPart), memoised in the plan's memo; `probed`:
+// its probes passed (not made again; the same answer).
+bool partFree(const PlanningContext& ctx, WalkMemo* memo, const GlobalState& from,
+              const GlobalState& to, collision::MotionKind kind, double clearance, bool probed) {
+  if (!memo) return ctx.arcMotionFree(from, to, kind, clearance, probed);
+  BitsKey key = bitsKey({static_cast<double>(kind), clearance}, from, to);
+  const auto it = memo->arcs.find(key);
+  if (it != memo->arcs.end()) return it->second;
+  const bool free = ctx.arcMotionFree(from, to, kind, clearance, probed);
+  memo->arcs.emplace(std::move(key), free);
+  return free;
+}
+
+// The same for arcProbesFree.
+bool partProbesFree(const PlanningContext& ctx, WalkMemo* memo, const GlobalState& from,
+                    const GlobalState& to, collision::MotionKind kind) {
+  if (!memo) return ctx.arcProbesFree(from, to, kind);
+  BitsKey key = bitsKey({static_cast<double>(kind)}, from, to);
+  const auto it = memo->arc_probes.find(key);
+  if (it != memo->arc_probes.end()) return it->second;
+  const bool free = ctx.arcProbesFree(from, to, kind);
+  memo->arc_probes.emplace(std::move(key), free);
+  return free;
+}
+
 // End poses tried per shortcut from one pose: at least this many along a run, and one every
 // kMovesPerCandidate tree moves on a long one, at most kMaxCandidates.
 constexpr std::size_t kCandidates = 10;
@@ -1013,7 +1038,7 @@ class Shortener {
             ? *known
             : forEachWalkLegPart(previous, a, b, limits_,
                                  [&](const GlobalState& from, const GlobalState& to, MotionKind k) {
-                                   return ctx_.arcMotionFree(from, to, k, 0.0, probed);
+                                   return partFree(ctx_, memo, from, to, k, 0.0, probed);
                                  });
     if (memo && !known) memo->legs.emplace(std::move(memo_key), free);
     if (!free) block(key);
@@ -1105,7 +1130,7 @@ bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, con
   }
   const bool free = forEachWalkLegPart(
       previous, a, b, limits, [&](const GlobalState& from, const GlobalState& to, MotionKind kind) {
-        return ctx.arcMotionFree(from, to, kind, clearance);
+        return partFree(ctx, memo, from, to, kind, clearance, false);
       });
   if (memo) memo->legs.emplace(std::move(key), free);
   return free;
@@ -1125,7 +1150,7 @@ bool walkLegProbesFree(const PlanningContext& ctx, collision::MotionKind previou
   }
   const bool free = forEachWalkLegPart(
       previous, a, b, limits, [&](const GlobalState& from, const GlobalState& to, MotionKind kind) {
-        return ctx.arcProbesFree(from, to, kind);
+        return partProbesFree(ctx, memo, from, to, kind);
       });
   if (memo) memo->probes.emplace(std::move(key), free);
   return free;

@@ -854,6 +854,16 @@ TEST(WalkMemo, SameWalksAndAnswersAsWithout) {
                                         key.v[1], key.v[2], limits),
                   free);
       }
+      EXPECT_FALSE(memo->arcs.empty());
+      for (const auto& [key, free] : memo->arcs) {
+        const auto [a, b] = states(key.v, 2);
+        EXPECT_EQ(ctx->arcMotionFree(a, b, static_cast<collision::MotionKind>(key.v[0]), key.v[1]),
+                  free);
+      }
+      for (const auto& [key, free] : memo->arc_probes) {
+        const auto [a, b] = states(key.v, 1);
+        EXPECT_EQ(ctx->arcProbesFree(a, b, static_cast<collision::MotionKind>(key.v[0])), free);
+      }
       ctx->walk_memo = memo;  // the scope closes it
     }
   }

@@ -77,6 +77,11 @@ struct WalkMemo {
   /// The result stored for `in` (every field equal, doubles by their bits), else null.
   static const PathResult* find(const std::vector<PathResult>& results,
                                 const std::vector<PathState>& in);
+
+  /// The parts of walkLegFree's legs (forEachWalkLegPart), each checked once: the part beyond the
+  /// transition has one kind whatever came before, so legs after legs of other kinds share it.
+  /// arcMotionFree: kind, clearance, from, to; arcProbesFree: kind, from, to.
+  std::unordered_map<BitsKey, bool, BitsKeyHash> arcs, arc_probes;
 };
 
 /// The context's memo for `limits`, null when no WalkMemoScope is open (or other limits).
