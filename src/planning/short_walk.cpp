@@ -1438,37 +1438,24 @@ std::vector<PathState> shortenOnce(const PlanningContext& context,
   // Variants of the posture, the cheapest walk kept: lowered stretches joined across the nominal
   // moves between them (one stop down and one up instead of two of each) ...
   Walk chosen = w;
-  {
-    Walk joined = w;
-    sh.setWalk(&joined);
-    if (sh.joinLowered()) {
-      std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
-      if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) {
-        best = alt;
-        chosen = joined;
-      }
-    }
-  }
-  // ... raising the waist a little farther on than the tree did (it may let the walk stand up
-  // facing where it goes on: the tree stood up where its heading fitted) ...
-  for (std::size_t extra : kLaterRaise) {
-    Walk later = chosen;
-    sh.setWalk(&later);
-    if (!sh.extendLowered(extra, false)) continue;
+  // The walk of variant v (from `change`, when it changes anything) kept where it is cheaper.
+  auto tryVariant = [&](Walk v, auto&& change) {
+    sh.setWalk(&v);
+    if (!change()) return;
     std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
     if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) {
       best = alt;
-      chosen = later;
+      chosen = v;
     }
-  }
+  };
+  tryVariant(w, [&] { return sh.joinLowered(); });
+  // ... raising the waist a little farther on than the tree did (it may let the walk stand up
+  // facing where it goes on: the tree stood up where its heading fitted) ...
+  for (std::size_t extra : kLaterRaise)
+    tryVariant(chosen, [&] { return sh.extendLowered(extra, false); });
   // Likewise lowering a little earlier (the tree lowered where its heading fitted, too).
-  for (std::size_t extra : kEarlierLower) {
-    Walk earlier = chosen;
-    sh.setWalk(&earlier);
-    if (!sh.extendLowered(extra, true)) continue;
-    std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
-    if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) best = alt;
-  }
+  for (std::size_t extra : kEarlierLower)
+    tryVariant(chosen, [&] { return sh.extendLowered(extra, true); });
   sh.setWalk(&w);  // the variants are gone
   if (raised && (!best || sh.chainCost(*raised) < sh.chainCost(*best)))
     best = raised;

@@ -790,6 +790,17 @@ std::vector<planning::PathState> postProcessed(const planning::PlanningContext& 
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+// The plan request of config/scenarios/<scene>.yaml with the default planner config.
+planning::PlanRequest sceneRequest(const char* scene) {
+  planning::PlanRequest req;
+  req.scenario =
+      world::loadScenario(common::shareDirectory() + "/config/scenarios/" + scene + ".yaml");
+  req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
+  req.robot = model::RobotModel::loadDefault();
+  req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
+  return req;
+}
+
 }  // namespace
 
 // The per-plan memo (walk_memo.h) answers as the checks it saves: the post-processing of the
@@ -798,12 +809,7 @@ bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 TEST(WalkMemo, SameWalksAndAnswersAsWithout) {
   std::uint64_t checks_without = 0, checks_with = 0;
   for (const char* scene : {"paper_table1", "low_beam", "narrow_gap"}) {
-    planning::PlanRequest req;
-    req.scenario =
-        world::loadScenario(common::shareDirectory() + "/config/scenarios/" + scene + ".yaml");
-    req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
-    req.robot = model::RobotModel::loadDefault();
-    req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
+    planning::PlanRequest req = sceneRequest(scene);
     const auto ctx =
         planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
     const planning::ShortWalkLimits& limits = ctx->config.step_limits;
@@ -915,12 +921,7 @@ TEST(ShortWalk, ShortcutsChangeNoEstimateAndNoWalk) {
   EXPECT_EQ(compared, 20000);
   int walks = 0;
   for (const char* scene : {"paper_table1", "cluttered_room", "low_beam", "narrow_opening"}) {
-    planning::PlanRequest req;
-    req.scenario =
-        world::loadScenario(common::shareDirectory() + "/config/scenarios/" + scene + ".yaml");
-    req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
-    req.robot = model::RobotModel::loadDefault();
-    req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
+    planning::PlanRequest req = sceneRequest(scene);
     const auto ctx =
         planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
     const planning::ShortWalkLimits& l = ctx->config.step_limits;
