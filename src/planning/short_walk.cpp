@@ -18,6 +18,11 @@
 namespace humanoid_mldof {
 namespace planning {
 
+bool& shortWalkShortcuts() {
+  static bool on = true;
+  return on;
+}
+
 bool samePose(const PathState& a, const PathState& b) {
   return std::hypot(a.x - b.x, a.y - b.y) < 1e-9 && std::fabs(wrapAngle(a.theta - b.theta)) < 1e-9;
 }
@@ -28,6 +33,31 @@ collision::MotionKind kindInto(const std::vector<PathState>& p, std::size_t i) {
 }
 
 namespace {
+
+// arcMotionFree of a part of a leg (forEachWalkLegPart), memoised in the plan's memo; `probed`:
+// its probes passed (not made again; the same answer).
+bool partFree(const PlanningContext& ctx, WalkMemo* memo, const GlobalState& from,
+              const GlobalState& to, collision::MotionKind kind, double clearance, bool probed) {
+  if (!memo) return ctx.arcMotionFree(from, to, kind, clearance, probed);
+  BitsKey key = bitsKey({static_cast<double>(kind), clearance}, from, to);
+  const auto it = memo->arcs.find(key);
+  if (it != memo->arcs.end()) return it->second;
+  const bool free = ctx.arcMotionFree(from, to, kind, clearance, probed);
+  memo->arcs.emplace(std::move(key), free);
+  return free;
+}
+
+// The same for arcProbesFree.
+bool partProbesFree(const PlanningContext& ctx, WalkMemo* memo, const GlobalState& from,
+                    const GlobalState& to, collision::MotionKind kind) {
+  if (!memo) return ctx.arcProbesFree(from, to, kind);
+  BitsKey key = bitsKey({static_cast<double>(kind)}, from, to);
+  const auto it = memo->arc_probes.find(key);
+  if (it != memo->arc_probes.end()) return it->second;
+  const bool free = ctx.arcProbesFree(from, to, kind);
+  memo->arc_probes.emplace(std::move(key), free);
+  return free;
+}
 
 // End poses tried per shortcut from one pose: at least this many along a run, and one every
 // kMovesPerCandidate tree moves on a long one, at most kMaxCandidates.
@@ -117,17 +147,85 @@ struct SameBits {
   }
 };
 
+struct Row;
+
 // Legs walked one after the other, their estimated footsteps and their kinds.
 struct Option {
   double cost = 0.0;
-  std::vector<GlobalState> legs;
-  std::vector<MotionKind> kinds;
+  // optionsFor's are made when reach() first weighs the option (most are never weighed): until
+  // then `legs` is empty, and the option is its n poses (x, y, θ), each at the posture of the
+  // option's start state (from_c) or of its target.
+  mutable std::vector<GlobalState> legs;
+  mutable std::vector<MotionKind> kinds;
+  std::array<std::array<double, 3>, 3> poses{};
+  std::array<bool, 3> from_c{};
+  std::size_t n = 0;
   // reach()'s answers per kind of the leg before it (the option's start state is fixed): known
   // blocked, or maybe free while no more legs were found blocked than at known_at - 1.
   mutable std::array<std::uint32_t, collision::kNumMotionKinds> known_at{};
   mutable unsigned blocked_kinds = 0;
+  // The tree's own moves (treeMoves): its legs after the first (their kinds fixed) maybe free
+  // while no more legs were found blocked than at tail_at - 1, or blocked.
+  mutable std::uint32_t tail_at = 0;
+  mutable bool tail_blocked = false;
+  // The DP's row from the option's end state (walkRunOnce), for the run of row_run.
+  mutable Row* row = nullptr;
+  mutable std::array<double, 4> row_run{};
 };
-using Options = std::vector<Option>;
+// optionsFor's ways, cheapest first, and the state their target stands at.
+struct Options : std::vector<Option> {
+  GlobalState target;
+};
+
+// The ways from one state to each end of a run (walkRunOnce): optionsFor of each (null until
+// asked) and the fewest steps any of them takes (a stride is at most stride_bound long: 1 +
+// distance / stride_bound, NaN until asked), which prunes a way whose budget it reaches.
+struct Row {
+  std::vector<const Options*> options;
+  std::vector<double> bound;
+};
+
+// estimatedSteps per move (both poses, by their bits), open addressing: the passes price some
+// 10^4 moves each, a node apiece was as much work as the lookups.
+class StepsTable {
+ public:
+  using Key = std::array<double, 6>;
+  const double* find(const Key& k) const {
+    if (slots_.empty()) return nullptr;
+    for (std::size_t i = ArrayHash<6>()(k) & mask_;; i = (i + 1) & mask_) {
+      const Slot& s = slots_[i];
+      if (!s.used) return nullptr;
+      if (SameBits<6>()(s.key, k)) return &s.value;
+    }
+  }
+  // k not in the table.
+  void insert(const Key& k, double value) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    place(k, value);
+    ++size_;
+  }
+
+ private:
+  struct Slot {
+    Key key;
+    double value;
+    bool used;
+  };
+  void place(const Key& k, double value) {
+    std::size_t i = ArrayHash<6>()(k) & mask_;
+    while (slots_[i].used) i = (i + 1) & mask_;
+    slots_[i] = {k, value, true};
+  }
+  void grow() {
+    std::vector<Slot> old(std::max<std::size_t>(1024, 2 * slots_.size()), Slot{{}, 0.0, false});
+    old.swap(slots_);
+    mask_ = slots_.size() - 1;
+    for (const Slot& s : old)
+      if (s.used) place(s.key, s.value);
+  }
+  std::vector<Slot> slots_;
+  std::size_t mask_ = 0, size_ = 0;
+};
 
 // The legs checked (walkLegFree: the kind before, both postures by their index, both poses) and
 // the postures seen, shared by shortenWalk's passes: a second pass meets the first one's legs.
@@ -136,7 +234,7 @@ struct LegCache {
   std::unordered_set<std::array<double, 9>, ArrayHash<9>> probed;  // probes passed, not checked
   std::vector<std::vector<double>> postures;                       // z and joints
   // estimatedSteps per move (both poses): the passes price the same moves many times over.
-  std::unordered_map<std::array<double, 6>, double, ArrayHash<6>, SameBits<6>> steps;
+  StepsTable steps;
 };
 
 class Shortener {
@@ -296,13 +394,16 @@ class Shortener {
           const Label& from = label[i][li];
           if (from.cost == inf) continue;
           if (li >= 1) {  // the tree's own moves to the next end
-            const Option& tree = treeMoves(r0 + i, r0 + ends[a + 1], q);
-            if (optionMaybeFree(tree, from.kind, *from.at, pq))
+            const Option& tree = treeMoves(r0 + i, r0 + ends[a + 1], q, pq);
+            if (treeMaybeFree(tree, from.kind, *from.at, pq))
               relax(i, li, ends[a + 1], tree, li == 2);
           }
           // The ways from this label's state to every end, found once (per run and state).
-          std::vector<const Options*>& row = rowFor(*from.at, pq, r0, r1, exact_end);
-          if (row.empty()) row.assign(ends.size(), nullptr);
+          Row& row = rowOf(from, pq, r0, r1, exact_end);
+          if (row.options.empty()) {
+            row.options.assign(ends.size(), nullptr);
+            row.bound.assign(ends.size(), std::numeric_limits<double>::quiet_NaN());
+          }
           for (std::size_t b = ends.size() - 1; b > a; --b) {
             const std::size_t j = ends[b];
             const PathState& pj = w_->poses[r0 + j];
@@ -310,15 +411,19 @@ class Shortener {
             const Label& best = label[j][want_exact ? 1 : 0];
             const double budget = best.cost + best.term - from.cost;
             // The fewest steps of any way there (a stride is at most this long) prune it where
-            // they reach the budget: the larger coordinate difference first (no more than the
-            // distance, and no libm call); none where the end is not reached yet.
+            // they reach the budget (the larger coordinate difference's bound too, as it always
+            // was: it is no more than the distance's); none where the end is not reached yet.
             if (budget < inf) {
-              const double ex = pj.x - (*from.at)[kDofX], ey = pj.y - (*from.at)[kDofY];
-              if (1.0 + std::max(std::fabs(ex), std::fabs(ey)) / stride_bound >= budget) continue;
-              if (1.0 + std::hypot(ex, ey) / stride_bound >= budget) continue;
+              double& bound = row.bound[b];
+              if (std::isnan(bound)) {
+                const double ex = pj.x - (*from.at)[kDofX], ey = pj.y - (*from.at)[kDofY];
+                bound = std::max(1.0 + std::max(std::fabs(ex), std::fabs(ey)) / stride_bound,
+                                 1.0 + std::hypot(ex, ey) / stride_bound);
+              }
+              if (bound >= budget) continue;
             }
-            if (!row[b]) row[b] = &optionsFor(*from.at, r0 + j, q, want_exact);
-            if (const Option* o = reach(*row[b], *from.at, budget, from.kind, pq))
+            if (!row.options[b]) row.options[b] = &optionsFor(*from.at, r0 + j, q, want_exact);
+            if (const Option* o = reach(*row.options[b], *from.at, budget, from.kind, pq))
               relax(i, li, j, *o, false);
           }
         }
@@ -513,49 +618,32 @@ class Shortener {
     return changed;
   }
 
-  // Every lowered run that a nominal one comes before starts lowered `extra` moves of that one
-  // earlier (while they are free lowered and leave it a move); false when none changed.
-  bool lowerEarlier(std::size_t extra) {
+  // Every lowered run beside a nominal stretch of more than `extra` moves goes on lowered over
+  // `extra` of them: with `earlier`, the last ones before it (it starts lowered sooner; its first
+  // move then flows from them), else the first ones after it (it is raised later); where they
+  // are free lowered (one walking segment with the run). False when none changed.
+  bool extendLowered(std::size_t extra, bool earlier) {
     bool changed = false;
     const std::size_t m = w_->posture.size();
     for (std::size_t r0 = 0; r0 < m;) {
       std::size_t r1 = r0 + 1;
       while (r1 < m && w_->posture[r1] == w_->posture[r0]) ++r1;
-      std::size_t p0 = r0;
-      while (p0 > 0 && w_->posture[p0 - 1] == nominal_) --p0;
+      std::size_t n0 = earlier ? r0 : r1, n1 = n0;  // the nominal stretch beside it
+      if (earlier)
+        while (n0 > 0 && w_->posture[n0 - 1] == nominal_) --n0;
+      else
+        while (n1 < m && w_->posture[n1] == nominal_) ++n1;
       const Posture low = w_->posture[r0];
-      if (low != nominal_ && r0 - p0 > extra) {
+      if (low != nominal_ && n1 - n0 > extra) {
+        const std::size_t k0 = earlier ? r0 - extra : r1;  // the moves it takes: k0 + [0, extra)
         bool ok = true;
-        for (std::size_t k = r0 - extra; ok && k < r0; ++k) ok = moveFree(k, low, k > r0 - extra);
-        ok = ok && moveFree(r0, low, true);
+        for (std::size_t k = k0; ok && k < k0 + extra; ++k)
+          ok = moveFree(k, low, !earlier || k > k0);
+        if (earlier) ok = ok && moveFree(r0, low, true);
         if (ok) {
-          for (std::size_t k = r0 - extra; k < r0; ++k) w_->posture[k] = low;
+          for (std::size_t k = k0; k < k0 + extra; ++k) w_->posture[k] = low;
           changed = true;
-        }
-      }
-      r0 = r1;
-    }
-    return changed;
-  }
-
-  // Every lowered run that a nominal one follows goes on lowered over the first `extra` moves of
-  // that one (while they are free lowered and leave it a move); false when none changed.
-  bool raiseLater(std::size_t extra) {
-    bool changed = false;
-    const std::size_t m = w_->posture.size();
-    for (std::size_t r0 = 0; r0 < m;) {
-      std::size_t r1 = r0 + 1;
-      while (r1 < m && w_->posture[r1] == w_->posture[r0]) ++r1;
-      std::size_t r2 = r1;
-      while (r2 < m && w_->posture[r2] == nominal_) ++r2;
-      const Posture low = w_->posture[r0];
-      if (low != nominal_ && r1 < m && r2 - r1 > extra) {
-        bool ok = true;
-        for (std::size_t k = r1; ok && k < r1 + extra; ++k) ok = moveFree(k, low, true);
-        if (ok) {
-          for (std::size_t k = r1; k < r1 + extra; ++k) w_->posture[k] = low;
-          changed = true;
-          r1 += extra;
+          if (!earlier) r1 += extra;
         }
       }
       r0 = r1;
@@ -584,7 +672,10 @@ class Shortener {
       std::uint32_t& at = o.known_at[static_cast<std::size_t>(kind)];
       if (o.blocked_kinds & bit) continue;
       if (at == blocked_ + 1) return &o;  // nothing found blocked since it was maybe free
-      if (optionMaybeFree(o, kind, c, pq)) {
+      if (o.legs.empty()) makeLegs(o, c, options.target);
+      // Maybe free before: only the legs found blocked since can block it now.
+      if (at > 0 && shortcuts_ ? !blockedSince(at - 1, o, 0, kind, c, pq)
+                               : optionMaybeFree(o, kind, c, pq)) {
         at = blocked_ + 1;
         return &o;
       }
@@ -604,13 +695,50 @@ class Shortener {
     return true;
   }
 
+  // Whether a leg of o from its k-th on (from `from`, after a leg of kind `kind`; the k-th's
+  // start and kind before it given) is one of the legs found blocked since `since` legs were.
+  bool blockedSince(std::uint32_t since, const Option& o, std::size_t k, MotionKind kind,
+                    const GlobalState& from, double pq) const {
+    const GlobalState* a = &from;
+    for (; k < o.legs.size(); ++k) {
+      const GlobalState& b = o.legs[k];
+      const LegKey key = {static_cast<double>(kind), pq,       pq,       (*a)[kDofX], (*a)[kDofY],
+                          (*a)[kDofTheta],           b[kDofX], b[kDofY], b[kDofTheta]};
+      for (std::size_t n = since; n < blocked_keys_.size(); ++n)
+        if (blocked_keys_[n] == key) return true;
+      kind = o.kinds[k];
+      a = &b;
+    }
+    return false;
+  }
+
+  // optionMaybeFree of the tree's own moves o from `from`: their legs after the first, the same
+  // whatever their start, known as for reach().
+  bool treeMaybeFree(const Option& o, MotionKind kind, const GlobalState& from, double pq) const {
+    if (!shortcuts_) return optionMaybeFree(o, kind, from, pq);
+    if (!maybeFree(kind, pq, from, o.legs[0])) return false;
+    if (o.tail_blocked) return false;
+    if (o.tail_at == blocked_ + 1 || o.legs.size() == 1) return true;
+    bool free = true;
+    if (o.tail_at > 0)
+      free = !blockedSince(o.tail_at - 1, o, 1, o.kinds[0], o.legs[0], pq);
+    else
+      for (std::size_t k = 1; free && k < o.legs.size(); ++k)
+        free = maybeFree(o.kinds[k - 1], pq, o.legs[k - 1], o.legs[k]);
+    if (free)
+      o.tail_at = blocked_ + 1;
+    else
+      o.tail_blocked = true;
+    return free;
+  }
+
   // The tree's own moves from pose i to pose j at posture q.
-  const Option& treeMoves(std::size_t i, std::size_t j, const Posture& q) const {
-    const GlobalState a = toGlobalState(withPosture(w_->poses[i], q));
-    const std::array<double, 3> key = {static_cast<double>(i), static_cast<double>(j),
-                                       postureIndex(a)};
+  // pq: q's index (postureIndex).
+  const Option& treeMoves(std::size_t i, std::size_t j, const Posture& q, double pq) const {
+    const std::array<double, 3> key = {static_cast<double>(i), static_cast<double>(j), pq};
     auto found = tree_moves_.find(key);
     if (found != tree_moves_.end()) return found->second;
+    const GlobalState a = toGlobalState(withPosture(w_->poses[i], q));
     Option o;
     GlobalState from = a;
     for (std::size_t k = i + 1; k <= j; ++k) {
@@ -632,75 +760,94 @@ class Shortener {
         exact ? 1.0 : 0.0};
     auto found = options_.find(key);
     if (found != options_.end()) return found->second;
-    const GlobalState target = toGlobalState(withPosture(w_->poses[j], q));
-    std::vector<std::vector<GlobalState>> options;
-    options.reserve(9);
+    const PathState& pj = w_->poses[j];
+    Options sorted;
+    sorted.reserve(9);
+    GlobalState& target = sorted.target;
+    target = {pj.x, pj.y, pj.theta, q.z};
+    target.insert(target.end(), q.joints.begin(), q.joints.end());
+    // Two legs are the same states (as GlobalState's ==) when their poses are and their
+    // postures, c's or the target's, are.
+    const bool same_posture =
+        c.size() == target.size() && std::equal(c.begin() + kDofZ, c.end(), target.begin() + kDofZ);
+    const std::array<double, 3> pc = {c[kDofX], c[kDofY], c[kDofTheta]};
+    const std::array<double, 3> pt = {target[kDofX], target[kDofY], target[kDofTheta]};
+    // Each way with its legs that neither move nor turn dropped (none left: the target), tried
+    // once (the same legs twice are the first's), priced.
+    auto add = [&](Option&& o) {
+      std::array<bool, 3> keep{};
+      for (std::size_t i = 0; i < o.n; ++i) {
+        const std::array<double, 3>& from = i == 0 ? pc : o.poses[i - 1];
+        const std::array<double, 3>& to = o.poses[i];
+        keep[i] = std::hypot(to[0] - from[0], to[1] - from[1]) > 1e-9 ||
+                  std::fabs(wrapAngle(to[2] - from[2])) > 1e-9;
+      }
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < o.n; ++i)
+        if (keep[i]) {
+          o.poses[kept] = o.poses[i];
+          o.from_c[kept] = o.from_c[i];
+          ++kept;
+        }
+      o.n = kept;
+      if (o.n == 0) {
+        o.poses[0] = pt;
+        o.from_c[0] = false;
+        o.n = 1;
+      }
+      auto same = [&](const Option& e) {
+        if (e.n != o.n) return false;
+        for (std::size_t i = 0; i < o.n; ++i)
+          if (e.poses[i] != o.poses[i] || (e.from_c[i] != o.from_c[i] && !same_posture))
+            return false;
+        return true;
+      };
+      if (std::any_of(sorted.begin(), sorted.end(), same)) return;
+      const std::array<double, 3>* from = &pc;
+      for (std::size_t i = 0; i < o.n; ++i) {
+        o.cost += moveSteps(from->data(), o.poses[i].data());
+        from = &o.poses[i];
+      }
+      sorted.push_back(std::move(o));
+    };
+    // A way of up to three legs: each a pose, at c's posture (true) or the target's.
+    auto way = [](std::initializer_list<std::pair<std::array<double, 3>, bool>> legs) {
+      Option o;
+      for (const auto& [pose, from_c] : legs) {
+        o.poses[o.n] = pose;
+        o.from_c[o.n] = from_c;
+        ++o.n;
+      }
+      return o;
+    };
+    auto at = [](std::array<double, 3> p, double theta) {
+      p[2] = theta;
+      return p;
+    };
     const bool turn = std::fabs(wrapAngle(target[kDofTheta] - c[kDofTheta])) > 1e-9;
-    GlobalState slide = target;  // translation at the current heading
-    slide[kDofTheta] = c[kDofTheta];
-    GlobalState spin = c;  // turn in place to the target heading
-    spin[kDofTheta] = target[kDofTheta];
-    options.push_back({target});
+    add(way({{pt, false}}));
     if (turn) {
-      options.push_back({slide, target});
-      options.push_back({spin, target});
+      // A translation at the current heading, then the turn; the turn in place first.
+      add(way({{at(pt, c[kDofTheta]), false}, {pt, false}}));
+      add(way({{at(pc, target[kDofTheta]), true}, {pt, false}}));
     }
     const double ex = target[kDofX] - c[kDofX], ey = target[kDofY] - c[kDofY];
     if (std::hypot(ex, ey) > 1e-6) {
       const double bearing = std::atan2(ey, ex);
       const double rel = wrapAngle(bearing - c[kDofTheta]);
       if (std::fabs(rel) > 1e-9 && std::fabs(rel) < 0.5 * M_PI) {
-        GlobalState arc = target;
-        arc[kDofTheta] = wrapAngle(c[kDofTheta] + 2.0 * rel);
-        std::vector<GlobalState> o = {arc};
-        if (exact) o.push_back(target);
-        options.push_back(std::move(o));
+        const std::array<double, 3> arc = at(pt, wrapAngle(c[kDofTheta] + 2.0 * rel));
+        add(exact ? way({{arc, false}, {pt, false}}) : way({{arc, false}}));
       }
       // Within the slack the sub-moves of a full stride still alternate the feet.
       const double cone = 0.999 * std::atan2(slack_, limits_.max_forward);
       // Facing across the way (the target on the left or the right): a sidestep, slow but the
       // only way through an opening narrower than the robot is wide.
       for (double off : {0.0, cone, -cone, -0.5 * M_PI, 0.5 * M_PI}) {
-        std::vector<GlobalState> tg = {c, target};  // face the way, then go
-        tg[0][kDofTheta] = tg[1][kDofTheta] = wrapAngle(bearing + off);
-        if (exact) tg.push_back(target);
-        options.push_back(std::move(tg));
+        const double face = wrapAngle(bearing + off);  // face the way, then go
+        add(exact ? way({{at(pc, face), true}, {at(pt, face), false}, {pt, false}})
+                  : way({{at(pc, face), true}, {at(pt, face), false}}));
       }
-    }
-    // A leg that neither moves nor turns is dropped.
-    for (auto& o : options) {
-      std::array<bool, 4> keep{};  // an option has at most 3 legs
-      for (std::size_t i = 0; i < o.size(); ++i) {
-        const GlobalState& from = i == 0 ? c : o[i - 1];
-        keep[i] = std::hypot(o[i][kDofX] - from[kDofX], o[i][kDofY] - from[kDofY]) > 1e-9 ||
-                  std::fabs(wrapAngle(o[i][kDofTheta] - from[kDofTheta])) > 1e-9;
-      }
-      std::size_t kept = 0;
-      for (std::size_t i = 0; i < o.size(); ++i)
-        if (keep[i]) {
-          if (kept != i) o[kept] = std::move(o[i]);
-          ++kept;
-        }
-      o.resize(kept);
-      if (o.empty()) o.push_back(target);
-    }
-    Options sorted;
-    sorted.reserve(options.size());
-    for (auto& legs : options) {
-      // The same legs twice are tried once.
-      if (std::any_of(sorted.begin(), sorted.end(),
-                      [&](const Option& e) { return e.legs == legs; }))
-        continue;
-      Option o;
-      o.cost = walkCost(c, legs);
-      o.kinds.reserve(legs.size());
-      const GlobalState* from = &c;
-      for (const GlobalState& leg : legs) {
-        o.kinds.push_back(PlanningContext::moveKind(*from, leg));
-        from = &leg;
-      }
-      o.legs = std::move(legs);
-      sorted.push_back(std::move(o));
     }
     // Cheapest first, ties in the order above (a stable sort; at most 9 options: insertion
     // sort, no buffer to allocate).
@@ -722,13 +869,32 @@ class Shortener {
   }
 
   double moveSteps(const GlobalState& from, const GlobalState& to) const {
-    const std::array<double, 6> key = {from[kDofX], from[kDofY], from[kDofTheta],
-                                       to[kDofX],   to[kDofY],   to[kDofTheta]};
-    const auto it = steps_.find(key);
-    if (it != steps_.end()) return it->second;
-    const double steps = estimatedSteps(from, to, limits_, slack_);
-    steps_.emplace(key, steps);
+    return moveSteps(from.data() + kDofX, to.data() + kDofX);
+  }
+  // The same for poses (x, y, θ).
+  double moveSteps(const double* from, const double* to) const {
+    const std::array<double, 6> key = {from[0], from[1], from[2], to[0], to[1], to[2]};
+    if (const double* known = steps_.find(key)) return *known;
+    // estimatedSteps reads the states' poses only.
+    std::copy(from, from + 3, pose_a_.begin());
+    std::copy(to, to + 3, pose_b_.begin());
+    const double steps = estimatedSteps(pose_a_, pose_b_, limits_, slack_);
+    steps_.insert(key, steps);
     return steps;
+  }
+
+  // optionsFor's option o from c to `target` as states, with their kinds.
+  void makeLegs(const Option& o, const GlobalState& c, const GlobalState& target) const {
+    o.legs.reserve(o.n);
+    o.kinds.reserve(o.n);
+    const GlobalState* from = &c;
+    for (std::size_t i = 0; i < o.n; ++i) {
+      GlobalState g = o.from_c[i] ? c : target;
+      std::copy(o.poses[i].begin(), o.poses[i].end(), g.begin() + kDofX);
+      o.legs.push_back(std::move(g));
+      o.kinds.push_back(PlanningContext::moveKind(*from, o.legs.back()));
+      from = &o.legs.back();
+    }
   }
 
   // Raised, move k flows from move k - 1 and into move k + 1 where those are at the nominal
@@ -872,10 +1038,10 @@ class Shortener {
             ? *known
             : forEachWalkLegPart(previous, a, b, limits_,
                                  [&](const GlobalState& from, const GlobalState& to, MotionKind k) {
-                                   return ctx_.arcMotionFree(from, to, k, 0.0, probed);
+                                   return partFree(ctx_, memo, from, to, k, 0.0, probed);
                                  });
     if (memo && !known) memo->legs.emplace(std::move(memo_key), free);
-    if (!free) ++blocked_;
+    if (!free) block(key);
     checked_.emplace(std::move(key), free);
     return free;
   }
@@ -891,32 +1057,53 @@ class Shortener {
     if (free) {
       probed_.insert(std::move(key));
     } else {
-      ++blocked_;
+      block(key);
       checked_.emplace(std::move(key), false);
     }
     return free;
+  }
+
+  // A leg found blocked (for reach()'s answers since).
+  void block(const LegKey& key) const {
+    ++blocked_;
+    blocked_keys_.push_back(key);
   }
 
   const PlanningContext& ctx_;
   Walk* w_;
   ShortWalkLimits limits_;
   std::size_t min_candidates_ = kCandidates;
+  const bool shortcuts_ = shortWalkShortcuts();
   Posture nominal_;
   double slack_ = 0.0;  // [m]
   std::unordered_map<LegKey, bool, ArrayHash<9>>& checked_;
   std::unordered_set<LegKey, ArrayHash<9>>& probed_;
-  mutable std::uint32_t blocked_ = 0;           // legs checked and found blocked
-  std::vector<std::vector<double>>& postures_;  // z and joints
-  std::unordered_map<std::array<double, 6>, double, ArrayHash<6>, SameBits<6>>& steps_;
+  mutable std::uint32_t blocked_ = 0;         // legs checked and found blocked
+  mutable std::vector<LegKey> blocked_keys_;  // which, in that order
+  mutable GlobalState pose_a_ = GlobalState(3), pose_b_ = GlobalState(3);  // moveSteps' states
+  std::vector<std::vector<double>>& postures_;                             // z and joints
+  StepsTable& steps_;
   mutable std::unordered_map<std::array<double, 6>, Options, ArrayHash<6>> options_;
   mutable std::unordered_map<std::array<double, 3>, Option, ArrayHash<3>> tree_moves_;
   // Per run and state: optionsFor of each of the run's ends (null until asked).
-  mutable std::unordered_map<std::array<double, 7>, std::vector<const Options*>, ArrayHash<7>>
-      rows_;
-  std::vector<const Options*>& rowFor(const GlobalState& c, double pq, std::size_t r0,
-                                      std::size_t r1, bool exact_end) const {
+  mutable std::unordered_map<std::array<double, 7>, Row, ArrayHash<7>> rows_;
+  Row& rowFor(const GlobalState& c, double pq, std::size_t r0, std::size_t r1,
+              bool exact_end) const {
     return rows_[{c[kDofX], c[kDofY], c[kDofTheta], pq, static_cast<double>(r0),
                   static_cast<double>(r1), exact_end ? 1.0 : 0.0}];
+  }
+  // The row of a label's state: its option's end (kept with the option), or the run's start.
+  template <class Label>
+  Row& rowOf(const Label& from, double pq, std::size_t r0, std::size_t r1, bool exact_end) const {
+    if (!from.legs) return rowFor(*from.at, pq, r0, r1, exact_end);
+    const Option& o = *from.legs;
+    const std::array<double, 4> run = {pq, static_cast<double>(r0), static_cast<double>(r1),
+                                       exact_end ? 1.0 : 0.0};
+    if (!o.row || o.row_run != run) {
+      o.row = &rowFor(*from.at, pq, r0, r1, exact_end);
+      o.row_run = run;
+    }
+    return *o.row;
   }
   using RunKey = std::array<double, 10>;
   struct RunResult {
@@ -943,7 +1130,7 @@ bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, con
   }
   const bool free = forEachWalkLegPart(
       previous, a, b, limits, [&](const GlobalState& from, const GlobalState& to, MotionKind kind) {
-        return ctx.arcMotionFree(from, to, kind, clearance);
+        return partFree(ctx, memo, from, to, kind, clearance, false);
       });
   if (memo) memo->legs.emplace(std::move(key), free);
   return free;
@@ -963,7 +1150,7 @@ bool walkLegProbesFree(const PlanningContext& ctx, collision::MotionKind previou
   }
   const bool free = forEachWalkLegPart(
       previous, a, b, limits, [&](const GlobalState& from, const GlobalState& to, MotionKind kind) {
-        return ctx.arcProbesFree(from, to, kind);
+        return partProbesFree(ctx, memo, from, to, kind);
       });
   if (memo) memo->probes.emplace(std::move(key), free);
   return free;
@@ -1015,11 +1202,39 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
     right_ok = landingOk(d, c, s, false, h, limits);
     tested = m;
   };
+  // Bounds of split m's sub-move d from its twist t·(vx, vy, w) without trigonometry
+  // (sin θ / θ >= 1 - θ²/6, |1 - cos θ| / |θ| <= |θ| / 2, |sin θ| <= |θ|, cos θ >= 1 - θ²/2):
+  // false proves that no foot (`both`: not both feet) can land it; by a margin far above the
+  // rounding of either computation, so one() and both() are only asked where they may pass.
+  constexpr double kMargin = 1e-9;
+  const double max_yaw = std::max(limits.max_turn, limits.max_turn_inward) + kTol + kMargin;
+  const double inner = 2.0 * h - limits.min_foot_separation + kTol + kMargin;
+  auto may = [&](int m, bool both_feet) {
+    const double t = 1.0 / m;
+    const double th = arc.w() * t, x = arc.vx() * t, y = arc.vy() * t;
+    const double ath = std::fabs(th);
+    if (ath > max_yaw) return false;
+    const double a_lo = 1.0 - th * th / 6.0, b_hi = 0.5 * ath;
+    const double x_lo = (x >= 0.0 ? a_lo * x : x) - b_hi * std::fabs(y);
+    const double x_hi = (x >= 0.0 ? x : a_lo * x) + b_hi * std::fabs(y);
+    const double y_lo = a_lo * std::fabs(y) - b_hi * std::fabs(x);
+    if (both_feet) {
+      // Both: rel.x = d.x ∓ sin θ·h <= max_forward for both, and the inner one's |d.y| within
+      // the stance's slack.
+      if (x_lo > limits.max_forward + kTol + kMargin || y_lo > inner) return false;
+    }
+    return x_lo - ath * h <= limits.max_forward + kTol + kMargin &&
+           x_hi + ath * h >= -limits.max_backward - kTol - kMargin &&
+           y_lo <= std::max(0.5 * th * th * h + limits.max_lateral + kTol + kMargin, inner);
+  };
+  const bool bounds = shortWalkShortcuts();
   auto one = [&](int m) {
+    if (bounds && !may(m, false)) return false;
     feet(m);
     return left_ok || right_ok;
   };
   auto both = [&](int m) {
+    if (bounds && !may(m, true)) return false;
     feet(m);
     return left_ok && right_ok;
   };
@@ -1223,37 +1438,24 @@ std::vector<PathState> shortenOnce(const PlanningContext& context,
   // Variants of the posture, the cheapest walk kept: lowered stretches joined across the nominal
   // moves between them (one stop down and one up instead of two of each) ...
   Walk chosen = w;
-  {
-    Walk joined = w;
-    sh.setWalk(&joined);
-    if (sh.joinLowered()) {
-      std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
-      if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) {
-        best = alt;
-        chosen = joined;
-      }
-    }
-  }
-  // ... raising the waist a little farther on than the tree did (it may let the walk stand up
-  // facing where it goes on: the tree stood up where its heading fitted) ...
-  for (std::size_t extra : kLaterRaise) {
-    Walk later = chosen;
-    sh.setWalk(&later);
-    if (!sh.raiseLater(extra)) continue;
+  // The walk of variant v (from `change`, when it changes anything) kept where it is cheaper.
+  auto tryVariant = [&](Walk v, auto&& change) {
+    sh.setWalk(&v);
+    if (!change()) return;
     std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
     if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) {
       best = alt;
-      chosen = later;
+      chosen = v;
     }
-  }
+  };
+  tryVariant(w, [&] { return sh.joinLowered(); });
+  // ... raising the waist a little farther on than the tree did (it may let the walk stand up
+  // facing where it goes on: the tree stood up where its heading fitted) ...
+  for (std::size_t extra : kLaterRaise)
+    tryVariant(chosen, [&] { return sh.extendLowered(extra, false); });
   // Likewise lowering a little earlier (the tree lowered where its heading fitted, too).
-  for (std::size_t extra : kEarlierLower) {
-    Walk earlier = chosen;
-    sh.setWalk(&earlier);
-    if (!sh.lowerEarlier(extra)) continue;
-    std::optional<std::vector<GlobalState>> alt = walkStates(context, path, sh, limits);
-    if (alt && (!best || sh.chainCost(*alt) < sh.chainCost(*best))) best = alt;
-  }
+  for (std::size_t extra : kEarlierLower)
+    tryVariant(chosen, [&] { return sh.extendLowered(extra, true); });
   sh.setWalk(&w);  // the variants are gone
   if (raised && (!best || sh.chainCost(*raised) < sh.chainCost(*best)))
     best = raised;

@@ -85,6 +85,11 @@ struct WalkMemo {
     std::vector<std::pair<GlobalState, double>> arcs;
   };
   std::vector<GoalArcs> goal_arcs;
+
+  /// The parts of walkLegFree's legs (forEachWalkLegPart), each checked once: the part beyond the
+  /// transition has one kind whatever came before, so legs after legs of other kinds share it.
+  /// arcMotionFree: kind, clearance, from, to; arcProbesFree: kind, from, to.
+  std::unordered_map<BitsKey, bool, BitsKeyHash> arcs, arc_probes;
 };
 
 /// The context's memo for `limits`, null when no WalkMemoScope is open (or other limits).
