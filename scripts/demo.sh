@@ -86,9 +86,12 @@ fi
 export ROS_MASTER_URI=http://localhost:${DEMO_ROS_PORT:-11611}
 export ROS_LOG_DIR="$OUT/ros_log"
 pids=()
+# Last started first, each gone before the next is stopped: rviz before the Xvfb it draws on
+# (with its X server gone first it aborts on exit).
 cleanup() {
-  for ((i = ${#pids[@]} - 1; i >= 0; i--)); do kill -INT "${pids[$i]}" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do
+  for ((i = ${#pids[@]} - 1; i >= 0; i--)); do
+    local p=${pids[$i]}
+    kill -INT "$p" 2>/dev/null || true
     for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
     kill -KILL "$p" 2>/dev/null || true
   done
