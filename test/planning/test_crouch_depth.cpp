@@ -22,8 +22,10 @@
 #include "humanoid_mldof/walking/pattern_generator.h"
 #include "humanoid_mldof/walking/walk_bound.h"
 #include "humanoid_mldof/world/scenario.h"
+#include "scene_request.h"
 
 using namespace humanoid_mldof;
+using humanoid_mldof::test::sceneRequest;
 using planning::PathState;
 
 namespace {
@@ -451,12 +453,7 @@ bool sameWalk(const std::vector<PathState>& a, const std::vector<PathState>& b) 
 TEST(GoalApproach, LazyPricingGivesTheSameWalk) {
   int approached_total = 0, walks = 0;
   for (const char* scene : {"paper_table1", "low_beam", "cluttered_room", "narrow_gap"}) {
-    planning::PlanRequest req;
-    req.scenario =
-        world::loadScenario(common::shareDirectory() + "/config/scenarios/" + scene + ".yaml");
-    req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
-    req.robot = model::RobotModel::loadDefault();
-    req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
+    planning::PlanRequest req = sceneRequest(scene);
     const auto ctx =
         planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
     const planning::ShortWalkLimits& limits = ctx->config.step_limits;
@@ -503,12 +500,7 @@ TEST(WaistRamp, LegsAfterKindsWithTheSamePartsAnswerTheSame) {
   using collision::MotionKind;
   int shared = 0;
   for (const char* scene : {"paper_table1", "low_beam", "narrow_gap"}) {
-    planning::PlanRequest req;
-    req.scenario =
-        world::loadScenario(common::shareDirectory() + "/config/scenarios/" + scene + ".yaml");
-    req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
-    req.robot = model::RobotModel::loadDefault();
-    req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
+    planning::PlanRequest req = sceneRequest(scene);
     const auto ctx =
         planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
     req.context = ctx;
@@ -582,12 +574,7 @@ TEST(CrouchDepth, LongStretchUnderOneObstacleKept) {
 TEST(WaistRamp, SharedStepEstimatesAreTheEstimates) {
   int held = 0;
   for (const char* scene : {"paper_table1", "low_beam", "narrow_gap"}) {
-    planning::PlanRequest req;
-    req.scenario =
-        world::loadScenario(common::shareDirectory() + "/config/scenarios/" + scene + ".yaml");
-    req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
-    req.robot = model::RobotModel::loadDefault();
-    req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
+    planning::PlanRequest req = sceneRequest(scene);
     const auto ctx =
         planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
     req.context = ctx;

@@ -24,8 +24,10 @@
 #include "humanoid_mldof/walking/pattern_generator.h"
 #include "humanoid_mldof/walking/walk_bound.h"
 #include "humanoid_mldof/world/scenario.h"
+#include "scene_request.h"
 
 using namespace humanoid_mldof;
+using humanoid_mldof::test::sceneRequest;
 using planning::GlobalState;
 
 namespace {
@@ -791,16 +793,6 @@ std::vector<planning::PathState> postProcessed(const planning::PlanningContext& 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 // The plan request of config/scenarios/<scene>.yaml with the default planner config.
-planning::PlanRequest sceneRequest(const char* scene) {
-  planning::PlanRequest req;
-  req.scenario =
-      world::loadScenario(common::shareDirectory() + "/config/scenarios/" + scene + ".yaml");
-  req.config = planning::loadPlannerConfig(planning::defaultPlannerConfigPath());
-  req.robot = model::RobotModel::loadDefault();
-  req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
-  return req;
-}
-
 }  // namespace
 
 // The per-plan memo (walk_memo.h) answers as the checks it saves: the post-processing of the
