@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include "humanoid_mldof/collision/map_snapshot.h"
@@ -492,6 +494,24 @@ TEST(GoalApproach, LazyPricingGivesTheSameWalk) {
   EXPECT_GE(approached_total, 5);
 }
 
+namespace {
+
+// One plan() of a shipped scene (seed) inside a memo scope of its own, so that the memo's answers
+// stay readable after it: the context and the memo (null when the plan failed).
+std::pair<std::shared_ptr<planning::PlanningContext>, std::shared_ptr<planning::WalkMemo>>
+plannedMemo(const char* scene, std::uint32_t seed) {
+  planning::PlanRequest req = sceneRequest(scene);
+  const auto ctx =
+      planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
+  req.context = ctx;
+  req.seed = seed;
+  const planning::WalkMemoScope scope(*ctx);
+  if (!planning::plan(req).solved) return {ctx, nullptr};
+  return {ctx, ctx->walk_memo};
+}
+
+}  // namespace
+
 // walkLegFreeShared and rampLegFree answer a leg from the memo under another previous kind
 // whose leg checks the same parts (forEachWalkLegPart's during and after kinds): every leg and
 // ramp the memo holds after three scenes' plans is free after each such kind exactly as after
@@ -500,18 +520,8 @@ TEST(WaistRamp, LegsAfterKindsWithTheSamePartsAnswerTheSame) {
   using collision::MotionKind;
   int shared = 0;
   for (const char* scene : {"paper_table1", "low_beam", "narrow_gap"}) {
-    planning::PlanRequest req = sceneRequest(scene);
-    const auto ctx =
-        planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
-    req.context = ctx;
-    req.seed = 1;
-    std::shared_ptr<planning::WalkMemo> memo;
-    {
-      const planning::WalkMemoScope scope(*ctx);  // plan() uses it: its answers stay readable
-      ASSERT_TRUE(planning::plan(req).solved) << scene;
-      memo = ctx->walk_memo;
-    }
-    ASSERT_TRUE(memo);
+    const auto [ctx, memo] = plannedMemo(scene, 1);
+    ASSERT_TRUE(memo) << scene;
     const planning::ShortWalkLimits& limits = ctx->config.step_limits;
     auto states = [](const std::vector<double>& v, std::size_t head) {
       const std::size_t n = (v.size() - head) / 2;
@@ -574,18 +584,8 @@ TEST(CrouchDepth, LongStretchUnderOneObstacleKept) {
 TEST(WaistRamp, SharedStepEstimatesAreTheEstimates) {
   int held = 0;
   for (const char* scene : {"paper_table1", "low_beam", "narrow_gap"}) {
-    planning::PlanRequest req = sceneRequest(scene);
-    const auto ctx =
-        planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
-    req.context = ctx;
-    req.seed = 2;
-    std::shared_ptr<planning::WalkMemo> memo;
-    {
-      const planning::WalkMemoScope scope(*ctx);
-      ASSERT_TRUE(planning::plan(req).solved) << scene;
-      memo = ctx->walk_memo;
-    }
-    ASSERT_TRUE(memo);
+    const auto [ctx, memo] = plannedMemo(scene, 2);
+    ASSERT_TRUE(memo) << scene;
     const planning::ShortWalkLimits& limits = ctx->config.step_limits;
     for (const auto& [key, steps] : memo->steps) {
       ASSERT_EQ(key.v.size(), 7u);
