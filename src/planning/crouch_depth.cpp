@@ -42,7 +42,7 @@ bool crouchStretchFree(const PlanningContext& ctx, const std::vector<PathState>&
       continue;
     }
     const GlobalState a = toGlobalState(path[i - 1]), b = toGlobalState(path[i]);
-    if (!walkLegFreeShared(ctx, before, a, b, limits)) return false;
+    if (!walkLegFree(ctx, before, a, b, limits)) return false;
     before = PlanningContext::moveKind(a, b);
   }
   for (std::size_t i = first + 1; i <= last; ++i)
@@ -171,7 +171,7 @@ std::vector<PathState> profiledCrouch(const PlanningContext& ctx,
       GlobalState a = arcState(g0, g1, static_cast<double>(k) / n);
       GlobalState b = arcState(g0, g1, static_cast<double>(k + 1) / n);
       a[kDofZ] = b[kDofZ] = z + j * kCrouchGrid;
-      return walkLegFreeShared(ctx, k == 0 ? MotionKind::Waist : kind, a, b, limits);
+      return walkLegFree(ctx, k == 0 ? MotionKind::Waist : kind, a, b, limits);
     };
     // The pieces blocked at the top height first: a profile needs two runs of them (groups,
     // below), else the leg stays as it is and their depths are not needed.

@@ -319,10 +319,10 @@ std::vector<PathState> approachGoal(const PlanningContext& ctx, const std::vecto
     bool free;
     if (samePoseOf(a, b))
       free = ctx.bisectedMotionFree(a, b, MotionKind::Waist);
-    else if (probes)  // the memo's answer for the whole leg where it has one
-      free = walkLegProbesFreeShared(ctx, before, a, b, limits);
+    else if (probes)  // a leg the memo knows free passes them
+      free = walkLegProbesFree(ctx, before, a, b, limits);
     else
-      free = walkLegFreeShared(ctx, before, a, b, limits);
+      free = walkLegFree(ctx, before, a, b, limits);
     checked.emplace(std::move(key), free);
     return free;
   };

@@ -59,6 +59,26 @@ bool partProbesFree(const PlanningContext& ctx, WalkMemo* memo, const GlobalStat
   return free;
 }
 
+// walkLegFree through the plan's memo: the leg's answer if it holds one, else its parts
+// (partFree); `probed` as there.
+bool memoLegFree(const PlanningContext& ctx, WalkMemo* memo, collision::MotionKind previous,
+                 const GlobalState& a, const GlobalState& b, const ShortWalkLimits& limits,
+                 double clearance, bool probed) {
+  BitsKey key;
+  if (memo) {
+    key = bitsKey({static_cast<double>(previous), clearance}, a, b);
+    const auto it = memo->legs.find(key);
+    if (it != memo->legs.end()) return it->second;
+  }
+  const bool free = forEachWalkLegPart(
+      previous, a, b, limits,
+      [&](const GlobalState& from, const GlobalState& to, collision::MotionKind kind) {
+        return partFree(ctx, memo, from, to, kind, clearance, probed);
+      });
+  if (memo) memo->legs.emplace(std::move(key), free);
+  return free;
+}
+
 // End poses tried per shortcut from one pose: at least this many along a run, and one every
 // kMovesPerCandidate tree moves on a long one, at most kMaxCandidates.
 constexpr std::size_t kCandidates = 10;
@@ -1025,22 +1045,8 @@ class Shortener {
     // Its probes already passed (legProbesFree): not made again, the answer is the same.
     const bool probed = probed_.count(key) > 0;
     // Or checked already in this plan (another call of shortenWalk, or the walk's merges).
-    WalkMemo* memo = walkMemo(ctx_, limits_);
-    BitsKey memo_key;
-    std::optional<bool> known;
-    if (memo) {
-      memo_key = bitsKey({static_cast<double>(previous), 0.0}, a, b);
-      const auto it = memo->legs.find(memo_key);
-      if (it != memo->legs.end()) known = it->second;
-    }
     const bool free =
-        known
-            ? *known
-            : forEachWalkLegPart(previous, a, b, limits_,
-                                 [&](const GlobalState& from, const GlobalState& to, MotionKind k) {
-                                   return partFree(ctx_, memo, from, to, k, 0.0, probed);
-                                 });
-    if (memo && !known) memo->legs.emplace(std::move(memo_key), free);
+        memoLegFree(ctx_, walkMemo(ctx_, limits_), previous, a, b, limits_, 0.0, probed);
     if (!free) block(key);
     checked_.emplace(std::move(key), free);
     return free;
@@ -1121,19 +1127,7 @@ class Shortener {
 
 bool walkLegFree(const PlanningContext& ctx, collision::MotionKind previous, const GlobalState& a,
                  const GlobalState& b, const ShortWalkLimits& limits, double clearance) {
-  WalkMemo* memo = walkMemo(ctx, limits);
-  BitsKey key;
-  if (memo) {
-    key = bitsKey({static_cast<double>(previous), clearance}, a, b);
-    const auto it = memo->legs.find(key);
-    if (it != memo->legs.end()) return it->second;
-  }
-  const bool free = forEachWalkLegPart(
-      previous, a, b, limits, [&](const GlobalState& from, const GlobalState& to, MotionKind kind) {
-        return partFree(ctx, memo, from, to, kind, clearance, false);
-      });
-  if (memo) memo->legs.emplace(std::move(key), free);
-  return free;
+  return memoLegFree(ctx, walkMemo(ctx, limits), previous, a, b, limits, clearance, false);
 }
 
 bool walkLegProbesFree(const PlanningContext& ctx, collision::MotionKind previous,

@@ -86,7 +86,7 @@ std::vector<PathState> blend(const PlanningContext& ctx, const std::vector<PathS
   };
   auto crab = [](const PathState& a, const PathState& b) { return arcCrab(a, b); };
   auto legFree = [&](MotionKind before, const PathState& a, const PathState& b) {
-    return walkLegFreeShared(ctx, before, toGlobalState(a), toGlobalState(b), limits);
+    return walkLegFree(ctx, before, toGlobalState(a), toGlobalState(b), limits);
   };
   // A full stride per max-turn sub-move, and a little wider and tighter.
   const double r0 = limits.max_turn > 0.0 ? limits.max_forward / limits.max_turn : 0.0;

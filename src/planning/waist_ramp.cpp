@@ -42,28 +42,6 @@ const bool* knownUnder(const Map& map, const MotionKind* kinds, int n, BitsKey& 
 
 }  // namespace
 
-bool walkLegFreeShared(const PlanningContext& ctx, MotionKind previous, const GlobalState& a,
-                       const GlobalState& b, const ShortWalkLimits& limits, double clearance) {
-  if (WalkMemo* memo = walkMemo(ctx, limits)) {
-    MotionKind kinds[collision::kNumMotionKinds];
-    const int n = sameParts(previous, a, b, kinds);
-    BitsKey key = bitsKey({static_cast<double>(previous), clearance}, a, b);
-    if (const bool* known = knownUnder(memo->legs, kinds, n, key)) return *known;
-  }
-  return walkLegFree(ctx, previous, a, b, limits, clearance);
-}
-
-bool walkLegProbesFreeShared(const PlanningContext& ctx, MotionKind previous, const GlobalState& a,
-                             const GlobalState& b, const ShortWalkLimits& limits) {
-  if (WalkMemo* memo = walkMemo(ctx, limits)) {
-    MotionKind kinds[collision::kNumMotionKinds];
-    const int n = sameParts(previous, a, b, kinds);
-    BitsKey key = bitsKey({static_cast<double>(previous), 0.0}, a, b);
-    if (const bool* known = knownUnder(memo->legs, kinds, n, key)) return *known;
-  }
-  return walkLegProbesFree(ctx, previous, a, b, limits);
-}
-
 double estimatedStepsShared(const PlanningContext& ctx, const GlobalState& a, const GlobalState& b,
                             const ShortWalkLimits& limits, double slack) {
   WalkMemo* memo = walkMemo(ctx, limits);
@@ -125,14 +103,14 @@ bool splitRamp(const PlanningContext& ctx, const ShortWalkLimits& limits,
     if (lowering) {
       // P (high) -> M ramp, flowing from the leg into P; then M -> end low, flowing from it.
       if (!rampLegFree(ctx, kindInto(p, i - 1), r0, r1, z_lo, z_hi, limits)) continue;
-      if (k < subs && !walkLegFreeShared(ctx, kind, m, b, limits)) continue;
+      if (k < subs && !walkLegFree(ctx, kind, m, b, limits)) continue;
     } else {
       // start -> M low; M -> P ramp; the leg after P now flows from it.
-      if (k < subs && !walkLegFreeShared(ctx, kindInto(p, i - 2), a, m, limits)) continue;
+      if (k < subs && !walkLegFree(ctx, kindInto(p, i - 2), a, m, limits)) continue;
       if (!rampLegFree(ctx, k < subs ? kind : kindInto(p, i - 2), r0, r1, z_lo, z_hi, limits))
         continue;
       if (i + 1 < p.size() && moves(p[i], p[i + 1]) &&
-          !walkLegFreeShared(ctx, kind, toGlobalState(p[i]), toGlobalState(p[i + 1]), limits))
+          !walkLegFree(ctx, kind, toGlobalState(p[i]), toGlobalState(p[i + 1]), limits))
         continue;
     }
     PathState mid = lowering ? p[i] : p[i - 1];  // low, the leg's posture
@@ -182,7 +160,7 @@ bool rampFree(const PlanningContext& ctx, MotionKind previous, const GlobalState
   // The top first: a beam blocks the high end first, so a blocked ramp fails with one check.
   GlobalState ak = a, bk = b;
   ak[kDofZ] = bk[kDofZ] = z_hi;
-  if (!walkLegFreeShared(ctx, previous, ak, bk, limits, 0.5 * gap)) return false;
+  if (!walkLegFree(ctx, previous, ak, bk, limits, 0.5 * gap)) return false;
   // The heights below it together: where they have room, one check covers several.
   return forEachWalkLegPart(previous, a, b, limits,
                             [&](const GlobalState& from, const GlobalState& to, MotionKind kind) {
@@ -235,12 +213,12 @@ std::vector<PathState> walkWaistChanges(const PlanningContext& ctx,
           continue;
         bool free = true;
         for (std::size_t m = j; m + 1 <= i - 1 && free; ++m)
-          free = walkLegFreeShared(ctx, kindOf(p[m - 1], p[m]), at(p[m], z_lo), at(p[m + 1], z_lo),
-                                   limits);
+          free =
+              walkLegFree(ctx, kindOf(p[m - 1], p[m]), at(p[m], z_lo), at(p[m + 1], z_lo), limits);
         // The leg after the change now flows from the one before it (it started standing).
         if (free && i + 1 < p.size() && moves(p[i], p[i + 1]))
-          free = walkLegFreeShared(ctx, kindOf(p[i - 2], p[i - 1]), toGlobalState(p[i]),
-                                   toGlobalState(p[i + 1]), limits);
+          free = walkLegFree(ctx, kindOf(p[i - 2], p[i - 1]), toGlobalState(p[i]),
+                             toGlobalState(p[i + 1]), limits);
         if (!free) continue;
         for (std::size_t m = j; m <= i - 1; ++m) p[m].z = p[i].z;
         p.erase(p.begin() + static_cast<std::ptrdiff_t>(i));  // (P, low) twice
@@ -258,7 +236,7 @@ std::vector<PathState> walkWaistChanges(const PlanningContext& ctx,
         MotionKind before = kindInto(p, i - 1);
         bool free = true;
         for (std::size_t m = i; m < j && free; ++m) {
-          free = walkLegFreeShared(ctx, before, at(p[m], z_lo), at(p[m + 1], z_lo), limits);
+          free = walkLegFree(ctx, before, at(p[m], z_lo), at(p[m + 1], z_lo), limits);
           before = kindOf(p[m], p[m + 1]);
         }
         if (!free || !rampLegFree(ctx, before, toGlobalState(p[j]), toGlobalState(p[j + 1]), z_lo,

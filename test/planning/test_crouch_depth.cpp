@@ -512,10 +512,10 @@ plannedMemo(const char* scene, std::uint32_t seed) {
 
 }  // namespace
 
-// walkLegFreeShared and rampLegFree answer a leg from the memo under another previous kind
-// whose leg checks the same parts (forEachWalkLegPart's during and after kinds): every leg and
-// ramp the memo holds after three scenes' plans is free after each such kind exactly as after
-// its own, asked of the uncached calls.
+// rampLegFree answers a ramp from the memo under another previous kind whose leg checks the same
+// parts (forEachWalkLegPart's during and after kinds), and walkLegFree's parts are memoised for
+// any previous kind alike: every leg and ramp the memo holds after three scenes' plans is free
+// after each such kind exactly as after its own, asked of the uncached calls.
 TEST(WaistRamp, LegsAfterKindsWithTheSamePartsAnswerTheSame) {
   using collision::MotionKind;
   int shared = 0;

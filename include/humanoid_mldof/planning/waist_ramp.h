@@ -45,23 +45,6 @@ std::vector<PathState> walkWaistChanges(const PlanningContext& ctx,
 bool rampLegFree(const PlanningContext& ctx, collision::MotionKind previous, const GlobalState& a,
                  const GlobalState& b, double z_lo, double z_hi, const ShortWalkLimits& limits);
 
-/// walkLegFree's answer, from the plan's memo (walk_memo.h) where it holds the same leg after
-/// another kind of motion that checks the same parts: forEachWalkLegPart splits a leg by
-/// combine(previous, kind) and kindAfterTransition(previous, kind) only, so e.g. a leg after a
-/// standing change and after a move of its own kind are one check. Else walkLegFree (memoised
-/// under `previous`).
-bool walkLegFreeShared(const PlanningContext& ctx, collision::MotionKind previous,
-                       const GlobalState& a, const GlobalState& b, const ShortWalkLimits& limits,
-                       double clearance = 0.0);
-
-/// walkLegProbesFree's part in a check of the whole leg: false where the memo knows the leg
-/// blocked, true where it knows it free (after any previous kind that checks the same parts),
-/// else walkLegProbesFree. A leg passes its probes when it is free, so the probes and then the
-/// leg answer as before.
-bool walkLegProbesFreeShared(const PlanningContext& ctx, collision::MotionKind previous,
-                             const GlobalState& a, const GlobalState& b,
-                             const ShortWalkLimits& limits);
-
 /// estimatedSteps(a, b, limits, slack), held in the plan's memo (walk_memo.h, WalkMemo::steps) by
 /// the poses' and slack's bits (it reads nothing else of a and b): the walks' legs are priced
 /// again by approachGoal's candidates, the finished walks' estimates and plan()'s comparison.
