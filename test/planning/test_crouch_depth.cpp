@@ -51,6 +51,29 @@ world::Scenario beamScene() {
   return sc;
 }
 
+// beamScene with two beams 1.5 m apart over the way, the first's underside at 1.40 m (x = 1.2),
+// the second's at 1.30 m (x = 2.7): the corridor_beams scene's first two.
+world::Scenario twoBeamScene(double goal_x) {
+  world::Scenario sc = beamScene();
+  sc.goal = {goal_x, 0.0, 0.0};
+  sc.obstacles[1].center = {1.2, 0.0, 1.5};
+  world::Box low = sc.obstacles[1];
+  low.center = {2.7, 0.0, 1.4};
+  sc.obstacles.push_back(low);
+  return sc;
+}
+
+// A walk along x lowered `drop` below nominal for one leg: from x = 0 to `down`, the waist down
+// standing there, the leg to `up`, the waist up standing there (five states).
+std::vector<PathState> loweredLeg(double nominal, double down, double up, double drop) {
+  std::vector<PathState> walk(5);
+  for (PathState& p : walk) p.z = nominal;
+  walk[1].x = walk[2].x = down;
+  walk[3].x = walk[4].x = up;
+  walk[2].z = walk[3].z = nominal - drop;
+  return walk;
+}
+
 // A tree's path straight along x in 0.05 m moves, lowered by `drop` in 0.05 m standing steps at
 // x = 0.8 and back up at x = 2.2 (as the tree lowers its waist: Table I's z inputs).
 std::vector<PathState> treePath(double nominal, double drop) {
@@ -270,24 +293,14 @@ TEST(TurnBlend, TurnInPlaceBlendedIntoTheNextMove) {
 // depth (two heights, the shallower first), every motion free as walked, the executed walk free
 // frame by frame and shorter than at the deeper beam's depth all through.
 TEST(CrouchDepth, LongStretchWalkedAtEachObstaclesDepth) {
-  world::Scenario sc = beamScene();
-  sc.goal = {4.0, 0.0, 0.0};
-  sc.obstacles[1].center = {1.2, 0.0, 1.5};
-  world::Box low = sc.obstacles[1];
-  low.center = {2.7, 0.0, 1.4};
-  sc.obstacles.push_back(low);
-  const World w(sc);
+  const World w(twoBeamScene(4.0));
   const auto& robot = w.robot;
   const auto& map = w.map;
   const auto& ctx = w.ctx;
   const auto& limits = ctx->config.step_limits;
   const double nominal = ctx->nominal_waist_height;
   // Down at x = 0.6, one leg to x = 3.4 at the second beam's depth, up.
-  std::vector<PathState> walk(5);
-  for (PathState& p : walk) p.z = nominal;
-  walk[1].x = walk[2].x = 0.6;
-  walk[3].x = walk[4].x = 3.4;
-  walk[2].z = walk[3].z = nominal - 0.25;
+  std::vector<PathState> walk = loweredLeg(nominal, 0.6, 3.4, 0.25);
   walk.push_back(walk.back());
   walk.back().x = 4.0;
   ASSERT_TRUE(planning::crouchStretchFree(*ctx, walk, 0, walk.size() - 1, limits));
@@ -566,11 +579,7 @@ TEST(CrouchDepth, LongStretchUnderOneObstacleKept) {
   const auto& ctx = w.ctx;
   const auto& limits = ctx->config.step_limits;
   const double nominal = ctx->nominal_waist_height;
-  std::vector<PathState> walk(5);
-  for (PathState& p : walk) p.z = nominal;
-  walk[1].x = walk[2].x = 0.6;
-  walk[3].x = walk[4].x = 3.0;
-  walk[2].z = walk[3].z = nominal - 0.25;
+  std::vector<PathState> walk = loweredLeg(nominal, 0.6, 3.0, 0.25);
   ASSERT_TRUE(planning::crouchStretchFree(*ctx, walk, 0, walk.size() - 1, limits));
   int profiled = -1;
   const std::vector<PathState> p = planning::profiledCrouch(*ctx, walk, limits, &profiled);
@@ -602,21 +611,11 @@ TEST(WaistRamp, SharedStepEstimatesAreTheEstimates) {
 // walkCrouchedWaistChanges keeps the profile's walk without walking the uniform depth's where
 // the profile's stands for no change (none can stand for fewer): the walk comparing both gives.
 TEST(CrouchDepth, ProfileWithoutStandingChangesKeptAsComparingBoth) {
-  world::Scenario sc = beamScene();  // the two beams of LongStretchWalkedAtEachObstaclesDepth
-  sc.goal = {4.6, 0.0, 0.0};
-  sc.obstacles[1].center = {1.2, 0.0, 1.5};
-  world::Box low = sc.obstacles[1];
-  low.center = {2.7, 0.0, 1.4};
-  sc.obstacles.push_back(low);
-  const World w(sc);
+  const World w(twoBeamScene(4.6));
   const auto& ctx = w.ctx;
   const auto& limits = ctx->config.step_limits;
   const double nominal = ctx->nominal_waist_height;
-  std::vector<PathState> walk(5);
-  for (PathState& p : walk) p.z = nominal;
-  walk[1].x = walk[2].x = 0.6;
-  walk[3].x = walk[4].x = 3.4;
-  walk[2].z = walk[3].z = nominal - 0.25;
+  std::vector<PathState> walk = loweredLeg(nominal, 0.6, 3.4, 0.25);
   walk[0].x = -0.6;  // long legs before and after: both changes walkable as ramps
   walk.push_back(walk.back());
   walk.back().x = 4.6;

@@ -16,10 +16,11 @@
 #include "humanoid_mldof/walking/walking_error.h"
 #include "humanoid_mldof/world/scenario.h"
 
+#include "default_generator.h"
+
 namespace hw = humanoid_mldof::walking;
 using humanoid_mldof::model::JointVector;
 using humanoid_mldof::model::RobotModel;
-using humanoid_mldof::model::RobotModelConstPtr;
 using hw::SolePose;
 using hw::Support;
 using hw::WalkCommand;
@@ -27,17 +28,9 @@ using hw::WalkCommands;
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
-RobotModelConstPtr robot() {
-  static const RobotModelConstPtr m = RobotModel::loadDefault();
-  return m;
-}
-
-const hw::PatternGenerator& generator() {
-  static const hw::PatternGenerator g(robot(), hw::WalkingConfig::defaults());
-  return g;
-}
+using hw::test::generator;
+using hw::test::kDeg;
+using hw::test::robot;
 
 // start * commands, composed independently of the footstep planner (2-D rigid transforms).
 Eigen::Vector3d composeCommands(const SolePose& start, const WalkCommands& cmds) {

@@ -15,9 +15,10 @@
 #include "humanoid_mldof/walking/pattern_generator.h"
 #include "humanoid_mldof/walking/walking_error.h"
 
+#include "default_generator.h"
+
 namespace hw = humanoid_mldof::walking;
 using humanoid_mldof::model::RobotModel;
-using humanoid_mldof::model::RobotModelConstPtr;
 using humanoid_mldof::model::Side;
 using hw::SolePose;
 using hw::Support;
@@ -26,17 +27,9 @@ using hw::WalkCommands;
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
-RobotModelConstPtr robot() {
-  static const RobotModelConstPtr m = RobotModel::loadDefault();
-  return m;
-}
-
-const hw::PatternGenerator& generator() {
-  static const hw::PatternGenerator g(robot(), hw::WalkingConfig::defaults());
-  return g;
-}
+using hw::test::generator;
+using hw::test::kDeg;
+using hw::test::robot;
 
 const hw::WalkingConfig& config() { return generator().config(); }
 
