@@ -23,6 +23,7 @@ constexpr Field kFields[] = {
     {"max_turn_deg", &StepLimits::max_turn, kDegToRad},
     {"max_turn_inward_deg", &StepLimits::max_turn_inward, kDegToRad},
     {"min_foot_separation", &StepLimits::min_foot_separation, 1.0},
+    {"uneven_min_separation", &StepLimits::uneven_min_separation, 1.0},
     {"sole_clearance", &StepLimits::sole_clearance, 1.0},
     {"reach_margin", &StepLimits::reach_margin, 1.0},
     {"joint_limit_margin_deg", &StepLimits::joint_limit_margin, kDegToRad},
@@ -60,6 +61,8 @@ void checkStepLimits(const StepLimits& l, const std::string& source) {
   if (l.max_turn_inward >= M_PI / 2)
     c.fail("max_turn_inward (YAML max_turn_inward_deg)", "must be below 90 deg");
   c.positive("min_foot_separation", l.min_foot_separation);
+  if (!(l.uneven_min_separation >= l.min_foot_separation))
+    c.fail("uneven_min_separation", "must be at least min_foot_separation");
   c.nonNegative("sole_clearance", l.sole_clearance);
   c.nonNegative("reach_margin", l.reach_margin);
   c.nonNegative("joint_limit_margin (YAML joint_limit_margin_deg)", l.joint_limit_margin);

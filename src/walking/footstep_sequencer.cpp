@@ -4,7 +4,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "humanoid_mldof/common/uneven_split.h"
 #include "humanoid_mldof/walking/swing_trajectory.h"
+#include "humanoid_mldof/walking/walk_bound.h"
 
 namespace humanoid_mldof {
 namespace walking {
@@ -59,6 +61,14 @@ SolePose rootOf(double dx, double dy, double dtheta, int n) {
   const Eigen::Vector2d v = arcMatrix(dtheta).inverse() * Eigen::Vector2d(dx, dy);
   const double th = dtheta / n;
   const Eigen::Vector2d t = arcMatrix(th) * (v / n);
+  return {t.x(), t.y(), th};
+}
+
+// Share f of g along the arc: exp(f log g) in SE(2).
+SolePose shareOf(double dx, double dy, double dtheta, double f) {
+  const Eigen::Vector2d v = arcMatrix(dtheta).inverse() * Eigen::Vector2d(dx, dy);
+  const double th = dtheta * f;
+  const Eigen::Vector2d t = arcMatrix(th) * (v * f);
   return {t.x(), t.y(), th};
 }
 
@@ -493,13 +503,41 @@ FootstepSequencer::Failure FootstepSequencer::squareUp(Walk& walk, int command,
   return std::nullopt;
 }
 
-// The steps of Move command i split into n sub-moves delta (the last one lands exactly on
+// The steps of Move command i by its split (the last sub-move lands exactly on
 // start * command).
-FootstepSequencer::Failure FootstepSequencer::walkMove(Walk& walk, int i, int n,
-                                                       const SolePose& delta, double waist) const {
+FootstepSequencer::Failure FootstepSequencer::walkMove(Walk& walk, int i, const Split& split,
+                                                       double waist) const {
   const WalkCommand& c = (*walk.commands)[i];
   Walk::Stance& st = walk.stance;
   const SolePose cmd_start = st.base;
+  const int n = split.n;
+  const SolePose& delta = split.delta;
+  if (split.uneven) {
+    // The feet alternate, the outer one first: foot s lands at B_k F(s), the support stands at
+    // B_k-1 F(other), so each landing is its share's sub-move from a square stance.
+    const SolePose d_outer = shareOf(c.dx, c.dy, c.dtheta, split.outer_share);
+    const SolePose d_inner = shareOf(c.dx, c.dy, c.dtheta, split.inner_share);
+    for (int k = 1; k <= n; ++k) {
+      const bool outer = k % 2 == 1;
+      const Side s = outer ? split.outer : other(split.outer);
+      const SolePose next = k == n ? cmd_start.compose({c.dx, c.dy, c.dtheta})
+                                   : st.base.compose(outer ? d_outer : d_inner);
+      // A previous move ended on the outer foot: the inner one closes up first.
+      if (!st.square && st.last_swing == s)
+        if (auto f = squareUp(walk, i, waist)) return f;
+      const SolePose to = next.compose(footOffset(s));
+      if (!landingOk(s == Side::Left ? st.right : st.left, to, s))
+        return failure(
+            SequenceFailure::Reason::StepLimits, i,
+            describe(*walk.commands, i) + ": the uneven alternation leaves the " + "step limits");
+      if (auto f = addStep(walk, s, to, i, false, waist)) return f;
+      st.last_swing = s;
+      st.square = false;
+      st.has_swung = true;
+      st.base = next;
+    }
+    return std::nullopt;
+  }
   for (int k = 1; k <= n; ++k) {
     const SolePose next =
         k == n ? cmd_start.compose({c.dx, c.dy, c.dtheta}) : st.base.compose(delta);
@@ -541,8 +579,8 @@ FootstepSequencer::Failure FootstepSequencer::walkMove(Walk& walk, int i, int n,
   return std::nullopt;
 }
 
-FootstepSequencer::Failure FootstepSequencer::stepLimitSplit(const Walk& walk, int i, int* n,
-                                                             SolePose* delta) const {
+FootstepSequencer::Failure FootstepSequencer::stepLimitSplit(const Walk& walk, int i,
+                                                             Split* split) const {
   const WalkCommand& c = (*walk.commands)[i];
   // A sub-move's landing from a square stance is also the landing of every step of the
   // alternating gait (foot s at B_k+1 F(s), the support at B_k F(other)): if both feet may take
@@ -560,48 +598,89 @@ FootstepSequencer::Failure FootstepSequencer::stepLimitSplit(const Walk& walk, i
     const SolePose d = rootOf(c.dx, c.dy, c.dtheta, lead);
     if (ok(d, Side::Left) || ok(d, Side::Right)) break;
   }
-  *n = lead;
+  *split = Split{};
+  split->n = lead;
+  split->equal_steps = 2 * lead;
   // Alternating with m sub-moves beats closing up only while m + 1 < 2 lead.
   for (int m = lead; m + 1 < 2 * lead; ++m) {
     const SolePose d = rootOf(c.dx, c.dy, c.dtheta, m);
     if (ok(d, Side::Left) && ok(d, Side::Right)) {
-      *n = m;
+      split->n = m;
+      split->equal_steps = m + 1;
       break;
     }
   }
-  *delta = rootOf(c.dx, c.dy, c.dtheta, *n);
+  split->delta = rootOf(c.dx, c.dy, c.dtheta, split->n);
+  split->equal_n = split->n;
+  // The uneven alternation can beat only a split that does not alternate at lead (its shares
+  // fit no foot's below 1 / lead either), and has an outer foot (a lateral or turning move).
+  const SolePose d_lead = rootOf(c.dx, c.dy, c.dtheta, lead);
+  if (split->equal_steps <= lead + 1 ||
+      (std::abs(d_lead.y) <= 1e-9 && std::abs(d_lead.yaw) <= 1e-9))
+    return std::nullopt;
+  const Side outer = preferredOrder(d_lead, Side::Left)[0];
+  // Each sub-move moves the base at most walkDurationLowerBound's stride and turns it at most
+  // max_turn, so the bound stays one.
+  const double stride = std::hypot(cfg_.max_forward, stepLateralLimit(model_, cfg_));
+  // The inner foot lands at least uneven_min_separation from the support.
+  auto share_ok = [&](Side s, double f) {
+    const SolePose d = shareOf(c.dx, c.dy, c.dtheta, f);
+    if (std::hypot(d.x, d.y) > stride + 1e-9 || std::abs(d.yaw) > cfg_.max_turn + 1e-9 || !ok(d, s))
+      return false;
+    return s == outer ||
+           landingRelativeToSupport(footOffset(other(s)), d.compose(footOffset(s)), s).y >=
+               cfg_.uneven_min_separation - 1e-9;
+  };
+  const double outer_max = common::largestShare([&](double f) { return share_ok(outer, f); });
+  const double inner_max =
+      common::largestShare([&](double f) { return share_ok(other(outer), f); });
+  const common::UnevenSplit u = common::unevenSplit(outer_max, inner_max, split->equal_steps);
+  if (u.n == 0 || !share_ok(outer, u.outer) || !share_ok(other(outer), u.inner))
+    return std::nullopt;
+  split->n = u.n;
+  split->uneven = true;
+  split->outer = outer;
+  split->outer_share = u.outer;
+  split->inner_share = u.inner;
+  split->outer_max = outer_max;
+  split->inner_max = inner_max;
   return std::nullopt;
 }
 
-FootstepSequencer::Failure FootstepSequencer::walkWithinJointLimits(Walk& walk, int i, int n,
+FootstepSequencer::Failure FootstepSequencer::walkWithinJointLimits(Walk& walk, int i, Split split,
                                                                     double waist) const {
   using R = SequenceFailure::Reason;
   const WalkCommand& c = (*walk.commands)[i];
   const WalkCommands& commands = *walk.commands;
-  const int n_min = n;
+  const int n_min = split.equal_n;
   const bool ramp = walk.ramp.active;
   const double waist_after = ramp ? walk.ramp.to : waist;
-  for (;; ++n) {
-    const SolePose delta = rootOf(c.dx, c.dy, c.dtheta, n);
+  bool in_place_checked = false;
+  for (;;) {
+    const int n = split.n;
+    const SolePose delta = split.delta;
+    const bool uneven = split.uneven;
     // A trial on a copy of the walk: the move, then the stop after it (on a further copy, as
     // the next command may continue walking).
     Walk moved = walk.trial();
+    Failure f;
     if (ramp) {
       // The split's steps first (the geometry does not depend on the height), so that each
       // step's heights on the ramp are known.
       Walk counted = walk.trial();
       counted.check_joints = false;
       counted.ramp.counting = true;
-      if (Failure f = walkMove(counted, i, n, delta, waist)) return f;
+      f = walkMove(counted, i, split, waist);
+      if (f && !uneven) return f;
       moved.ramp.count = counted.stance.steps - walk.stance.steps;
     }
-    Failure f = walkMove(moved, i, n, delta, waist);
+    if (!f) f = walkMove(moved, i, split, waist);
     if (!f) {
       Walk stopped = moved.trial();
       stopped.ramp.active = false;
       f = squareUp(stopped, i, waist_after);
     }
-    if (!f && ramp) {
+    if (!f && ramp && !uneven) {
       // The ramp's time: the move's steps as planFootsteps times them.
       const double lead = walk.ramp.segment_start ? cfg_.start_stop_transfer_time : t_ds_;
       const int count = moved.ramp.count;
@@ -616,6 +695,12 @@ FootstepSequencer::Failure FootstepSequencer::walkWithinJointLimits(Walk& walk, 
                            " m/s, min_waist_change_time " + fmt(cfg_.min_waist_change_time) +
                            " s): a longer move, or a waist command (standing)");
     }
+    if (!f && ramp && uneven) {
+      const double lead = walk.ramp.segment_start ? cfg_.start_stop_transfer_time : t_ds_;
+      const double T = lead + t_ss_ + (moved.ramp.count - 1) * (t_ds_ + t_ss_);
+      if (T < waistChangeTime(c.dz, cfg_) - 1e-9)
+        f = failure(R::WaistRamp, i, "the uneven alternation is too short for the ramp");
+    }
     if (!f) {
       moved.ramp.active = false;
       walk.stance = moved.stance;
@@ -623,9 +708,30 @@ FootstepSequencer::Failure FootstepSequencer::walkWithinJointLimits(Walk& walk, 
       walk.last_command = i;
       return std::nullopt;
     }
-    if (f->reason != R::JointLimits) return f;
+    if (uneven) {
+      // More uneven sub-moves while they take fewer steps than the equal split, else the equal
+      // split (also when the uneven one's steps are too short for a waist ramp, or a rounded
+      // landing leaves the step limits).
+      const int m = n + 1;
+      const double total = ((m + 1) / 2) * split.outer_max + (m / 2) * split.inner_max;
+      if (f->reason == R::JointLimits && m + 1 < split.equal_steps) {
+        split.n = m;
+        split.outer_share = split.outer_max / total;
+        split.inner_share = split.inner_max / total;
+      } else {
+        split.uneven = false;
+        split.n = split.equal_n;
+        split.delta = rootOf(c.dx, c.dy, c.dtheta, split.n);
+      }
+      if (f->reason != R::JointLimits) continue;
+    } else {
+      if (f->reason != R::JointLimits) return f;
+      split.n = n + 1;
+      split.delta = rootOf(c.dx, c.dy, c.dtheta, split.n);
+    }
     // No split does better than stepping in place.
-    if (n == n_min) {
+    if (!in_place_checked) {
+      in_place_checked = true;
       for (double h : {waist, waist_after}) {
         if (auto v = stepInPlaceOutsideLimits(walk.stance.base, h))
           return failure(R::JointLimits, i,
@@ -637,7 +743,7 @@ FootstepSequencer::Failure FootstepSequencer::walkWithinJointLimits(Walk& walk, 
       }
     }
     // Shorter steps stop helping once they are this small (the leg cannot go lower).
-    if (n >= kMaxSplit || (n > n_min && std::hypot(delta.x, delta.y) < 0.002 &&
+    if (n >= kMaxSplit || (n > n_min && !uneven && std::hypot(delta.x, delta.y) < 0.002 &&
                            std::abs(delta.yaw) < 0.2 * M_PI / 180.0))
       return failure(R::JointLimits, i,
                      describe(commands, i) + ": cannot be divided into steps within " +
@@ -726,9 +832,8 @@ FootstepSequence FootstepSequencer::sequence(const WalkCommands& commands,
       continue;
     }
     if (c.dx == 0.0 && c.dy == 0.0 && c.dtheta == 0.0) continue;
-    int n = 1;
-    SolePose delta;
-    if (auto f = stepLimitSplit(walk, i, &n, &delta)) return fail(*f);
+    Split split;
+    if (auto f = stepLimitSplit(walk, i, &split)) return fail(*f);
     if (c.dz != 0.0) {
       Walk::Ramp& r = walk.ramp;
       r = Walk::Ramp{};
@@ -740,7 +845,7 @@ FootstepSequence FootstepSequencer::sequence(const WalkCommands& commands,
       r.segment_start = !walk.stance.after_step;
       out.ramps.push_back({waist, waist + c.dz, i});
     }
-    if (auto f = walkWithinJointLimits(walk, i, n, waist)) return fail(*f);
+    if (auto f = walkWithinJointLimits(walk, i, split, waist)) return fail(*f);
     walk.ramp.active = false;
     waist += c.dz;
   }

@@ -25,8 +25,12 @@ struct StepLimits {
   double max_turn = 0.2617993877991494;  // outward yaw per step [rad] (15 deg)
   double max_turn_inward = 0.2617993877991494;  // inward yaw (toe-in) per step [rad] (15 deg)
   double min_foot_separation = 0.16;            // lateral distance of the sole centres, minimum [m]
-  double sole_clearance = 0.01;                 // minimum gap between the two sole rectangles [m]
-  double reach_margin = 0.02;                   // hip-ankle distance <= thigh + shank - margin [m]
+  // The inner foot of the uneven alternation (common/uneven_split.h) lands at least this far
+  // from the support [m]: at min_foot_separation the multibody ZMP came within 1.34 cm of the
+  // support polygon's edge (1.42 cm at 0.166 m).
+  double uneven_min_separation = 0.166;
+  double sole_clearance = 0.01;  // minimum gap between the two sole rectangles [m]
+  double reach_margin = 0.02;    // hip-ankle distance <= thigh + shank - margin [m]
   // Every leg joint stays this far inside its URDF limits at the sampled configurations of each
   // step (planFootsteps); covers the difference between the planner's base estimate and the
   // executed CoM-matched base [rad] (YAML joint_limit_margin_deg).

@@ -136,14 +136,27 @@ class FootstepSequencer {
   /// The waist heights where the next step of the ramp under way starts and lands.
   void rampHeights(const Walk& walk, double* h0, double* h1) const;
   Failure squareUp(Walk& walk, int command, double waist) const;
-  Failure walkMove(Walk& walk, int i, int n, const SolePose& delta, double waist) const;
-  /// The split of Move i that meets the step limits in the fewest steps: the smallest one,
-  /// or a larger one whose sub-move both feet may take (the feet alternate instead of the
-  /// inner one closing up).
-  Failure stepLimitSplit(const Walk& walk, int i, int* n, SolePose* delta) const;
-  /// Walks Move i with the smallest split (from n on) that keeps the legs inside their limits,
-  /// the stop after it included.
-  Failure walkWithinJointLimits(Walk& walk, int i, int n, double waist) const;
+  /// How a Move is divided: n equal sub-moves delta (the feet alternate where both may take
+  /// it, else the leading foot steps and the other closes up), or the uneven alternation
+  /// (common/uneven_split.h), which replaces the equal split equal_n where it takes fewer steps.
+  struct Split {
+    int n = 1;
+    SolePose delta;  // the equal sub-move (rootOf)
+    bool uneven = false;
+    model::Side outer = model::Side::Left;  // the leading foot of the uneven alternation
+    double outer_share = 0.0, inner_share = 0.0;
+    double outer_max = 0.0, inner_max = 0.0;  // the feet's largest shares (largestShare)
+    int equal_n = 1, equal_steps = 2;         // the equal split it replaces, and its steps
+  };
+  Failure walkMove(Walk& walk, int i, const Split& split, double waist) const;
+  /// The split of Move i that meets the step limits in the fewest steps: the smallest equal
+  /// one, or a larger one whose sub-move both feet may take (the feet alternate instead of the
+  /// inner one closing up), or the uneven alternation when it takes still fewer steps.
+  Failure stepLimitSplit(const Walk& walk, int i, Split* split) const;
+  /// Walks Move i with the first split (from `split` on: uneven ones with more sub-moves while
+  /// they take fewer steps than the equal split, then equal ones with more sub-moves) that keeps
+  /// the legs inside their limits, the stop after it included.
+  Failure walkWithinJointLimits(Walk& walk, int i, Split split, double waist) const;
 
   const model::RobotModel& model_;
   const WalkingConfig& cfg_;

@@ -8,7 +8,14 @@
 // the composition of the commands. Foot k of the segment lands at B_k * F(side), F = the foot's
 // nominal offset under its hip. Feet alternate; when the next foot would be the INNER foot of a
 // lateral or turning sub-move (its landing violates the inward limits), it first steps beside
-// the support foot instead, so the outer foot always leads (no leg crossing). A segment ends
+// the support foot instead, so the outer foot always leads (no leg crossing). Where that takes
+// more steps than an UNEVEN alternation (common/uneven_split.h), the feet alternate over
+// sub-moves of two sizes along the same arc: the outer foot's a larger share of the move
+// (landing up to nominal + max_lateral out), the inner foot's a smaller one (landing at least
+// uneven_min_separation from the support), the outer foot first; a sidestep moves 0.106 m per
+// two steps instead of 0.08 m. No sub-move of it moves the base farther than
+// walkDurationLowerBound's stride (hypot(max_forward, stepLateralLimit)) or turns it more than
+// max_turn, so that bound holds. A segment ends
 // with the feet side by side. A WaistHeight command stops walking (both feet down), changes the
 // height with a quintic profile (peak speed <= waist_change_speed) and walking continues. A Move
 // with dz != 0 changes the height WHILE walking (a waist ramp): one quintic in time over the
