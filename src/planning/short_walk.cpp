@@ -1,4 +1,6 @@
 #include "humanoid_mldof/planning/short_walk.h"
+
+#include "humanoid_mldof/common/uneven_split.h"
 #include "humanoid_mldof/planning/turn_blend.h"
 #include "humanoid_mldof/planning/walk_memo.h"
 
@@ -1245,9 +1247,37 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
     lead = static_cast<int>(std::clamp(0.999 * std::max(chord / (stride + h * turn), w / turn), 1.0,
                                        static_cast<double>(kMaxSplit)));
   while (lead < kMaxSplit && !one(lead)) ++lead;
+  int steps = 2 * lead;
   for (int m = lead; m + 1 < 2 * lead; ++m)
-    if (both(m)) return m + 1.0;
-  return 2.0 * lead;
+    if (both(m)) {
+      steps = m + 1;
+      break;
+    }
+  // The uneven alternation (common/uneven_split.h) where it takes fewer steps, as the
+  // sequencer: only past a split that alternates at lead, led by the outer foot of a lateral or
+  // turning move, each sub-move within walkDurationLowerBound's stride and max_turn, the inner
+  // foot landing at least uneven_min_separation from the support.
+  if (steps <= lead + 1) return steps;
+  const common::PlanarPose d_lead = arc.at(1.0 / lead);
+  if (std::fabs(d_lead.y) <= 1e-9 && std::fabs(d_lead.theta) <= 1e-9) return steps;
+  const bool outer_left = std::fabs(d_lead.y) > 1e-9 ? d_lead.y > 0.0 : d_lead.theta > 0.0;
+  const double bound_stride =
+      std::hypot(limits.max_forward,
+                 std::clamp(2.0 * h - limits.min_foot_separation, 0.0, limits.max_lateral));
+  ShortWalkLimits inner_limits = limits;
+  inner_limits.min_foot_separation = limits.uneven_min_separation;
+  auto share_ok = [&](bool outer, double f) {
+    const common::PlanarPose d = arc.at(f);
+    if (std::hypot(d.x, d.y) > bound_stride + 1e-9 || std::fabs(d.theta) > limits.max_turn + 1e-9)
+      return false;
+    const double c = std::cos(d.theta), s = std::sin(d.theta);
+    return landingOk(d, c, s, outer == outer_left, h, outer ? limits : inner_limits);
+  };
+  const double outer_max = common::largestShare([&](double f) { return share_ok(true, f); });
+  const double inner_max = common::largestShare([&](double f) { return share_ok(false, f); });
+  const common::UnevenSplit u = common::unevenSplit(outer_max, inner_max, steps);
+  if (u.n == 0 || !share_ok(true, u.outer) || !share_ok(false, u.inner)) return steps;
+  return u.n + 1.0;
 }
 
 double postureChangeSteps(double dz, const WaistRampTiming& timing) {

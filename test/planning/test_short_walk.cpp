@@ -466,6 +466,15 @@ TEST(ShortWalk, FootstepEstimateMatchesTheSequencer) {
                                    {{0.9, 0.19, 0.0}, true},
                                    {{0.9, -0.3, 0.0}, true},
                                    {{0.0, 0.3, 0.0}, true},
+                                   // sidesteps and diagonal lateral moves (the uneven
+                                   // alternation, footsteps.h), one held to the bound's stride
+                                   {{0.0, 0.95, 0.0}, true},
+                                   {{0.0, -0.5, 0.0}, true},
+                                   {{0.3, 0.2, 0.0}, true},
+                                   {{0.2, -0.3, 0.0}, true},
+                                   {{-0.1, 0.4, 0.0}, true},
+                                   {{1.2, 0.48, 0.0}, true},
+                                   {{0.3, 0.3, 0.5}, true},
                                    {{-0.3, 0.0, 0.0}, true},
                                    {{0.0, 0.0, M_PI / 2}, true},
                                    {{0.0, 0.0, -M_PI / 4}, true},

@@ -214,14 +214,114 @@ TEST_F(FootstepsTest, SideStepLeadsWithTheOuterFoot) {
     expectPoseNear(p.final_base, {0.0, dy, 0.0}, 1e-12);
     ASSERT_FALSE(p.footsteps.empty());
     const Side outer = dy > 0 ? Side::Left : Side::Right;
-    // Outer foot steps out, inner foot closes: pairs, never a crossing step.
+    // Outer foot first, the feet alternating: never a crossing step.
     for (std::size_t k = 0; k < p.footsteps.size(); ++k) {
       EXPECT_EQ(p.footsteps[k].swing,
                 k % 2 == 0 ? outer : (outer == Side::Left ? Side::Right : Side::Left));
       const double moved = p.footsteps[k].to.y - p.footsteps[k].from.y;
       EXPECT_GT(moved * dy, 0.0);  // every foot moves in the commanded direction
     }
-    EXPECT_EQ(p.footsteps.size(), 8u);  // ceil(0.3 / 0.08) = 4 pairs
+    // The uneven alternation: 3 x 0.08 + 3 x (0.19 - 0.166) >= 0.3 m in 6 steps and the closing
+    // one, not 4 pairs (ceil(0.3 / 0.08)) closing up.
+    EXPECT_EQ(p.footsteps.size(), 7u);
+  }
+}
+
+// The base poses of a plan's steps: before the first and after each (a landing at B F(side)).
+std::vector<SolePose> stepBases(const FootstepPlan& p, const model::RobotModel& m) {
+  std::vector<SolePose> b{p.start_base};
+  for (const Footstep& f : p.footsteps)
+    b.push_back(f.to.compose(nominalFootOffset(m, f.swing).inverse()));
+  return b;
+}
+
+TEST_F(FootstepsTest, SidestepAlternatesUnevenlyWithinTheLimits) {
+  const double width =
+      nominalFootOffset(*model_, Side::Left).y - nominalFootOffset(*model_, Side::Right).y;
+  const double outer = cfg_.max_lateral, inner = width - cfg_.uneven_min_separation;
+  ASSERT_GT(inner, width - cfg_.min_foot_separation - 0.01);  // a real share, below the limit
+  const double stride = std::hypot(cfg_.max_forward, stepLateralLimit(*model_, cfg_));
+  for (double dy : {0.95, -0.95, 0.5}) {
+    const FootstepPlan p = plan({WalkCommand::move(0.0, dy, 0.0)});
+    checkInvariants(p);
+    expectPoseNear(p.final_base, {0.0, dy, 0.0}, 1e-12);
+    // The fewest sub-moves the limits allow, the outer foot's first and last.
+    int n = 1;
+    while (((n + 1) / 2) * outer + (n / 2) * inner < std::abs(dy) - 1e-9) ++n;
+    ASSERT_EQ(p.footsteps.size(), static_cast<std::size_t>(n + 1)) << dy;
+    if (dy == 0.95) {
+      EXPECT_EQ(p.footsteps.size(), 20u);  // closing up: 24
+    }
+    const Side out = dy > 0 ? Side::Left : Side::Right;
+    const std::vector<SolePose> bases = stepBases(p, *model_);
+    for (std::size_t k = 0; k < p.footsteps.size(); ++k) {
+      const Footstep& f = p.footsteps[k];
+      const bool last = k + 1 == p.footsteps.size();
+      EXPECT_EQ(f.squaring, last) << k;
+      EXPECT_EQ(f.swing == out, k % 2 == 0) << k;
+      const Phase& ss = p.phases[p.phaseIndexAtTick(std::lround(f.t_liftoff / cfg_.dt))];
+      const SolePose& support = f.swing == Side::Left ? ss.right_begin : ss.left_begin;
+      const SolePose r = landingRelativeToSupport(support, f.to, f.swing);
+      EXPECT_LE(r.y, width + cfg_.max_lateral + 1e-9) << k;
+      EXPECT_GE(
+          r.y,
+          (f.swing == out || last ? cfg_.min_foot_separation : cfg_.uneven_min_separation) - 1e-9)
+          << k;
+      EXPECT_NEAR(r.x, 0.0, 1e-9) << k;
+      // The base moves sideways only, by at most the bound's stride.
+      EXPECT_LE(std::hypot(bases[k + 1].x - bases[k].x, bases[k + 1].y - bases[k].y), stride + 1e-9)
+          << k;
+    }
+    // The closing stance is square.
+    expectPoseNear(p.footsteps.back().to,
+                   p.final_base.compose(nominalFootOffset(*model_, p.footsteps.back().swing)),
+                   1e-12);
+    EXPECT_GE(p.duration, walkDurationLowerBound(p.start_base, p.final_base, 0.0, cfg_, 0.0,
+                                                 stepLateralLimit(*model_, cfg_)) -
+                              1e-9);
+  }
+}
+
+TEST_F(FootstepsTest, UnevenAlternationNeverOutstridesTheBound) {
+  // Diagonal moves whose outer landings (0.15 m forward, 0.06 m out) would move the base
+  // 0.162 m: the sub-moves are held to the bound's stride; a diagonal and a turning crab.
+  const double stride = std::hypot(cfg_.max_forward, stepLateralLimit(*model_, cfg_));
+  for (const WalkCommand& c :
+       {WalkCommand::move(1.2, 0.48, 0.0), WalkCommand::move(1.2, -0.48, 0.0),
+        WalkCommand::move(0.3, 0.2, 0.0), WalkCommand::move(0.3, 0.3, 0.5)}) {
+    const FootstepPlan p = plan({c});
+    checkInvariants(p);
+    expectPoseNear(p.final_base, {c.dx, c.dy, c.dtheta}, 1e-12);
+    const std::vector<SolePose> bases = stepBases(p, *model_);
+    double longest = 0.0;
+    for (std::size_t k = 0; k + 1 < bases.size(); ++k)
+      longest =
+          std::max(longest, std::hypot(bases[k + 1].x - bases[k].x, bases[k + 1].y - bases[k].y));
+    EXPECT_LE(longest, stride + 1e-9) << c.dx << " " << c.dy;
+    if (c.dx == 1.2) {
+      // Near the cap (the shares are scaled to sum to 1); the landing limits alone would let
+      // the outer foot's sub-moves move the base 0.154 m.
+      EXPECT_GT(longest, 0.98 * stride);
+      EXPECT_EQ(p.footsteps.size(), 13u);  // closing up: 8 pairs
+    }
+    EXPECT_GE(p.duration, walkDurationLowerBound(p.start_base, p.final_base, 0.0, cfg_, 0.0,
+                                                 stepLateralLimit(*model_, cfg_)) -
+                              1e-9);
+    // Every landing on the move's arc: each step's base is exp(f log g) at its own share f.
+    auto V = [](double th) {
+      Eigen::Matrix2d m;
+      const double a = std::abs(th) < 1e-12 ? 1.0 : std::sin(th) / th;
+      const double b = std::abs(th) < 1e-12 ? 0.0 : (1.0 - std::cos(th)) / th;
+      m << a, -b, b, a;
+      return m;
+    };
+    const Eigen::Vector2d v = V(c.dtheta).inverse() * Eigen::Vector2d(c.dx, c.dy);
+    for (std::size_t k = 1; k < bases.size(); ++k) {
+      const double f = std::abs(c.dtheta) > 1e-12 ? bases[k].yaw / c.dtheta
+                                                  : bases[k].position().dot(v) / v.squaredNorm();
+      const Eigen::Vector2d on_arc = V(f * c.dtheta) * (f * v);
+      EXPECT_NEAR((bases[k].position() - on_arc).norm(), 0.0, 1e-9) << k;
+    }
   }
 }
 
@@ -287,8 +387,10 @@ TEST_F(FootstepsTest, PartialToeInTakesMoreSmallerTurnsWhenThatIsFewerSteps) {
     return n;
   };
   const WalkCommand turn = WalkCommand::move(0.0, 0.0, M_PI / 2);
-  EXPECT_EQ(walk(10, turn).size(), 10u);  // 9 turns of 10 deg + closing, not 6 pairs of 15 deg
-  EXPECT_EQ(walk(5, turn).size(), 12u);   // 18 + 1 would be more than 6 pairs
+  // The uneven alternation: the outer foot turns 15 deg, the inner one 10 (4 x 15 + 3 x 10 = 90)
+  // + closing, not 9 equal turns of 10 deg + closing or 6 pairs of 15 deg.
+  EXPECT_EQ(walk(10, turn).size(), 8u);
+  EXPECT_EQ(walk(5, turn).size(), 10u);  // 5 x 15 + 4 x 5 >= 90 deg, not 6 pairs
   EXPECT_EQ(walk(15, turn).size(), 7u);
   // Turning while walking forward: the feet alternate (the inner foot toes in) instead of the
   // inner one closing up after every step.
