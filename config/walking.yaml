@@ -36,12 +36,13 @@ max_turn_inward_deg: 15        # toe-in yaw per step [deg]: the inner foot of a 
                                # polygon on the turns (1.64 cm with 0) and 1.46 cm over all
                                # (unchanged); beyond max_turn a toe-in is never needed
 min_foot_separation: 0.16      # minimum lateral distance of the sole centres [m]
-uneven_min_separation: 0.166   # a sidestep's feet alternate unevenly (footsteps.h): the outer
+uneven_min_separation: 0.17    # a sidestep's feet alternate unevenly (footsteps.h): the outer
                                # foot lands up to nominal + max_lateral out, the inner one at
                                # least this far from the support [m] (0.95 m: 20 steps instead
                                # of 24 closing up). Measured (`walk --json`, sidesteps 0.3-0.95 m,
                                # diagonal and arc moves): multibody ZMP >= 1.39 cm inside the
-                               # support polygon; with 0.16 it was 1.34 cm (18 steps)
+                               # support polygon, `sway`'s walks >= 1.40 cm (1.42 cm before); with
+                               # 0.16 it was 1.34 cm (18 steps for 0.95 m)
 sole_clearance: 0.01           # minimum gap between the two sole rectangles [m]
 reach_margin: 0.02             # hip-ankle distance <= thigh + shank - margin (double support) [m]
 joint_limit_margin_deg: 2      # leg joints this far inside their limits at every step's sampled

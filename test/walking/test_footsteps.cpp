@@ -221,7 +221,7 @@ TEST_F(FootstepsTest, SideStepLeadsWithTheOuterFoot) {
       const double moved = p.footsteps[k].to.y - p.footsteps[k].from.y;
       EXPECT_GT(moved * dy, 0.0);  // every foot moves in the commanded direction
     }
-    // The uneven alternation: 3 x 0.08 + 3 x (0.19 - 0.166) >= 0.3 m in 6 steps and the closing
+    // The uneven alternation: 3 x 0.08 + 3 x (0.19 - 0.17) >= 0.3 m in 6 steps and the closing
     // one, not 4 pairs (ceil(0.3 / 0.08)) closing up.
     EXPECT_EQ(p.footsteps.size(), 7u);
   }

@@ -27,8 +27,8 @@ struct StepLimits {
   double min_foot_separation = 0.16;            // lateral distance of the sole centres, minimum [m]
   // The inner foot of the uneven alternation (common/uneven_split.h) lands at least this far
   // from the support [m]: at min_foot_separation the multibody ZMP came within 1.34 cm of the
-  // support polygon's edge (1.42 cm at 0.166 m).
-  double uneven_min_separation = 0.166;
+  // support polygon's edge (`walk`, sidesteps; >= 1.39 cm at 0.17 m, `sway`'s walks 1.40 cm).
+  double uneven_min_separation = 0.17;
   double sole_clearance = 0.01;  // minimum gap between the two sole rectangles [m]
   double reach_margin = 0.02;    // hip-ankle distance <= thigh + shank - margin [m]
   // Every leg joint stays this far inside its URDF limits at the sampled configurations of each

@@ -12,7 +12,7 @@
 // more steps than an UNEVEN alternation (common/uneven_split.h), the feet alternate over
 // sub-moves of two sizes along the same arc: the outer foot's a larger share of the move
 // (landing up to nominal + max_lateral out), the inner foot's a smaller one (landing at least
-// uneven_min_separation from the support), the outer foot first; a sidestep moves 0.106 m per
+// uneven_min_separation from the support), the outer foot first; a sidestep moves 0.10 m per
 // two steps instead of 0.08 m. No sub-move of it moves the base farther than
 // walkDurationLowerBound's stride (hypot(max_forward, stepLateralLimit)) or turns it more than
 // max_turn, so that bound holds. A segment ends
