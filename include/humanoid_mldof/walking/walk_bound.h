@@ -34,7 +34,9 @@ struct WalkFigures {
 /// moves them only while stopped), added as it is. step_lateral: the base's largest sideways move
 /// in a step whose feet alternate (stepLateralLimit); a diagonal step covers hypot(max_forward,
 /// step_lateral), which the distance is divided by (0: max_forward alone, a bound only for walks
-/// that do not step diagonally).
+/// that do not step diagonally). The uneven alternation (footsteps.h) moves the base farther
+/// sideways in its outer foot's steps, so the sequencer holds each of its sub-moves to that
+/// stride: the bound stays one.
 double walkDurationLowerBound(const SolePose& start, const SolePose& goal, double waist_drop,
                               const WalkingConfig& config, double joint_motion_s = 0.0,
                               double step_lateral = 0.0);
