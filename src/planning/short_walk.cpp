@@ -1266,16 +1266,25 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
                  std::clamp(2.0 * h - limits.min_foot_separation, 0.0, limits.max_lateral));
   ShortWalkLimits inner_limits = limits;
   inner_limits.min_foot_separation = limits.uneven_min_separation;
+  const double stride_sq = (bound_stride + 1e-9) * (bound_stride + 1e-9);
+  // arc.at(f) with its sine and cosine kept for the landing test (one sincos per share tried).
   auto share_ok = [&](bool outer, double f) {
-    const common::PlanarPose d = arc.at(f);
-    if (std::hypot(d.x, d.y) > bound_stride + 1e-9 || std::fabs(d.theta) > limits.max_turn + 1e-9)
-      return false;
-    const double c = std::cos(d.theta), s = std::sin(d.theta);
+    const double th = arc.w() * f;
+    if (std::fabs(th) > limits.max_turn + 1e-9) return false;
+    const double c = std::cos(th), s = std::sin(th);
+    double a = 1.0, b = 0.5 * th;
+    if (std::fabs(th) > 1e-9) {
+      a = s / th;
+      b = (1.0 - c) / th;
+    }
+    const double vx = arc.vx() * f, vy = arc.vy() * f;
+    const common::PlanarPose d = {a * vx - b * vy, b * vx + a * vy, th};
+    if (d.x * d.x + d.y * d.y > stride_sq) return false;
     return landingOk(d, c, s, outer == outer_left, h, outer ? limits : inner_limits);
   };
-  const double outer_max = common::largestShare([&](double f) { return share_ok(true, f); });
-  const double inner_max = common::largestShare([&](double f) { return share_ok(false, f); });
-  const common::UnevenSplit u = common::unevenSplit(outer_max, inner_max, steps);
+  const common::UnevenSplit u =
+      common::unevenSplit([&](double f) { return share_ok(true, f); },
+                          [&](double f) { return share_ok(false, f); }, steps);
   if (u.n == 0 || !share_ok(true, u.outer) || !share_ok(false, u.inner)) return steps;
   return u.n + 1.0;
 }

@@ -631,10 +631,9 @@ FootstepSequencer::Failure FootstepSequencer::stepLimitSplit(const Walk& walk, i
            landingRelativeToSupport(footOffset(other(s)), d.compose(footOffset(s)), s).y >=
                cfg_.uneven_min_separation - 1e-9;
   };
-  const double outer_max = common::largestShare([&](double f) { return share_ok(outer, f); });
-  const double inner_max =
-      common::largestShare([&](double f) { return share_ok(other(outer), f); });
-  const common::UnevenSplit u = common::unevenSplit(outer_max, inner_max, split->equal_steps);
+  const common::UnevenSplit u =
+      common::unevenSplit([&](double f) { return share_ok(outer, f); },
+                          [&](double f) { return share_ok(other(outer), f); }, split->equal_steps);
   if (u.n == 0 || !share_ok(outer, u.outer) || !share_ok(other(outer), u.inner))
     return std::nullopt;
   split->n = u.n;
@@ -642,8 +641,8 @@ FootstepSequencer::Failure FootstepSequencer::stepLimitSplit(const Walk& walk, i
   split->outer = outer;
   split->outer_share = u.outer;
   split->inner_share = u.inner;
-  split->outer_max = outer_max;
-  split->inner_max = inner_max;
+  split->outer_max = u.outer_max;
+  split->inner_max = u.inner_max;
   return std::nullopt;
 }
 

@@ -473,7 +473,7 @@ TEST(ShortWalk, FootstepEstimateMatchesTheSequencer) {
                                    {{0.3, 0.2, 0.0}, true},
                                    {{0.2, -0.3, 0.0}, true},
                                    {{-0.1, 0.4, 0.0}, true},
-                                   {{1.2, 0.48, 0.0}, true},
+                                   {{1.29, 0.516, 0.0}, true},
                                    {{0.3, 0.3, 0.5}, true},
                                    {{-0.3, 0.0, 0.0}, true},
                                    {{0.0, 0.0, M_PI / 2}, true},

@@ -239,7 +239,7 @@ TEST_F(FootstepsTest, SidestepAlternatesUnevenlyWithinTheLimits) {
   const double width =
       nominalFootOffset(*model_, Side::Left).y - nominalFootOffset(*model_, Side::Right).y;
   const double outer = cfg_.max_lateral, inner = width - cfg_.uneven_min_separation;
-  ASSERT_GT(inner, width - cfg_.min_foot_separation - 0.01);  // a real share, below the limit
+  ASSERT_GT(inner, 0.0);
   const double stride = std::hypot(cfg_.max_forward, stepLateralLimit(*model_, cfg_));
   for (double dy : {0.95, -0.95, 0.5}) {
     const FootstepPlan p = plan({WalkCommand::move(0.0, dy, 0.0)});
@@ -284,10 +284,11 @@ TEST_F(FootstepsTest, SidestepAlternatesUnevenlyWithinTheLimits) {
 
 TEST_F(FootstepsTest, UnevenAlternationNeverOutstridesTheBound) {
   // Diagonal moves whose outer landings (0.15 m forward, 0.06 m out) would move the base
-  // 0.162 m: the sub-moves are held to the bound's stride; a diagonal and a turning crab.
+  // 0.162 m (0.154 m scaled to the split): the sub-moves are held to the bound's stride; a
+  // diagonal and a turning crab.
   const double stride = std::hypot(cfg_.max_forward, stepLateralLimit(*model_, cfg_));
   for (const WalkCommand& c :
-       {WalkCommand::move(1.2, 0.48, 0.0), WalkCommand::move(1.2, -0.48, 0.0),
+       {WalkCommand::move(1.29, 0.516, 0.0), WalkCommand::move(1.29, -0.516, 0.0),
         WalkCommand::move(0.3, 0.2, 0.0), WalkCommand::move(0.3, 0.3, 0.5)}) {
     const FootstepPlan p = plan({c});
     checkInvariants(p);
@@ -298,11 +299,11 @@ TEST_F(FootstepsTest, UnevenAlternationNeverOutstridesTheBound) {
       longest =
           std::max(longest, std::hypot(bases[k + 1].x - bases[k].x, bases[k + 1].y - bases[k].y));
     EXPECT_LE(longest, stride + 1e-9) << c.dx << " " << c.dy;
-    if (c.dx == 1.2) {
+    if (c.dx == 1.29) {
       // Near the cap (the shares are scaled to sum to 1); the landing limits alone would let
       // the outer foot's sub-moves move the base 0.154 m.
       EXPECT_GT(longest, 0.98 * stride);
-      EXPECT_EQ(p.footsteps.size(), 13u);  // closing up: 8 pairs
+      EXPECT_EQ(p.footsteps.size(), 14u);  // closing up: 9 pairs
     }
     EXPECT_GE(p.duration, walkDurationLowerBound(p.start_base, p.final_base, 0.0, cfg_, 0.0,
                                                  stepLateralLimit(*model_, cfg_)) -

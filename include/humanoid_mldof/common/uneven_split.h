@@ -5,8 +5,9 @@
 // the outer (leading) foot's sub-moves a share `outer` of the move, the inner foot's a share
 // `inner`, starting and ending with the outer foot's when n is odd: ceil(n/2)·outer +
 // floor(n/2)·inner = 1, n + 1 steps with the closing one. A sidestep's outer foot may land
-// nominal + max_lateral from the support, its inner one only min_foot_separation: 0.08 m and
-// 0.03 m of base motion where the equal alternating gait allows 0.03 m twice.
+// nominal + max_lateral from the support, its inner one uneven_min_separation (0.17 m) from it:
+// 0.08 m and 0.02 m of base motion per two steps, where the equal alternating gait allows 0.03 m
+// a step (min_foot_separation 0.16 m) and closing up 0.08 m per two steps.
 #pragma once
 
 #include <cmath>
@@ -14,40 +15,50 @@
 namespace humanoid_mldof {
 namespace common {
 
-/// The largest share f in [0, 1] of a move whose sub-move exp(f·ξ) `ok(f)` accepts, by bisection
-/// (ok(0), the nominal stance, is taken as true; the accepted shares are assumed to be [0, f]:
-/// a caller re-tests the shares it uses).
-template <class Ok>
-double largestShare(Ok&& ok) {
-  if (ok(1.0)) return 1.0;
-  double lo = 0.0, hi = 1.0;
-  for (int k = 0; k < 40; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (ok(mid) ? lo : hi) = mid;
-  }
-  return lo;
-}
-
 struct UnevenSplit {
   int n = 0;  // sub-moves; 0: none takes fewer steps
   double outer = 0.0, inner = 0.0;
+  // Shares each foot's landing accepts, at least outer and inner (further splits scale them).
+  double outer_max = 0.0, inner_max = 0.0;
 };
 
-/// The fewest sub-moves n, n + 1 < steps, whose shares fit the feet's largest shares
-/// (outer_max, inner_max: largestShare of each foot's landing), and those shares: both scaled
-/// by the same factor (the landings keep the same share of their limits).
-inline UnevenSplit unevenSplit(double outer_max, double inner_max, int steps) {
-  UnevenSplit s;
-  if (!(outer_max > 0.0) || !(inner_max > 0.0)) return s;
-  for (int n = 2; n + 1 < steps; ++n) {
-    const double total = ((n + 1) / 2) * outer_max + (n / 2) * inner_max;
-    if (total < 1.0) continue;
-    s.n = n;
-    s.outer = outer_max / total;
-    s.inner = inner_max / total;
-    return s;
+/// The fewest sub-moves n, n + 1 < steps, whose shares fit what each foot's landing test accepts
+/// (ok_outer(f), ok_inner(f): the sub-move exp(f·ξ); f = 0, the nominal stance, is taken as
+/// accepted and the accepted shares as [0, largest]), and those shares, both scaled by one
+/// factor (the landings keep the same share of their limits). The largest shares are bracketed
+/// by bisection until n is decided and they are known to 0.1 % (at most 40 halvings); the
+/// callers re-test the shares.
+template <class OkOuter, class OkInner>
+UnevenSplit unevenSplit(OkOuter&& ok_outer, OkInner&& ok_inner, int steps) {
+  // [lo, hi]: lo accepted (or 0), hi rejected (or 1 and accepted).
+  double o_lo = 0.0, o_hi = 1.0, i_lo = 0.0, i_hi = 1.0;
+  if (ok_outer(1.0)) o_lo = 1.0;
+  if (ok_inner(1.0)) i_lo = 1.0;
+  auto total = [](int n, double o, double i) { return ((n + 1) / 2) * o + (n / 2) * i; };
+  for (int round = 0;; ++round) {
+    // The smallest n the upper ends allow; feasible when the lower ends allow it too.
+    int n = 2;
+    while (n + 1 < steps && total(n, o_hi, i_hi) < 1.0) ++n;
+    if (n + 1 >= steps) return {};
+    const double t = total(n, o_lo, i_lo);
+    // Decided; the shares then to within 0.1 % of the largest (n stays: lo only grows).
+    if (t >= 1.0 && o_hi - o_lo <= 1e-3 * o_lo && i_hi - i_lo <= 1e-3 * i_lo)
+      return {n, o_lo / t, i_lo / t, o_lo, i_lo};
+    if (round == 40) {  // n or the next one the lower ends allow
+      for (; n + 1 < steps; ++n)
+        if (const double u = total(n, o_lo, i_lo); u >= 1.0)
+          return {n, o_lo / u, i_lo / u, o_lo, i_lo};
+      return {};
+    }
+    if (o_lo < o_hi) {
+      const double mid = 0.5 * (o_lo + o_hi);
+      (ok_outer(mid) ? o_lo : o_hi) = mid;
+    }
+    if (i_lo < i_hi) {
+      const double mid = 0.5 * (i_lo + i_hi);
+      (ok_inner(mid) ? i_lo : i_hi) = mid;
+    }
   }
-  return s;
 }
 
 }  // namespace common

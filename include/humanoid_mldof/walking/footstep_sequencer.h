@@ -145,7 +145,7 @@ class FootstepSequencer {
     bool uneven = false;
     model::Side outer = model::Side::Left;  // the leading foot of the uneven alternation
     double outer_share = 0.0, inner_share = 0.0;
-    double outer_max = 0.0, inner_max = 0.0;  // the feet's largest shares (largestShare)
+    double outer_max = 0.0, inner_max = 0.0;  // shares the feet's landings accept
     int equal_n = 1, equal_steps = 2;         // the equal split it replaces, and its steps
   };
   Failure walkMove(Walk& walk, int i, const Split& split, double waist) const;
