@@ -1282,9 +1282,9 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
     if (d.x * d.x + d.y * d.y > stride_sq) return false;
     return landingOk(d, c, s, outer == outer_left, h, outer ? limits : inner_limits);
   };
-  const common::UnevenSplit u =
-      common::unevenSplit([&](double f) { return share_ok(true, f); },
-                          [&](double f) { return share_ok(false, f); }, steps);
+  const common::UnevenSplit u = common::unevenSplit([&](double f) { return share_ok(true, f); },
+                                                    [&](double f) { return share_ok(false, f); },
+                                                    steps, lead > 1 ? 1.0 / (lead - 1) : 1.0);
   if (u.n == 0 || !share_ok(true, u.outer) || !share_ok(false, u.inner)) return steps;
   return u.n + 1.0;
 }

@@ -633,7 +633,8 @@ FootstepSequencer::Failure FootstepSequencer::stepLimitSplit(const Walk& walk, i
   };
   const common::UnevenSplit u =
       common::unevenSplit([&](double f) { return share_ok(outer, f); },
-                          [&](double f) { return share_ok(other(outer), f); }, split->equal_steps);
+                          [&](double f) { return share_ok(other(outer), f); }, split->equal_steps,
+                          lead > 1 ? 1.0 / (lead - 1) : 1.0);
   if (u.n == 0 || !share_ok(outer, u.outer) || !share_ok(other(outer), u.inner))
     return std::nullopt;
   split->n = u.n;

@@ -10,6 +10,7 @@
 // a step (min_foot_separation 0.16 m) and closing up 0.08 m per two steps.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 namespace humanoid_mldof {
@@ -28,33 +29,41 @@ struct UnevenSplit {
 /// factor (the landings keep the same share of their limits). The largest shares are bracketed
 /// by bisection until n is decided and they are known to 0.1 % (at most 40 halvings); the
 /// callers re-test the shares.
+/// `above`: a share both feet reject (e.g. 1 / (lead - 1) when no foot takes lead - 1 equal
+/// sub-moves), else 1.
 template <class OkOuter, class OkInner>
-UnevenSplit unevenSplit(OkOuter&& ok_outer, OkInner&& ok_inner, int steps) {
+UnevenSplit unevenSplit(OkOuter&& ok_outer, OkInner&& ok_inner, int steps, double above = 1.0) {
   // [lo, hi]: lo accepted (or 0), hi rejected (or 1 and accepted).
-  double o_lo = 0.0, o_hi = 1.0, i_lo = 0.0, i_hi = 1.0;
-  if (ok_outer(1.0)) o_lo = 1.0;
-  if (ok_inner(1.0)) i_lo = 1.0;
+  double o_lo = 0.0, o_hi = above, i_lo = 0.0, i_hi = above;
+  if (above >= 1.0 && ok_outer(1.0)) o_lo = 1.0;
+  if (above >= 1.0 && ok_inner(1.0)) i_lo = 1.0;
   auto total = [](int n, double o, double i) { return ((n + 1) / 2) * o + (n / 2) * i; };
+  // The smallest n from 2 with total(n, o, i) >= 1 (about 2 / (o + i)), or steps - 1.
+  auto fewest = [&](double o, double i) {
+    const double pair = o + i;
+    int n = pair > 0.0 ? static_cast<int>(std::min<double>(steps, 2.0 / pair)) - 3 : steps;
+    for (n = std::max(n, 2); n + 1 < steps && total(n, o, i) < 1.0;) ++n;
+    return n;
+  };
   for (int round = 0;; ++round) {
     // The smallest n the upper ends allow; feasible when the lower ends allow it too.
-    int n = 2;
-    while (n + 1 < steps && total(n, o_hi, i_hi) < 1.0) ++n;
+    int n = fewest(o_hi, i_hi);
     if (n + 1 >= steps) return {};
     const double t = total(n, o_lo, i_lo);
     // Decided; the shares then to within 0.1 % of the largest (n stays: lo only grows).
-    if (t >= 1.0 && o_hi - o_lo <= 1e-3 * o_lo && i_hi - i_lo <= 1e-3 * i_lo)
-      return {n, o_lo / t, i_lo / t, o_lo, i_lo};
+    const bool o_known = o_hi - o_lo <= 1e-3 * o_lo, i_known = i_hi - i_lo <= 1e-3 * i_lo;
+    if (t >= 1.0 && o_known && i_known) return {n, o_lo / t, i_lo / t, o_lo, i_lo};
     if (round == 40) {  // n or the next one the lower ends allow
       for (; n + 1 < steps; ++n)
         if (const double u = total(n, o_lo, i_lo); u >= 1.0)
           return {n, o_lo / u, i_lo / u, o_lo, i_lo};
       return {};
     }
-    if (o_lo < o_hi) {
+    if (o_lo < o_hi && (t < 1.0 || !o_known)) {
       const double mid = 0.5 * (o_lo + o_hi);
       (ok_outer(mid) ? o_lo : o_hi) = mid;
     }
-    if (i_lo < i_hi) {
+    if (i_lo < i_hi && (t < 1.0 || !i_known)) {
       const double mid = 0.5 * (i_lo + i_hi);
       (ok_inner(mid) ? i_lo : i_hi) = mid;
     }
