@@ -27,7 +27,7 @@ struct UnevenSplit {
 /// (ok_outer(f), ok_inner(f): the sub-move exp(f·ξ); f = 0, the nominal stance, is taken as
 /// accepted and the accepted shares as [0, largest]), and those shares, both scaled by one
 /// factor (the landings keep the same share of their limits). The largest shares are bracketed
-/// by bisection until n is decided and they are known to 0.1 % (at most 40 halvings); the
+/// by bisection until n is decided and they are known to 1 % (at most 40 halvings); the
 /// callers re-test the shares.
 /// `above`: a share both feet reject (e.g. 1 / (lead - 1) when no foot takes lead - 1 equal
 /// sub-moves), else 1.
@@ -50,8 +50,8 @@ UnevenSplit unevenSplit(OkOuter&& ok_outer, OkInner&& ok_inner, int steps, doubl
     int n = fewest(o_hi, i_hi);
     if (n + 1 >= steps) return {};
     const double t = total(n, o_lo, i_lo);
-    // Decided; the shares then to within 0.1 % of the largest (n stays: lo only grows).
-    const bool o_known = o_hi - o_lo <= 1e-3 * o_lo, i_known = i_hi - i_lo <= 1e-3 * i_lo;
+    // Decided; the shares then to within 1 % of the largest (n stays: lo only grows).
+    const bool o_known = o_hi - o_lo <= 1e-2 * o_lo, i_known = i_hi - i_lo <= 1e-2 * i_lo;
     if (t >= 1.0 && o_known && i_known) return {n, o_lo / t, i_lo / t, o_lo, i_lo};
     if (round == 40) {  // n or the next one the lower ends allow
       for (; n + 1 < steps; ++n)
