@@ -1,4 +1,6 @@
 #include "humanoid_mldof/planning/short_walk.h"
+
+#include "humanoid_mldof/common/uneven_split.h"
 #include "humanoid_mldof/planning/turn_blend.h"
 #include "humanoid_mldof/planning/walk_memo.h"
 
@@ -1245,9 +1247,46 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
     lead = static_cast<int>(std::clamp(0.999 * std::max(chord / (stride + h * turn), w / turn), 1.0,
                                        static_cast<double>(kMaxSplit)));
   while (lead < kMaxSplit && !one(lead)) ++lead;
+  int steps = 2 * lead;
   for (int m = lead; m + 1 < 2 * lead; ++m)
-    if (both(m)) return m + 1.0;
-  return 2.0 * lead;
+    if (both(m)) {
+      steps = m + 1;
+      break;
+    }
+  // The uneven alternation (common/uneven_split.h) where it takes fewer steps, as the
+  // sequencer: only past a split that alternates at lead, led by the outer foot of a lateral or
+  // turning move, each sub-move within walkDurationLowerBound's stride and max_turn, the inner
+  // foot landing at least uneven_min_separation from the support.
+  if (steps <= lead + 1) return steps;
+  const common::PlanarPose d_lead = arc.at(1.0 / lead);
+  if (std::fabs(d_lead.y) <= 1e-9 && std::fabs(d_lead.theta) <= 1e-9) return steps;
+  const bool outer_left = std::fabs(d_lead.y) > 1e-9 ? d_lead.y > 0.0 : d_lead.theta > 0.0;
+  const double bound_stride =
+      std::hypot(limits.max_forward,
+                 std::clamp(2.0 * h - limits.min_foot_separation, 0.0, limits.max_lateral));
+  ShortWalkLimits inner_limits = limits;
+  inner_limits.min_foot_separation = limits.uneven_min_separation;
+  const double stride_sq = (bound_stride + 1e-9) * (bound_stride + 1e-9);
+  // arc.at(f) with its sine and cosine kept for the landing test (one sincos per share tried).
+  auto share_ok = [&](bool outer, double f) {
+    const double th = arc.w() * f;
+    if (std::fabs(th) > limits.max_turn + 1e-9) return false;
+    const double c = std::cos(th), s = std::sin(th);
+    double a = 1.0, b = 0.5 * th;
+    if (std::fabs(th) > 1e-9) {
+      a = s / th;
+      b = (1.0 - c) / th;
+    }
+    const double vx = arc.vx() * f, vy = arc.vy() * f;
+    const common::PlanarPose d = {a * vx - b * vy, b * vx + a * vy, th};
+    if (d.x * d.x + d.y * d.y > stride_sq) return false;
+    return landingOk(d, c, s, outer == outer_left, h, outer ? limits : inner_limits);
+  };
+  const common::UnevenSplit u = common::unevenSplit([&](double f) { return share_ok(true, f); },
+                                                    [&](double f) { return share_ok(false, f); },
+                                                    steps, lead > 1 ? 1.0 / (lead - 1) : 1.0);
+  if (u.n == 0 || !share_ok(true, u.outer) || !share_ok(false, u.inner)) return steps;
+  return u.n + 1.0;
 }
 
 double postureChangeSteps(double dz, const WaistRampTiming& timing) {
