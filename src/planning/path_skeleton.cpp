@@ -289,10 +289,87 @@ bool facedMotionFree(const PlanningContext& context, const Xytz& a, const Xytz& 
   return context.isFree(gb) && walkLegFree(context, collision::MotionKind::Turn, ga, gb, limits);
 }
 
+std::vector<Xytz> nudgedFacedSegments(const PlanningContext& context, const std::vector<Xytz>& path,
+                                      const ShortWalkLimits& limits, const FacedNudge& nudge) {
+  // Offsets of the two ends across the segment, the smallest total first (the simplifier's
+  // line where it is free).
+  std::vector<std::pair<double, double>> pairs;
+  for (int u = -nudge.offsets; u <= nudge.offsets; ++u)
+    for (int v = -nudge.offsets; v <= nudge.offsets; ++v)
+      if (u != 0 || v != 0) pairs.push_back({u * nudge.offset_m, v * nudge.offset_m});
+  std::stable_sort(pairs.begin(), pairs.end(), [](const auto& p, const auto& q) {
+    return std::abs(p.first) + std::abs(p.second) < std::abs(q.first) + std::abs(q.second);
+  });
+  const auto free = [&](const Xytz& a, const Xytz& b) {
+    return a[3] == b[3] && facedMotionFree(context, a, b, limits);
+  };
+  std::vector<Xytz> out;
+  if (path.empty()) return out;
+  out.push_back(path[0]);
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Xytz a = out.back();
+    const Xytz& b = path[i];
+    const double length = std::hypot(b[0] - a[0], b[1] - a[1]);
+    if (a[3] != b[3] || length < nudge.min_length_m || free(a, b)) {
+      out.push_back(b);
+      continue;
+    }
+    const double nx = -(b[1] - a[1]) / length, ny = (b[0] - a[0]) / length;
+    bool found = false;
+    Xytz a2{}, b2{};
+    for (const auto& o : pairs) {
+      a2 = {a[0] + o.first * nx, a[1] + o.first * ny, 0.0, a[3]};
+      b2 = {b[0] + o.second * nx, b[1] + o.second * ny, 0.0, b[3]};
+      a2[2] = b2[2] = std::atan2(b2[1] - a2[1], b2[0] - a2[0]);
+      if ((found = baseStateFree(context, a2) && free(a2, b2))) break;
+    }
+    if (!found) {
+      out.push_back(b);
+      continue;
+    }
+    // Longer along its line while the faced walk stays free: through the whole passage, so
+    // that the walk may turn where it has room.
+    const double ux = std::cos(a2[2]), uy = std::sin(a2[2]);
+    for (int k = 0; k < nudge.extensions; ++k) {
+      const Xytz b3{b2[0] + nudge.extension_m * ux, b2[1] + nudge.extension_m * uy, b2[2], b2[3]};
+      if (!free(a2, b3)) break;
+      b2 = b3;
+    }
+    for (int k = 0; k < nudge.extensions; ++k) {
+      const Xytz a3{a2[0] - nudge.extension_m * ux, a2[1] - nudge.extension_m * uy, a2[2], a2[3]};
+      if (!baseStateFree(context, a3) || !free(a3, b2)) break;
+      a2 = a3;
+    }
+    // Onto the line from the earliest of the last few vertices it is faced-free from, off it to
+    // the farthest of the next few (else from a, back to b).
+    std::size_t from = out.size() - 1;
+    const std::size_t window = static_cast<std::size_t>(nudge.window);
+    for (std::size_t k = out.size() > window ? out.size() - window : 0; k + 1 < out.size(); ++k)
+      if (free(out[k], a2)) {
+        from = k;
+        break;
+      }
+    std::size_t to = i;
+    for (std::size_t j = std::min(path.size() - 1, i + window); j > i; --j)
+      if (free(b2, path[j])) {
+        to = j;
+        break;
+      }
+    out.resize(from + 1);
+    out.push_back(a2);
+    out.push_back(b2);
+    out.push_back(path[to]);
+    i = to;
+  }
+  return out;
+}
+
 std::vector<PathState> pathSkeleton(const PlanningContext& context, const world::Bounds& bounds,
                                     const std::vector<PathState>& path, std::uint32_t seed,
-                                    const ShortWalkLimits& limits, std::vector<bool>* faced) {
+                                    const ShortWalkLimits& limits, std::vector<bool>* faced,
+                                    std::vector<PathState>* nudged) {
   if (faced != nullptr) faced->clear();
+  if (nudged != nullptr) nudged->clear();
   if (path.size() < 3) return path;
   const PlannerConfig& c = context.config;
   std::array<double, 2> steps = fullLevelSteps(c);
@@ -338,33 +415,41 @@ std::vector<PathState> pathSkeleton(const PlanningContext& context, const world:
     }
     i = j;
   }
-  // Per segment between two of the path's own states (reduceVertices keeps them; shortcutPath's
-  // new states are not among them): the path's states after its start, up to its end.
-  std::vector<std::vector<PathState>> detours(simple.size() - 1);
-  std::vector<long> index(simple.size(), -1);
-  for (std::size_t v = 0, k = 0; v < simple.size(); ++v) {
-    std::size_t m = k;
-    while (m < xytz.size() && xytz[m] != simple[v]) ++m;
-    if (m < xytz.size()) index[v] = static_cast<long>(k = m);
-  }
-  for (std::size_t v = 0; v + 1 < simple.size(); ++v)
-    if (index[v] >= 0 && index[v + 1] > index[v])
-      for (std::size_t j = source[static_cast<std::size_t>(index[v])] + 1;
-           j <= source[static_cast<std::size_t>(index[v + 1])]; ++j)
-        detours[v].push_back(path[j]);
-  std::vector<PathState> out = facedPathStates(simple, context, limits, &detours, faced);
-  for (PathState& s : out) {
-    double best = 1e300;
-    for (const PathState& t : path) {
-      const double d = std::hypot(t.x - s.x, t.y - s.y) + std::abs(t.z - s.z);
-      if (d < best) {
-        best = d;
-        s.level = t.level;
-        s.level_name = t.level_name;
+  // The walk along a simplified path: the detours of its segments between two of the path's own
+  // states (reduceVertices keeps them; shortcutPath's new states are not among them) are the
+  // path's states after its start, up to its end.
+  const auto walked = [&](const std::vector<Xytz>& simple, std::vector<bool>* faced_out) {
+    std::vector<std::vector<PathState>> detours(simple.size() - 1);
+    std::vector<long> index(simple.size(), -1);
+    for (std::size_t v = 0, k = 0; v < simple.size(); ++v) {
+      std::size_t m = k;
+      while (m < xytz.size() && xytz[m] != simple[v]) ++m;
+      if (m < xytz.size()) index[v] = static_cast<long>(k = m);
+    }
+    for (std::size_t v = 0; v + 1 < simple.size(); ++v)
+      if (index[v] >= 0 && index[v + 1] > index[v])
+        for (std::size_t j = source[static_cast<std::size_t>(index[v])] + 1;
+             j <= source[static_cast<std::size_t>(index[v + 1])]; ++j)
+          detours[v].push_back(path[j]);
+    std::vector<PathState> out = facedPathStates(simple, context, limits, &detours, faced_out);
+    for (PathState& s : out) {
+      double best = 1e300;
+      for (const PathState& t : path) {
+        const double d = std::hypot(t.x - s.x, t.y - s.y) + std::abs(t.z - s.z);
+        if (d < best) {
+          best = d;
+          s.level = t.level;
+          s.level_name = t.level_name;
+        }
       }
     }
+    return out;
+  };
+  if (nudged != nullptr) {
+    const std::vector<Xytz> moved = nudgedFacedSegments(context, simple, limits, FacedNudge());
+    if (moved != simple) *nudged = walked(moved, nullptr);
   }
-  return out;
+  return walked(simple, faced);
 }
 
 }  // namespace planning

@@ -487,11 +487,24 @@ PlanResult plan(const PlanRequest& req) {
       using PathSkeleton = PlannerConfig::PathSkeleton;
       std::vector<PathState> skeleton_walk;
       if (ctx->config.path_skeleton != PathSkeleton::Off && nominalJoints(*ctx, r.tree_path)) {
+        std::vector<PathState> nudged;
         const std::vector<PathState> skeleton =
             pathSkeleton(*ctx, sc.bounds, mergeCollinearMoves(r.tree_path, 1e9), req.seed,
-                         ctx->config.step_limits);
-        const std::vector<PathState> walk = shortenWalk(*ctx, skeleton, ctx->config.step_limits);
-        if (!samePath(walk, skeleton)) skeleton_walk = finish(walk);
+                         ctx->config.step_limits, nullptr, &nudged);
+        std::vector<PathState> walk = shortenWalk(*ctx, skeleton, ctx->config.step_limits);
+        bool found = !samePath(walk, skeleton);
+        // The skeleton with its blocked faced segments nudged onto a faced passage: its walk
+        // where estimated cheaper. Not instead: shortenWalk's walk along the plain skeleton is
+        // often shorter (its own pieces of a sidestep may find the passage too).
+        if (!nudged.empty()) {
+          std::vector<PathState> other = shortenWalk(*ctx, nudged, ctx->config.step_limits);
+          if (!samePath(other, nudged) &&
+              (!found || walkEstimate(*ctx, other) < walkEstimate(*ctx, walk) - 1e-9)) {
+            walk = std::move(other);
+            found = true;
+          }
+        }
+        if (found) skeleton_walk = finish(walk);
       }
       if (!skeleton_walk.empty() && ctx->config.path_skeleton == PathSkeleton::Only) {
         r.path = std::move(skeleton_walk);

@@ -426,3 +426,97 @@ TEST(PathSkeleton, BothFinishesASharedWalkAsEitherPipeline) {
     EXPECT_TRUE(sameCommands(both, off));
   }
 }
+
+// cluttered_room seed 17: the tree sidesteps through the gap between the table and the cabinet
+// (x in [0.6, 1.5]) slightly off its middle, where the faced walk is blocked; the skeleton kept
+// that sidestep (main: a 0.93 m sidestep, 75 steps, 64 s). Nudged, its segment faces its way
+// through: the plan walks through without a sidestep, in less time, free; the nudged skeleton's new
+// segments are faced-free, its faced legs free as walked, the same per seed.
+TEST(PathSkeleton, NudgedSkeletonFacesItsWayThroughTheGap) {
+  const Scene s("cluttered_room");
+  const auto limits = s.config.step_limits;
+  const planning::PlanResult r =
+      planning::plan(s.request(17, planning::PlannerConfig::PathSkeleton::Both));
+  ASSERT_TRUE(r.solved) << r.error;
+  for (const walking::WalkCommand& c : r.commands)
+    EXPECT_FALSE(std::abs(c.dy) >= 0.2 && std::abs(c.dy) > std::abs(c.dx))
+        << "a sidestep: dx " << c.dx << " dy " << c.dy;
+  // Walked: free frame by frame, shorter than main's 64 s.
+  const walking::WalkingConfig wc =
+      walking::WalkingConfig::load(walking::WalkingConfig::defaultPath());
+  const walking::PatternGenerator generator(s.robot, wc);
+  collision::WholeBodyChecker checker(s.robot, s.map);
+  const auto& start = r.path.front();
+  const walking::WalkResult walk =
+      generator.walk(r.commands, {start.x, start.y, start.theta}, start.z);
+  const auto hit = walking::checkMotion(checker, walk.motion);
+  EXPECT_FALSE(hit.has_value()) << hit->link << " collides at t = " << hit->time_s << " s";
+  EXPECT_LT(walk.plan.duration, 55.0);
+  std::vector<PathState> nudged, again;
+  std::vector<bool> faced;
+  const std::vector<PathState> tree = planning::mergeCollinearMoves(r.tree_path, 1e9);  // as plan()
+  const auto plain =
+      planning::pathSkeleton(*s.context, s.scenario.bounds, tree, 17, limits, &faced, &nudged);
+  planning::pathSkeleton(*s.context, s.scenario.bounds, tree, 17, limits, nullptr, &again);
+  ASSERT_FALSE(nudged.empty());
+  ASSERT_EQ(nudged.size(), again.size());
+  for (std::size_t i = 0; i < nudged.size(); ++i) {
+    EXPECT_EQ(nudged[i].x, again[i].x);
+    EXPECT_EQ(nudged[i].y, again[i].y);
+    EXPECT_EQ(nudged[i].theta, again[i].theta);
+  }
+  // A straight forward leg of the nudged skeleton through the gap (y from below the cabinet's
+  // end to above the table's start, x between them), free as walked; the plain one has none.
+  const auto through = [](const std::vector<PathState>& k) {
+    for (std::size_t i = 1; i < k.size(); ++i) {
+      const auto d = relativeMove(k[i - 1], k[i]);
+      if (k[i - 1].y < -0.8 && k[i].y > -0.2 && std::min(k[i - 1].x, k[i].x) > 0.6 &&
+          std::max(k[i - 1].x, k[i].x) < 1.5 && d[0] > 0.5 && std::abs(d[1]) < 1e-9 &&
+          std::abs(d[2]) < 1e-9)
+        return i;
+    }
+    return std::size_t{0};
+  };
+  EXPECT_EQ(through(plain), 0u);
+  const std::size_t i = through(nudged);
+  ASSERT_GT(i, 0u);
+  EXPECT_TRUE(planning::walkLegFree(*s.context, planning::kindInto(nudged, i - 1),
+                                    planning::toGlobalState(nudged[i - 1]),
+                                    planning::toGlobalState(nudged[i]), limits));
+}
+
+// nudgedFacedSegments moves only segments whose faced walk is blocked, onto lines whose faced
+// walk is free: every segment of its result that is not one of the input's is faced-free, and
+// an input whose segments are all faced-free comes back unchanged.
+TEST(PathSkeleton, NudgedSegmentsAreFacedFree) {
+  const Scene s("cluttered_room");
+  const auto limits = s.config.step_limits;
+  const double z = s.context->nominal_waist_height;
+  // Through the gap just off the faced line (seed 17's simplified segment), then to the goal.
+  const std::vector<Xytz> path = {{0.911, -0.909, 0.0, z},
+                                  {1.046, -0.829, 0.0, z},
+                                  {1.114, -0.051, 0.0, z},
+                                  {2.2, 2.2, 0.0, z}};
+  ASSERT_FALSE(planning::facedMotionFree(*s.context, path[1], path[2], limits));  // not vacuous
+  const std::vector<Xytz> moved = planning::nudgedFacedSegments(*s.context, path, limits);
+  EXPECT_NE(moved, path);
+  EXPECT_EQ(moved.front(), path.front());
+  EXPECT_EQ(moved.back(), path.back());
+  const auto segment_of = [](const std::vector<Xytz>& p, const Xytz& a, const Xytz& b) {
+    for (std::size_t i = 1; i < p.size(); ++i)
+      if (p[i - 1] == a && p[i] == b) return true;
+    return false;
+  };
+  int new_segments = 0;
+  for (std::size_t i = 1; i < moved.size(); ++i) {
+    if (segment_of(path, moved[i - 1], moved[i])) continue;
+    ++new_segments;
+    EXPECT_TRUE(planning::facedMotionFree(*s.context, moved[i - 1], moved[i], limits))
+        << "segment " << i;
+  }
+  EXPECT_GT(new_segments, 0);
+  // Open floor: nothing to nudge.
+  const auto open = contextFor(openFloor());
+  const std::vector<Xytz> free_path = {{0.0, 0.0, 0.0, z}, {1.0, 0.5, 0.0, z}, {2.0, -0.3, 0.0, z}};
+  EXPECT_EQ(planning::nudgedFacedSegments(*open, free_path, limits), free_path);
+}

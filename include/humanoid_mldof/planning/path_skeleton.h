@@ -129,16 +129,43 @@ std::vector<PathState> facedPathStates(const std::vector<Xytz>& path,
 bool facedMotionFree(const PlanningContext& context, const Xytz& a, const Xytz& b,
                      const ShortWalkLimits& limits = ShortWalkLimits());
 
+/// nudgedFacedSegments' search: how far it moves a blocked segment's ends and lengthens it.
+struct FacedNudge {
+  double min_length_m = 0.3;  // shorter blocked segments are left as they are [m]
+  double offset_m = 0.05;     // each end moved across the segment in steps of this [m]
+  int offsets = 4;            // ... up to this many steps either way
+  double extension_m = 0.1;   // the free faced line lengthened at each end in steps of this [m]
+  int extensions = 5;         // ... up to this many
+  int window = 6;             // vertices before (after) the segment it may join the line from (to)
+};
+
+/// `path` with each segment at one waist height whose faced walk is blocked (facedMotionFree
+/// false; at least nudge.min_length_m long) moved onto a faced walk near it where one is free:
+/// its two ends moved across it (the smallest offsets first) until the faced walk between them
+/// is free, that line lengthened at both ends while it stays free (through the whole passage),
+/// joined from the earliest of the `window` vertices before it and to the farthest of the
+/// `window` after it that are faced-free from (to) its ends, the vertices in between dropped.
+/// The tree's path seldom runs where a faced walk passes a gap a little wider than the robot
+/// (it sidesteps through, slightly off the middle), and the simplifier keeps only its lines:
+/// this finds the faced passage next to them. Deterministic; blocked segments with no free
+/// nudge are kept.
+std::vector<Xytz> nudgedFacedSegments(const PlanningContext& context, const std::vector<Xytz>& path,
+                                      const ShortWalkLimits& limits,
+                                      const FacedNudge& nudge = FacedNudge());
+
 /// The skeleton of a path of `context` (poses and waist heights; joints are not simplified):
 /// each run of the path at one waist height simplifiedPath'ed on its own (SE2 × R(z) over
 /// `bounds` and the config's waist range, motions checked by facedMotionFree, the run's seed
 /// drawn from `seed`), the waist changes between runs kept, then facedPathStates with the
 /// path's own states as the detours of segments between two of them. Each state gets the
 /// level of the path state nearest to it. `faced` (out, optional): facedPathStates'.
+/// `nudged` (out, optional): the same with the simplified path nudgedFacedSegments'ed, empty
+/// where that moves nothing (shortenWalk's walk along one or the other may be shorter).
 std::vector<PathState> pathSkeleton(const PlanningContext& context, const world::Bounds& bounds,
                                     const std::vector<PathState>& path, std::uint32_t seed,
                                     const ShortWalkLimits& limits = ShortWalkLimits(),
-                                    std::vector<bool>* faced = nullptr);
+                                    std::vector<bool>* faced = nullptr,
+                                    std::vector<PathState>* nudged = nullptr);
 
 }  // namespace planning
 }  // namespace humanoid_mldof
