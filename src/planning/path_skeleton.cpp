@@ -327,19 +327,6 @@ std::vector<Xytz> nudgedFacedSegments(const PlanningContext& context, const std:
       out.push_back(b);
       continue;
     }
-    // Longer along its line while the faced walk stays free: through the whole passage, so
-    // that the walk may turn where it has room.
-    const double ux = std::cos(a2[2]), uy = std::sin(a2[2]);
-    for (int k = 0; k < nudge.extensions; ++k) {
-      const Xytz b3{b2[0] + nudge.extension_m * ux, b2[1] + nudge.extension_m * uy, b2[2], b2[3]};
-      if (!free(a2, b3)) break;
-      b2 = b3;
-    }
-    for (int k = 0; k < nudge.extensions; ++k) {
-      const Xytz a3{a2[0] - nudge.extension_m * ux, a2[1] - nudge.extension_m * uy, a2[2], a2[3]};
-      if (!baseStateFree(context, a3) || !free(a3, b2)) break;
-      a2 = a3;
-    }
     // Onto the line from the earliest of the last few vertices it is faced-free from, off it to
     // the farthest of the next few (else from a, back to b).
     std::size_t from = out.size() - 1;
@@ -364,12 +351,56 @@ std::vector<Xytz> nudgedFacedSegments(const PlanningContext& context, const std:
   return out;
 }
 
+std::vector<PathState> skeletonStates(const PlanningContext& context,
+                                      const std::vector<PathState>& path,
+                                      const std::vector<Xytz>& simple,
+                                      const ShortWalkLimits& limits, std::vector<bool>* faced) {
+  if (faced != nullptr) faced->clear();
+  if (simple.size() < 2) return path;
+  std::vector<Xytz> xytz;
+  std::vector<std::size_t> source;  // per xytz state: its index in path
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const PathState& p = path[i];
+    const Xytz v{p.x, p.y, p.theta, p.z};
+    if (!xytz.empty() && xytz.back() == v) continue;
+    xytz.push_back(v);
+    source.push_back(i);
+  }
+  // Per segment between two of the path's own states (reduceVertices keeps them; shortcutPath's
+  // new states are not among them): the path's states after its start, up to its end.
+  std::vector<std::vector<PathState>> detours(simple.size() - 1);
+  std::vector<long> index(simple.size(), -1);
+  for (std::size_t v = 0, k = 0; v < simple.size(); ++v) {
+    std::size_t m = k;
+    while (m < xytz.size() && xytz[m] != simple[v]) ++m;
+    if (m < xytz.size()) index[v] = static_cast<long>(k = m);
+  }
+  for (std::size_t v = 0; v + 1 < simple.size(); ++v)
+    if (index[v] >= 0 && index[v + 1] > index[v])
+      for (std::size_t j = source[static_cast<std::size_t>(index[v])] + 1;
+           j <= source[static_cast<std::size_t>(index[v + 1])]; ++j)
+        detours[v].push_back(path[j]);
+  std::vector<PathState> out = facedPathStates(simple, context, limits, &detours, faced);
+  for (PathState& s : out) {
+    double best = 1e300;
+    for (const PathState& t : path) {
+      const double d = std::hypot(t.x - s.x, t.y - s.y) + std::abs(t.z - s.z);
+      if (d < best) {
+        best = d;
+        s.level = t.level;
+        s.level_name = t.level_name;
+      }
+    }
+  }
+  return out;
+}
+
 std::vector<PathState> pathSkeleton(const PlanningContext& context, const world::Bounds& bounds,
                                     const std::vector<PathState>& path, std::uint32_t seed,
                                     const ShortWalkLimits& limits, std::vector<bool>* faced,
-                                    std::vector<PathState>* nudged) {
+                                    std::vector<Xytz>* simplified) {
   if (faced != nullptr) faced->clear();
-  if (nudged != nullptr) nudged->clear();
+  if (simplified != nullptr) simplified->clear();
   if (path.size() < 3) return path;
   const PlannerConfig& c = context.config;
   std::array<double, 2> steps = fullLevelSteps(c);
@@ -389,14 +420,12 @@ std::vector<PathState> pathSkeleton(const PlanningContext& context, const world:
       c.check_step_m, c.check_step_rad));
   si->setup();
   std::vector<Xytz> xytz;
-  std::vector<std::size_t> source;  // per xytz state: its index in path
   for (std::size_t i = 0; i < path.size(); ++i) {
     const PathState& p = path[i];
     const Xytz v{p.x, p.y, p.theta, p.z};
     // Repeated states (a level switch without a move) are no motion to simplify.
     if (!xytz.empty() && xytz.back() == v) continue;
     xytz.push_back(v);
-    source.push_back(i);
   }
   // Each run at one waist height simplified on its own, its ends kept: the waist changes stay
   // the tree's standing changes (shortenWalk lowers the waist only where it is needed), not
@@ -415,41 +444,8 @@ std::vector<PathState> pathSkeleton(const PlanningContext& context, const world:
     }
     i = j;
   }
-  // The walk along a simplified path: the detours of its segments between two of the path's own
-  // states (reduceVertices keeps them; shortcutPath's new states are not among them) are the
-  // path's states after its start, up to its end.
-  const auto walked = [&](const std::vector<Xytz>& simple, std::vector<bool>* faced_out) {
-    std::vector<std::vector<PathState>> detours(simple.size() - 1);
-    std::vector<long> index(simple.size(), -1);
-    for (std::size_t v = 0, k = 0; v < simple.size(); ++v) {
-      std::size_t m = k;
-      while (m < xytz.size() && xytz[m] != simple[v]) ++m;
-      if (m < xytz.size()) index[v] = static_cast<long>(k = m);
-    }
-    for (std::size_t v = 0; v + 1 < simple.size(); ++v)
-      if (index[v] >= 0 && index[v + 1] > index[v])
-        for (std::size_t j = source[static_cast<std::size_t>(index[v])] + 1;
-             j <= source[static_cast<std::size_t>(index[v + 1])]; ++j)
-          detours[v].push_back(path[j]);
-    std::vector<PathState> out = facedPathStates(simple, context, limits, &detours, faced_out);
-    for (PathState& s : out) {
-      double best = 1e300;
-      for (const PathState& t : path) {
-        const double d = std::hypot(t.x - s.x, t.y - s.y) + std::abs(t.z - s.z);
-        if (d < best) {
-          best = d;
-          s.level = t.level;
-          s.level_name = t.level_name;
-        }
-      }
-    }
-    return out;
-  };
-  if (nudged != nullptr) {
-    const std::vector<Xytz> moved = nudgedFacedSegments(context, simple, limits, FacedNudge());
-    if (moved != simple) *nudged = walked(moved, nullptr);
-  }
-  return walked(simple, faced);
+  if (simplified != nullptr) *simplified = simple;
+  return skeletonStates(context, path, simple, limits, faced);
 }
 
 }  // namespace planning

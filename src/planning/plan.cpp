@@ -299,6 +299,22 @@ bool nominalJoints(const PlanningContext& ctx, const std::vector<PathState>& pat
   return true;
 }
 
+// A leg at one posture that ends 0.2 m or more sideways of where it starts, more than ahead: a
+// sidestep (two steps per max_lateral, about four times slower than walking forward).
+bool sidestepsFar(const std::vector<PathState>& walk) {
+  constexpr double kFar = 0.2;  // [m], as shortenWalk's second pass (splitSidesteps)
+  for (std::size_t i = 1; i < walk.size(); ++i) {
+    const PathState& a = walk[i - 1];
+    const PathState& b = walk[i];
+    if (std::fabs(b.z - a.z) > 1e-9 || a.joints != b.joints) continue;
+    const double c = std::cos(a.theta), s = std::sin(a.theta);
+    const double ex = b.x - a.x, ey = b.y - a.y;
+    const double ahead = c * ex + s * ey, side = -s * ex + c * ey;
+    if (std::fabs(side) >= kFar && std::fabs(side) > std::fabs(ahead)) return true;
+  }
+  return false;
+}
+
 // shortenWalk's estimate of a walk (its chainCost): the footsteps of each move
 // (estimatedSteps), a standing posture change as its stop and change time in step periods.
 double walkEstimate(const PlanningContext& ctx, const std::vector<PathState>& walk) {
@@ -487,21 +503,28 @@ PlanResult plan(const PlanRequest& req) {
       using PathSkeleton = PlannerConfig::PathSkeleton;
       std::vector<PathState> skeleton_walk;
       if (ctx->config.path_skeleton != PathSkeleton::Off && nominalJoints(*ctx, r.tree_path)) {
-        std::vector<PathState> nudged;
-        const std::vector<PathState> skeleton =
-            pathSkeleton(*ctx, sc.bounds, mergeCollinearMoves(r.tree_path, 1e9), req.seed,
-                         ctx->config.step_limits, nullptr, &nudged);
+        const std::vector<PathState> tree = mergeCollinearMoves(r.tree_path, 1e9);
+        std::vector<Xytz> simple;
+        const std::vector<PathState> skeleton = pathSkeleton(
+            *ctx, sc.bounds, tree, req.seed, ctx->config.step_limits, nullptr, &simple);
         std::vector<PathState> walk = shortenWalk(*ctx, skeleton, ctx->config.step_limits);
         bool found = !samePath(walk, skeleton);
-        // The skeleton with its blocked faced segments nudged onto a faced passage: its walk
-        // where estimated cheaper. Not instead: shortenWalk's walk along the plain skeleton is
-        // often shorter (its own pieces of a sidestep may find the passage too).
-        if (!nudged.empty()) {
-          std::vector<PathState> other = shortenWalk(*ctx, nudged, ctx->config.step_limits);
-          if (!samePath(other, nudged) &&
-              (!found || walkEstimate(*ctx, other) < walkEstimate(*ctx, walk) - 1e-9)) {
-            walk = std::move(other);
-            found = true;
+        // Where the walk along the skeleton sidesteps far (or there is none): the skeleton with
+        // its blocked faced segments nudged onto a faced passage beside them, its walk where
+        // estimated cheaper. Not instead: the walk along the plain skeleton is often shorter
+        // (shortenWalk's own pieces of a sidestep may find the passage too).
+        if (!simple.empty() && (!found || sidestepsFar(walk))) {
+          const std::vector<Xytz> moved =
+              nudgedFacedSegments(*ctx, simple, ctx->config.step_limits);
+          if (moved != simple) {
+            const std::vector<PathState> nudged =
+                skeletonStates(*ctx, tree, moved, ctx->config.step_limits);
+            std::vector<PathState> other = shortenWalk(*ctx, nudged, ctx->config.step_limits);
+            if (!samePath(other, nudged) &&
+                (!found || walkEstimate(*ctx, other) < walkEstimate(*ctx, walk) - 1e-9)) {
+              walk = std::move(other);
+              found = true;
+            }
           }
         }
         if (found) skeleton_walk = finish(walk);

@@ -452,19 +452,16 @@ TEST(PathSkeleton, NudgedSkeletonFacesItsWayThroughTheGap) {
   const auto hit = walking::checkMotion(checker, walk.motion);
   EXPECT_FALSE(hit.has_value()) << hit->link << " collides at t = " << hit->time_s << " s";
   EXPECT_LT(walk.plan.duration, 55.0);
-  std::vector<PathState> nudged, again;
-  std::vector<bool> faced;
   const std::vector<PathState> tree = planning::mergeCollinearMoves(r.tree_path, 1e9);  // as plan()
+  std::vector<Xytz> simple, again;
   const auto plain =
-      planning::pathSkeleton(*s.context, s.scenario.bounds, tree, 17, limits, &faced, &nudged);
+      planning::pathSkeleton(*s.context, s.scenario.bounds, tree, 17, limits, nullptr, &simple);
+  ASSERT_GE(simple.size(), 2u);
+  const std::vector<Xytz> moved = planning::nudgedFacedSegments(*s.context, simple, limits);
   planning::pathSkeleton(*s.context, s.scenario.bounds, tree, 17, limits, nullptr, &again);
-  ASSERT_FALSE(nudged.empty());
-  ASSERT_EQ(nudged.size(), again.size());
-  for (std::size_t i = 0; i < nudged.size(); ++i) {
-    EXPECT_EQ(nudged[i].x, again[i].x);
-    EXPECT_EQ(nudged[i].y, again[i].y);
-    EXPECT_EQ(nudged[i].theta, again[i].theta);
-  }
+  EXPECT_EQ(planning::nudgedFacedSegments(*s.context, again, limits), moved);  // same seed
+  ASSERT_NE(moved, simple);
+  const std::vector<PathState> nudged = planning::skeletonStates(*s.context, tree, moved, limits);
   // A straight forward leg of the nudged skeleton through the gap (y from below the cabinet's
   // end to above the table's start, x between them), free as walked; the plain one has none.
   const auto through = [](const std::vector<PathState>& k) {

@@ -129,43 +129,49 @@ std::vector<PathState> facedPathStates(const std::vector<Xytz>& path,
 bool facedMotionFree(const PlanningContext& context, const Xytz& a, const Xytz& b,
                      const ShortWalkLimits& limits = ShortWalkLimits());
 
-/// nudgedFacedSegments' search: how far it moves a blocked segment's ends and lengthens it.
+/// nudgedFacedSegments' search: how far it moves a blocked segment's ends, where it joins.
 struct FacedNudge {
-  double min_length_m = 0.3;  // shorter blocked segments are left as they are [m]
+  double min_length_m = 0.4;  // shorter blocked segments are left as they are [m]
   double offset_m = 0.05;     // each end moved across the segment in steps of this [m]
   int offsets = 4;            // ... up to this many steps either way
-  double extension_m = 0.1;   // the free faced line lengthened at each end in steps of this [m]
-  int extensions = 5;         // ... up to this many
-  int window = 6;             // vertices before (after) the segment it may join the line from (to)
+  int window = 3;             // vertices before (after) the segment it may join the line from (to)
 };
 
 /// `path` with each segment at one waist height whose faced walk is blocked (facedMotionFree
-/// false; at least nudge.min_length_m long) moved onto a faced walk near it where one is free:
-/// its two ends moved across it (the smallest offsets first) until the faced walk between them
-/// is free, that line lengthened at both ends while it stays free (through the whole passage),
-/// joined from the earliest of the `window` vertices before it and to the farthest of the
-/// `window` after it that are faced-free from (to) its ends, the vertices in between dropped.
-/// The tree's path seldom runs where a faced walk passes a gap a little wider than the robot
-/// (it sidesteps through, slightly off the middle), and the simplifier keeps only its lines:
-/// this finds the faced passage next to them. Deterministic; blocked segments with no free
-/// nudge are kept.
+/// false; at least nudge.min_length_m long) moved onto a faced walk next to it where one is
+/// free: its two ends moved across it (each by up to nudge.offsets steps of nudge.offset_m
+/// either way, the smallest total first) until the faced walk between them is free (and its
+/// start state), that line joined from the earliest of the `window` vertices before it and to
+/// the farthest of the `window` after it that are faced-free from (to) its ends, the vertices
+/// in between dropped (else from the segment's start, and back to its end). The tree's path
+/// seldom runs where a faced walk passes a gap a little wider than the robot (it sidesteps
+/// through slightly off the middle) and the simplifier keeps only its lines: this finds the
+/// faced passage beside them. Deterministic; a blocked segment with no free nudge is kept.
 std::vector<Xytz> nudgedFacedSegments(const PlanningContext& context, const std::vector<Xytz>& path,
                                       const ShortWalkLimits& limits,
                                       const FacedNudge& nudge = FacedNudge());
 
+/// The walk along `simple`, a simplified path of `path` (its first and last states kept):
+/// facedPathStates with the path's own states as the detours of segments between two of them
+/// (what the simplifier took out). Each state gets the level of the path state nearest to it.
+/// `faced` (out, optional): facedPathStates'.
+std::vector<PathState> skeletonStates(const PlanningContext& context,
+                                      const std::vector<PathState>& path,
+                                      const std::vector<Xytz>& simple,
+                                      const ShortWalkLimits& limits = ShortWalkLimits(),
+                                      std::vector<bool>* faced = nullptr);
+
 /// The skeleton of a path of `context` (poses and waist heights; joints are not simplified):
 /// each run of the path at one waist height simplifiedPath'ed on its own (SE2 × R(z) over
 /// `bounds` and the config's waist range, motions checked by facedMotionFree, the run's seed
-/// drawn from `seed`), the waist changes between runs kept, then facedPathStates with the
-/// path's own states as the detours of segments between two of them. Each state gets the
-/// level of the path state nearest to it. `faced` (out, optional): facedPathStates'.
-/// `nudged` (out, optional): the same with the simplified path nudgedFacedSegments'ed, empty
-/// where that moves nothing (shortenWalk's walk along one or the other may be shorter).
+/// drawn from `seed`), the waist changes between runs kept, then skeletonStates.
+/// `faced` (out, optional): facedPathStates'. `simplified` (out, optional): the simplified path
+/// (empty where the path is returned as it is: fewer than 3 states).
 std::vector<PathState> pathSkeleton(const PlanningContext& context, const world::Bounds& bounds,
                                     const std::vector<PathState>& path, std::uint32_t seed,
                                     const ShortWalkLimits& limits = ShortWalkLimits(),
                                     std::vector<bool>* faced = nullptr,
-                                    std::vector<PathState>* nudged = nullptr);
+                                    std::vector<Xytz>* simplified = nullptr);
 
 }  // namespace planning
 }  // namespace humanoid_mldof
