@@ -289,54 +289,82 @@ bool facedMotionFree(const PlanningContext& context, const Xytz& a, const Xytz& 
   return context.isFree(gb) && walkLegFree(context, collision::MotionKind::Turn, ga, gb, limits);
 }
 
-std::vector<PathState> pathSkeleton(const PlanningContext& context, const world::Bounds& bounds,
-                                    const std::vector<PathState>& path, std::uint32_t seed,
-                                    const ShortWalkLimits& limits, std::vector<bool>* faced) {
+std::vector<Xytz> nudgedFacedSegments(const PlanningContext& context, const std::vector<Xytz>& path,
+                                      const ShortWalkLimits& limits, const FacedNudge& nudge) {
+  // Offsets of the two ends across the segment, the smallest total first (the simplifier's
+  // line where it is free).
+  std::vector<std::pair<double, double>> pairs;
+  for (int u = -nudge.offsets; u <= nudge.offsets; ++u)
+    for (int v = -nudge.offsets; v <= nudge.offsets; ++v)
+      if (u != 0 || v != 0) pairs.push_back({u * nudge.offset_m, v * nudge.offset_m});
+  std::stable_sort(pairs.begin(), pairs.end(), [](const auto& p, const auto& q) {
+    return std::abs(p.first) + std::abs(p.second) < std::abs(q.first) + std::abs(q.second);
+  });
+  const auto free = [&](const Xytz& a, const Xytz& b) {
+    return a[3] == b[3] && facedMotionFree(context, a, b, limits);
+  };
+  std::vector<Xytz> out;
+  if (path.empty()) return out;
+  out.push_back(path[0]);
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Xytz a = out.back();
+    const Xytz& b = path[i];
+    const double length = std::hypot(b[0] - a[0], b[1] - a[1]);
+    if (a[3] != b[3] || length < nudge.min_length_m || free(a, b)) {
+      out.push_back(b);
+      continue;
+    }
+    const double nx = -(b[1] - a[1]) / length, ny = (b[0] - a[0]) / length;
+    bool found = false;
+    Xytz a2{}, b2{};
+    for (const auto& o : pairs) {
+      a2 = {a[0] + o.first * nx, a[1] + o.first * ny, 0.0, a[3]};
+      b2 = {b[0] + o.second * nx, b[1] + o.second * ny, 0.0, b[3]};
+      a2[2] = b2[2] = std::atan2(b2[1] - a2[1], b2[0] - a2[0]);
+      if ((found = baseStateFree(context, a2) && free(a2, b2))) break;
+    }
+    if (!found) {
+      out.push_back(b);
+      continue;
+    }
+    // Onto the line from the earliest of the last few vertices it is faced-free from, off it to
+    // the farthest of the next few (else from a, back to b).
+    std::size_t from = out.size() - 1;
+    const std::size_t window = static_cast<std::size_t>(nudge.window);
+    for (std::size_t k = out.size() > window ? out.size() - window : 0; k + 1 < out.size(); ++k)
+      if (free(out[k], a2)) {
+        from = k;
+        break;
+      }
+    std::size_t to = i;
+    for (std::size_t j = std::min(path.size() - 1, i + window); j > i; --j)
+      if (free(b2, path[j])) {
+        to = j;
+        break;
+      }
+    out.resize(from + 1);
+    out.push_back(a2);
+    out.push_back(b2);
+    out.push_back(path[to]);
+    i = to;
+  }
+  return out;
+}
+
+std::vector<PathState> skeletonStates(const PlanningContext& context,
+                                      const std::vector<PathState>& path,
+                                      const std::vector<Xytz>& simple,
+                                      const ShortWalkLimits& limits, std::vector<bool>* faced) {
   if (faced != nullptr) faced->clear();
-  if (path.size() < 3) return path;
-  const PlannerConfig& c = context.config;
-  std::array<double, 2> steps = fullLevelSteps(c);
-  if (!(steps[0] > 0.0)) steps[0] = 0.05;
-  if (!(steps[1] > 0.0)) steps[1] = 10.0 * M_PI / 180.0;
-  const ob::StateSpacePtr space =
-      makeSe2xZSpace(bounds.x_min, bounds.x_max, bounds.y_min, bounds.y_max, c.waist_min,
-                     c.waist_max, steps[0], steps[1]);
-  auto si = std::make_shared<ob::SpaceInformation>(space);
-  const PlanningContext* ctx = &context;
-  const ShortWalkLimits* lim = &limits;
-  si->setStateValidityChecker([ctx](const ob::State* s) { return baseStateFree(*ctx, toXytz(s)); });
-  si->setStateValidityCheckingResolution(std::min(1.0, steps[0] / space->getMaximumExtent()));
-  si->setMotionValidator(std::make_shared<XytzMotionValidator>(
-      si.get(),
-      [ctx, lim](const Xytz& a, const Xytz& b) { return facedMotionFree(*ctx, a, b, *lim); },
-      c.check_step_m, c.check_step_rad));
-  si->setup();
+  if (simple.size() < 2) return path;
   std::vector<Xytz> xytz;
   std::vector<std::size_t> source;  // per xytz state: its index in path
   for (std::size_t i = 0; i < path.size(); ++i) {
     const PathState& p = path[i];
     const Xytz v{p.x, p.y, p.theta, p.z};
-    // Repeated states (a level switch without a move) are no motion to simplify.
     if (!xytz.empty() && xytz.back() == v) continue;
     xytz.push_back(v);
     source.push_back(i);
-  }
-  // Each run at one waist height simplified on its own, its ends kept: the waist changes stay
-  // the tree's standing changes (shortenWalk lowers the waist only where it is needed), not
-  // slopes interpolated across a run, each of which would cost a stop.
-  std::vector<Xytz> simple{xytz[0]};
-  for (std::size_t i = 0; i + 1 < xytz.size();) {
-    std::size_t j = i + 1;
-    if (xytz[j][3] == xytz[i][3])
-      while (j + 1 < xytz.size() && xytz[j + 1][3] == xytz[i][3]) ++j;
-    if (j - i >= 2) {
-      const std::vector<Xytz> run(xytz.begin() + i, xytz.begin() + j + 1);
-      const std::vector<Xytz> s = simplifiedPath(si, run, seed + static_cast<std::uint32_t>(i));
-      simple.insert(simple.end(), s.begin() + 1, s.end());
-    } else {
-      simple.push_back(xytz[j]);
-    }
-    i = j;
   }
   // Per segment between two of the path's own states (reduceVertices keeps them; shortcutPath's
   // new states are not among them): the path's states after its start, up to its end.
@@ -365,6 +393,59 @@ std::vector<PathState> pathSkeleton(const PlanningContext& context, const world:
     }
   }
   return out;
+}
+
+std::vector<PathState> pathSkeleton(const PlanningContext& context, const world::Bounds& bounds,
+                                    const std::vector<PathState>& path, std::uint32_t seed,
+                                    const ShortWalkLimits& limits, std::vector<bool>* faced,
+                                    std::vector<Xytz>* simplified) {
+  if (faced != nullptr) faced->clear();
+  if (simplified != nullptr) simplified->clear();
+  if (path.size() < 3) return path;
+  const PlannerConfig& c = context.config;
+  std::array<double, 2> steps = fullLevelSteps(c);
+  if (!(steps[0] > 0.0)) steps[0] = 0.05;
+  if (!(steps[1] > 0.0)) steps[1] = 10.0 * M_PI / 180.0;
+  const ob::StateSpacePtr space =
+      makeSe2xZSpace(bounds.x_min, bounds.x_max, bounds.y_min, bounds.y_max, c.waist_min,
+                     c.waist_max, steps[0], steps[1]);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  const PlanningContext* ctx = &context;
+  const ShortWalkLimits* lim = &limits;
+  si->setStateValidityChecker([ctx](const ob::State* s) { return baseStateFree(*ctx, toXytz(s)); });
+  si->setStateValidityCheckingResolution(std::min(1.0, steps[0] / space->getMaximumExtent()));
+  si->setMotionValidator(std::make_shared<XytzMotionValidator>(
+      si.get(),
+      [ctx, lim](const Xytz& a, const Xytz& b) { return facedMotionFree(*ctx, a, b, *lim); },
+      c.check_step_m, c.check_step_rad));
+  si->setup();
+  std::vector<Xytz> xytz;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const PathState& p = path[i];
+    const Xytz v{p.x, p.y, p.theta, p.z};
+    // Repeated states (a level switch without a move) are no motion to simplify.
+    if (!xytz.empty() && xytz.back() == v) continue;
+    xytz.push_back(v);
+  }
+  // Each run at one waist height simplified on its own, its ends kept: the waist changes stay
+  // the tree's standing changes (shortenWalk lowers the waist only where it is needed), not
+  // slopes interpolated across a run, each of which would cost a stop.
+  std::vector<Xytz> simple{xytz[0]};
+  for (std::size_t i = 0; i + 1 < xytz.size();) {
+    std::size_t j = i + 1;
+    if (xytz[j][3] == xytz[i][3])
+      while (j + 1 < xytz.size() && xytz[j + 1][3] == xytz[i][3]) ++j;
+    if (j - i >= 2) {
+      const std::vector<Xytz> run(xytz.begin() + i, xytz.begin() + j + 1);
+      const std::vector<Xytz> s = simplifiedPath(si, run, seed + static_cast<std::uint32_t>(i));
+      simple.insert(simple.end(), s.begin() + 1, s.end());
+    } else {
+      simple.push_back(xytz[j]);
+    }
+    i = j;
+  }
+  if (simplified != nullptr) *simplified = simple;
+  return skeletonStates(context, path, simple, limits, faced);
 }
 
 }  // namespace planning
