@@ -1284,7 +1284,8 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
   };
   const common::UnevenSplit u = common::unevenSplit([&](double f) { return share_ok(true, f); },
                                                     [&](double f) { return share_ok(false, f); },
-                                                    steps, lead > 1 ? 1.0 / (lead - 1) : 1.0);
+                                                    steps, lead > 1 ? 1.0 / (lead - 1) : 1.0,
+                                                    /*count_only=*/true);
   if (u.n == 0 || !share_ok(true, u.outer) || !share_ok(false, u.inner)) return steps;
   return u.n + 1.0;
 }

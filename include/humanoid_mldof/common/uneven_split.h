@@ -31,8 +31,11 @@ struct UnevenSplit {
 /// callers re-test the shares.
 /// `above`: a share both feet reject (e.g. 1 / (lead - 1) when no foot takes lead - 1 equal
 /// sub-moves), else 1.
+/// `count_only`: returns as soon as n is decided, with the shares accepted so far (lower, as
+/// accepted; a step count needs no more: the bisection's later halvings never change n).
 template <class OkOuter, class OkInner>
-UnevenSplit unevenSplit(OkOuter&& ok_outer, OkInner&& ok_inner, int steps, double above = 1.0) {
+UnevenSplit unevenSplit(OkOuter&& ok_outer, OkInner&& ok_inner, int steps, double above = 1.0,
+                        bool count_only = false) {
   // [lo, hi]: lo accepted (or 0), hi rejected (or 1 and accepted).
   double o_lo = 0.0, o_hi = above, i_lo = 0.0, i_hi = above;
   if (above >= 1.0 && ok_outer(1.0)) o_lo = 1.0;
@@ -52,7 +55,8 @@ UnevenSplit unevenSplit(OkOuter&& ok_outer, OkInner&& ok_inner, int steps, doubl
     const double t = total(n, o_lo, i_lo);
     // Decided; the shares then to within 1 % of the largest (n stays: lo only grows).
     const bool o_known = o_hi - o_lo <= 1e-2 * o_lo, i_known = i_hi - i_lo <= 1e-2 * i_lo;
-    if (t >= 1.0 && o_known && i_known) return {n, o_lo / t, i_lo / t, o_lo, i_lo};
+    if (t >= 1.0 && ((o_known && i_known) || count_only))
+      return {n, o_lo / t, i_lo / t, o_lo, i_lo};
     if (round == 40) {  // n or the next one the lower ends allow
       for (; n + 1 < steps; ++n)
         if (const double u = total(n, o_lo, i_lo); u >= 1.0)
