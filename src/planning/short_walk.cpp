@@ -1540,7 +1540,13 @@ std::vector<PathState> splitSidesteps(const std::vector<PathState>& walk) {
 std::vector<PathState> shortenWalk(const PlanningContext& context,
                                    const std::vector<PathState>& path,
                                    const ShortWalkLimits& limits) {
-  LegCache cache;
+  // Under a plan's memo the caches outlive the call (their answers depend on the context and
+  // the limits only, which the memo is for).
+  std::shared_ptr<void> owned;
+  WalkMemo* memo = walkMemo(context, limits);
+  std::shared_ptr<void>& held = memo ? memo->shorten_cache : owned;
+  if (!held) held = std::make_shared<LegCache>();
+  LegCache& cache = *static_cast<LegCache*>(held.get());
   double cost = 0.0;
   std::vector<PathState> stopless;
   std::vector<PathState> first = shortenOnce(context, path, limits, cache, cost, &stopless);

@@ -71,6 +71,9 @@ struct WalkMemo {
     int count = 0;
   };
   std::vector<PathResult> blends, crouched_changes;
+  /// shortenWalk's own caches (its legs by posture index, its step estimates), kept from call
+  /// to call: the tree's path, the skeleton and the nudged skeleton share many moves.
+  std::shared_ptr<void> shorten_cache;
 
   /// This memo when `l` are its limits (the first call sets them), else null.
   WalkMemo* forLimits(const common::StepLimits& l);
