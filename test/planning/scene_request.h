@@ -10,6 +10,7 @@
 #include "humanoid_mldof/model/robot_model.h"
 #include "humanoid_mldof/planning/plan.h"
 #include "humanoid_mldof/planning/planner_config.h"
+#include "humanoid_mldof/planning/state_space.h"
 #include "humanoid_mldof/world/scenario.h"
 
 namespace humanoid_mldof {
@@ -23,6 +24,12 @@ inline planning::PlanRequest sceneRequest(const std::string& scene) {
   req.robot = model::RobotModel::loadDefault();
   req.map = collision::MapSnapshot::create(world::buildOctree(req.scenario));
   return req;
+}
+
+/// A planning context for req's robot, map, configuration and bounds (the one plan() builds when
+/// the request has none): where a test post-processes the plans' paths itself.
+inline planning::PlanningContextPtr sceneContext(const planning::PlanRequest& req) {
+  return planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
 }
 
 }  // namespace test

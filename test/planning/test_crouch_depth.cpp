@@ -27,6 +27,7 @@
 #include "scene_request.h"
 
 using namespace humanoid_mldof;
+using humanoid_mldof::test::sceneContext;
 using humanoid_mldof::test::sceneRequest;
 using planning::PathState;
 
@@ -469,8 +470,7 @@ TEST(GoalApproach, LazyPricingGivesTheSameWalk) {
   int approached_total = 0, walks = 0;
   for (const char* scene : {"paper_table1", "low_beam", "cluttered_room", "narrow_gap"}) {
     planning::PlanRequest req = sceneRequest(scene);
-    const auto ctx =
-        planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
+    const auto ctx = sceneContext(req);
     const planning::ShortWalkLimits& limits = ctx->config.step_limits;
     for (std::uint32_t seed : {1u, 2u, 3u}) {
       req.seed = seed;
@@ -514,8 +514,7 @@ namespace {
 std::pair<std::shared_ptr<planning::PlanningContext>, std::shared_ptr<planning::WalkMemo>>
 plannedMemo(const char* scene, std::uint32_t seed) {
   planning::PlanRequest req = sceneRequest(scene);
-  const auto ctx =
-      planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
+  const auto ctx = sceneContext(req);
   req.context = ctx;
   req.seed = seed;
   const planning::WalkMemoScope scope(*ctx);

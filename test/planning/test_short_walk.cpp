@@ -27,6 +27,7 @@
 #include "scene_request.h"
 
 using namespace humanoid_mldof;
+using humanoid_mldof::test::sceneContext;
 using humanoid_mldof::test::sceneRequest;
 using planning::GlobalState;
 
@@ -801,6 +802,12 @@ std::vector<planning::PathState> postProcessed(const planning::PlanningContext& 
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+// The same state bit for bit (pose, waist, joints, level).
+bool sameStateBits(const planning::PathState& a, const planning::PathState& b) {
+  return sameBits(a.x, b.x) && sameBits(a.y, b.y) && sameBits(a.theta, b.theta) &&
+         sameBits(a.z, b.z) && a.joints == b.joints && a.level == b.level;
+}
+
 // The plan request of config/scenarios/<scene>.yaml with the default planner config.
 }  // namespace
 
@@ -811,8 +818,7 @@ TEST(WalkMemo, SameWalksAndAnswersAsWithout) {
   std::uint64_t checks_without = 0, checks_with = 0;
   for (const char* scene : {"paper_table1", "low_beam", "narrow_gap"}) {
     planning::PlanRequest req = sceneRequest(scene);
-    const auto ctx =
-        planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
+    const auto ctx = sceneContext(req);
     const planning::ShortWalkLimits& limits = ctx->config.step_limits;
     for (std::uint32_t seed : {1u, 2u}) {
       req.seed = seed;
@@ -827,10 +833,7 @@ TEST(WalkMemo, SameWalksAndAnswersAsWithout) {
       checks_with += ctx->checker->collisionChecks() - c1;
       ASSERT_EQ(with.size(), without.size()) << scene << " seed " << seed;
       for (std::size_t i = 0; i < with.size(); ++i) {
-        EXPECT_TRUE(sameBits(with[i].x, without[i].x) && sameBits(with[i].y, without[i].y) &&
-                    sameBits(with[i].theta, without[i].theta) &&
-                    sameBits(with[i].z, without[i].z) && with[i].joints == without[i].joints &&
-                    with[i].level == without[i].level)
+        EXPECT_TRUE(sameStateBits(with[i], without[i]))
             << scene << " seed " << seed << " state " << i;
       }
       // Every answer held, asked again of the uncached calls.
@@ -923,8 +926,7 @@ TEST(ShortWalk, ShortcutsChangeNoEstimateAndNoWalk) {
   int walks = 0;
   for (const char* scene : {"paper_table1", "cluttered_room", "low_beam", "narrow_opening"}) {
     planning::PlanRequest req = sceneRequest(scene);
-    const auto ctx =
-        planning::makePlanningContext(req.robot, req.map, req.config, req.scenario.bounds);
+    const auto ctx = sceneContext(req);
     const planning::ShortWalkLimits& l = ctx->config.step_limits;
     for (std::uint32_t seed : {1u, 2u}) {
       req.seed = seed;
@@ -937,10 +939,7 @@ TEST(ShortWalk, ShortcutsChangeNoEstimateAndNoWalk) {
         const std::vector<planning::PathState> with = planning::shortenWalk(*ctx, path, l);
         ASSERT_EQ(with.size(), without.size()) << scene << " seed " << seed;
         for (std::size_t i = 0; i < with.size(); ++i)
-          EXPECT_TRUE(sameBits(with[i].x, without[i].x) && sameBits(with[i].y, without[i].y) &&
-                      sameBits(with[i].theta, without[i].theta) &&
-                      sameBits(with[i].z, without[i].z) && with[i].joints == without[i].joints &&
-                      with[i].level == without[i].level)
+          EXPECT_TRUE(sameStateBits(with[i], without[i]))
               << scene << " seed " << seed << " state " << i;
         walks += with.size() < path.size();  // shortened
       }
