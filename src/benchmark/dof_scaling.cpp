@@ -18,7 +18,6 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
-#include <ompl/geometric/planners/quotientspace/QRRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -27,6 +26,7 @@
 
 #include "humanoid_mldof/benchmark/bench.h"
 #include "humanoid_mldof/benchmark/ompl_peers.h"
+#include "humanoid_mldof/benchmark/qrrt_peer.h"
 #include "humanoid_mldof/collision/map_snapshot.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/common/share_directory.h"
@@ -141,7 +141,7 @@ class FullPeers {
     }
     if (name == "ompl-qrrt") {
       std::vector<ob::SpaceInformationPtr> levels{base_si_, si_};
-      return std::make_shared<Qrrt>(levels, range);
+      return std::make_shared<QrrtPeer>(levels, range);
     }
     throw std::runtime_error("dof-scaling: unknown peer planner '" + name + "'");
   }
@@ -169,14 +169,6 @@ class FullPeers {
 
    private:
     const FullPeers* p_;
-  };
-  class Qrrt : public og::MultiQuotient<og::QRRTImpl> {
-   public:
-    Qrrt(std::vector<ob::SpaceInformationPtr>& levels, double range)
-        : og::MultiQuotient<og::QRRTImpl>(levels, "ompl-qrrt") {
-      if (range > 0)
-        for (auto* q : quotientSpaces_) static_cast<og::QRRTImpl*>(q)->setRange(range);
-    }
   };
 
   planning::PlanningContextPtr ctx_;

@@ -1,5 +1,6 @@
 #include "humanoid_mldof/benchmark/ompl_peers.h"
 
+#include "humanoid_mldof/benchmark/qrrt_peer.h"
 #include "humanoid_mldof/common/angles.h"
 #include "humanoid_mldof/planning/path_skeleton.h"
 
@@ -22,7 +23,6 @@
 #include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
 #include <ompl/geometric/planners/prm/LazyPRM.h>
 #include <ompl/geometric/planners/prm/PRM.h>
-#include <ompl/geometric/planners/quotientspace/QRRT.h>
 #include <ompl/geometric/planners/rrt/BiTRRT.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -37,22 +37,6 @@ namespace benchmark {
 namespace {
 
 using common::wrapAngle;
-
-// QRRT with access to its levels' range (MultiQuotient keeps its levels protected). range <= 0
-// leaves every level at OMPL's default (its setup() configures it per level).
-class QrrtPeer : public og::MultiQuotient<og::QRRTImpl> {
- public:
-  QrrtPeer(std::vector<ob::SpaceInformationPtr>& levels, double range)
-      : og::MultiQuotient<og::QRRTImpl>(levels, "ompl-qrrt") {
-    if (range > 0)
-      for (auto* q : quotientSpaces_) static_cast<og::QRRTImpl*>(q)->setRange(range);
-  }
-  double fullLevelRange() const {
-    return quotientSpaces_.empty()
-               ? std::numeric_limits<double>::quiet_NaN()
-               : static_cast<const og::QRRTImpl*>(quotientSpaces_.back())->getRange();
-  }
-};
 
 // One discrete input per propagation step (duration = steps × step size 1).
 class DiscreteInputPropagator : public oc::StatePropagator {

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 #include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/control/PathControl.h>
 #include <ompl/control/spaces/RealVectorControlSpace.h>
@@ -20,6 +21,7 @@
 
 #include "humanoid_mldof/benchmark/bench.h"
 #include "humanoid_mldof/benchmark/ompl_peers.h"
+#include "humanoid_mldof/benchmark/qrrt_peer.h"
 #include "humanoid_mldof/collision/whole_body_checker.h"
 #include "humanoid_mldof/common/share_directory.h"
 #include "humanoid_mldof/planning/planner_config.h"
@@ -32,6 +34,7 @@ using humanoid_mldof::benchmark::BenchScene;
 using humanoid_mldof::benchmark::loadBenchScene;
 using humanoid_mldof::benchmark::PeerProblem;
 using humanoid_mldof::benchmark::PeerSetup;
+using humanoid_mldof::benchmark::QrrtPeer;
 using humanoid_mldof::benchmark::Xytz;
 
 namespace {
@@ -302,6 +305,44 @@ TEST(OmplPeers, QrrtBaseLevelIsARelaxationOverTheWaistHeight) {
   EXPECT_TRUE(base->isValid(b.get()));
   b->setXY(1.0, 0.0);
   EXPECT_FALSE(base->isValid(b.get())) << "inside obstacle 1 at every waist height";
+}
+
+// OMPL 1.5.2's MultiQuotient::getPlannerData also reads the level after the last one solved; when
+// the time ran out before that level's first grow() its graph is empty and the read crashed
+// `bench` (ompl::tools::Benchmark takes every run's planner data). The time runs out here right
+// after the first level's solution, so the second level never grows.
+TEST(OmplPeers, QrrtPlannerDataWhenTheTimeRanOutBetweenLevels) {
+  auto space = [](unsigned int n) {
+    auto s = std::make_shared<ob::RealVectorStateSpace>(n);
+    s->setBounds(0.0, 1.0);
+    auto si = std::make_shared<ob::SpaceInformation>(s);
+    si->setStateValidityChecker([](const ob::State*) { return true; });
+    si->setup();
+    return si;
+  };
+  std::vector<ob::SpaceInformationPtr> levels{space(2), space(3)};
+  struct Peer : QrrtPeer {
+    using QrrtPeer::QrrtPeer;
+    std::size_t solvedLevels() const { return solutions_.size(); }
+  };
+  ompl::RNG::setSeed(1);
+  auto peer = std::make_shared<Peer>(levels, 0.0);
+  auto pdef = std::make_shared<ob::ProblemDefinition>(levels.back());
+  ob::ScopedState<> start(levels.back()), goal(levels.back());
+  start = std::vector<double>{0.1, 0.1, 0.1};
+  goal = std::vector<double>{0.9, 0.9, 0.9};
+  pdef->setStartAndGoalStates(start, goal, 0.05);
+  peer->setProblemDefinition(pdef);
+  peer->setup();
+  const ob::PlannerStatus status =
+      peer->solve(ob::PlannerTerminationCondition([&] { return peer->solvedLevels() >= 1; }));
+  EXPECT_EQ(status, ob::PlannerStatus::TIMEOUT);
+  ASSERT_EQ(peer->solvedLevels(), 1u);
+  EXPECT_EQ(peer->grownLevels(), 1u) << "the second level should not have grown";
+  ob::PlannerData data(levels.back());
+  peer->getPlannerData(data);
+  EXPECT_EQ(data.numStartVertices(), 1u);
+  EXPECT_GT(data.numVertices(), 1u) << "the first level's tree";
 }
 
 TEST(OmplPeers, BadInputNamesTheProblem) {
