@@ -45,7 +45,18 @@ UnevenSplit unevenSplit(OkOuter&& ok_outer, OkInner&& ok_inner, int steps, doubl
   auto fewest = [&](double o, double i) {
     const double pair = o + i;
     int n = pair > 0.0 ? static_cast<int>(std::min<double>(steps, 2.0 / pair)) - 3 : steps;
-    for (n = std::max(n, 2); n + 1 < steps && total(n, o, i) < 1.0;) ++n;
+    n = std::max(n, 2);
+    // The count starts at most at the smallest n with total(n) >= 1, which the rounded total
+    // (monotone in n) reaches no earlier than 2k >= 2 / pair or 2k + 1 with k >= (1 - o) / pair,
+    // less a margin far above its rounding: the same n, without counting up from 2 / pair - 3.
+    if (pair > 0.0) {
+      auto k_from = [&](double x) {
+        return std::ceil(std::min<double>(steps, x) * (1.0 - 1e-9) - 1e-9);
+      };
+      const double e = std::min(2.0 * k_from(1.0 / pair), 2.0 * k_from((1.0 - o) / pair) + 1.0);
+      n = std::max(n, std::min(static_cast<int>(e), steps - 1));
+    }
+    for (; n + 1 < steps && total(n, o, i) < 1.0;) ++n;
     return n;
   };
   for (int round = 0;; ++round) {
