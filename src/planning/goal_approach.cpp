@@ -59,20 +59,19 @@ std::vector<PathState> approachGoal(const PlanningContext& ctx, const std::vecto
   for (const PathState& p : path) g.push_back(toGlobalState(p));
   const GlobalState& goal = g.back();
   const double slack = ctx.robot ? stanceSlack(*ctx.robot, limits) : 0.0;
+  // The walk's own legs, the arcs to the goal and the candidates' ways come up again (the
+  // candidates, the other pipeline's call, plan()'s comparison, shortenWalk's moves): from the
+  // memo.
+  WalkMemo* const steps_memo = walkMemo(ctx, limits);
   auto steps = [&](const GlobalState& a, const GlobalState& b) {
-    return estimatedSteps(a, b, limits, slack);
-  };
-  // The walk's own legs and the arcs to the goal come up again (the candidates, the other
-  // pipeline's call, plan()'s comparison): from the memo.
-  auto sharedSteps = [&](const GlobalState& a, const GlobalState& b) {
-    return estimatedStepsShared(ctx, a, b, limits, slack);
+    return estimatedStepsShared(steps_memo, a, b, limits, slack);
   };
   // shortenWalk's chainCost: footsteps, and a posture change's stop and change time.
   auto chainCost = [&](const std::vector<GlobalState>& c, std::size_t from) {
     double cost = 0.0;
     for (std::size_t i = from + 1; i < c.size(); ++i) {
       if (!samePoseOf(c[i - 1], c[i]))
-        cost += sharedSteps(c[i - 1], c[i]);
+        cost += steps(c[i - 1], c[i]);
       else if (!samePostureOf(c[i - 1], c[i]))
         cost += postureChangeSteps(c[i][kDofZ] - c[i - 1][kDofZ], ctx.config.waist_ramp_timing);
     }

@@ -207,55 +207,14 @@ struct Row {
   std::vector<double> bound;
 };
 
-// estimatedSteps per move (both poses, by their bits), open addressing: the passes price some
-// 10^4 moves each, a node apiece was as much work as the lookups.
-class StepsTable {
- public:
-  using Key = std::array<double, 6>;
-  const double* find(const Key& k) const {
-    if (slots_.empty()) return nullptr;
-    for (std::size_t i = ArrayHash<6>()(k) & mask_;; i = (i + 1) & mask_) {
-      const Slot& s = slots_[i];
-      if (!s.used) return nullptr;
-      if (SameBits<6>()(s.key, k)) return &s.value;
-    }
-  }
-  // k not in the table.
-  void insert(const Key& k, double value) {
-    if (2 * (size_ + 1) > slots_.size()) grow();
-    place(k, value);
-    ++size_;
-  }
-
- private:
-  struct Slot {
-    Key key;
-    double value;
-    bool used;
-  };
-  void place(const Key& k, double value) {
-    std::size_t i = ArrayHash<6>()(k) & mask_;
-    while (slots_[i].used) i = (i + 1) & mask_;
-    slots_[i] = {k, value, true};
-  }
-  void grow() {
-    std::vector<Slot> old(std::max<std::size_t>(1024, 2 * slots_.size()), Slot{{}, 0.0, false});
-    old.swap(slots_);
-    mask_ = slots_.size() - 1;
-    for (const Slot& s : old)
-      if (s.used) place(s.key, s.value);
-  }
-  std::vector<Slot> slots_;
-  std::size_t mask_ = 0, size_ = 0;
-};
-
 // The legs checked (walkLegFree: the kind before, both postures by their index, both poses) and
 // the postures seen, shared by shortenWalk's passes: a second pass meets the first one's legs.
 struct LegCache {
   std::unordered_map<std::array<double, 9>, bool, ArrayHash<9>> checked;
   std::unordered_set<std::array<double, 9>, ArrayHash<9>> probed;  // probes passed, not checked
   std::vector<std::vector<double>> postures;                       // z and joints
-  // estimatedSteps per move (both poses): the passes price the same moves many times over.
+  // estimatedSteps per move, when no plan's memo holds them (WalkMemo::steps, shared with the
+  // other callers): the passes price the same moves many times over.
   StepsTable steps;
 };
 
@@ -268,7 +227,7 @@ class Shortener {
         checked_(cache.checked),
         probed_(cache.probed),
         postures_(cache.postures),
-        steps_(cache.steps) {
+        steps_(stepsTable(ctx, limits, cache)) {
     const GlobalState n = ctx.nominalState(0.0, 0.0, 0.0);
     nominal_.z = n[kDofZ];
     nominal_.joints.assign(n.begin() + kNumBaseDofs, n.end());
@@ -895,7 +854,7 @@ class Shortener {
   }
   // The same for poses (x, y, θ).
   double moveSteps(const double* from, const double* to) const {
-    const std::array<double, 6> key = {from[0], from[1], from[2], to[0], to[1], to[2]};
+    const StepsTable::Key key = {slack_, from[0], from[1], from[2], to[0], to[1], to[2]};
     if (const double* known = steps_.find(key)) return *known;
     // estimatedSteps reads the states' poses only.
     std::copy(from, from + 3, pose_a_.begin());
@@ -1090,6 +1049,11 @@ class Shortener {
   mutable std::vector<LegKey> blocked_keys_;  // which, in that order
   mutable GlobalState pose_a_ = GlobalState(3), pose_b_ = GlobalState(3);  // moveSteps' states
   std::vector<std::vector<double>>& postures_;                             // z and joints
+  static StepsTable& stepsTable(const PlanningContext& ctx, const ShortWalkLimits& limits,
+                                LegCache& cache) {
+    WalkMemo* memo = walkMemo(ctx, limits);
+    return memo ? memo->steps : cache.steps;
+  }
   StepsTable& steps_;
   mutable std::unordered_map<std::array<double, 6>, Options, ArrayHash<6>> options_;
   mutable std::unordered_map<std::array<double, 3>, Option, ArrayHash<3>> tree_moves_;

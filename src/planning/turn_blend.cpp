@@ -81,8 +81,9 @@ std::vector<PathState> blend(const PlanningContext& ctx, const std::vector<PathS
                              const ShortWalkLimits& limits, int& count) {
   std::vector<PathState> p = path;
   const double slack = ctx.robot ? stanceSlack(*ctx.robot, limits) : 0.0;
+  WalkMemo* const memo = walkMemo(ctx, limits);
   auto steps = [&](const PathState& a, const PathState& b) {
-    return estimatedSteps(toGlobalState(a), toGlobalState(b), limits, slack);
+    return estimatedStepsShared(memo, toGlobalState(a), toGlobalState(b), limits, slack);
   };
   auto crab = [](const PathState& a, const PathState& b) { return arcCrab(a, b); };
   auto legFree = [&](MotionKind before, const PathState& a, const PathState& b) {

@@ -42,17 +42,20 @@ const bool* knownUnder(const Map& map, const MotionKind* kinds, int n, BitsKey& 
 
 }  // namespace
 
+double estimatedStepsShared(WalkMemo* memo, const GlobalState& a, const GlobalState& b,
+                            const ShortWalkLimits& limits, double slack) {
+  if (!memo) return estimatedSteps(a, b, limits, slack);
+  const StepsTable::Key key = {slack,    a[kDofX], a[kDofY],    a[kDofTheta],
+                               b[kDofX], b[kDofY], b[kDofTheta]};
+  if (const double* known = memo->steps.find(key)) return *known;
+  const double steps = estimatedSteps(a, b, limits, slack);
+  memo->steps.insert(key, steps);
+  return steps;
+}
+
 double estimatedStepsShared(const PlanningContext& ctx, const GlobalState& a, const GlobalState& b,
                             const ShortWalkLimits& limits, double slack) {
-  WalkMemo* memo = walkMemo(ctx, limits);
-  if (!memo) return estimatedSteps(a, b, limits, slack);
-  BitsKey key;
-  key.v = {slack, a[kDofX], a[kDofY], a[kDofTheta], b[kDofX], b[kDofY], b[kDofTheta]};
-  const auto it = memo->steps.find(key);
-  if (it != memo->steps.end()) return it->second;
-  const double steps = estimatedSteps(a, b, limits, slack);
-  memo->steps.emplace(std::move(key), steps);
-  return steps;
+  return estimatedStepsShared(walkMemo(ctx, limits), a, b, limits, slack);
 }
 
 double waistRampTime(double dz, const WaistRampTiming& t) {
@@ -89,7 +92,9 @@ bool splitRamp(const PlanningContext& ctx, const ShortWalkLimits& limits,
   const PathState& from = lowering ? p[i] : p[i - 2];
   const PathState& to = lowering ? p[i + 1] : p[i - 1];
   const GlobalState a = toGlobalState(from), b = toGlobalState(to);
-  const int subs = static_cast<int>(std::lround(estimatedSteps(a, b, limits, slack))) - 1;
+  WalkMemo* const memo = walkMemo(ctx, limits);
+  const int subs =
+      static_cast<int>(std::lround(estimatedStepsShared(memo, a, b, limits, slack))) - 1;
   const double need = waistRampTime(dz, timing);
   int tried = 0;
   for (int k = 1; k <= subs && tried < 2; ++k) {
@@ -97,7 +102,9 @@ bool splitRamp(const PlanningContext& ctx, const ShortWalkLimits& limits,
     const GlobalState m = arcState(a, b, f);
     const GlobalState& r0 = lowering ? a : m;
     const GlobalState& r1 = lowering ? m : b;
-    if ((estimatedSteps(r0, r1, limits, slack) - 1.0) * timing.step_period < need - 1e-9) continue;
+    if ((estimatedStepsShared(memo, r0, r1, limits, slack) - 1.0) * timing.step_period <
+        need - 1e-9)
+      continue;
     ++tried;
     const MotionKind kind = PlanningContext::moveKind(a, b);
     if (lowering) {

@@ -595,14 +595,13 @@ TEST(WaistRamp, SharedStepEstimatesAreTheEstimates) {
     const auto [ctx, memo] = plannedMemo(scene, 2);
     ASSERT_TRUE(memo) << scene;
     const planning::ShortWalkLimits& limits = ctx->config.step_limits;
-    for (const auto& [key, steps] : memo->steps) {
-      ASSERT_EQ(key.v.size(), 7u);
-      planning::GlobalState a = ctx->nominalState(key.v[1], key.v[2], key.v[3]);
-      planning::GlobalState b = ctx->nominalState(key.v[4], key.v[5], key.v[6]);
+    memo->steps.forEach([&](const planning::StepsTable::Key& key, double steps) {
+      planning::GlobalState a = ctx->nominalState(key[1], key[2], key[3]);
+      planning::GlobalState b = ctx->nominalState(key[4], key[5], key[6]);
       a[planning::kDofZ] -= 0.1;
-      EXPECT_EQ(planning::estimatedSteps(a, b, limits, key.v[0]), steps) << scene;
+      EXPECT_EQ(planning::estimatedSteps(a, b, limits, key[0]), steps) << scene;
       ++held;
-    }
+    });
   }
   EXPECT_GT(held, 20);
 }

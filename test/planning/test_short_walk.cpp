@@ -880,6 +880,42 @@ TEST(WalkMemo, SameWalksAndAnswersAsWithout) {
   EXPECT_LT(checks_with, checks_without);
 }
 
+// One table of footstep estimates per plan: shortenWalk prices its moves in the memo's
+// (WalkMemo::steps), where approachGoal, the turn blends and the waist ramps find them; every
+// estimate it holds is estimatedSteps' for its slack and poses.
+TEST(WalkMemo, ShortenWalkPricesInTheSharedTable) {
+  for (const char* scene : {"paper_table1", "low_beam"}) {
+    planning::PlanRequest req = sceneRequest(scene);
+    const auto ctx = sceneContext(req);
+    const planning::ShortWalkLimits& limits = ctx->config.step_limits;
+    req.seed = 1;
+    const planning::PlanResult r = planning::plan(req);
+    ASSERT_TRUE(r.solved) << scene << ": " << r.error;
+    const planning::WalkMemoScope scope(*ctx);
+    const std::vector<planning::PathState> walk = planning::shortenWalk(*ctx, r.tree_path, limits);
+    const planning::WalkMemo* memo = planning::walkMemo(*ctx, limits);
+    ASSERT_TRUE(memo);
+    const double slack = planning::stanceSlack(*ctx->robot, limits);
+    std::size_t held = 0;
+    memo->steps.forEach([&](const planning::StepsTable::Key& k, double steps) {
+      EXPECT_EQ(k[0], slack) << scene;
+      EXPECT_EQ(planning::estimatedSteps({k[1], k[2], k[3]}, {k[4], k[5], k[6]}, limits, k[0]),
+                steps)
+          << scene;
+      ++held;
+    });
+    EXPECT_GT(held, 100u) << scene;
+    // The walk's own moves are among them: priced again, from the table.
+    for (std::size_t i = 1; i < walk.size(); ++i) {
+      const GlobalState a = planning::toGlobalState(walk[i - 1]),
+                        b = planning::toGlobalState(walk[i]);
+      if (planning::samePose(walk[i - 1], walk[i])) continue;
+      planning::estimatedStepsShared(*ctx, a, b, limits, slack);
+    }
+    EXPECT_EQ(memo->steps.size(), held) << scene;
+  }
+}
+
 // shortenWalk's exact shortcuts (shortWalkShortcuts: estimatedSteps' bounds of a split, the
 // search's re-validation against the legs blocked since) only skip work whose answer they prove:
 // the footstep estimates of moves of every kind, and the walks of several scenes' tree paths,

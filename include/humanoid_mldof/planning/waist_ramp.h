@@ -28,6 +28,8 @@
 namespace humanoid_mldof {
 namespace planning {
 
+struct WalkMemo;
+
 /// The quintic waist change's shortest time for dz at this timing [s] (the walker's
 /// walking::waistChangeTime).
 double waistRampTime(double dz, const WaistRampTiming& timing);
@@ -45,10 +47,14 @@ std::vector<PathState> walkWaistChanges(const PlanningContext& ctx,
 bool rampLegFree(const PlanningContext& ctx, collision::MotionKind previous, const GlobalState& a,
                  const GlobalState& b, double z_lo, double z_hi, const ShortWalkLimits& limits);
 
-/// estimatedSteps(a, b, limits, slack), held in the plan's memo (walk_memo.h, WalkMemo::steps) by
-/// the poses' and slack's bits (it reads nothing else of a and b): the walks' legs are priced
-/// again by approachGoal's candidates, the finished walks' estimates and plan()'s comparison.
+/// estimatedSteps(a, b, limits, slack), held in the plan's memo (walk_memo.h, WalkMemo::steps,
+/// the table shortenWalk prices its moves in) by the poses' and slack's bits (it reads nothing
+/// else of a and b): the walks' legs are priced again by approachGoal's candidates, the turn
+/// blends, the finished walks' estimates and plan()'s comparison.
 double estimatedStepsShared(const PlanningContext& ctx, const GlobalState& a, const GlobalState& b,
+                            const ShortWalkLimits& limits, double slack);
+/// The same with the memo (walkMemo(ctx, limits), null: none) looked up by the caller.
+double estimatedStepsShared(WalkMemo* memo, const GlobalState& a, const GlobalState& b,
                             const ShortWalkLimits& limits, double slack);
 
 }  // namespace planning

@@ -8,6 +8,8 @@
 // plan() call (or one peer's post-processing); without one nothing is memoised.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <initializer_list>
@@ -53,6 +55,66 @@ struct BitsKeyHash {
   }
 };
 
+/// estimatedSteps per move: the stance slack and both poses (x, y, θ), by their bits (a 0.0 and
+/// a -0.0 are two keys), open addressing: shortenWalk's passes price some 10^4 moves each, and a
+/// node apiece (or a BitsKey's vector) cost as much as the estimate.
+class StepsTable {
+ public:
+  using Key = std::array<double, 7>;
+  const double* find(const Key& k) const {
+    if (slots_.empty()) return nullptr;
+    for (std::size_t i = hash(k) & mask_;; i = (i + 1) & mask_) {
+      const Slot& s = slots_[i];
+      if (!s.used) return nullptr;
+      if (std::memcmp(s.key.data(), k.data(), sizeof(Key)) == 0) return &s.value;
+    }
+  }
+  /// k not in the table.
+  void insert(const Key& k, double value) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    place(k, value);
+    ++size_;
+  }
+  std::size_t size() const { return size_; }
+  /// f(key, value) for every entry (in no particular order).
+  template <class F>
+  void forEach(F&& f) const {
+    for (const Slot& s : slots_)
+      if (s.used) f(s.key, s.value);
+  }
+
+ private:
+  struct Slot {
+    Key key;
+    double value;
+    bool used;
+  };
+  static std::size_t hash(const Key& k) {
+    std::uint64_t h = 0;
+    for (double v : k) {
+      std::uint64_t b;
+      std::memcpy(&b, &v, sizeof b);
+      h = (h ^ b) * 0x9e3779b97f4a7c15ULL;
+      h ^= h >> 29;
+    }
+    return static_cast<std::size_t>(h);
+  }
+  void place(const Key& k, double value) {
+    std::size_t i = hash(k) & mask_;
+    while (slots_[i].used) i = (i + 1) & mask_;
+    slots_[i] = {k, value, true};
+  }
+  void grow() {
+    std::vector<Slot> old(std::max<std::size_t>(1024, 2 * slots_.size()), Slot{{}, 0.0, false});
+    old.swap(slots_);
+    mask_ = slots_.size() - 1;
+    for (const Slot& s : old)
+      if (s.used) place(s.key, s.value);
+  }
+  std::vector<Slot> slots_;
+  std::size_t mask_ = 0, size_ = 0;
+};
+
 struct WalkMemo {
   /// The step limits every answer is for (the first caller's); other limits are not memoised.
   common::StepLimits limits;
@@ -63,8 +125,8 @@ struct WalkMemo {
   std::unordered_map<BitsKey, bool, BitsKeyHash> probes;
   /// rampLegFree: kind before, z_lo, z_hi, a, b.
   std::unordered_map<BitsKey, bool, BitsKeyHash> ramps;
-  /// estimatedSteps: slack and both poses (x, y, θ).
-  std::unordered_map<BitsKey, double, BitsKeyHash> steps;
+  /// estimatedSteps, for every caller (estimatedStepsShared and shortenWalk).
+  StepsTable steps;
   /// Whole results of blendTurns and walkCrouchedWaistChanges per input path (few: linear).
   struct PathResult {
     std::vector<PathState> in, out;
