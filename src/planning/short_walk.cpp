@@ -1135,6 +1135,18 @@ namespace {
          ryaw <= l.max_turn + kEps && ryaw >= -l.max_turn_inward - kEps;
 }
 
+// cos and sin of th; of ±0 (a move without a turn: most sidesteps) without calling them, the
+// same values (cos ±0 = 1, sin ±0 = ±0).
+[[gnu::always_inline]] inline void sinCosOf(double th, double& c, double& s) {
+  if (th == 0.0) {
+    c = 1.0;
+    s = th;
+  } else {
+    c = std::cos(th);
+    s = std::sin(th);
+  }
+}
+
 }  // namespace
 
 double estimatedSteps(const GlobalState& from, const GlobalState& to, const ShortWalkLimits& limits,
@@ -1157,7 +1169,8 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
   auto feet = [&](int m) {
     if (m == tested) return;
     const common::PlanarPose d = arc.at(1.0 / m);
-    const double c = std::cos(d.theta), s = std::sin(d.theta);
+    double c, s;
+    sinCosOf(d.theta, c, s);
     left_ok = landingOk(d, c, s, true, h, limits);
     right_ok = landingOk(d, c, s, false, h, limits);
     tested = m;
@@ -1203,9 +1216,26 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
   // from where it stood, and the body's sub-move (a chord of the arc, the m chords summing to
   // at least the whole move's) at most stride + h·|turn| with it; every sub-move turns |w| / m.
   const double turn = std::max(limits.max_turn, limits.max_turn_inward);
-  const double stride =
-      std::hypot(std::max(limits.max_forward, limits.max_backward),
-                 std::max(limits.max_lateral, 2.0 * h - limits.min_foot_separation));
+  // This stride and the uneven search's bound_stride depend on the limits and the stance only:
+  // kept from the last call (one plan asks with the same ones), two hypot calls fewer.
+  struct Strides {
+    std::array<double, 5> key{};
+    double stride = 0.0, bound = 0.0;
+    bool set = false;
+  };
+  thread_local Strides strides;
+  const std::array<double, 5> strides_key = {limits.max_forward, limits.max_backward,
+                                             limits.max_lateral, limits.min_foot_separation, h};
+  if (!strides.set ||
+      std::memcmp(strides.key.data(), strides_key.data(), sizeof strides_key) != 0) {
+    strides.key = strides_key;
+    strides.stride = std::hypot(std::max(limits.max_forward, limits.max_backward),
+                                std::max(limits.max_lateral, 2.0 * h - limits.min_foot_separation));
+    strides.bound = std::hypot(limits.max_forward, std::clamp(2.0 * h - limits.min_foot_separation,
+                                                              0.0, limits.max_lateral));
+    strides.set = true;
+  }
+  const double stride = strides.stride;
   int lead = 1;
   if (turn > 0.0 && stride > 0.0)
     lead = static_cast<int>(std::clamp(0.999 * std::max(chord / (stride + h * turn), w / turn), 1.0,
@@ -1225,9 +1255,7 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
   const common::PlanarPose d_lead = arc.at(1.0 / lead);
   if (std::fabs(d_lead.y) <= 1e-9 && std::fabs(d_lead.theta) <= 1e-9) return steps;
   const bool outer_left = std::fabs(d_lead.y) > 1e-9 ? d_lead.y > 0.0 : d_lead.theta > 0.0;
-  const double bound_stride =
-      std::hypot(limits.max_forward,
-                 std::clamp(2.0 * h - limits.min_foot_separation, 0.0, limits.max_lateral));
+  const double bound_stride = strides.bound;
   ShortWalkLimits inner_limits = limits;
   inner_limits.min_foot_separation = limits.uneven_min_separation;
   const double stride_sq = (bound_stride + 1e-9) * (bound_stride + 1e-9);
@@ -1235,7 +1263,8 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
   auto share_ok = [&](bool outer, double f) {
     const double th = arc.w() * f;
     if (std::fabs(th) > limits.max_turn + 1e-9) return false;
-    const double c = std::cos(th), s = std::sin(th);
+    double c, s;
+    sinCosOf(th, c, s);
     double a = 1.0, b = 0.5 * th;
     if (std::fabs(th) > 1e-9) {
       a = s / th;
