@@ -1240,9 +1240,27 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
   if (turn > 0.0 && stride > 0.0)
     lead = static_cast<int>(std::clamp(0.999 * std::max(chord / (stride + h * turn), w / turn), 1.0,
                                        static_cast<double>(kMaxSplit)));
+  // The first split from m that may() does not reject by y_lo > y_max alone: y_lo >=
+  // A·|vy|/m - B/m² (a_lo >= A = 1 - max_yaw²/6, B = |w|·|vx| / 2), above y_max for every m
+  // between the roots of y_max·m² - A·|vy|·m + B; the interval narrowed by margins far above
+  // rounding (the discriminant's too). The same splits tested, without the ones may() rejects
+  // (a long sidestep's dozen).
+  auto lateralStart = [&](int m, double y_max) {
+    const double A = 1.0 - max_yaw * max_yaw / 6.0, avy = std::fabs(arc.vy());
+    const double Y = y_max + 1e-12, B = 0.5 * std::fabs(arc.w()) * std::fabs(arc.vx());
+    if (!bounds || !(A > 0.0) || !(avy > 0.0) || !(Y > 0.0)) return m;
+    const double disc = A * A * avy * avy - 4.0 * Y * B - 1e-9 * A * A * avy * avy;
+    if (!(disc > 0.0)) return m;
+    const double c = A * avy / (2.0 * Y), r = std::sqrt(disc) / (2.0 * Y);
+    const double lo = (c - r) * (1.0 + 1e-9) + 1e-9, hi = (c + r) * (1.0 - 1e-9) - 1e-9;
+    if (!(m > lo && m < hi)) return m;
+    return static_cast<int>(std::min<double>(std::ceil(hi), kMaxSplit));
+  };
+  lead = lateralStart(
+      lead, std::max(0.5 * max_yaw * max_yaw * h + limits.max_lateral + kTol + kMargin, inner));
   while (lead < kMaxSplit && !one(lead)) ++lead;
   int steps = 2 * lead;
-  for (int m = lead; m + 1 < 2 * lead; ++m)
+  for (int m = lateralStart(lead, inner); m + 1 < 2 * lead; ++m)
     if (both(m)) {
       steps = m + 1;
       break;
