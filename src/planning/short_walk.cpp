@@ -207,55 +207,14 @@ struct Row {
   std::vector<double> bound;
 };
 
-// estimatedSteps per move (both poses, by their bits), open addressing: the passes price some
-// 10^4 moves each, a node apiece was as much work as the lookups.
-class StepsTable {
- public:
-  using Key = std::array<double, 6>;
-  const double* find(const Key& k) const {
-    if (slots_.empty()) return nullptr;
-    for (std::size_t i = ArrayHash<6>()(k) & mask_;; i = (i + 1) & mask_) {
-      const Slot& s = slots_[i];
-      if (!s.used) return nullptr;
-      if (SameBits<6>()(s.key, k)) return &s.value;
-    }
-  }
-  // k not in the table.
-  void insert(const Key& k, double value) {
-    if (2 * (size_ + 1) > slots_.size()) grow();
-    place(k, value);
-    ++size_;
-  }
-
- private:
-  struct Slot {
-    Key key;
-    double value;
-    bool used;
-  };
-  void place(const Key& k, double value) {
-    std::size_t i = ArrayHash<6>()(k) & mask_;
-    while (slots_[i].used) i = (i + 1) & mask_;
-    slots_[i] = {k, value, true};
-  }
-  void grow() {
-    std::vector<Slot> old(std::max<std::size_t>(1024, 2 * slots_.size()), Slot{{}, 0.0, false});
-    old.swap(slots_);
-    mask_ = slots_.size() - 1;
-    for (const Slot& s : old)
-      if (s.used) place(s.key, s.value);
-  }
-  std::vector<Slot> slots_;
-  std::size_t mask_ = 0, size_ = 0;
-};
-
 // The legs checked (walkLegFree: the kind before, both postures by their index, both poses) and
 // the postures seen, shared by shortenWalk's passes: a second pass meets the first one's legs.
 struct LegCache {
   std::unordered_map<std::array<double, 9>, bool, ArrayHash<9>> checked;
   std::unordered_set<std::array<double, 9>, ArrayHash<9>> probed;  // probes passed, not checked
   std::vector<std::vector<double>> postures;                       // z and joints
-  // estimatedSteps per move (both poses): the passes price the same moves many times over.
+  // estimatedSteps per move, when no plan's memo holds them (WalkMemo::steps, shared with the
+  // other callers): the passes price the same moves many times over.
   StepsTable steps;
 };
 
@@ -268,7 +227,7 @@ class Shortener {
         checked_(cache.checked),
         probed_(cache.probed),
         postures_(cache.postures),
-        steps_(cache.steps) {
+        steps_(stepsTable(ctx, limits, cache)) {
     const GlobalState n = ctx.nominalState(0.0, 0.0, 0.0);
     nominal_.z = n[kDofZ];
     nominal_.joints.assign(n.begin() + kNumBaseDofs, n.end());
@@ -895,7 +854,7 @@ class Shortener {
   }
   // The same for poses (x, y, θ).
   double moveSteps(const double* from, const double* to) const {
-    const std::array<double, 6> key = {from[0], from[1], from[2], to[0], to[1], to[2]};
+    const StepsTable::Key key = {slack_, from[0], from[1], from[2], to[0], to[1], to[2]};
     if (const double* known = steps_.find(key)) return *known;
     // estimatedSteps reads the states' poses only.
     std::copy(from, from + 3, pose_a_.begin());
@@ -1090,6 +1049,11 @@ class Shortener {
   mutable std::vector<LegKey> blocked_keys_;  // which, in that order
   mutable GlobalState pose_a_ = GlobalState(3), pose_b_ = GlobalState(3);  // moveSteps' states
   std::vector<std::vector<double>>& postures_;                             // z and joints
+  static StepsTable& stepsTable(const PlanningContext& ctx, const ShortWalkLimits& limits,
+                                LegCache& cache) {
+    WalkMemo* memo = walkMemo(ctx, limits);
+    return memo ? memo->steps : cache.steps;
+  }
   StepsTable& steps_;
   mutable std::unordered_map<std::array<double, 6>, Options, ArrayHash<6>> options_;
   mutable std::unordered_map<std::array<double, 3>, Option, ArrayHash<3>> tree_moves_;
@@ -1171,6 +1135,18 @@ namespace {
          ryaw <= l.max_turn + kEps && ryaw >= -l.max_turn_inward - kEps;
 }
 
+// cos and sin of th; of ±0 (a move without a turn: most sidesteps) without calling them, the
+// same values (cos ±0 = 1, sin ±0 = ±0).
+[[gnu::always_inline]] inline void sinCosOf(double th, double& c, double& s) {
+  if (th == 0.0) {
+    c = 1.0;
+    s = th;
+  } else {
+    c = std::cos(th);
+    s = std::sin(th);
+  }
+}
+
 }  // namespace
 
 double estimatedSteps(const GlobalState& from, const GlobalState& to, const ShortWalkLimits& limits,
@@ -1193,7 +1169,8 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
   auto feet = [&](int m) {
     if (m == tested) return;
     const common::PlanarPose d = arc.at(1.0 / m);
-    const double c = std::cos(d.theta), s = std::sin(d.theta);
+    double c, s;
+    sinCosOf(d.theta, c, s);
     left_ok = landingOk(d, c, s, true, h, limits);
     right_ok = landingOk(d, c, s, false, h, limits);
     tested = m;
@@ -1239,16 +1216,51 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
   // from where it stood, and the body's sub-move (a chord of the arc, the m chords summing to
   // at least the whole move's) at most stride + h·|turn| with it; every sub-move turns |w| / m.
   const double turn = std::max(limits.max_turn, limits.max_turn_inward);
-  const double stride =
-      std::hypot(std::max(limits.max_forward, limits.max_backward),
-                 std::max(limits.max_lateral, 2.0 * h - limits.min_foot_separation));
+  // This stride and the uneven search's bound_stride depend on the limits and the stance only:
+  // kept from the last call (one plan asks with the same ones), two hypot calls fewer.
+  struct Strides {
+    std::array<double, 5> key{};
+    double stride = 0.0, bound = 0.0;
+    bool set = false;
+  };
+  thread_local Strides strides;
+  const std::array<double, 5> strides_key = {limits.max_forward, limits.max_backward,
+                                             limits.max_lateral, limits.min_foot_separation, h};
+  if (!strides.set ||
+      std::memcmp(strides.key.data(), strides_key.data(), sizeof strides_key) != 0) {
+    strides.key = strides_key;
+    strides.stride = std::hypot(std::max(limits.max_forward, limits.max_backward),
+                                std::max(limits.max_lateral, 2.0 * h - limits.min_foot_separation));
+    strides.bound = std::hypot(limits.max_forward, std::clamp(2.0 * h - limits.min_foot_separation,
+                                                              0.0, limits.max_lateral));
+    strides.set = true;
+  }
+  const double stride = strides.stride;
   int lead = 1;
   if (turn > 0.0 && stride > 0.0)
     lead = static_cast<int>(std::clamp(0.999 * std::max(chord / (stride + h * turn), w / turn), 1.0,
                                        static_cast<double>(kMaxSplit)));
+  // The first split from m that may() does not reject by y_lo > y_max alone: y_lo >=
+  // A·|vy|/m - B/m² (a_lo >= A = 1 - max_yaw²/6, B = |w|·|vx| / 2), above y_max for every m
+  // between the roots of y_max·m² - A·|vy|·m + B; the interval narrowed by margins far above
+  // rounding (the discriminant's too). The same splits tested, without the ones may() rejects
+  // (a long sidestep's dozen).
+  auto lateralStart = [&](int m, double y_max) {
+    const double A = 1.0 - max_yaw * max_yaw / 6.0, avy = std::fabs(arc.vy());
+    const double Y = y_max + 1e-12, B = 0.5 * std::fabs(arc.w()) * std::fabs(arc.vx());
+    if (!bounds || !(A > 0.0) || !(avy > 0.0) || !(Y > 0.0)) return m;
+    const double disc = A * A * avy * avy - 4.0 * Y * B - 1e-9 * A * A * avy * avy;
+    if (!(disc > 0.0)) return m;
+    const double c = A * avy / (2.0 * Y), r = std::sqrt(disc) / (2.0 * Y);
+    const double lo = (c - r) * (1.0 + 1e-9) + 1e-9, hi = (c + r) * (1.0 - 1e-9) - 1e-9;
+    if (!(m > lo && m < hi)) return m;
+    return static_cast<int>(std::min<double>(std::ceil(hi), kMaxSplit));
+  };
+  lead = lateralStart(
+      lead, std::max(0.5 * max_yaw * max_yaw * h + limits.max_lateral + kTol + kMargin, inner));
   while (lead < kMaxSplit && !one(lead)) ++lead;
   int steps = 2 * lead;
-  for (int m = lead; m + 1 < 2 * lead; ++m)
+  for (int m = lateralStart(lead, inner); m + 1 < 2 * lead; ++m)
     if (both(m)) {
       steps = m + 1;
       break;
@@ -1261,9 +1273,7 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
   const common::PlanarPose d_lead = arc.at(1.0 / lead);
   if (std::fabs(d_lead.y) <= 1e-9 && std::fabs(d_lead.theta) <= 1e-9) return steps;
   const bool outer_left = std::fabs(d_lead.y) > 1e-9 ? d_lead.y > 0.0 : d_lead.theta > 0.0;
-  const double bound_stride =
-      std::hypot(limits.max_forward,
-                 std::clamp(2.0 * h - limits.min_foot_separation, 0.0, limits.max_lateral));
+  const double bound_stride = strides.bound;
   ShortWalkLimits inner_limits = limits;
   inner_limits.min_foot_separation = limits.uneven_min_separation;
   const double stride_sq = (bound_stride + 1e-9) * (bound_stride + 1e-9);
@@ -1271,7 +1281,8 @@ double estimatedSteps(const GlobalState& from, const GlobalState& to, const Shor
   auto share_ok = [&](bool outer, double f) {
     const double th = arc.w() * f;
     if (std::fabs(th) > limits.max_turn + 1e-9) return false;
-    const double c = std::cos(th), s = std::sin(th);
+    double c, s;
+    sinCosOf(th, c, s);
     double a = 1.0, b = 0.5 * th;
     if (std::fabs(th) > 1e-9) {
       a = s / th;
