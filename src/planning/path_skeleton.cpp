@@ -156,6 +156,21 @@ PathState poseState(const std::vector<double>& joints, double x, double y, doubl
   return p;
 }
 
+// The path's poses and waist heights, repeated ones (a level switch without a move: no motion
+// to simplify) once; `source` (optional): each one's index in path.
+std::vector<Xytz> distinctXytz(const std::vector<PathState>& path,
+                               std::vector<std::size_t>* source = nullptr) {
+  std::vector<Xytz> xytz;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const PathState& p = path[i];
+    const Xytz v{p.x, p.y, p.theta, p.z};
+    if (!xytz.empty() && xytz.back() == v) continue;
+    xytz.push_back(v);
+    if (source != nullptr) source->push_back(i);
+  }
+  return xytz;
+}
+
 }  // namespace
 
 std::vector<PathState> segmentsToPathStates(const std::vector<Xytz>& path,
@@ -357,15 +372,8 @@ std::vector<PathState> skeletonStates(const PlanningContext& context,
                                       const ShortWalkLimits& limits, std::vector<bool>* faced) {
   if (faced != nullptr) faced->clear();
   if (simple.size() < 2) return path;
-  std::vector<Xytz> xytz;
   std::vector<std::size_t> source;  // per xytz state: its index in path
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    const PathState& p = path[i];
-    const Xytz v{p.x, p.y, p.theta, p.z};
-    if (!xytz.empty() && xytz.back() == v) continue;
-    xytz.push_back(v);
-    source.push_back(i);
-  }
+  const std::vector<Xytz> xytz = distinctXytz(path, &source);
   // Per segment between two of the path's own states (reduceVertices keeps them; shortcutPath's
   // new states are not among them): the path's states after its start, up to its end.
   std::vector<std::vector<PathState>> detours(simple.size() - 1);
@@ -419,14 +427,7 @@ std::vector<PathState> pathSkeleton(const PlanningContext& context, const world:
       [ctx, lim](const Xytz& a, const Xytz& b) { return facedMotionFree(*ctx, a, b, *lim); },
       c.check_step_m, c.check_step_rad));
   si->setup();
-  std::vector<Xytz> xytz;
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    const PathState& p = path[i];
-    const Xytz v{p.x, p.y, p.theta, p.z};
-    // Repeated states (a level switch without a move) are no motion to simplify.
-    if (!xytz.empty() && xytz.back() == v) continue;
-    xytz.push_back(v);
-  }
+  const std::vector<Xytz> xytz = distinctXytz(path);
   // Each run at one waist height simplified on its own, its ends kept: the waist changes stay
   // the tree's standing changes (shortenWalk lowers the waist only where it is needed), not
   // slopes interpolated across a run, each of which would cost a stop.

@@ -34,6 +34,17 @@ collision::MotionKind kindInto(const std::vector<PathState>& p, std::size_t i) {
   return PlanningContext::moveKind(toGlobalState(p[i - 1]), toGlobalState(p[i]));
 }
 
+// The legs checked (walkLegFree: the kind before, both postures by their index, both poses) and
+// the postures seen, shared by shortenWalk's passes: a second pass meets the first one's legs.
+struct LegCache {
+  std::unordered_map<std::array<double, 9>, bool, ArrayHash<9>> checked;
+  std::unordered_set<std::array<double, 9>, ArrayHash<9>> probed;  // probes passed, not checked
+  std::vector<std::vector<double>> postures;                       // z and joints
+  // estimatedSteps per move, when no plan's memo holds them (WalkMemo::steps, shared with the
+  // other callers): the passes price the same moves many times over.
+  StepsTable steps;
+};
+
 namespace {
 
 // arcMotionFree of a part of a leg (forEachWalkLegPart), memoised in the plan's memo; `probed`:
@@ -144,31 +155,6 @@ bool split(const std::vector<PathState>& path, Walk& w) {
   return true;
 }
 
-// The caches' keys: exact values (0.0 and -0.0 hash alike).
-template <std::size_t N>
-struct ArrayHash {
-  std::size_t operator()(const std::array<double, N>& a) const {
-    // The bits, mixed (std::hash<double> goes through _Hash_bytes: as much time as the lookup).
-    std::uint64_t h = 0;
-    for (double v : a) {
-      std::uint64_t b;
-      const double z = v == 0.0 ? 0.0 : v;
-      std::memcpy(&b, &z, sizeof b);
-      h = (h ^ b) * 0x9e3779b97f4a7c15ULL;
-      h ^= h >> 29;
-    }
-    return static_cast<std::size_t>(h);
-  }
-};
-
-// The same doubles bit for bit (a 0.0 and a -0.0 differ), hashed as ArrayHash.
-template <std::size_t N>
-struct SameBits {
-  bool operator()(const std::array<double, N>& a, const std::array<double, N>& b) const {
-    return std::memcmp(a.data(), b.data(), sizeof(double) * N) == 0;
-  }
-};
-
 struct Row;
 
 // Legs walked one after the other, their estimated footsteps and their kinds.
@@ -205,17 +191,6 @@ struct Options : std::vector<Option> {
 struct Row {
   std::vector<const Options*> options;
   std::vector<double> bound;
-};
-
-// The legs checked (walkLegFree: the kind before, both postures by their index, both poses) and
-// the postures seen, shared by shortenWalk's passes: a second pass meets the first one's legs.
-struct LegCache {
-  std::unordered_map<std::array<double, 9>, bool, ArrayHash<9>> checked;
-  std::unordered_set<std::array<double, 9>, ArrayHash<9>> probed;  // probes passed, not checked
-  std::vector<std::vector<double>> postures;                       // z and joints
-  // estimatedSteps per move, when no plan's memo holds them (WalkMemo::steps, shared with the
-  // other callers): the passes price the same moves many times over.
-  StepsTable steps;
 };
 
 class Shortener {
@@ -1553,11 +1528,11 @@ std::vector<PathState> shortenWalk(const PlanningContext& context,
                                    const ShortWalkLimits& limits) {
   // Under a plan's memo the caches outlive the call (their answers depend on the context and
   // the limits only, which the memo is for).
-  std::shared_ptr<void> owned;
+  std::shared_ptr<LegCache> owned;
   WalkMemo* memo = walkMemo(context, limits);
-  std::shared_ptr<void>& held = memo ? memo->shorten_cache : owned;
+  std::shared_ptr<LegCache>& held = memo ? memo->shorten_cache : owned;
   if (!held) held = std::make_shared<LegCache>();
-  LegCache& cache = *static_cast<LegCache*>(held.get());
+  LegCache& cache = *held;
   double cost = 0.0;
   std::vector<PathState> stopless;
   std::vector<PathState> first = shortenOnce(context, path, limits, cache, cost, &stopless);

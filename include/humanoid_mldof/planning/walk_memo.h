@@ -55,6 +55,31 @@ struct BitsKeyHash {
   }
 };
 
+/// The caches' keys of fixed size: exact values, mixed bits (std::hash<double> goes through
+/// _Hash_bytes: as much time as the lookup); a 0.0 and a -0.0 hash alike.
+template <std::size_t N>
+struct ArrayHash {
+  std::size_t operator()(const std::array<double, N>& a) const {
+    std::uint64_t h = 0;
+    for (double v : a) {
+      std::uint64_t b;
+      const double z = v == 0.0 ? 0.0 : v;
+      std::memcpy(&b, &z, sizeof b);
+      h = (h ^ b) * 0x9e3779b97f4a7c15ULL;
+      h ^= h >> 29;
+    }
+    return static_cast<std::size_t>(h);
+  }
+};
+
+/// The same doubles bit for bit (a 0.0 and a -0.0 differ), hashed as ArrayHash.
+template <std::size_t N>
+struct SameBits {
+  bool operator()(const std::array<double, N>& a, const std::array<double, N>& b) const {
+    return std::memcmp(a.data(), b.data(), sizeof(double) * N) == 0;
+  }
+};
+
 /// estimatedSteps per move: the stance slack and both poses (x, y, θ), by their bits (a 0.0 and
 /// a -0.0 are two keys), open addressing: shortenWalk's passes price some 10^4 moves each, and a
 /// node apiece (or a BitsKey's vector) cost as much as the estimate.
@@ -63,10 +88,10 @@ class StepsTable {
   using Key = std::array<double, 7>;
   const double* find(const Key& k) const {
     if (slots_.empty()) return nullptr;
-    for (std::size_t i = hash(k) & mask_;; i = (i + 1) & mask_) {
+    for (std::size_t i = ArrayHash<7>()(k) & mask_;; i = (i + 1) & mask_) {
       const Slot& s = slots_[i];
       if (!s.used) return nullptr;
-      if (std::memcmp(s.key.data(), k.data(), sizeof(Key)) == 0) return &s.value;
+      if (SameBits<7>()(s.key, k)) return &s.value;
     }
   }
   /// k not in the table.
@@ -89,18 +114,8 @@ class StepsTable {
     double value;
     bool used;
   };
-  static std::size_t hash(const Key& k) {
-    std::uint64_t h = 0;
-    for (double v : k) {
-      std::uint64_t b;
-      std::memcpy(&b, &v, sizeof b);
-      h = (h ^ b) * 0x9e3779b97f4a7c15ULL;
-      h ^= h >> 29;
-    }
-    return static_cast<std::size_t>(h);
-  }
   void place(const Key& k, double value) {
-    std::size_t i = hash(k) & mask_;
+    std::size_t i = ArrayHash<7>()(k) & mask_;
     while (slots_[i].used) i = (i + 1) & mask_;
     slots_[i] = {k, value, true};
   }
@@ -114,6 +129,8 @@ class StepsTable {
   std::vector<Slot> slots_;
   std::size_t mask_ = 0, size_ = 0;
 };
+
+struct LegCache;  // shortenWalk's (short_walk.cpp)
 
 struct WalkMemo {
   /// The step limits every answer is for (the first caller's); other limits are not memoised.
@@ -133,9 +150,9 @@ struct WalkMemo {
     int count = 0;
   };
   std::vector<PathResult> blends, crouched_changes;
-  /// shortenWalk's own caches (its legs by posture index, its step estimates), kept from call
-  /// to call: the tree's path, the skeleton and the nudged skeleton share many moves.
-  std::shared_ptr<void> shorten_cache;
+  /// shortenWalk's own caches (its legs by posture index), kept from call to call: the tree's
+  /// path, the skeleton and the nudged skeleton share many moves.
+  std::shared_ptr<LegCache> shorten_cache;
 
   /// This memo when `l` are its limits (the first call sets them), else null.
   WalkMemo* forLimits(const common::StepLimits& l);
