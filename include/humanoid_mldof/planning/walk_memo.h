@@ -42,15 +42,17 @@ inline BitsKey bitsKey(std::initializer_list<double> head, const std::vector<dou
   k.v.insert(k.v.end(), b.begin(), b.end());
   return k;
 }
+/// One double's bits mixed into a hash (the caches' hashes below).
+inline std::uint64_t mixBits(std::uint64_t h, double v) {
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  h = (h ^ b) * 0x9e3779b97f4a7c15ULL;
+  return h ^ (h >> 29);
+}
 struct BitsKeyHash {
   std::size_t operator()(const BitsKey& k) const {
     std::uint64_t h = 0x84222325cbf29ce4ULL ^ k.v.size();
-    for (double d : k.v) {
-      std::uint64_t b;
-      std::memcpy(&b, &d, sizeof b);
-      h = (h ^ b) * 0x9e3779b97f4a7c15ULL;
-      h ^= h >> 29;
-    }
+    for (double d : k.v) h = mixBits(h, d);
     return static_cast<std::size_t>(h);
   }
 };
@@ -61,13 +63,7 @@ template <std::size_t N>
 struct ArrayHash {
   std::size_t operator()(const std::array<double, N>& a) const {
     std::uint64_t h = 0;
-    for (double v : a) {
-      std::uint64_t b;
-      const double z = v == 0.0 ? 0.0 : v;
-      std::memcpy(&b, &z, sizeof b);
-      h = (h ^ b) * 0x9e3779b97f4a7c15ULL;
-      h ^= h >> 29;
-    }
+    for (double v : a) h = mixBits(h, v == 0.0 ? 0.0 : v);
     return static_cast<std::size_t>(h);
   }
 };
